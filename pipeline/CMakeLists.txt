@@ -1,0 +1,18 @@
+# Layers, bottom-up: core -> io -> sim / radio / lidar -> graph -> map / eval / viz -> app.
+rs_library(rs_core
+  SOURCES core/se2.cc core/types.cc core/trajectory.cc core/error.cc core/sha256.cc
+          core/progress.cc
+  DEPS Eigen3::Eigen)
+
+rs_library(rs_io
+  SOURCES io/config.cc io/atomic_file.cc io/provenance.cc io/json_util.cc io/trajectory_io.cc
+          io/radio_io.cc io/constraints_io.cc io/scan_io.cc io/campaign.cc io/parse.cc
+  DEPS rs_core yaml-cpp nlohmann_json::nlohmann_json)
+
+rs_library(rs_app SOURCES app/stage.cc DEPS rs_io)
+
+foreach(layer sim radio lidar graph map eval viz)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+    add_subdirectory(${layer})
+  endif()
+endforeach()

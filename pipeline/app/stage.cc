@@ -1,0 +1,103 @@
+#include "pipeline/app/stage.h"
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "pipeline/core/error.h"
+
+namespace rs {
+
+const std::string& Args::Get(const std::string& name) const {
+  static const std::string kEmpty;
+  auto it = values_.find(name);
+  return it == values_.end() ? kEmpty : it->second;
+}
+
+bool Args::Has(const std::string& name) const { return values_.count(name) > 0; }
+
+std::vector<std::string> Args::GetAll(const std::string& name) const {
+  std::vector<std::string> out;
+  auto range = values_.equal_range(name);
+  for (auto it = range.first; it != range.second; ++it) out.push_back(it->second);
+  return out;
+}
+
+namespace {
+
+void PrintHelp(const StageSpec& spec, std::vector<FlagSpec> flags) {
+  std::cout << "Usage: " << spec.tool << " [flags]\n\n" << spec.summary << "\n\nFlags:\n";
+  for (const FlagSpec& f : flags) {
+    std::string left = "  --" + f.name + " " + (f.name == "help" ? "" : "PATH");
+    if (left.size() < 26) left.resize(26, ' ');
+    std::cout << left << f.help << (f.required ? "" : " (optional)")
+              << (f.is_output ? " [output]" : "") << "\n";
+  }
+  std::cout << "\nExit codes: 0 success, 2 bad input or config, 1 internal error.\n";
+}
+
+}  // namespace
+
+int RunStage(const StageSpec& spec, int argc, char** argv,
+             const std::function<void(const Args&)>& body) {
+  std::vector<FlagSpec> flags = spec.flags;
+  if (!spec.section.empty()) {
+    flags.push_back({"config", "YAML config; reads section '" + spec.section +
+                                   "' (see configs/default.yaml); defaults when absent",
+                     false, false});
+  }
+  flags.push_back({"help", "print this help", false, false});
+  Args args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      PrintHelp(spec, flags);
+      return 0;
+    }
+    std::string name, value;
+    bool have_value = false;
+    if (arg.rfind("--", 0) == 0) {
+      name = arg.substr(2);
+      const size_t eq = name.find('=');
+      if (eq != std::string::npos) {
+        value = name.substr(eq + 1);
+        name = name.substr(0, eq);
+        have_value = true;
+      }
+    }
+    const FlagSpec* spec_flag = nullptr;
+    for (const FlagSpec& f : flags) {
+      if (f.name == name) spec_flag = &f;
+    }
+    if (name.empty() || spec_flag == nullptr) {
+      std::cerr << spec.tool << ": error: unknown argument '" << arg << "' (see --help)\n";
+      return 2;
+    }
+    if (!have_value) {
+      if (i + 1 >= argc) {
+        std::cerr << spec.tool << ": error: --" << name << " needs a value\n";
+        return 2;
+      }
+      value = argv[++i];
+    }
+    args.values_.emplace(name, value);
+  }
+  for (const FlagSpec& f : flags) {
+    if (f.required && !args.Has(f.name)) {
+      std::cerr << spec.tool << ": error: missing required flag --" << f.name << " (see --help)\n";
+      return 2;
+    }
+  }
+  try {
+    body(args);
+  } catch (const InputError& e) {
+    std::cerr << spec.tool << ": error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << spec.tool << ": internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace rs

@@ -1,0 +1,43 @@
+// Options reflection. Each stage's options struct lists its fields once, in
+//   void Visit(FieldVisitor& v);
+// and the same list drives strict YAML loading, provenance JSON and the documentation
+// check of configs/default.yaml. Check() validates values and throws OptionError.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rs {
+
+// An invalid option value; `key` is the dotted path below the stage section.
+class OptionError : public std::invalid_argument {
+ public:
+  OptionError(const std::string& key, const std::string& what)
+      : std::invalid_argument(key + ": " + what), key_(key) {}
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
+};
+
+class FieldVisitor {
+ public:
+  virtual ~FieldVisitor() = default;
+  virtual void Field(const char* key, double* value, const char* doc) = 0;
+  virtual void Field(const char* key, int* value, const char* doc) = 0;
+  virtual void Field(const char* key, bool* value, const char* doc) = 0;
+  virtual void Field(const char* key, std::string* value, const char* doc) = 0;
+  virtual void Field(const char* key, std::vector<double>* value, const char* doc) = 0;
+  virtual void Field(const char* key, std::vector<std::string>* value, const char* doc) = 0;
+  // Nested group of fields: BeginGroup, fields, EndGroup.
+  virtual void BeginGroup(const char* key, const char* doc) = 0;
+  virtual void EndGroup() = 0;
+};
+
+// Throws OptionError(key, what) unless `ok`.
+inline void Require(bool ok, const char* key, const char* what) {
+  if (!ok) throw OptionError(key, what);
+}
+
+}  // namespace rs

@@ -1,0 +1,56 @@
+#include "pipeline/core/trajectory.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rs {
+
+std::optional<Se2> InterpolateAt(const Trajectory& trajectory, double t_s, double tolerance_s) {
+  if (trajectory.empty()) return std::nullopt;
+  if (t_s < trajectory.front().t_s - tolerance_s || t_s > trajectory.back().t_s + tolerance_s) {
+    return std::nullopt;
+  }
+  auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t_s,
+                             [](const StampedPose& p, double t) { return p.t_s < t; });
+  if (it == trajectory.begin()) return trajectory.front().world_from_robot;
+  if (it == trajectory.end()) return trajectory.back().world_from_robot;
+  const StampedPose& b = *it;
+  const StampedPose& a = *(it - 1);
+  const double dt = b.t_s - a.t_s;
+  const double alpha = dt > 0.0 ? (t_s - a.t_s) / dt : 0.0;
+  return Interpolate(a.world_from_robot, b.world_from_robot, alpha);
+}
+
+int NearestIndex(const Trajectory& trajectory, double t_s) {
+  if (trajectory.empty()) return -1;
+  auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t_s,
+                             [](const StampedPose& p, double t) { return p.t_s < t; });
+  if (it == trajectory.begin()) return 0;
+  if (it == trajectory.end()) return static_cast<int>(trajectory.size()) - 1;
+  const int j = static_cast<int>(it - trajectory.begin());
+  return (t_s - trajectory[j - 1].t_s) <= (trajectory[j].t_s - t_s) ? j - 1 : j;
+}
+
+std::vector<double> CumulativeDistance(const Trajectory& trajectory) {
+  std::vector<double> d(trajectory.size(), 0.0);
+  for (size_t i = 1; i < trajectory.size(); ++i) {
+    d[i] = d[i - 1] + (trajectory[i].world_from_robot.translation() -
+                       trajectory[i - 1].world_from_robot.translation())
+                          .norm();
+  }
+  return d;
+}
+
+double PathLength(const Trajectory& trajectory) {
+  const std::vector<double> d = CumulativeDistance(trajectory);
+  return d.empty() ? 0.0 : d.back();
+}
+
+bool IsTimeSorted(const Trajectory& trajectory) {
+  for (size_t i = 1; i < trajectory.size(); ++i) {
+    if (!(trajectory[i].t_s > trajectory[i - 1].t_s)) return false;
+  }
+  return true;
+}
+
+}  // namespace rs

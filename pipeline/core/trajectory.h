@@ -1,0 +1,27 @@
+// Time lookups on trajectories.
+#pragma once
+
+#include <optional>
+
+#include "pipeline/core/types.h"
+
+namespace rs {
+
+// Pose at time t_s by geodesic interpolation between the two bracketing poses.
+// Returns nullopt when t_s lies outside [front.t_s, back.t_s] (beyond tolerance_s).
+std::optional<Se2> InterpolateAt(const Trajectory& trajectory, double t_s,
+                                 double tolerance_s = 1e-6);
+
+// Index of the pose whose time is nearest to t_s; -1 for an empty trajectory.
+int NearestIndex(const Trajectory& trajectory, double t_s);
+
+// Cumulative travelled distance at each pose (first entry 0).
+std::vector<double> CumulativeDistance(const Trajectory& trajectory);
+
+// Total path length.
+double PathLength(const Trajectory& trajectory);
+
+// True when times strictly increase.
+bool IsTimeSorted(const Trajectory& trajectory);
+
+}  // namespace rs

@@ -1,0 +1,40 @@
+// The native campaign format: a directory of plain-text logs that a robot (or the
+// simulator) records. See docs/formats.md, "Native campaign".
+//   campaign.yaml      name, format version, LiDAR mounting pose
+//   odometry.csv       t_s,x_m,y_m,theta_rad        integrated wheel odometry (odom frame)
+//   wifi.csv           t_s,device,bssid,ssid,rssi_dbm,freq_mhz
+//   lte.csv            t_s,device,earfcn,pci,rsrp_dbm
+//   lidar.txt          t_s angle_min_rad angle_increment_rad range_min_m range_max_m n r_0..r_n-1
+//   ground_truth.csv   t_s,x_m,y_m,theta_rad        optional
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pipeline/core/types.h"
+
+namespace rs {
+
+struct Campaign {
+  std::string name;
+  Trajectory odometry;             // odom_from_robot, as the wheel encoders integrate it.
+  Trajectory ground_truth;         // world_from_robot; empty when unknown.
+  std::vector<RadioScan> radio;    // WiFi and LTE scans of every device, by time.
+  std::vector<LaserScan> scans;    // LiDAR scans, by time.
+  Se2 robot_from_lidar;            // Mounting pose of the LiDAR.
+};
+
+// Writes a campaign directory (creates it). Each file is written atomically.
+void WriteNativeCampaign(const std::string& dir, const Campaign& campaign);
+
+// Reads a campaign directory. Missing optional files leave the field empty; malformed lines
+// throw InputError(file, line, ...).
+Campaign ReadNativeCampaign(const std::string& dir);
+
+// Transmitter ID of an LTE cell: "lte:<earfcn>:<pci>".
+std::string LteCellId(int earfcn, int pci);
+
+// Files of a campaign directory that exist, for input hashes.
+std::vector<std::string> NativeCampaignFiles(const std::string& dir);
+
+}  // namespace rs

@@ -1,0 +1,215 @@
+#include "pipeline/io/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "pipeline/core/error.h"
+
+namespace rs {
+namespace {
+
+int LineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
+
+// Applies YAML values to fields, remembering which keys were used.
+class YamlReader : public FieldVisitor {
+ public:
+  YamlReader(const std::string& origin, const std::string& section, const YAML::Node& node)
+      : origin_(origin) {
+    stack_.push_back({section, node, {}});
+  }
+
+  void Field(const char* key, double* value, const char* /*doc*/) override {
+    Read(key, [&](const YAML::Node& n) { *value = n.as<double>(); }, "a number");
+  }
+  void Field(const char* key, int* value, const char* /*doc*/) override {
+    Read(key, [&](const YAML::Node& n) { *value = n.as<int>(); }, "an integer");
+  }
+  void Field(const char* key, bool* value, const char* /*doc*/) override {
+    Read(key, [&](const YAML::Node& n) { *value = n.as<bool>(); }, "true or false");
+  }
+  void Field(const char* key, std::string* value, const char* /*doc*/) override {
+    Read(key, [&](const YAML::Node& n) {
+      if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
+      *value = n.as<std::string>();
+    }, "a string");
+  }
+  void Field(const char* key, std::vector<double>* value, const char* /*doc*/) override {
+    Read(key, [&](const YAML::Node& n) { *value = n.as<std::vector<double>>(); },
+         "a list of numbers");
+  }
+  void Field(const char* key, std::vector<std::string>* value, const char* /*doc*/) override {
+    Read(key, [&](const YAML::Node& n) { *value = n.as<std::vector<std::string>>(); },
+         "a list of strings");
+  }
+  void BeginGroup(const char* key, const char* /*doc*/) override {
+    Frame& top = stack_.back();
+    top.used.insert(key);
+    YAML::Node child;
+    if (top.node && top.node.IsMap() && top.node[key]) {
+      child = top.node[key];
+      if (!child.IsMap() && !child.IsNull()) {
+        throw InputError(origin_, LineOf(child), Path(key) + ": expected a mapping");
+      }
+    }
+    stack_.push_back({Path(key), child, {}});
+  }
+  void EndGroup() override {
+    CheckUnused(stack_.back());
+    stack_.pop_back();
+  }
+  void Finish() { CheckUnused(stack_.back()); }
+
+ private:
+  struct Frame {
+    std::string path;
+    YAML::Node node;
+    std::set<std::string> used;
+  };
+
+  std::string Path(const std::string& key) const { return stack_.back().path + "." + key; }
+
+  template <class Fn>
+  void Read(const char* key, Fn fn, const char* expected) {
+    Frame& top = stack_.back();
+    top.used.insert(key);
+    if (!top.node || !top.node.IsMap()) return;
+    const YAML::Node n = top.node[key];
+    if (!n) return;
+    try {
+      fn(n);
+    } catch (const YAML::Exception&) {
+      throw InputError(origin_, LineOf(n), Path(key) + ": expected " + expected);
+    }
+  }
+
+  void CheckUnused(const Frame& frame) const {
+    if (!frame.node || !frame.node.IsMap()) return;
+    for (const auto& kv : frame.node) {
+      const std::string k = kv.first.as<std::string>();
+      if (!frame.used.count(k)) {
+        throw InputError(origin_, LineOf(kv.first),
+                         "unknown key '" + frame.path + "." + k + "'");
+      }
+    }
+  }
+
+  std::string origin_;
+  std::vector<Frame> stack_;
+};
+
+// Writes fields into a JSON object.
+class JsonWriter : public FieldVisitor {
+ public:
+  JsonWriter() { stack_.push_back(nlohmann::json::object()); }
+  void Field(const char* key, double* v, const char*) override { stack_.back()[key] = *v; }
+  void Field(const char* key, int* v, const char*) override { stack_.back()[key] = *v; }
+  void Field(const char* key, bool* v, const char*) override { stack_.back()[key] = *v; }
+  void Field(const char* key, std::string* v, const char*) override { stack_.back()[key] = *v; }
+  void Field(const char* key, std::vector<double>* v, const char*) override {
+    stack_.back()[key] = *v;
+  }
+  void Field(const char* key, std::vector<std::string>* v, const char*) override {
+    stack_.back()[key] = *v;
+  }
+  void BeginGroup(const char* key, const char*) override {
+    keys_.push_back(key);
+    stack_.push_back(nlohmann::json::object());
+  }
+  void EndGroup() override {
+    nlohmann::json child = std::move(stack_.back());
+    stack_.pop_back();
+    stack_.back()[keys_.back()] = std::move(child);
+    keys_.pop_back();
+  }
+  const nlohmann::json& result() const { return stack_.front(); }
+
+ private:
+  std::vector<nlohmann::json> stack_;
+  std::vector<std::string> keys_;
+};
+
+void ApplyDocument(const YAML::Node& root, const std::string& origin, const std::string& section,
+                   const VisitFn& visit) {
+  if (root && !root.IsNull() && !root.IsMap()) {
+    throw InputError(origin, LineOf(root), "expected a mapping of stage sections");
+  }
+  YAML::Node node;
+  if (root && root.IsMap()) {
+    const auto& known = KnownConfigSections();
+    for (const auto& kv : root) {
+      const std::string k = kv.first.as<std::string>();
+      if (std::find(known.begin(), known.end(), k) == known.end()) {
+        throw InputError(origin, LineOf(kv.first), "unknown section '" + k + "'");
+      }
+    }
+    node = root[section];
+    if (node && !node.IsMap() && !node.IsNull()) {
+      throw InputError(origin, LineOf(node), section + ": expected a mapping");
+    }
+  }
+  YamlReader reader(origin, section, node);
+  visit(reader);
+  reader.Finish();
+}
+
+}  // namespace
+
+const std::vector<std::string>& KnownConfigSections() {
+  static const std::vector<std::string> kSections = {
+      "simulate", "parse",    "train",     "radio_loops", "optimize", "radio_map",
+      "scan_prep", "lidar_odometry", "lidar_loops", "optimize_lidar", "rasterize", "evaluate"};
+  return kSections;
+}
+
+void LoadConfigSection(const std::string& path, const std::string& section, const VisitFn& visit) {
+  if (path.empty()) {
+    YamlReader reader("<defaults>", section, YAML::Node());
+    visit(reader);
+    return;
+  }
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open config file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  LoadConfigSectionFromString(buffer.str(), path, section, visit);
+}
+
+void LoadConfigSectionFromString(const std::string& yaml_text, const std::string& origin,
+                                 const std::string& section, const VisitFn& visit) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(origin, e.mark.line >= 0 ? e.mark.line + 1 : 0, "YAML syntax: " + e.msg);
+  }
+  ApplyDocument(root, origin, section, visit);
+}
+
+void ThrowOptionError(const std::string& path, const std::string& section, const OptionError& e) {
+  throw InputError(path.empty() ? "<defaults>" : path, 0,
+                   section + "." + e.key() + ": " +
+                       std::string(e.what()).substr(e.key().size() + 2));
+}
+
+std::string FieldsToJson(const VisitFn& visit) {
+  JsonWriter writer;
+  visit(writer);
+  return writer.result().dump();
+}
+
+std::string FieldsToYaml(const VisitFn& visit) {
+  JsonWriter writer;
+  visit(writer);
+  YAML::Node node = YAML::Load(writer.result().dump());
+  YAML::Emitter out;
+  out << node;
+  return out.c_str();
+}
+
+}  // namespace rs

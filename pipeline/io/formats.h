@@ -1,0 +1,41 @@
+// Readers and writers of the intermediate formats (docs/formats.md). Every reader
+// validates its input and throws InputError naming the file and the field or line.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pipeline/core/types.h"
+#include "pipeline/io/provenance.h"
+
+namespace rs {
+
+// radioslam.trajectory v1 (JSON) ------------------------------------------------------
+void WriteTrajectoryJson(const std::string& path, const Trajectory& trajectory,
+                         const Provenance& provenance);
+Trajectory ReadTrajectoryJson(const std::string& path);
+
+// TUM text: "t x y z qx qy qz qw" per line, z = 0, yaw-only quaternion.
+void WriteTrajectoryTum(const std::string& path, const Trajectory& trajectory);
+Trajectory ReadTrajectoryTum(const std::string& path);
+
+// radioslam.fingerprints v1 (JSON): raw radio scans, one entry per device scan.
+void WriteRadioScansJson(const std::string& path, const std::vector<RadioScan>& scans,
+                         const Provenance& provenance);
+std::vector<RadioScan> ReadRadioScansJson(const std::string& path);
+
+// radioslam.constraints v1 (JSON).
+// `extra_json` is a JSON object text merged at top level (e.g. statistics); may be empty.
+void WriteConstraintsJson(const std::string& path, const std::vector<Constraint>& constraints,
+                          const Provenance& provenance, const std::string& extra_json = "");
+std::vector<Constraint> ReadConstraintsJson(const std::string& path);
+
+// radioslam.scans v1: per-scan metadata in JSON plus points in a binary PLY.
+void WriteScans(const std::string& json_path, const std::string& ply_path,
+                const std::vector<ScanPoints>& scans, const Provenance& provenance);
+std::vector<ScanPoints> ReadScans(const std::string& json_path, const std::string& ply_path);
+
+// Plain binary PLY point cloud (x, y, z float) for viewers.
+void WritePointCloudPly(const std::string& path, const std::vector<Eigen::Vector2f>& points);
+
+}  // namespace rs

@@ -1,0 +1,86 @@
+#include "pipeline/io/json_util.h"
+
+#include <algorithm>
+
+#include "pipeline/core/error.h"
+#include "pipeline/io/atomic_file.h"
+
+namespace rs {
+
+Json ReadJsonFile(const std::string& path) {
+  const std::string text = ReadFileToString(path);
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    // Translate the byte offset into a line number.
+    const size_t offset = std::min(static_cast<size_t>(e.byte), text.size());
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + offset, '\n'));
+    throw InputError(path, line, std::string("invalid JSON: ") + e.what());
+  }
+}
+
+void CheckSchema(const Json& doc, const std::string& path, const std::string& schema,
+                 int max_version) {
+  if (!doc.is_object()) throw InputError(path, 0, "expected a JSON object");
+  const std::string got = GetString(doc, "schema", path, "");
+  if (got != schema) {
+    throw InputError(path, 0, "schema: expected '" + schema + "', found '" + got + "'");
+  }
+  const double version = GetNumber(doc, "schema_version", path, "");
+  if (version < 1 || version > max_version) {
+    throw InputError(path, 0, "schema_version: " + std::to_string(static_cast<int>(version)) +
+                                  " is not supported (this build reads up to " +
+                                  std::to_string(max_version) + ")");
+  }
+}
+
+Json NewDocument(const std::string& schema, int version, const Provenance& provenance) {
+  Json doc;
+  doc["schema"] = schema;
+  doc["schema_version"] = version;
+  doc["provenance"] = Json::parse(ProvenanceToJson(provenance));
+  return doc;
+}
+
+void WriteJsonFile(const std::string& path, const Json& doc, bool pretty) {
+  WriteFileAtomically(path, [&](std::ostream& out) { out << doc.dump(pretty ? 2 : -1) << "\n"; });
+}
+
+namespace {
+std::string Where(const std::string& where, const char* key) {
+  return where.empty() ? std::string(key) : where + "." + key;
+}
+}  // namespace
+
+double GetNumber(const Json& j, const char* key, const std::string& path,
+                 const std::string& where) {
+  if (!j.is_object() || !j.contains(key)) {
+    throw InputError(path, 0, Where(where, key) + ": missing");
+  }
+  return AsNumber(j.at(key), path, Where(where, key));
+}
+
+double AsNumber(const Json& j, const std::string& path, const std::string& where) {
+  if (!j.is_number()) throw InputError(path, 0, where + ": expected a number");
+  return j.get<double>();
+}
+
+std::string GetString(const Json& j, const char* key, const std::string& path,
+                      const std::string& where) {
+  if (!j.is_object() || !j.contains(key)) {
+    throw InputError(path, 0, Where(where, key) + ": missing");
+  }
+  if (!j.at(key).is_string()) throw InputError(path, 0, Where(where, key) + ": expected a string");
+  return j.at(key).get<std::string>();
+}
+
+const Json& GetArray(const Json& j, const char* key, const std::string& path,
+                     const std::string& where) {
+  if (!j.is_object() || !j.contains(key)) {
+    throw InputError(path, 0, Where(where, key) + ": missing");
+  }
+  if (!j.at(key).is_array()) throw InputError(path, 0, Where(where, key) + ": expected an array");
+  return j.at(key);
+}
+
+}  // namespace rs

@@ -1,0 +1,20 @@
+# rs_test(NAME SOURCES ... DEPS ...): one GoogleTest binary per pipeline layer.
+function(rs_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    RS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 600)
+endfunction()
+
+rs_test(core_test SOURCES core/se2_test.cc core/trajectory_test.cc core/sha256_test.cc
+        core/error_test.cc DEPS rs_core)
+rs_test(io_test SOURCES io/formats_test.cc io/config_test.cc io/campaign_test.cc DEPS rs_io)
+
+foreach(layer sim radio lidar graph map eval stages)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+    add_subdirectory(${layer})
+  endif()
+endforeach()

@@ -1,0 +1,153 @@
+#include "pipeline/io/formats.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "pipeline/core/error.h"
+#include "pipeline/io/atomic_file.h"
+#include "pipeline/io/json_util.h"
+#include "tests/io/test_util.h"
+
+namespace rs {
+namespace {
+
+Provenance TestProvenance() { return MakeProvenance("rs-test", "", "{\"k\":1}", {}); }
+
+Trajectory RandomTrajectory(int n) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> g(0.0, 3.0);
+  Trajectory t;
+  for (int i = 0; i < n; ++i) t.push_back({0.1 * i + 1e-4, Se2(g(rng), g(rng), g(rng))});
+  return t;
+}
+
+TEST(TrajectoryIo, JsonRoundTripIsExact) {
+  const std::string dir = TestDir();
+  const Trajectory t = RandomTrajectory(50);
+  WriteTrajectoryJson(dir + "/t.json", t, TestProvenance());
+  const Trajectory back = ReadTrajectoryJson(dir + "/t.json");
+  ASSERT_EQ(back.size(), t.size());
+  for (size_t i = 0; i < t.size(); ++i) {
+    EXPECT_EQ(back[i].t_s, t[i].t_s);
+    EXPECT_NEAR(back[i].world_from_robot.x(), t[i].world_from_robot.x(), 1e-12);
+    EXPECT_NEAR(back[i].world_from_robot.theta(), t[i].world_from_robot.theta(), 1e-12);
+  }
+  const Json doc = ReadJsonFile(dir + "/t.json");
+  EXPECT_EQ(doc["provenance"]["tool"], "rs-test");
+  EXPECT_EQ(doc["schema_version"], 1);
+}
+
+TEST(TrajectoryIo, TumRoundTripKeepsYaw) {
+  const std::string dir = TestDir();
+  const Trajectory t = RandomTrajectory(30);
+  WriteTrajectoryTum(dir + "/t.tum", t);
+  const Trajectory back = ReadTrajectoryTum(dir + "/t.tum");
+  ASSERT_EQ(back.size(), t.size());
+  for (size_t i = 0; i < t.size(); ++i) {
+    EXPECT_NEAR(back[i].world_from_robot.y(), t[i].world_from_robot.y(), 1e-8);
+    EXPECT_NEAR(NormalizeAngle(back[i].world_from_robot.theta() - t[i].world_from_robot.theta()),
+                0.0, 1e-8);
+  }
+}
+
+TEST(TrajectoryIo, RejectsWrongSchemaAndBadPoses) {
+  const std::string dir = TestDir();
+  WriteText(dir + "/a.json", R"({"schema":"radioslam.constraints","schema_version":1})");
+  EXPECT_THROW(ReadTrajectoryJson(dir + "/a.json"), InputError);
+  WriteText(dir + "/b.json", R"({"schema":"radioslam.trajectory","schema_version":1,
+    "poses":[[0,1,2,3],[1,"x",2,3]]})");
+  try {
+    ReadTrajectoryJson(dir + "/b.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("poses[1][1]"), std::string::npos) << e.what();
+  }
+  WriteText(dir + "/c.json", "{\"schema\": \n oops");
+  try {
+    ReadTrajectoryJson(dir + "/c.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 2);
+  }
+  WriteText(dir + "/d.tum", "0 1 2 0 0 0 0 1\n1 1 2 0 0 0\n");
+  try {
+    ReadTrajectoryTum(dir + "/d.tum");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 2);
+  }
+}
+
+TEST(RadioIo, RoundTrip) {
+  const std::string dir = TestDir();
+  std::vector<RadioScan> scans(2);
+  scans[0] = {1.5, Technology::kWifi, "phone0", {{"aa:bb:cc:dd:ee:01", -61.0}, {"aa:bb:cc:dd:ee:02", -80.5}}};
+  scans[1] = {2.5, Technology::kLte, "phone3", {{"lte:1300:17", -97.0}}};
+  WriteRadioScansJson(dir + "/f.json", scans, TestProvenance());
+  const auto back = ReadRadioScansJson(dir + "/f.json");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[1].technology, Technology::kLte);
+  EXPECT_EQ(back[0].device, "phone0");
+  ASSERT_EQ(back[0].readings.size(), 2u);
+  EXPECT_EQ(back[0].readings[1].transmitter_id, "aa:bb:cc:dd:ee:02");
+  EXPECT_DOUBLE_EQ(back[0].readings[1].rss_dbm, -80.5);
+}
+
+TEST(ConstraintsIo, RoundTripBothTypes) {
+  const std::string dir = TestDir();
+  Constraint a;
+  a.type = Constraint::Type::kSe2;
+  a.t_i_s = 1.0;
+  a.t_j_s = 2.0;
+  a.i_from_j = Se2(0.4, -0.1, 0.2);
+  a.information = Eigen::Matrix3d::Identity() * 25.0;
+  a.information(0, 2) = a.information(2, 0) = 1.5;
+  a.source = "icp";
+  Constraint b;
+  b.type = Constraint::Type::kDistance;
+  b.t_i_s = 3.0;
+  b.t_j_s = 900.0;
+  b.distance_m = 4.2;
+  b.sigma_m = 2.5;
+  b.source = "wifi";
+  b.attributes = {{"similarity", 0.81}};
+  WriteConstraintsJson(dir + "/c.json", {a, b}, TestProvenance(), R"({"num_candidates": 7})");
+  const auto back = ReadConstraintsJson(dir + "/c.json");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_NEAR(back[0].i_from_j.theta(), 0.2, 1e-12);
+  EXPECT_DOUBLE_EQ(back[0].information(2, 0), 1.5);
+  EXPECT_EQ(back[1].type, Constraint::Type::kDistance);
+  EXPECT_DOUBLE_EQ(back[1].sigma_m, 2.5);
+  ASSERT_EQ(back[1].attributes.size(), 1u);
+  EXPECT_DOUBLE_EQ(back[1].attributes[0].second, 0.81);
+  EXPECT_EQ(ReadJsonFile(dir + "/c.json")["num_candidates"], 7);
+}
+
+TEST(ScanIo, RoundTripThroughPly) {
+  const std::string dir = TestDir();
+  LaserScan scan;
+  scan.t_s = 4.0;
+  scan.angle_min_rad = -2.0;
+  scan.angle_increment_rad = 0.01;
+  scan.range_min_m = 0.1;
+  scan.range_max_m = 20.0;
+  scan.robot_from_sensor = Se2(0.2, 0.0, 0.0);
+  for (int k = 0; k < 400; ++k) scan.ranges_m.push_back(k % 7 == 0 ? 0.0f : 1.0f + 0.01f * k);
+  const ScanPoints pts = ToPoints(scan);
+  EXPECT_EQ(pts.p_in_sensor.size(), 400u - 58u);  // Beams 0, 7, ..., 399: no return.
+  WriteScans(dir + "/s.json", dir + "/s.ply", {pts, pts}, TestProvenance());
+  const auto back = ReadScans(dir + "/s.json", dir + "/s.ply");
+  ASSERT_EQ(back.size(), 2u);
+  ASSERT_EQ(back[1].p_in_sensor.size(), pts.p_in_sensor.size());
+  EXPECT_EQ(back[1].beam[5], pts.beam[5]);
+  EXPECT_FLOAT_EQ(back[1].p_in_sensor[9].y(), pts.p_in_sensor[9].y());
+  EXPECT_NEAR(back[0].robot_from_sensor.x(), 0.2, 1e-12);
+  // Truncated PLY body.
+  std::string ply = ReadFileToString(dir + "/s.ply");
+  WriteText(dir + "/s.ply", ply.substr(0, ply.size() - 5));
+  EXPECT_THROW(ReadScans(dir + "/s.json", dir + "/s.ply"), InputError);
+}
+
+}  // namespace
+}  // namespace rs
