@@ -11,7 +11,7 @@ rs_library(rs_io
 
 rs_library(rs_app SOURCES app/stage.cc DEPS rs_io)
 
-foreach(layer sim radio lidar graph map eval viz)
+foreach(layer viz pdr ros sim radio lidar graph map eval)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

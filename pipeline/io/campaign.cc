@@ -20,6 +20,7 @@ namespace fs = std::filesystem;
 const char kOdometryHeader[] = "t_s,x_m,y_m,theta_rad";
 const char kWifiHeader[] = "t_s,device,bssid,ssid,rssi_dbm,freq_mhz";
 const char kLteHeader[] = "t_s,device,earfcn,pci,rsrp_dbm";
+const char kWallsHeader[] = "x0_m,y0_m,x1_m,y1_m";
 
 // Reads a CSV with an exact header line; calls `row` with the fields and line number.
 template <class RowFn>
@@ -107,6 +108,25 @@ void CheckRss(double rss_dbm, const std::string& field, const std::string& path,
 
 }  // namespace
 
+std::vector<Segment> ReadWallsCsv(const std::string& path) {
+  std::vector<Segment> walls;
+  ReadCsv(path, kWallsHeader, [&](const std::vector<std::string>& f, int line_no) {
+    double v[4];
+    for (int k = 0; k < 4; ++k) v[k] = Number(f, k, kWallsHeader, path, line_no);
+    walls.push_back({Eigen::Vector2d(v[0], v[1]), Eigen::Vector2d(v[2], v[3])});
+  });
+  return walls;
+}
+
+void WriteWallsCsv(const std::string& path, const std::vector<Segment>& walls) {
+  WriteFileAtomically(path, [&](std::ostream& out) {
+    out << kWallsHeader << "\n" << std::setprecision(10);
+    for (const Segment& w : walls) {
+      out << w.a.x() << ',' << w.a.y() << ',' << w.b.x() << ',' << w.b.y() << '\n';
+    }
+  });
+}
+
 std::string LteCellId(int earfcn, int pci) {
   return "lte:" + std::to_string(earfcn) + ":" + std::to_string(pci);
 }
@@ -123,6 +143,7 @@ void WriteNativeCampaign(const std::string& dir, const Campaign& c) {
   WriteTextAtomically(dir + "/campaign.yaml", std::string(meta.c_str()) + "\n");
   WritePoseCsv(dir + "/odometry.csv", c.odometry);
   if (!c.ground_truth.empty()) WritePoseCsv(dir + "/ground_truth.csv", c.ground_truth);
+  if (!c.walls.empty()) WriteWallsCsv(dir + "/walls.csv", c.walls);
 
   WriteFileAtomically(dir + "/wifi.csv", [&](std::ostream& out) {
     out << kWifiHeader << "\n" << std::fixed;
@@ -130,7 +151,7 @@ void WriteNativeCampaign(const std::string& dir, const Campaign& c) {
       if (s.technology != Technology::kWifi) continue;
       for (const RssReading& r : s.readings) {
         out << std::setprecision(3) << s.t_s << ',' << s.device << ',' << r.transmitter_id
-            << ",ap,"  << std::setprecision(1) << r.rss_dbm << ",2437\n";
+            << ",radioslam-sim," << std::setprecision(1) << r.rss_dbm << ",2437\n";
       }
     }
   });
@@ -190,6 +211,7 @@ Campaign ReadNativeCampaign(const std::string& dir) {
 
   c.odometry = ReadPoseCsv(dir + "/odometry.csv");
   if (fs::exists(dir + "/ground_truth.csv")) c.ground_truth = ReadPoseCsv(dir + "/ground_truth.csv");
+  if (fs::exists(dir + "/walls.csv")) c.walls = ReadWallsCsv(dir + "/walls.csv");
 
   if (fs::exists(dir + "/wifi.csv")) {
     const std::string path = dir + "/wifi.csv";
@@ -283,7 +305,7 @@ Campaign ReadNativeCampaign(const std::string& dir) {
 std::vector<std::string> NativeCampaignFiles(const std::string& dir) {
   std::vector<std::string> out;
   for (const char* name : {"campaign.yaml", "odometry.csv", "wifi.csv", "lte.csv", "lidar.txt",
-                           "ground_truth.csv"}) {
+                           "ground_truth.csv", "walls.csv"}) {
     if (fs::exists(dir + "/" + name)) out.push_back(dir + "/" + name);
   }
   return out;

@@ -6,6 +6,7 @@
 //   lte.csv            t_s,device,earfcn,pci,rsrp_dbm
 //   lidar.txt          t_s angle_min_rad angle_increment_rad range_min_m range_max_m n r_0..r_n-1
 //   ground_truth.csv   t_s,x_m,y_m,theta_rad        optional
+//   walls.csv          x0_m,y0_m,x1_m,y1_m          optional true floor plan (simulated worlds)
 #pragma once
 
 #include <string>
@@ -22,6 +23,7 @@ struct Campaign {
   std::vector<RadioScan> radio;    // WiFi and LTE scans of every device, by time.
   std::vector<LaserScan> scans;    // LiDAR scans, by time.
   Se2 robot_from_lidar;            // Mounting pose of the LiDAR.
+  std::vector<Segment> walls;      // True floor plan in the world frame; empty when unknown.
 };
 
 // Writes a campaign directory (creates it). Each file is written atomically.
@@ -30,6 +32,10 @@ void WriteNativeCampaign(const std::string& dir, const Campaign& campaign);
 // Reads a campaign directory. Missing optional files leave the field empty; malformed lines
 // throw InputError(file, line, ...).
 Campaign ReadNativeCampaign(const std::string& dir);
+
+// Reads / writes a walls.csv floor plan (header x0_m,y0_m,x1_m,y1_m).
+std::vector<Segment> ReadWallsCsv(const std::string& path);
+void WriteWallsCsv(const std::string& path, const std::vector<Segment>& walls);
 
 // Transmitter ID of an LTE cell: "lte:<earfcn>:<pci>".
 std::string LteCellId(int earfcn, int pci);

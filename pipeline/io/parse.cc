@@ -53,6 +53,7 @@ void WriteIntermediate(const std::string& out_dir, const Campaign& c, const Prov
     WriteTrajectoryJson(out_dir + "/ground_truth.json", c.ground_truth, provenance);
     WriteTrajectoryTum(out_dir + "/ground_truth.tum", c.ground_truth);
   }
+  if (!c.walls.empty()) WriteWallsCsv(out_dir + "/walls.csv", c.walls);
   WriteRadioScansJson(out_dir + "/fingerprints.json", c.radio, provenance);
   std::vector<ScanPoints> points;
   points.reserve(c.scans.size());
