@@ -1,0 +1,1 @@
+rs_library(rs_viz SOURCES plot.cc DEPS rs_io rs_opencv)

@@ -1,0 +1,324 @@
+#include "pipeline/viz/plot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "pipeline/io/atomic_file.h"
+
+namespace rs::viz {
+namespace {
+
+cv::Scalar Bgr(const Color& c) { return cv::Scalar(c[2], c[1], c[0]); }
+
+const cv::Scalar kBlack(0, 0, 0), kGray(200, 200, 200), kWhite(255, 255, 255);
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+
+void WritePng(const std::string& path, const cv::Mat& image) {
+  std::vector<unsigned char> bytes;
+  if (!cv::imencode(".png", image, bytes)) throw std::runtime_error("PNG encoding failed: " + path);
+  WriteFileAtomically(
+      path,
+      [&](std::ostream& out) {
+        out.write(reinterpret_cast<const char*>(bytes.data()),
+                  static_cast<std::streamsize>(bytes.size()));
+      },
+      true);
+}
+
+// "Nice" tick step for a range, 1/2/5 x 10^k.
+double TickStep(double range, int target_ticks) {
+  const double raw = range / std::max(1, target_ticks);
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * mag >= raw) return m * mag;
+  }
+  return 10.0 * mag;
+}
+
+std::string FormatTick(double v, double step) {
+  char buffer[32];
+  const int decimals = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step)));
+  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, std::abs(v) < 1e-12 ? 0.0 : v);
+  return buffer;
+}
+
+void PutTextCentered(cv::Mat& img, const std::string& text, cv::Point center, double scale,
+                     int thickness = 1) {
+  int baseline = 0;
+  const cv::Size size = cv::getTextSize(text, kFont, scale, thickness, &baseline);
+  cv::putText(img, text, center - cv::Point(size.width / 2, -size.height / 2), kFont, scale,
+              kBlack, thickness, cv::LINE_AA);
+}
+
+// Viridis-like color map from 5 anchor colors, t in [0, 1].
+cv::Vec3b ColorMap(double t) {
+  static const double kAnchors[5][3] = {
+      {68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+  t = std::clamp(t, 0.0, 1.0) * 4.0;
+  const int i = std::min(3, static_cast<int>(t));
+  const double f = t - i;
+  cv::Vec3b out;
+  for (int c = 0; c < 3; ++c) {
+    const double v = kAnchors[i][c] * (1 - f) + kAnchors[i + 1][c] * f;
+    out[2 - c] = static_cast<unsigned char>(std::lround(v));  // BGR.
+  }
+  return out;
+}
+
+}  // namespace
+
+Color Palette(int i) {
+  static const Color kColors[10] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40},
+                                    {148, 103, 189}, {140, 86, 75},  {227, 119, 194}, {127, 127, 127},
+                                    {188, 189, 34},  {23, 190, 207}};
+  return kColors[((i % 10) + 10) % 10];
+}
+
+Figure::Figure(int width_px, int height_px, std::string title, std::string x_label,
+               std::string y_label)
+    : width_px_(width_px),
+      height_px_(height_px),
+      title_(std::move(title)),
+      x_label_(std::move(x_label)),
+      y_label_(std::move(y_label)) {}
+
+void Figure::Add(Series series) { series_.push_back(std::move(series)); }
+
+void Figure::AddSegments(const std::vector<std::array<double, 4>>& segments, Color color,
+                         double width_px, std::string label) {
+  segment_sets_.push_back({segments, color, width_px, std::move(label)});
+}
+
+void Figure::SetXRange(double lo, double hi) {
+  fixed_x_ = true;
+  x_lo_ = lo;
+  x_hi_ = hi;
+}
+
+void Figure::SetYRange(double lo, double hi) {
+  fixed_y_ = true;
+  y_lo_ = lo;
+  y_hi_ = hi;
+}
+
+void Figure::SavePng(const std::string& path) const {
+  // Data bounds.
+  double xl = std::numeric_limits<double>::infinity(), xh = -xl, yl = xl, yh = -xl;
+  auto grow = [&](double x, double y) {
+    if (!std::isfinite(x) || !std::isfinite(y)) return;
+    xl = std::min(xl, x), xh = std::max(xh, x), yl = std::min(yl, y), yh = std::max(yh, y);
+  };
+  for (const Series& s : series_) {
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      const double e = i < s.y_err.size() ? s.y_err[i] : 0.0;
+      grow(s.x[i], s.y[i] - e);
+      grow(s.x[i], s.y[i] + e);
+    }
+  }
+  for (const SegmentSet& set : segment_sets_) {
+    for (const auto& seg : set.segments) {
+      grow(seg[0], seg[1]);
+      grow(seg[2], seg[3]);
+    }
+  }
+  if (!std::isfinite(xl)) xl = 0, xh = 1, yl = 0, yh = 1;
+  if (xh - xl < 1e-9) xl -= 0.5, xh += 0.5;
+  if (yh - yl < 1e-9) yl -= 0.5, yh += 0.5;
+  const double mx = 0.03 * (xh - xl), my = 0.05 * (yh - yl);
+  double x_lo = fixed_x_ ? x_lo_ : xl - mx, x_hi = fixed_x_ ? x_hi_ : xh + mx;
+  double y_lo = fixed_y_ ? y_lo_ : yl - my, y_hi = fixed_y_ ? y_hi_ : yh + my;
+
+  const int left = 80, right = 20, top = 50, bottom = 60;
+  const int pw = width_px_ - left - right, ph = height_px_ - top - bottom;
+  if (equal_aspect_) {
+    // Expand the tighter axis so one metre is the same number of pixels on both.
+    const double sx = (x_hi - x_lo) / pw, sy = (y_hi - y_lo) / ph;
+    if (sx > sy) {
+      const double c = 0.5 * (y_lo + y_hi), h = 0.5 * sx * ph;
+      y_lo = c - h, y_hi = c + h;
+    } else {
+      const double c = 0.5 * (x_lo + x_hi), h = 0.5 * sy * pw;
+      x_lo = c - h, x_hi = c + h;
+    }
+  }
+  auto to_px = [&](double x, double y) {
+    return cv::Point2d(left + (x - x_lo) / (x_hi - x_lo) * pw,
+                       top + (y_hi - y) / (y_hi - y_lo) * ph);
+  };
+  const int kShift = 4;  // Sub-pixel drawing.
+  auto fixed = [&](cv::Point2d p) {
+    return cv::Point(static_cast<int>(std::lround(p.x * (1 << kShift))),
+                     static_cast<int>(std::lround(p.y * (1 << kShift))));
+  };
+
+  cv::Mat img(height_px_, width_px_, CV_8UC3, kWhite);
+  // Grid and ticks.
+  const double xs = TickStep(x_hi - x_lo, 8), ys = TickStep(y_hi - y_lo, 6);
+  for (double x = std::ceil(x_lo / xs) * xs; x <= x_hi + 1e-9; x += xs) {
+    const cv::Point2d p = to_px(x, y_lo);
+    cv::line(img, cv::Point(p.x, top), cv::Point(p.x, top + ph), kGray, 1);
+    PutTextCentered(img, FormatTick(x, xs), cv::Point(p.x, top + ph + 15), 0.4);
+  }
+  for (double y = std::ceil(y_lo / ys) * ys; y <= y_hi + 1e-9; y += ys) {
+    const cv::Point2d p = to_px(x_lo, y);
+    cv::line(img, cv::Point(left, p.y), cv::Point(left + pw, p.y), kGray, 1);
+    const std::string t = FormatTick(y, ys);
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(t, kFont, 0.4, 1, &baseline);
+    cv::putText(img, t, cv::Point(left - 6 - size.width, p.y + size.height / 2), kFont, 0.4,
+                kBlack, 1, cv::LINE_AA);
+  }
+  cv::rectangle(img, cv::Rect(left, top, pw, ph), kBlack, 1);
+
+  cv::Mat plot = img(cv::Rect(left, top, pw, ph));
+  const cv::Point offset(left << kShift, top << kShift);
+  for (const SegmentSet& set : segment_sets_) {
+    for (const auto& seg : set.segments) {
+      cv::line(plot, fixed(to_px(seg[0], seg[1])) - offset, fixed(to_px(seg[2], seg[3])) - offset,
+               Bgr(set.color), std::max(1, static_cast<int>(set.width_px)), cv::LINE_AA, kShift);
+    }
+  }
+  for (const Series& s : series_) {
+    const int w = std::max(1, static_cast<int>(std::lround(s.width_px)));
+    const size_t n = std::min(s.x.size(), s.y.size());
+    for (size_t i = 0; i < n; ++i) {
+      const cv::Point p = fixed(to_px(s.x[i], s.y[i])) - offset;
+      switch (s.style) {
+        case Series::Style::kLine:
+          if (i > 0) {
+            cv::line(plot, fixed(to_px(s.x[i - 1], s.y[i - 1])) - offset, p, Bgr(s.color), w,
+                     cv::LINE_AA, kShift);
+          }
+          break;
+        case Series::Style::kPoints:
+          cv::circle(plot, p, w << kShift, Bgr(s.color), cv::FILLED, cv::LINE_AA, kShift);
+          break;
+        case Series::Style::kErrorBars: {
+          const double e = i < s.y_err.size() ? s.y_err[i] : 0.0;
+          cv::line(plot, fixed(to_px(s.x[i], s.y[i] - e)) - offset,
+                   fixed(to_px(s.x[i], s.y[i] + e)) - offset, Bgr(s.color), 1, cv::LINE_AA, kShift);
+          cv::circle(plot, p, (w + 1) << kShift, Bgr(s.color), cv::FILLED, cv::LINE_AA, kShift);
+          break;
+        }
+      }
+    }
+  }
+
+  // Title, labels, legend.
+  PutTextCentered(img, title_, cv::Point(width_px_ / 2, 22), 0.6, 1);
+  PutTextCentered(img, x_label_, cv::Point(left + pw / 2, height_px_ - 18), 0.5);
+  {
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(y_label_, kFont, 0.5, 1, &baseline);
+    cv::Mat label(size.height + 8, size.width + 4, CV_8UC3, kWhite);
+    cv::putText(label, y_label_, cv::Point(2, size.height + 2), kFont, 0.5, kBlack, 1, cv::LINE_AA);
+    cv::Mat rotated;
+    cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+    const int y0 = std::max(0, top + ph / 2 - rotated.rows / 2);
+    if (y0 + rotated.rows <= img.rows && rotated.cols + 4 <= left) {
+      rotated.copyTo(img(cv::Rect(4, y0, rotated.cols, rotated.rows)));
+    }
+  }
+  int ly = top + 16;
+  auto legend = [&](const std::string& label, const Color& color) {
+    if (label.empty()) return;
+    cv::line(img, cv::Point(left + pw - 150, ly - 4), cv::Point(left + pw - 125, ly - 4),
+             Bgr(color), 3, cv::LINE_AA);
+    cv::putText(img, label, cv::Point(left + pw - 118, ly), kFont, 0.45, kBlack, 1, cv::LINE_AA);
+    ly += 18;
+  };
+  for (const SegmentSet& set : segment_sets_) legend(set.label, set.color);
+  for (const Series& s : series_) legend(s.label, s.color);
+  WritePng(path, img);
+}
+
+void SaveHeatmapPng(const std::string& path, const Heatmap& h, const std::string& title,
+                    const std::string& unit, const std::vector<Eigen::Vector2d>& overlay_points) {
+  if (h.rows <= 0 || h.cols <= 0 || h.values.size() != static_cast<size_t>(h.rows * h.cols)) {
+    throw std::invalid_argument("heatmap: values do not match rows x cols");
+  }
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double v : h.values) {
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+  if (!std::isfinite(lo)) lo = 0, hi = 1;
+  if (hi - lo < 1e-9) hi = lo + 1;
+  // Scale so the longer side is about 700 px.
+  const int scale = std::max(1, 700 / std::max(h.rows, h.cols));
+  const int gw = h.cols * scale, gh = h.rows * scale;
+  const int top = 40, left = 10, bar = 70;
+  cv::Mat img(gh + top + 30, gw + left + bar + 20, CV_8UC3, kWhite);
+  for (int r = 0; r < h.rows; ++r) {
+    for (int c = 0; c < h.cols; ++c) {
+      const double v = h.values[r * h.cols + c];
+      const cv::Vec3b color = std::isfinite(v) ? ColorMap((v - lo) / (hi - lo)) : cv::Vec3b(230, 230, 230);
+      // Row 0 is the bottom of the picture.
+      cv::rectangle(img, cv::Rect(left + c * scale, top + (h.rows - 1 - r) * scale, scale, scale),
+                    cv::Scalar(color[0], color[1], color[2]), cv::FILLED);
+    }
+  }
+  for (const Eigen::Vector2d& p : overlay_points) {
+    const double c = (p.x() - h.origin_x_m) / h.cell_m, r = (p.y() - h.origin_y_m) / h.cell_m;
+    cv::circle(img, cv::Point(left + c * scale, top + (h.rows - r) * scale), 2, kWhite, cv::FILLED);
+  }
+  for (int y = 0; y < gh; ++y) {
+    const cv::Vec3b color = ColorMap(1.0 - static_cast<double>(y) / std::max(1, gh - 1));
+    cv::line(img, cv::Point(left + gw + 15, top + y), cv::Point(left + gw + 30, top + y),
+             cv::Scalar(color[0], color[1], color[2]));
+  }
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.0f", hi);
+  cv::putText(img, buffer, cv::Point(left + gw + 33, top + 10), kFont, 0.4, kBlack, 1, cv::LINE_AA);
+  std::snprintf(buffer, sizeof(buffer), "%.0f %s", lo, unit.c_str());
+  cv::putText(img, buffer, cv::Point(left + gw + 33, top + gh), kFont, 0.4, kBlack, 1, cv::LINE_AA);
+  PutTextCentered(img, title, cv::Point(img.cols / 2, 20), 0.55);
+  std::snprintf(buffer, sizeof(buffer), "cell %.2f m", h.cell_m);
+  cv::putText(img, buffer, cv::Point(left, top + gh + 20), kFont, 0.4, kBlack, 1, cv::LINE_AA);
+  WritePng(path, img);
+}
+
+void SaveGrayPng(const std::string& path, int rows, int cols,
+                 const std::vector<unsigned char>& pixels) {
+  if (pixels.size() != static_cast<size_t>(rows) * cols) {
+    throw std::invalid_argument("gray image: pixel count does not match rows x cols");
+  }
+  cv::Mat img(rows, cols, CV_8UC1, const_cast<unsigned char*>(pixels.data()));
+  WritePng(path, img);
+}
+
+void SaveSideBySide(const std::string& path, const std::vector<std::string>& pngs,
+                    const std::vector<std::string>& captions) {
+  std::vector<cv::Mat> images;
+  int height = 0, width = 0;
+  for (const std::string& p : pngs) {
+    cv::Mat m = cv::imread(p, cv::IMREAD_COLOR);
+    if (m.empty()) throw std::runtime_error("cannot read image " + p);
+    images.push_back(m);
+  }
+  // Scale all to the same height (at most 800 px).
+  for (const cv::Mat& m : images) height = std::max(height, m.rows);
+  height = std::min(height, 800);
+  for (cv::Mat& m : images) {
+    const double s = static_cast<double>(height) / m.rows;
+    cv::resize(m, m, cv::Size(std::max(1, static_cast<int>(m.cols * s)), height), 0, 0,
+               s < 1 ? cv::INTER_AREA : cv::INTER_NEAREST);
+    width += m.cols + 10;
+  }
+  const int top = 36;
+  cv::Mat out(height + top, std::max(10, width), CV_8UC3, kWhite);
+  int x = 0;
+  for (size_t i = 0; i < images.size(); ++i) {
+    images[i].copyTo(out(cv::Rect(x, top, images[i].cols, images[i].rows)));
+    if (i < captions.size()) PutTextCentered(out, captions[i], cv::Point(x + images[i].cols / 2, 18), 0.6);
+    x += images[i].cols + 10;
+  }
+  WritePng(path, out);
+}
+
+}  // namespace rs::viz
