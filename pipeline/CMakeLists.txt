@@ -16,3 +16,7 @@ foreach(layer viz pdr ros sim radio lidar graph map eval)
     add_subdirectory(${layer})
   endif()
 endforeach()
+
+# All stages' options by section (top layer: may depend on every library).
+set(RS_REGISTRY_DEPS rs_app)
+rs_library(rs_registry SOURCES app/registry.cc DEPS ${RS_REGISTRY_DEPS})

@@ -51,8 +51,9 @@ class YamlReader : public FieldVisitor {
     Frame& top = stack_.back();
     top.used.insert(key);
     YAML::Node child;
-    if (top.node && top.node.IsMap() && top.node[key]) {
-      child = top.node[key];
+    const YAML::Node& parent = top.node;
+    if (parent && parent.IsMap() && parent[key]) {
+      child = parent[key];
       if (!child.IsMap() && !child.IsNull()) {
         throw InputError(origin_, LineOf(child), Path(key) + ": expected a mapping");
       }
@@ -78,8 +79,9 @@ class YamlReader : public FieldVisitor {
   void Read(const char* key, Fn fn, const char* expected) {
     Frame& top = stack_.back();
     top.used.insert(key);
-    if (!top.node || !top.node.IsMap()) return;
-    const YAML::Node n = top.node[key];
+    const YAML::Node& parent = top.node;
+    if (!parent || !parent.IsMap()) return;
+    const YAML::Node n = parent[key];
     if (!n) return;
     try {
       fn(n);
@@ -148,7 +150,8 @@ void ApplyDocument(const YAML::Node& root, const std::string& origin, const std:
         throw InputError(origin, LineOf(kv.first), "unknown section '" + k + "'");
       }
     }
-    node = root[section];
+    const YAML::Node& const_root = root;  // const lookup: no zombie node for a missing key.
+    if (const_root[section]) node = const_root[section];
     if (node && !node.IsMap() && !node.IsNull()) {
       throw InputError(origin, LineOf(node), section + ": expected a mapping");
     }

@@ -49,6 +49,7 @@ TEST(Config, AppliesValuesAndKeepsDefaults) {
   EXPECT_EQ(d.count, 3);
   EXPECT_DOUBLE_EQ(d.nested_gain, 2.5);
   EXPECT_DOUBLE_EQ(Load("").width, 0.05);
+  EXPECT_DOUBLE_EQ(Load("optimize:\n  x: 1\n").width, 0.05);  // Section absent: defaults.
 }
 
 TEST(Config, RejectsUnknownKeysWithLine) {

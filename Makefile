@@ -1,0 +1,174 @@
+# radioslam: build, test, and the make-driven pipeline.
+#
+#   make run                          simulate the sample world and run both SLAM variants
+#   make run WORLD=data/worlds/building.yaml
+#   make run CAMPAIGN=/path/to/campaign OUT=out/mine   a recorded native campaign
+#   make test                         build and run every test through ctest
+#   make bench                        scan-matching and similarity benchmarks
+#   make results                      regenerate docs/results.md
+#
+# Every stage reads only its own config section (extracted by rs-config into
+# $(OUT)/config/<section>.yaml, rewritten only when it changes), so editing one section
+# re-runs only the stages downstream of it. Outputs are written atomically and
+# .DELETE_ON_ERROR removes targets of failed recipes; `make -j` is safe.
+
+SHELL := /bin/bash
+.DELETE_ON_ERROR:
+.SUFFIXES:
+MAKEFLAGS += --no-builtin-rules
+
+BUILD ?= build
+BIN := $(BUILD)/bin
+JOBS ?= 2
+CONFIG ?= configs/default.yaml
+WORLD ?= data/worlds/small.yaml
+CAMPAIGN ?=
+ifeq ($(CAMPAIGN),)
+  OUT ?= out/$(basename $(notdir $(WORLD)))
+  CAMPAIGN_DIR := $(OUT)/campaign
+else
+  OUT ?= out/$(notdir $(abspath $(CAMPAIGN)))
+  CAMPAIGN_DIR := $(CAMPAIGN)
+endif
+
+.PHONY: all deps build test run pipeline radio lidar bench results clean format help
+all: build
+
+help:
+	@sed -n '2,15p' Makefile
+
+# ---- dependencies and build ----------------------------------------------------------
+DEPS_STAMP := $(BUILD)/.deps-ok
+$(DEPS_STAMP): scripts/install-deps.sh
+	@mkdir -p $(BUILD)
+	scripts/install-deps.sh
+	@touch $@
+deps: $(DEPS_STAMP)
+
+$(BUILD)/CMakeCache.txt: CMakeLists.txt | $(DEPS_STAMP)
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+
+build: $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 1500
+
+bench: build
+	@for b in $(BIN)/*_benchmark; do echo "== $$b"; $$b --benchmark_repetitions=5 \
+	  --benchmark_report_aggregates_only=true || exit 1; done
+
+format:
+	clang-format -i $$(git ls-files '*.h' '*.cc' '*.cpp')
+
+clean:
+	rm -rf $(BUILD) out
+
+# ---- the pipeline ----------------------------------------------------------------------
+# `run` builds first, then runs the pipeline in a sub-make so the stage binaries exist.
+run: build
+	$(MAKE) --no-print-directory pipeline BUILD=$(BUILD) CONFIG=$(CONFIG) WORLD=$(WORLD) \
+	  CAMPAIGN=$(CAMPAIGN) OUT=$(OUT)
+	@scripts/summary.sh $(OUT)
+
+results: build
+	scripts/make-results.sh
+
+P := $(OUT)/parsed
+R := $(OUT)/radio
+L := $(OUT)/lidar
+M := $(OUT)/map
+C := $(OUT)/config
+TECHS := wifi lte
+
+pipeline: radio lidar $(OUT)/eval/metrics.json
+
+# One-section config files; rs-config rewrites them only when their content changes.
+$(C)/%.yaml: $(CONFIG) $(BIN)/rs-config
+	@mkdir -p $(C)
+	$(BIN)/rs-config --in $(CONFIG) --section $* --out $@
+
+ifeq ($(CAMPAIGN),)
+CAMPAIGN_FILES := $(addprefix $(CAMPAIGN_DIR)/,campaign.yaml odometry.csv wifi.csv lte.csv \
+  lidar.txt ground_truth.csv walls.csv)
+$(CAMPAIGN_FILES) &: $(WORLD) $(C)/simulate.yaml $(BIN)/rs-simulate
+	$(BIN)/rs-simulate --world $(WORLD) --config $(C)/simulate.yaml --out $(CAMPAIGN_DIR)
+else
+CAMPAIGN_FILES := $(wildcard $(CAMPAIGN_DIR)/*)
+endif
+
+PARSED := $(addprefix $(P)/,odometry.json odometry.tum fingerprints.json scans.json scans.ply \
+  campaign.json)
+$(PARSED) &: $(CAMPAIGN_FILES) $(C)/parse.yaml $(BIN)/rs-parse
+	$(BIN)/rs-parse --campaign $(CAMPAIGN_DIR) --config $(C)/parse.yaml --out $(P)
+
+# Radio SLAM, once per technology.
+radio: $(foreach t,$(TECHS),$(R)/traj_$(t).json $(R)/radio_map_$(t).json)
+
+$(R)/model_%.json $(R)/model_%.png: $(P)/fingerprints.json $(P)/odometry.json $(C)/train.yaml \
+    $(BIN)/rs-train
+	$(BIN)/rs-train --fingerprints $(P)/fingerprints.json --odometry $(P)/odometry.json \
+	  --technology $* --config $(C)/train.yaml --out $(R)/model_$*.json --plot $(R)/model_$*.png
+
+$(R)/loops_%.json: $(P)/fingerprints.json $(P)/odometry.json $(R)/model_%.json \
+    $(C)/radio_loops.yaml $(BIN)/rs-radio-loops
+	$(BIN)/rs-radio-loops --fingerprints $(P)/fingerprints.json --odometry $(P)/odometry.json \
+	  --model $(R)/model_$*.json --technology $* --config $(C)/radio_loops.yaml --out $@
+
+$(R)/traj_%.json $(R)/traj_%.tum $(R)/graph_%.g2o: $(P)/odometry.json $(R)/loops_%.json \
+    $(C)/optimize.yaml $(BIN)/rs-optimize
+	$(BIN)/rs-optimize --odometry $(P)/odometry.json --constraints $(R)/loops_$*.json \
+	  --config $(C)/optimize.yaml --out $(R)/traj_$*.json --out-tum $(R)/traj_$*.tum \
+	  --out-g2o $(R)/graph_$*.g2o
+
+$(R)/radio_map_%.json $(R)/radio_map_%.csv: $(P)/fingerprints.json $(R)/traj_%.json \
+    $(C)/radio_map.yaml $(BIN)/rs-radio-map
+	$(BIN)/rs-radio-map --fingerprints $(P)/fingerprints.json --trajectory $(R)/traj_$*.json \
+	  --technology $* --config $(C)/radio_map.yaml --out-json $(R)/radio_map_$*.json \
+	  --out-csv $(R)/radio_map_$*.csv --plot-dir $(R)/radio_map_$*
+
+# Radio+LiDAR SLAM, seeded by the WiFi SLAM trajectory.
+lidar: $(L)/traj_lidar.json $(M)/map.pgm
+
+$(L)/icp.json $(L)/keyframes.json &: $(P)/scans.json $(P)/scans.ply $(P)/odometry.json \
+    $(C)/lidar_odometry.yaml $(BIN)/rs-lidar-odometry
+	$(BIN)/rs-lidar-odometry --scans $(P)/scans.json --points $(P)/scans.ply \
+	  --odometry $(P)/odometry.json --config $(C)/lidar_odometry.yaml \
+	  --out-constraints $(L)/icp.json --out-keyframes $(L)/keyframes.json
+
+$(L)/loops_lidar.json: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json $(R)/traj_wifi.json \
+    $(P)/odometry.json $(C)/lidar_loops.yaml $(BIN)/rs-lidar-loops
+	$(BIN)/rs-lidar-loops --scans $(P)/scans.json --points $(P)/scans.ply \
+	  --keyframes $(L)/keyframes.json --trajectory $(R)/traj_wifi.json \
+	  --odometry $(P)/odometry.json --config $(C)/lidar_loops.yaml --out $@
+
+$(L)/traj_lidar.json $(L)/traj_lidar.tum $(L)/graph_lidar.g2o &: $(P)/odometry.json \
+    $(L)/icp.json $(L)/loops_lidar.json $(R)/loops_wifi.json $(R)/traj_wifi.json \
+    $(C)/optimize_lidar.yaml $(BIN)/rs-optimize
+	$(BIN)/rs-optimize --section optimize_lidar --odometry $(P)/odometry.json \
+	  --constraints $(L)/icp.json --constraints $(L)/loops_lidar.json \
+	  --constraints $(R)/loops_wifi.json --initial $(R)/traj_wifi.json \
+	  --config $(C)/optimize_lidar.yaml --out $(L)/traj_lidar.json \
+	  --out-tum $(L)/traj_lidar.tum --out-g2o $(L)/graph_lidar.g2o
+
+$(M)/map.pgm $(M)/map.yaml &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json \
+    $(L)/traj_lidar.json $(R)/traj_wifi.json $(P)/odometry.json $(C)/rasterize.yaml \
+    $(BIN)/rs-rasterize
+	$(BIN)/rs-rasterize --scans $(P)/scans.json --points $(P)/scans.ply \
+	  --keyframes $(L)/keyframes.json --trajectory $(L)/traj_lidar.json \
+	  --compare odometry=$(P)/odometry.json --compare radio=$(R)/traj_wifi.json \
+	  $(if $(wildcard $(P)/walls.csv),--walls $(P)/walls.csv) \
+	  --config $(C)/rasterize.yaml --out-dir $(M)
+
+# Evaluation against ground truth (skipped with a message when the campaign has none).
+$(OUT)/eval/metrics.json: $(P)/campaign.json $(P)/odometry.json \
+    $(foreach t,$(TECHS),$(R)/traj_$(t).json) $(L)/traj_lidar.json $(C)/evaluate.yaml \
+    $(BIN)/rs-evaluate
+	@if [ ! -f $(P)/ground_truth.json ]; then \
+	  echo "evaluate: $(CAMPAIGN_DIR) has no ground truth; skipping"; exit 0; fi; \
+	$(BIN)/rs-evaluate --ground-truth $(P)/ground_truth.json --campaign-summary $(P)/campaign.json \
+	  --trajectory odometry=$(P)/odometry.json --trajectory wifi=$(R)/traj_wifi.json \
+	  --trajectory lte=$(R)/traj_lte.json --trajectory lidar=$(L)/traj_lidar.json \
+	  $(if $(wildcard $(P)/walls.csv),--walls $(P)/walls.csv) \
+	  --config $(C)/evaluate.yaml --out-metrics $@ --out-table $(OUT)/eval/table.md \
+	  --out-plot $(OUT)/eval/overlay.png

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Prints where a pipeline run's outputs are, and the evaluation table when there is one.
+set -euo pipefail
+out=${1:?usage: summary.sh OUT}
+echo
+echo "radioslam outputs in $out:"
+for d in parsed radio lidar map eval; do
+  [ -d "$out/$d" ] && printf '  %-8s %s\n' "$d" "$(ls "$out/$d" | tr '\n' ' ')"
+done
+if [ -f "$out/eval/table.md" ]; then
+  echo
+  cat "$out/eval/table.md"
+fi

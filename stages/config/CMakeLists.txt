@@ -1,0 +1,1 @@
+rs_stage(config DEPS rs_io)

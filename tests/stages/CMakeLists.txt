@@ -1,0 +1,1 @@
+rs_test(configs_test SOURCES configs_test.cc DEPS rs_registry)

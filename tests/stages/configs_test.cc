@@ -1,0 +1,66 @@
+// Every file in configs/ loads and passes Check() for every stage section, and
+// configs/default.yaml documents every key of every stage with its default value.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "pipeline/app/registry.h"
+#include "pipeline/core/error.h"
+
+namespace rs {
+namespace {
+
+const std::string kConfigs = std::string(RS_SOURCE_DIR) + "/configs";
+
+TEST(Configs, EveryFileLoadsAndChecks) {
+  int files = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(kConfigs)) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    EXPECT_NO_THROW(ValidateConfigFile(entry.path().string())) << entry.path();
+  }
+  EXPECT_GE(files, 1);
+}
+
+void CollectKeys(const YAML::Node& node, const std::string& prefix, std::vector<std::string>* out) {
+  for (const auto& kv : node) {
+    const std::string key = prefix + kv.first.as<std::string>();
+    if (kv.second.IsMap()) {
+      CollectKeys(kv.second, key + ".", out);
+    } else {
+      out->push_back(key);
+    }
+  }
+}
+
+TEST(Configs, DefaultYamlDocumentsEveryKeyWithItsDefault) {
+  const std::string path = kConfigs + "/default.yaml";
+  const YAML::Node root = YAML::LoadFile(path);
+  for (const SectionEntry& e : RegisteredSections()) {
+    ASSERT_TRUE(root[e.section]) << "default.yaml lacks section " << e.section;
+    std::vector<std::string> documented;
+    CollectKeys(root[e.section], "", &documented);
+    std::vector<std::string> keys = e.keys();
+    std::sort(documented.begin(), documented.end());
+    std::sort(keys.begin(), keys.end());
+    EXPECT_EQ(documented, keys) << "section " << e.section;
+    EXPECT_EQ(e.load(path), e.defaults()) << "section " << e.section << " differs from defaults";
+  }
+}
+
+TEST(Configs, UnknownKeyInAnyRegisteredSectionIsRejected) {
+  for (const SectionEntry& e : RegisteredSections()) {
+    const std::string path = std::string(RS_BINARY_DIR) + "/bad_" + e.section + ".yaml";
+    YAML::Emitter out;
+    out << YAML::BeginMap << YAML::Key << e.section << YAML::Value << YAML::BeginMap
+        << YAML::Key << "no_such_key" << YAML::Value << 1 << YAML::EndMap << YAML::EndMap;
+    std::ofstream(path) << out.c_str();
+    EXPECT_THROW(e.load(path), InputError) << e.section;
+  }
+}
+
+}  // namespace
+}  // namespace rs
