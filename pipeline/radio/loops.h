@@ -1,0 +1,53 @@
+// Radio loop closures (paper Sec. III-C): pairs of fingerprints far apart along the odometry
+// path but similar enough become distance constraints z_ij = mu(d|s), sigma_ij^2 = var(d|s).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pipeline/core/options.h"
+#include "pipeline/core/types.h"
+#include "pipeline/radio/model.h"
+
+namespace rs::radio {
+
+// Options of rs-radio-loops (config section "radio_loops"). The fingerprint options come from
+// the model file, so they always match the training.
+struct RadioLoopOptions {
+  // Candidates must be more than this far apart in travelled odometry distance (m).
+  double min_travel_m = 100.0;
+  // Candidates must have an Eq. 2 similarity above this.
+  double min_similarity = 0.7;
+  // Thinning 1 (0 = off): for each fingerprint i, its accepted partners j (j > i) are split into
+  // clusters of consecutive fingerprints whose travelled distances differ by less than this (m);
+  // only the most similar pair of each cluster is kept (neighbouring j carry nearly the same
+  // information about the same place).
+  double thin_cluster_m = 0.0;
+  // Thinning 2 (0 = off): at most this many closures per fingerprint i (the most similar).
+  int max_per_node = 0;
+
+  void Visit(FieldVisitor& v);
+  void Check() const;
+};
+
+struct RadioLoopStats {
+  int num_fingerprints = 0;           // Fingerprints built from the scans.
+  int num_outside_odometry = 0;       // Of those, outside the odometry time span (unused).
+  long long candidates_examined = 0;  // Pairs beyond min_travel_m sharing a transmitter.
+  long long above_similarity = 0;     // Of those, with similarity > min_similarity.
+  long long accepted = 0;             // Closures written (after thinning).
+};
+
+// Finds closures with the inverted index (never an N x N matrix).
+std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajectory& odometry,
+                                         const RadioModel& model, const RadioLoopOptions& options,
+                                         RadioLoopStats* stats);
+
+// The closure for one pair: kDistance with the model's mean and standard deviation at s.
+Constraint MakeRadioClosure(double t_i_s, double t_j_s, double similarity, int num_common,
+                            double travel_separation_m, const RadioModel& model);
+
+// Statistics as a JSON object text (for the constraints file's top level).
+std::string RadioLoopStatsJson(const RadioLoopStats& stats);
+
+}  // namespace rs::radio

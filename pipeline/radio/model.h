@@ -1,0 +1,110 @@
+// The self-trained distance model (paper Sec. III-B): distance between two poses as a function
+// of the similarity of their fingerprints, mu(d|s) and var(d|s), learned from pairs that
+// odometry alone can measure (short travel between them).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipeline/core/options.h"
+#include "pipeline/core/types.h"
+#include "pipeline/io/provenance.h"
+#include "pipeline/radio/fingerprint.h"
+
+namespace rs::radio {
+
+// Options of rs-train (config section "train").
+struct TrainOptions {
+  // How scans become fingerprints; recorded in the model and reused by rs-radio-loops.
+  FingerprintOptions fingerprint;
+  // Only pairs whose odometry path separation (difference of travelled distance) is below this
+  // are labelled with their odometry distance; odometry drift is small over short travel (m).
+  double max_path_separation_m = 15.0;
+  // Width r of the similarity bins (the paper uses 0.05).
+  double bin_width = 0.05;
+  // Adjacent bins are pooled, from high similarity downwards, until a pool holds this many
+  // pairs; pools are the knots of the fitted lookup.
+  int min_bin_count = 20;
+  // Lower bound of the fitted standard deviation (m), so no closure gets a near-zero sigma.
+  double min_sigma_m = 0.5;
+
+  void Visit(FieldVisitor& v);
+  void Check() const;
+};
+
+// One similarity bin of the raw training statistics.
+struct ModelBin {
+  double s_lo = 0.0, s_hi = 0.0;  // Bin covers [s_lo, s_hi) (the last also includes 1).
+  int count = 0;
+  double mean_s = 0.0;    // Mean similarity of the bin's pairs.
+  double mean_d_m = 0.0;  // Mean odometry distance d of the bin's pairs (the paper's "d^2" is d).
+  double var_d_m2 = 0.0;  // Sample variance of d (0 when count < 2).
+};
+
+// A knot of the fitted lookup: piecewise linear in s between knots, constant beyond the ends.
+struct ModelKnot {
+  double s = 0.0;
+  int count = 0;
+  double mean_d_m = 0.0;
+  double var_d_m2 = 0.0;
+};
+
+struct RadioModel {
+  Technology technology = Technology::kWifi;
+  FingerprintOptions fingerprint;
+  double bin_width = 0.05;
+  double max_path_separation_m = 0.0;
+  int min_bin_count = 0;
+  double min_sigma_m = 0.0;
+  int num_fingerprints = 0;  // Fingerprints inside the odometry time span.
+  long long num_pairs = 0;   // Training pairs.
+  std::vector<ModelBin> bins;
+  std::vector<ModelKnot> lookup;  // Strictly increasing s, non-increasing mean_d_m.
+
+  // mu(d|s) (m) and var(d|s) (m^2), interpolated between knots.
+  double Mean(double s) const;
+  double Variance(double s) const;
+};
+
+// Per fingerprint: travelled distance along odometry at its time (m) and its odometry pose;
+// nullopt when the time lies outside the odometry.
+struct OdometryAtFingerprint {
+  double travelled_m = 0.0;
+  Se2 world_from_robot;
+};
+std::vector<std::optional<OdometryAtFingerprint>> LocateOnOdometry(
+    const std::vector<Fingerprint>& fingerprints, const Trajectory& odometry);
+
+// A labelled training pair.
+struct TrainingPair {
+  int i = 0, j = 0;
+  double similarity = 0.0;
+  double distance_m = 0.0;
+};
+
+// Every pair (i < j) of fingerprints inside the odometry span whose travelled-distance
+// difference is below max_path_separation_m, labelled with the odometry Euclidean distance.
+// Fingerprints are time sorted, so travelled distance is non-decreasing and the pairs form a
+// band: a sliding window, not N x N.
+std::vector<TrainingPair> TrainingPairs(const std::vector<Fingerprint>& fingerprints,
+                                        const Trajectory& odometry, double max_path_separation_m);
+
+// Bins the pairs and fits the lookup. `input_name` names the input in errors (too few pairs).
+RadioModel FitRadioModel(const std::vector<TrainingPair>& pairs, const TrainOptions& options,
+                         Technology technology, const std::string& input_name);
+
+// The whole training: fingerprints from scans, pairs, fit.
+RadioModel TrainRadioModel(const std::vector<RadioScan>& scans, const Trajectory& odometry,
+                           Technology technology, const TrainOptions& options,
+                           const std::string& input_name);
+
+// radioslam.radio_model v1 (JSON). The reader validates everything and throws InputError.
+void WriteRadioModelJson(const std::string& path, const RadioModel& model,
+                         const Provenance& provenance);
+RadioModel ReadRadioModelJson(const std::string& path);
+
+// PNG of the bins' mean +- std and the fitted lookup against similarity (like paper Fig. 3).
+void SaveModelPlot(const std::string& path, const RadioModel& model);
+
+}  // namespace rs::radio

@@ -1,0 +1,68 @@
+// The radio map (paper Sec. IV output): fingerprints placed at their optimized poses, plus
+// interpolated RSS heatmaps of the most seen transmitters and a coverage plot.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pipeline/core/options.h"
+#include "pipeline/core/types.h"
+#include "pipeline/io/provenance.h"
+#include "pipeline/radio/fingerprint.h"
+
+namespace rs::radio {
+
+// Options of rs-radio-map (config section "radio_map").
+struct RadioMapOptions {
+  // Fingerprint merging, as in FingerprintOptions (use the values the model was trained with
+  // so the map's entries are the pose-graph nodes).
+  double merge_window_s = 2.5;
+  // "mean" or "max" of a transmitter's dBm within a window.
+  std::string merge_rule = "mean";
+  // Number of transmitter heatmaps written (the most seen; ties: stronger mean RSS, then name).
+  int num_heatmaps = 4;
+  // Heatmap grid cell size (m).
+  double cell_m = 0.5;
+  // Gaussian kernel standard deviation of the RSS interpolation (m).
+  double kernel_sigma_m = 2.0;
+  // Cells farther than this from every observation of the transmitter are left empty (m).
+  double max_range_m = 5.0;
+  // Margin added around the fingerprint locations (m).
+  double margin_m = 3.0;
+  // Coverage plot cell size (m).
+  double coverage_cell_m = 2.0;
+
+  void Visit(FieldVisitor& v);
+  void Check() const;
+};
+
+struct RadioMapEntry {
+  double t_s = 0.0;
+  Se2 world_from_robot;
+  std::vector<int> ids;         // Into RadioMap::transmitters.names.
+  std::vector<double> rss_dbm;
+};
+
+struct RadioMap {
+  Technology technology = Technology::kWifi;
+  TransmitterTable transmitters;
+  std::vector<RadioMapEntry> entries;  // Time sorted.
+  int num_outside_trajectory = 0;      // Fingerprints whose time the trajectory does not cover.
+};
+
+// Places each fingerprint of `set` at the trajectory pose interpolated at its time.
+RadioMap BuildRadioMap(const FingerprintSet& set, const Trajectory& trajectory);
+
+// radioslam.radio_map v1 (JSON) and CSV (t_s,x_m,y_m,technology,transmitter,rss_dbm).
+void WriteRadioMapJson(const std::string& path, const RadioMap& map, const Provenance& provenance);
+void WriteRadioMapCsv(const std::string& path, const RadioMap& map);
+
+// Transmitters ranked for heatmaps (most observations first); at most `count`.
+std::vector<int> RankTransmitters(const RadioMap& map, int count);
+
+// Writes heatmap_<k>_<technology>.png for the ranked transmitters and
+// coverage_<technology>.png into `dir` (created if needed); returns the written paths.
+std::vector<std::string> SaveRadioMapPlots(const std::string& dir, const RadioMap& map,
+                                           const RadioMapOptions& options);
+
+}  // namespace rs::radio
