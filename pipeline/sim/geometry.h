@@ -1,0 +1,53 @@
+// Geometry of the floor plan: segment tests and a uniform grid over the walls for fast ray
+// casting (LiDAR) and wall-crossing counts (radio attenuation).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "pipeline/sim/world.h"
+
+namespace rs {
+namespace sim {
+
+double PointSegmentDistance(const Eigen::Vector2d& p, const Segment& s);
+bool SegmentsIntersect(const Segment& a, const Segment& b);
+double SegmentDistance(const Segment& a, const Segment& b);
+
+// Parameter t >= 0 where origin + t * dir hits segment s, or a negative value for no hit.
+double RaySegmentHit(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir, const Segment& s);
+
+class WallGrid {
+ public:
+  explicit WallGrid(const std::vector<Wall>& walls, double cell_m = 1.0);
+
+  // Distance from `origin` along the unit vector `dir` to the first wall, or +infinity when
+  // nothing is hit within max_range_m.
+  double CastRay(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir,
+                 double max_range_m) const;
+
+  // Summed attenuation_db of the walls the segment a-b crosses (each wall once) and their count.
+  double CrossingLoss(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int* count) const;
+
+ private:
+  // Visits the cells the segment origin + t * dir, t in [t0, t1], passes through, in order;
+  // visit(cell_index, t_exit) returns false to stop.
+  template <class Fn>
+  void Traverse(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir, double t0, double t1,
+                Fn visit) const;
+  // Clips origin + t * dir, t in [0, t_max] to the grid box; false when it misses the box.
+  bool Clip(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir, double t_max, double* t0,
+            double* t1) const;
+
+  std::vector<Wall> walls_;
+  double cell_m_;
+  Eigen::Vector2d min_m_;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::vector<int>> cells_;  // Wall indices per cell, row-major (iy * nx + ix).
+  mutable std::vector<uint32_t> stamp_;  // Per wall: last query that tested it.
+  mutable uint32_t query_ = 0;
+};
+
+}  // namespace sim
+}  // namespace rs

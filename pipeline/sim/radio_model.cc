@@ -1,0 +1,144 @@
+#include "pipeline/sim/radio_model.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pipeline/core/progress.h"
+#include "pipeline/core/trajectory.h"
+#include "pipeline/io/campaign.h"
+
+namespace rs {
+namespace sim {
+namespace {
+
+uint64_t Mix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+double Round(double v, double step) { return std::round(v / step) * step; }
+
+}  // namespace
+
+uint64_t DeriveSeed(uint64_t seed, const std::string& stream, uint64_t index) {
+  uint64_t h = Mix(seed);
+  for (char c : stream) h = Mix(h ^ static_cast<unsigned char>(c));
+  return Mix(h ^ Mix(index));
+}
+
+ShadowingField::ShadowingField(double sigma_db, double decorrelation_m, uint64_t seed,
+                               int features)
+    : amplitude_(sigma_db * std::sqrt(2.0 / features)) {
+  // Spectral density of exp(-|h| / d_c) in 2D is a bivariate Cauchy with scale 1 / d_c:
+  // w = z / (|g| d_c), z ~ N(0, I2), g ~ N(0, 1).
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 2.0 * kPi);
+  for (int k = 0; k < features; ++k) {
+    const double zx = normal(rng), zy = normal(rng);
+    const double g = std::max(std::abs(normal(rng)), 1e-6);
+    frequency_.emplace_back(zx / (g * decorrelation_m), zy / (g * decorrelation_m));
+    phase_.push_back(uniform(rng));
+  }
+}
+
+double ShadowingField::At(const Eigen::Vector2d& p) const {
+  double sum = 0.0;
+  for (size_t k = 0; k < phase_.size(); ++k) sum += std::cos(frequency_[k].dot(p) + phase_[k]);
+  return amplitude_ * sum;
+}
+
+double MeanRssDbm(const Transmitter& tx, const RadioParams& params, const WallGrid& grid,
+                  const Eigen::Vector2d& p) {
+  const double d_m = std::max(1.0, (p - tx.position_m).norm());
+  const double walls_db = std::min(
+      params.max_wall_loss_db, params.wall_attenuation_scale * grid.CrossingLoss(tx.position_m, p, nullptr));
+  return tx.p0_dbm - 10.0 * tx.path_loss_exponent * std::log10(d_m) - walls_db -
+         params.penetration_loss_db;
+}
+
+double MissProbability(const RadioParams& params, double margin_db) {
+  if (margin_db < 0.0) return 1.0;
+  if (params.miss_ramp_db <= 0.0) return params.miss_probability;
+  const double ramp = std::clamp(1.0 - margin_db / params.miss_ramp_db, 0.0, 1.0);
+  return params.miss_probability + (1.0 - params.miss_probability) * ramp * ramp;
+}
+
+std::vector<RadioScan> SimulateRadio(Technology tech, const RadioParams& params,
+                                     const std::vector<Transmitter>& transmitters,
+                                     const WallGrid& grid, const Trajectory& gt, uint64_t seed) {
+  std::vector<RadioScan> scans;
+  if (gt.empty()) return scans;
+  const double t_end = gt.back().t_s;
+  for (size_t d = 0; d < params.devices.size(); ++d) {
+    const RadioDevice& dev = params.devices[d];
+    std::mt19937_64 rng(DeriveSeed(seed, TechnologyName(tech), d));
+    std::normal_distribution<double> normal(0.0, 1.0);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    std::vector<const Transmitter*> heard;
+    const std::string prefix = "lte:" + std::to_string(dev.earfcn) + ":";
+    for (const Transmitter& tx : transmitters) {
+      if (tech == Technology::kWifi || tx.id.compare(0, prefix.size(), prefix) == 0) {
+        heard.push_back(&tx);
+      }
+    }
+    const size_t n_scans = static_cast<size_t>(std::max(0.0, (t_end - dev.offset_s) / dev.period_s)) + 1;
+    Progress progress(std::string("simulate ") + TechnologyName(tech) + " " + dev.name, n_scans);
+    for (size_t k = 0; k < n_scans; ++k) {
+      progress.Update(k);
+      const double jitter = dev.jitter_s * (2.0 * uniform(rng) - 1.0);
+      const double t = Round(dev.offset_s + k * dev.period_s + jitter, 0.001);
+      if (t < gt.front().t_s || t > t_end) continue;
+      const Eigen::Vector2d p = InterpolateAt(gt, t)->translation();
+      RadioScan scan;
+      scan.t_s = t;
+      scan.technology = tech;
+      scan.device = dev.name;
+      for (const Transmitter* tx : heard) {
+        // Draw every random number for every transmitter so streams stay aligned.
+        const double noise = params.noise_sigma_db * normal(rng);
+        const double u = uniform(rng);
+        const double rss = MeanRssDbm(*tx, params, grid, p) + tx->shadowing.At(p) + dev.bias_db +
+                           noise;
+        if (u < MissProbability(params, rss - params.threshold_dbm)) continue;
+        scan.readings.push_back({tx->id, std::clamp(Round(rss, 0.1), -160.0, 0.0)});
+      }
+      if (scan.readings.empty()) continue;
+      std::sort(scan.readings.begin(), scan.readings.end(),
+                [](const RssReading& a, const RssReading& b) {
+                  return a.transmitter_id < b.transmitter_id;
+                });
+      scans.push_back(std::move(scan));
+    }
+    progress.Done();
+  }
+  std::stable_sort(scans.begin(), scans.end(),
+                   [](const RadioScan& a, const RadioScan& b) { return a.t_s < b.t_s; });
+  return scans;
+}
+
+std::vector<Transmitter> WifiTransmitters(const World& world, uint64_t seed) {
+  std::vector<Transmitter> out;
+  for (const AccessPoint& ap : world.aps) {
+    out.push_back({WifiBssid(ap.id), ap.position_m, ap.p0_dbm, ap.path_loss_exponent,
+                   ShadowingField(ap.shadowing_sigma_db, world.wifi.shadowing_decorrelation_m,
+                                  DeriveSeed(seed, "wifi-shadowing", ap.id))});
+  }
+  return out;
+}
+
+std::vector<Transmitter> LteTransmitters(const World& world, uint64_t seed) {
+  std::vector<Transmitter> out;
+  for (const LteCell& c : world.cells) {
+    out.push_back({LteCellId(c.earfcn, c.pci), c.position_m, c.p0_dbm, c.path_loss_exponent,
+                   ShadowingField(c.shadowing_sigma_db, world.lte.shadowing_decorrelation_m,
+                                  DeriveSeed(seed, "lte-shadowing",
+                                             static_cast<uint64_t>(c.earfcn) * 1000 + c.pci))});
+  }
+  return out;
+}
+
+}  // namespace sim
+}  // namespace rs

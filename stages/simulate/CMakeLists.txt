@@ -1,0 +1,1 @@
+rs_stage(simulate DEPS rs_sim)
