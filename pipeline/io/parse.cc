@@ -1,7 +1,9 @@
 #include "pipeline/io/parse.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <set>
+#include <stdexcept>
 
 #include "pipeline/core/trajectory.h"
 #include "pipeline/io/formats.h"
@@ -9,44 +11,150 @@
 
 namespace rs {
 
+namespace {
+
+namespace fs = std::filesystem;
+
+// Runs a group's Check() and prefixes its key with the group name.
+template <class Group>
+void CheckGroup(const char* name, const Group& group) {
+  try {
+    group.Check();
+  } catch (const OptionError& e) {
+    const std::string what = e.what();
+    throw OptionError(std::string(name) + "." + e.key(), what.substr(e.key().size() + 2));
+  }
+}
+
+template <class Group>
+void VisitGroup(FieldVisitor& v, const char* name, const char* doc, Group* group) {
+  v.BeginGroup(name, doc);
+  group->Visit(v);
+  v.EndGroup();
+}
+
+void AddCounts(const std::map<std::string, long long>& from, const std::string& prefix,
+               ParseCounts* counts) {
+  if (counts == nullptr) return;
+  for (const auto& [key, n] : from) (*counts)[prefix + key] += n;
+}
+
+std::string CampaignName(const std::string& input) {
+  std::string name = fs::path(input).filename().string();
+  if (name.empty()) name = fs::path(input).parent_path().filename().string();
+  for (const char* ext : {".gz", ".log", ".clf", ".bag"}) {
+    const std::string e = ext;
+    if (name.size() > e.size() && name.substr(name.size() - e.size()) == e) {
+      name.resize(name.size() - e.size());
+    }
+  }
+  return name;
+}
+
+}  // namespace
+
+void RosbagOptions::Visit(FieldVisitor& v) {
+  v.Field("odometry_topic", &odometry_topic, "nav_msgs/Odometry topic of the odometry");
+  v.Field("scan_topic", &scan_topic, "sensor_msgs/LaserScan topic");
+  v.Field("ground_truth_topic", &ground_truth_topic, "nav_msgs/Odometry ground truth; '' none");
+  v.Field("base_frame", &base_frame, "required odometry child_frame_id; '' any");
+  v.Field("robot_from_laser", &robot_from_laser, "laser mounting pose [x_m, y_m, theta_rad]");
+  v.Field("time_source", &time_source, "message time: header | bag");
+}
+
+void RosbagOptions::Check() const {
+  Require(!odometry_topic.empty(), "odometry_topic", "must not be empty");
+  Require(robot_from_laser.size() == 3, "robot_from_laser", "must be [x_m, y_m, theta_rad]");
+  Require(time_source == "header" || time_source == "bag", "time_source",
+          "must be 'header' or 'bag'");
+}
+
 void ParseOptions::Visit(FieldVisitor& v) {
-  v.Field("format", &format, "input format: native");
+  v.Field("format", &format, "input format: native | carmen | ilc20 | rosbag");
   v.Field("min_rss_dbm", &min_rss_dbm, "drop readings weaker than this (dBm)");
   v.Field("lidar_stride", &lidar_stride, "keep every n-th LiDAR scan");
+  VisitGroup(v, "carmen", "CARMEN logs (format carmen)", &carmen);
+  VisitGroup(v, "ilc20", "ILC 2.0 smartphone traces (format ilc20)", &ilc20);
+  VisitGroup(v, "rosbag", "ROS1 bags (format rosbag)", &rosbag);
+  VisitGroup(v, "radio_csv", "radio CSV logs merged into non-native formats", &radio_csv);
 }
 
 void ParseOptions::Check() const {
-  Require(format == "native", "format", "must be 'native'");
+  Require(format == "native" || format == "carmen" || format == "ilc20" || format == "rosbag",
+          "format", "must be native, carmen, ilc20 or rosbag");
   Require(min_rss_dbm <= 0.0 && min_rss_dbm >= -160.0, "min_rss_dbm", "must be in [-160, 0]");
   Require(lidar_stride >= 1, "lidar_stride", "must be >= 1");
+  Require(format != "native" || (radio_csv.wifi_files.empty() && radio_csv.lte_files.empty()),
+          "radio_csv", "native campaigns carry their own wifi.csv/lte.csv");
+  CheckGroup("carmen", carmen);
+  CheckGroup("ilc20", ilc20);
+  CheckGroup("rosbag", rosbag);
+  CheckGroup("radio_csv", radio_csv);
 }
 
-Campaign LoadCampaign(const std::string& input, const ParseOptions& options) {
-  Campaign c = ReadNativeCampaign(input);
-  for (RadioScan& s : c.radio) {
-    s.readings.erase(std::remove_if(s.readings.begin(), s.readings.end(),
-                                    [&](const RssReading& r) {
-                                      return r.rss_dbm < options.min_rss_dbm;
-                                    }),
-                     s.readings.end());
+std::string InputDirectory(const std::string& input) {
+  if (fs::is_directory(input)) return input;
+  const std::string parent = fs::path(input).parent_path().string();
+  return parent.empty() ? "." : parent;
+}
+
+Campaign LoadCampaign(const std::string& input, const ParseOptions& options, ParseCounts* counts) {
+  Campaign c;
+  if (options.format == "native") {
+    c = ReadNativeCampaign(input);
+  } else if (options.format == "carmen") {
+    const CarmenLog log = ReadCarmenLog(input, options.carmen);
+    AddCounts(log.counts, "carmen.", counts);
+    c = CarmenCampaign(log, CampaignName(input), options.carmen);
+  } else {
+    throw std::invalid_argument("LoadCampaign: format '" + options.format +
+                                "' is read by a higher layer");
   }
-  c.radio.erase(std::remove_if(c.radio.begin(), c.radio.end(),
-                               [](const RadioScan& s) { return s.readings.empty(); }),
-                c.radio.end());
-  if (options.lidar_stride > 1) {
-    std::vector<LaserScan> kept;
-    for (size_t i = 0; i < c.scans.size(); i += options.lidar_stride) kept.push_back(c.scans[i]);
-    c.scans = std::move(kept);
-  }
+  FinishCampaign(input, options, &c, counts);
   return c;
 }
 
-std::vector<std::string> CampaignInputFiles(const std::string& input,
-                                            const ParseOptions& /*options*/) {
-  return NativeCampaignFiles(input);
+void FinishCampaign(const std::string& input, const ParseOptions& options, Campaign* c,
+                    ParseCounts* counts) {
+  if (options.format != "native") {
+    std::vector<RadioScan> extra = ReadRadioCsvFiles(InputDirectory(input), options.radio_csv);
+    if (counts != nullptr && !extra.empty()) (*counts)["radio_csv.scans"] += extra.size();
+    c->radio.insert(c->radio.end(), extra.begin(), extra.end());
+    std::stable_sort(c->radio.begin(), c->radio.end(),
+                     [](const RadioScan& a, const RadioScan& b) { return a.t_s < b.t_s; });
+  }
+  for (RadioScan& s : c->radio) {
+    s.readings.erase(
+        std::remove_if(s.readings.begin(), s.readings.end(),
+                       [&](const RssReading& r) { return r.rss_dbm < options.min_rss_dbm; }),
+        s.readings.end());
+  }
+  c->radio.erase(std::remove_if(c->radio.begin(), c->radio.end(),
+                                [](const RadioScan& s) { return s.readings.empty(); }),
+                 c->radio.end());
+  if (options.lidar_stride > 1) {
+    std::vector<LaserScan> kept;
+    for (size_t i = 0; i < c->scans.size(); i += options.lidar_stride) kept.push_back(c->scans[i]);
+    c->scans = std::move(kept);
+  }
 }
 
-void WriteIntermediate(const std::string& out_dir, const Campaign& c, const Provenance& provenance) {
+std::vector<std::string> CampaignInputFiles(const std::string& input, const ParseOptions& options) {
+  std::vector<std::string> files;
+  if (options.format == "native") return NativeCampaignFiles(input);
+  if (options.format == "ilc20") {
+    files = Ilc20TraceFiles(input);
+  } else {
+    files.push_back(input);
+  }
+  for (const std::string& f : RadioCsvFiles(InputDirectory(input), options.radio_csv)) {
+    files.push_back(f);
+  }
+  return files;
+}
+
+void WriteIntermediate(const std::string& out_dir, const Campaign& c,
+                       const Provenance& provenance) {
   WriteTrajectoryJson(out_dir + "/odometry.json", c.odometry, provenance);
   WriteTrajectoryTum(out_dir + "/odometry.tum", c.odometry);
   if (!c.ground_truth.empty()) {

@@ -1,32 +1,79 @@
 // The parse stage's library entry: read a campaign in one of the supported input formats
 // and write the intermediate files (docs/formats.md).
+//   native  a radioslam campaign directory (pipeline/io/campaign.h)
+//   carmen  a CARMEN log, plain or gzip (pipeline/io/carmen.h)
+//   ilc20   a floor of ILC 2.0 smartphone traces (pipeline/io/ilc20.h; needs PDR, so it is
+//           assembled in pipeline/pdr/ilc_campaign.h)
+//   rosbag  a ROS1 bag (pipeline/ros/rosbag_campaign.h; optional, RADIOSLAM_WITH_ROS)
+// Formats other than native may add radio scans from CSV logs (radio_csv).
 #pragma once
 
+#include <map>
 #include <string>
+#include <vector>
 
 #include "pipeline/core/options.h"
 #include "pipeline/io/campaign.h"
+#include "pipeline/io/carmen.h"
+#include "pipeline/io/ilc20.h"
 #include "pipeline/io/provenance.h"
+#include "pipeline/io/radio_csv.h"
 
 namespace rs {
 
-struct ParseOptions {
-  // Input format. "native": a radioslam campaign directory (docs/formats.md).
-  std::string format = "native";
-  // Readings weaker than this are dropped, as a phone's detection threshold would (dBm).
-  double min_rss_dbm = -100.0;
-  // Keep every n-th LiDAR scan (1 keeps all).
-  int lidar_stride = 1;
+struct RosbagOptions {
+  // nav_msgs/Odometry topic of the wheel odometry.
+  std::string odometry_topic = "/odom";
+  // sensor_msgs/LaserScan topic.
+  std::string scan_topic = "/scan";
+  // nav_msgs/Odometry topic of a ground-truth pose source; "" = none.
+  std::string ground_truth_topic = "";
+  // Expected child_frame_id of the odometry messages; "" accepts any.
+  std::string base_frame = "";
+  // Mounting pose of the laser on the robot {x_m, y_m, theta_rad}.
+  std::vector<double> robot_from_laser = {0.0, 0.0, 0.0};
+  // Message time: "header" (header.stamp) or "bag" (the time the bag recorded it).
+  std::string time_source = "header";
 
   void Visit(FieldVisitor& v);
   void Check() const;
 };
 
-// Reads the campaign at `input` and applies the options' filters.
-Campaign LoadCampaign(const std::string& input, const ParseOptions& options);
+struct ParseOptions {
+  // Input format: native | carmen | ilc20 | rosbag.
+  std::string format = "native";
+  // Readings weaker than this are dropped, as a phone's detection threshold would (dBm).
+  double min_rss_dbm = -100.0;
+  // Keep every n-th LiDAR scan (1 keeps all).
+  int lidar_stride = 1;
+  CarmenOptions carmen;
+  Ilc20Options ilc20;
+  RosbagOptions rosbag;
+  RadioCsvOptions radio_csv;
+
+  void Visit(FieldVisitor& v);
+  void Check() const;
+};
+
+// Counters a reader reports (records kept, skipped, out of order), by name.
+using ParseCounts = std::map<std::string, long long>;
+
+// Reads a campaign in the formats the io layer reads itself (native, carmen), then applies
+// FinishCampaign. Other formats throw std::invalid_argument: see the file comment.
+Campaign LoadCampaign(const std::string& input, const ParseOptions& options,
+                      ParseCounts* counts = nullptr);
+
+// Common tail of every reader: merges radio_csv scans (formats other than native), drops
+// weak readings and empty scans, and thins LiDAR scans.
+void FinishCampaign(const std::string& input, const ParseOptions& options, Campaign* campaign,
+                    ParseCounts* counts = nullptr);
 
 // Input files of a campaign, for provenance hashes.
 std::vector<std::string> CampaignInputFiles(const std::string& input, const ParseOptions& options);
+
+// Directory against which radio_csv paths resolve: the input itself when it is a directory,
+// else its parent.
+std::string InputDirectory(const std::string& input);
 
 // Writes the intermediate files into `out_dir`:
 //   odometry.json/.tum, ground_truth.json/.tum (when known), fingerprints.json,

@@ -2,25 +2,50 @@
 #include <cstdio>
 
 #include "pipeline/app/stage.h"
+#include "pipeline/core/error.h"
 #include "pipeline/io/parse.h"
+#include "pipeline/pdr/ilc_campaign.h"
+#ifdef RS_HAVE_ROS
+#include "pipeline/ros/rosbag_campaign.h"
+#endif
+
+namespace {
+
+rs::Campaign Load(const std::string& input, const rs::ParseOptions& options,
+                  rs::ParseCounts* counts) {
+  if (options.format == "ilc20") return rs::LoadIlcCampaign(input, options, counts);
+  if (options.format == "rosbag") {
+#ifdef RS_HAVE_ROS
+    return rs::LoadRosbagCampaign(input, options, counts);
+#else
+    throw rs::InputError(input, 0, "format 'rosbag': rs-parse was built without ROS");
+#endif
+  }
+  return rs::LoadCampaign(input, options, counts);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   const rs::StageSpec spec{
       "rs-parse",
       "Reads a recorded (or simulated) campaign and writes the intermediate files:\n"
       "odometry.json/.tum, ground_truth.json/.tum (when known), fingerprints.json,\n"
-      "scans.json + scans.ply and campaign.json into --out. Malformed input lines are\n"
-      "reported as file:line and exit with code 2.",
+      "scans.json + scans.ply and campaign.json into --out. Formats (parse.format): native\n"
+      "(directory), carmen (.log / .log.gz), ilc20 (directory of traces), rosbag (.bag).\n"
+      "Malformed input lines are reported as file:line and exit with code 2.",
       "parse",
-      {{"campaign", "campaign to read (a directory for format 'native')"},
+      {{"campaign", "campaign to read (a directory for native and ilc20, a file otherwise)"},
        {"out", "output directory", true, true}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     auto options = rs::LoadStageOptions<rs::ParseOptions>(spec, args);
     const std::string input = args.Get("campaign");
-    const rs::Campaign campaign = rs::LoadCampaign(input, options);
-    rs::WriteIntermediate(args.Get("out"), campaign,
-                          rs::StageProvenance(spec, args, options,
-                                              rs::CampaignInputFiles(input, options)));
+    rs::ParseCounts counts;
+    const rs::Campaign campaign = Load(input, options, &counts);
+    rs::WriteIntermediate(
+        args.Get("out"), campaign,
+        rs::StageProvenance(spec, args, options, rs::CampaignInputFiles(input, options)));
+    for (const auto& [key, n] : counts) std::fprintf(stderr, "rs-parse: %s %lld\n", key.c_str(), n);
     std::fprintf(stderr, "rs-parse: %zu odometry poses, %zu radio scans, %zu LiDAR scans -> %s\n",
                  campaign.odometry.size(), campaign.radio.size(), campaign.scans.size(),
                  args.Get("out").c_str());
