@@ -42,8 +42,9 @@ int RunStage(const StageSpec& spec, int argc, char** argv,
              const std::function<void(const Args&)>& body) {
   std::vector<FlagSpec> flags = spec.flags;
   if (!spec.section.empty()) {
-    flags.push_back({"config", "YAML config; reads section '" + spec.section +
-                                   "' (see configs/default.yaml); defaults when absent",
+    flags.push_back({"config",
+                     "YAML config; reads section '" + spec.section +
+                         "' (see configs/default.yaml); defaults when absent",
                      false, false});
   }
   flags.push_back({"help", "print this help", false, false});

@@ -22,9 +22,9 @@ struct FlagSpec {
 };
 
 struct StageSpec {
-  std::string tool;      // Executable name, e.g. "rs-train".
-  std::string summary;   // Purpose, a few lines.
-  std::string section;   // Config section read by --config ("" = stage takes no config).
+  std::string tool;     // Executable name, e.g. "rs-train".
+  std::string summary;  // Purpose, a few lines.
+  std::string section;  // Config section read by --config ("" = stage takes no config).
   std::vector<FlagSpec> flags;
 };
 

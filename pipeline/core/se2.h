@@ -50,8 +50,7 @@ class Se2 {
 
   // a_from_c = a_from_b * b_from_c.
   Se2 operator*(const Se2& b_from_c) const {
-    return Se2(translation_ + rotation() * b_from_c.translation_,
-               theta_rad_ + b_from_c.theta_rad_);
+    return Se2(translation_ + rotation() * b_from_c.translation_, theta_rad_ + b_from_c.theta_rad_);
   }
 
   // p_in_a = a_from_b * p_in_b.

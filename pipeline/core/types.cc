@@ -4,9 +4,7 @@
 
 namespace rs {
 
-const char* TechnologyName(Technology tech) {
-  return tech == Technology::kWifi ? "wifi" : "lte";
-}
+const char* TechnologyName(Technology tech) { return tech == Technology::kWifi ? "wifi" : "lte"; }
 
 bool ParseTechnology(const std::string& name, Technology* tech) {
   if (name == "wifi") {

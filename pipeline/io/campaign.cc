@@ -40,8 +40,9 @@ void ReadCsv(const std::string& path, const std::string& header, RowFn row) {
     if (line.empty() || line[0] == '#') continue;
     const std::vector<std::string> f = SplitFields(line, ',');
     if (f.size() != expected) {
-      throw InputError(path, line_no, "expected " + std::to_string(expected) + " fields (" +
-                                          header + "), found " + std::to_string(f.size()));
+      throw InputError(path, line_no,
+                       "expected " + std::to_string(expected) + " fields (" + header + "), found " +
+                           std::to_string(f.size()));
     }
     row(f, line_no);
   }
@@ -101,8 +102,9 @@ void AppendReading(std::vector<RadioScan>* scans, double t_s, Technology tech,
 
 void CheckRss(double rss_dbm, const std::string& field, const std::string& path, int line_no) {
   if (rss_dbm < -160.0 || rss_dbm > 0.0) {
-    throw InputError(path, line_no, "field '" + field + "': " + std::to_string(rss_dbm) +
-                                        " dBm is outside [-160, 0]");
+    throw InputError(
+        path, line_no,
+        "field '" + field + "': " + std::to_string(rss_dbm) + " dBm is outside [-160, 0]");
   }
 }
 
@@ -135,9 +137,9 @@ void WriteNativeCampaign(const std::string& dir, const Campaign& c) {
   fs::create_directories(dir);
   YAML::Emitter meta;
   meta << YAML::BeginMap << YAML::Key << "format" << YAML::Value << "radioslam.campaign"
-       << YAML::Key << "format_version" << YAML::Value << 1 << YAML::Key << "name"
-       << YAML::Value << c.name << YAML::Key << "lidar" << YAML::Value << YAML::BeginMap
-       << YAML::Key << "robot_from_sensor" << YAML::Value << YAML::Flow << YAML::BeginSeq
+       << YAML::Key << "format_version" << YAML::Value << 1 << YAML::Key << "name" << YAML::Value
+       << c.name << YAML::Key << "lidar" << YAML::Value << YAML::BeginMap << YAML::Key
+       << "robot_from_sensor" << YAML::Value << YAML::Flow << YAML::BeginSeq
        << c.robot_from_lidar.x() << c.robot_from_lidar.y() << c.robot_from_lidar.theta()
        << YAML::EndSeq << YAML::EndMap << YAML::EndMap;
   WriteTextAtomically(dir + "/campaign.yaml", std::string(meta.c_str()) + "\n");
@@ -210,7 +212,8 @@ Campaign ReadNativeCampaign(const std::string& dir) {
   }
 
   c.odometry = ReadPoseCsv(dir + "/odometry.csv");
-  if (fs::exists(dir + "/ground_truth.csv")) c.ground_truth = ReadPoseCsv(dir + "/ground_truth.csv");
+  if (fs::exists(dir + "/ground_truth.csv"))
+    c.ground_truth = ReadPoseCsv(dir + "/ground_truth.csv");
   if (fs::exists(dir + "/walls.csv")) c.walls = ReadWallsCsv(dir + "/walls.csv");
 
   if (fs::exists(dir + "/wifi.csv")) {
@@ -271,8 +274,9 @@ Campaign ReadNativeCampaign(const std::string& dir) {
         throw InputError(path, line_no, "field 'n': '" + f[5] + "' is not a beam count");
       }
       if (f.size() != static_cast<size_t>(6 + n)) {
-        throw InputError(path, line_no, "expected " + std::to_string(n) + " ranges, found " +
-                                            std::to_string(f.size() - 6));
+        throw InputError(
+            path, line_no,
+            "expected " + std::to_string(n) + " ranges, found " + std::to_string(f.size() - 6));
       }
       if (!(v[4] > v[3]) || v[3] < 0.0) {
         throw InputError(path, line_no, "range limits: need 0 <= range_min_m < range_max_m");
@@ -288,8 +292,9 @@ Campaign ReadNativeCampaign(const std::string& dir) {
       for (long long k = 0; k < n; ++k) {
         double r;
         if (!ParseDouble(f[6 + k], &r) || r < 0.0) {
-          throw InputError(path, line_no, "range " + std::to_string(k) + ": '" + f[6 + k] +
-                                              "' is not a non-negative number");
+          throw InputError(
+              path, line_no,
+              "range " + std::to_string(k) + ": '" + f[6 + k] + "' is not a non-negative number");
         }
         s.ranges_m[k] = static_cast<float>(r);
       }

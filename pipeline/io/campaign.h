@@ -18,12 +18,12 @@ namespace rs {
 
 struct Campaign {
   std::string name;
-  Trajectory odometry;             // odom_from_robot, as the wheel encoders integrate it.
-  Trajectory ground_truth;         // world_from_robot; empty when unknown.
-  std::vector<RadioScan> radio;    // WiFi and LTE scans of every device, by time.
-  std::vector<LaserScan> scans;    // LiDAR scans, by time.
-  Se2 robot_from_lidar;            // Mounting pose of the LiDAR.
-  std::vector<Segment> walls;      // True floor plan in the world frame; empty when unknown.
+  Trajectory odometry;           // odom_from_robot, as the wheel encoders integrate it.
+  Trajectory ground_truth;       // world_from_robot; empty when unknown.
+  std::vector<RadioScan> radio;  // WiFi and LTE scans of every device, by time.
+  std::vector<LaserScan> scans;  // LiDAR scans, by time.
+  Se2 robot_from_lidar;          // Mounting pose of the LiDAR.
+  std::vector<Segment> walls;    // True floor plan in the world frame; empty when unknown.
 };
 
 // Writes a campaign directory (creates it). Each file is written atomically.

@@ -25,27 +25,35 @@ class YamlReader : public FieldVisitor {
   }
 
   void Field(const char* key, double* value, const char* /*doc*/) override {
-    Read(key, [&](const YAML::Node& n) { *value = n.as<double>(); }, "a number");
+    Read(
+        key, [&](const YAML::Node& n) { *value = n.as<double>(); }, "a number");
   }
   void Field(const char* key, int* value, const char* /*doc*/) override {
-    Read(key, [&](const YAML::Node& n) { *value = n.as<int>(); }, "an integer");
+    Read(
+        key, [&](const YAML::Node& n) { *value = n.as<int>(); }, "an integer");
   }
   void Field(const char* key, bool* value, const char* /*doc*/) override {
-    Read(key, [&](const YAML::Node& n) { *value = n.as<bool>(); }, "true or false");
+    Read(
+        key, [&](const YAML::Node& n) { *value = n.as<bool>(); }, "true or false");
   }
   void Field(const char* key, std::string* value, const char* /*doc*/) override {
-    Read(key, [&](const YAML::Node& n) {
-      if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
-      *value = n.as<std::string>();
-    }, "a string");
+    Read(
+        key,
+        [&](const YAML::Node& n) {
+          if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
+          *value = n.as<std::string>();
+        },
+        "a string");
   }
   void Field(const char* key, std::vector<double>* value, const char* /*doc*/) override {
-    Read(key, [&](const YAML::Node& n) { *value = n.as<std::vector<double>>(); },
-         "a list of numbers");
+    Read(
+        key, [&](const YAML::Node& n) { *value = n.as<std::vector<double>>(); },
+        "a list of numbers");
   }
   void Field(const char* key, std::vector<std::string>* value, const char* /*doc*/) override {
-    Read(key, [&](const YAML::Node& n) { *value = n.as<std::vector<std::string>>(); },
-         "a list of strings");
+    Read(
+        key, [&](const YAML::Node& n) { *value = n.as<std::vector<std::string>>(); },
+        "a list of strings");
   }
   void BeginGroup(const char* key, const char* /*doc*/) override {
     Frame& top = stack_.back();
@@ -95,8 +103,7 @@ class YamlReader : public FieldVisitor {
     for (const auto& kv : frame.node) {
       const std::string k = kv.first.as<std::string>();
       if (!frame.used.count(k)) {
-        throw InputError(origin_, LineOf(kv.first),
-                         "unknown key '" + frame.path + "." + k + "'");
+        throw InputError(origin_, LineOf(kv.first), "unknown key '" + frame.path + "." + k + "'");
       }
     }
   }
@@ -165,7 +172,7 @@ void ApplyDocument(const YAML::Node& root, const std::string& origin, const std:
 
 const std::vector<std::string>& KnownConfigSections() {
   static const std::vector<std::string> kSections = {
-      "simulate", "parse",    "train",     "radio_loops", "optimize", "radio_map",
+      "simulate",  "parse",          "train",       "radio_loops",    "optimize",  "radio_map",
       "scan_prep", "lidar_odometry", "lidar_loops", "optimize_lidar", "rasterize", "evaluate"};
   return kSections;
 }
@@ -195,9 +202,9 @@ void LoadConfigSectionFromString(const std::string& yaml_text, const std::string
 }
 
 void ThrowOptionError(const std::string& path, const std::string& section, const OptionError& e) {
-  throw InputError(path.empty() ? "<defaults>" : path, 0,
-                   section + "." + e.key() + ": " +
-                       std::string(e.what()).substr(e.key().size() + 2));
+  throw InputError(
+      path.empty() ? "<defaults>" : path, 0,
+      section + "." + e.key() + ": " + std::string(e.what()).substr(e.key().size() + 2));
 }
 
 std::string FieldsToJson(const VisitFn& visit) {

@@ -33,7 +33,7 @@ struct PdrOptions {
   // Steps closer in time than this are one step (s).
   double step_min_interval_s = 0.3;
   // Weinberg stride model: stride_m = K * (a_max - a_min)^(1/4), a in m/s^2.
-  double weinberg_k = 0.5;
+  double weinberg_k = 0.38;
   // Complementary filter: weight of the gyroscope-propagated heading against the rotation
   // vector's yaw at each sample (0: rotation vector only, 1: gyroscope only).
   double gyro_weight = 0.98;

@@ -28,9 +28,10 @@ void CheckSchema(const Json& doc, const std::string& path, const std::string& sc
   }
   const double version = GetNumber(doc, "schema_version", path, "");
   if (version < 1 || version > max_version) {
-    throw InputError(path, 0, "schema_version: " + std::to_string(static_cast<int>(version)) +
-                                  " is not supported (this build reads up to " +
-                                  std::to_string(max_version) + ")");
+    throw InputError(path, 0,
+                     "schema_version: " + std::to_string(static_cast<int>(version)) +
+                         " is not supported (this build reads up to " +
+                         std::to_string(max_version) + ")");
   }
 }
 

@@ -38,10 +38,11 @@ std::string ProvenanceToJson(const Provenance& p) {
   j["tool"] = p.tool;
   j["version"] = p.version;
   j["config_path"] = p.config_path;
-  j["config"] = p.config_json.empty() ? nlohmann::json::object()
-                                      : nlohmann::json::parse(p.config_json);
+  j["config"] =
+      p.config_json.empty() ? nlohmann::json::object() : nlohmann::json::parse(p.config_json);
   j["inputs"] = nlohmann::json::array();
-  for (const InputHash& h : p.inputs) j["inputs"].push_back({{"path", h.path}, {"sha256", h.sha256}});
+  for (const InputHash& h : p.inputs)
+    j["inputs"].push_back({{"path", h.path}, {"sha256", h.sha256}});
   for (const auto& kv : p.extra_json) j[kv.first] = nlohmann::json::parse(kv.second);
   return j.dump();
 }

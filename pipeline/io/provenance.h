@@ -14,10 +14,10 @@ struct InputHash {
 };
 
 struct Provenance {
-  std::string tool;          // Executable name, e.g. "rs-train".
-  std::string version;       // radioslam version.
-  std::string config_path;   // Config file given (may be empty: defaults).
-  std::string config_json;   // The stage's effective options, as JSON text.
+  std::string tool;         // Executable name, e.g. "rs-train".
+  std::string version;      // radioslam version.
+  std::string config_path;  // Config file given (may be empty: defaults).
+  std::string config_json;  // The stage's effective options, as JSON text.
   std::vector<InputHash> inputs;
   // Free-form notes as key and JSON text (e.g. "synthesized": "[\"odometry\"]").
   std::vector<std::pair<std::string, std::string>> extra_json;

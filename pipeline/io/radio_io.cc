@@ -42,7 +42,8 @@ std::vector<RadioScan> ReadRadioScansJson(const std::string& path) {
       throw InputError(path, 0, where + ".rss_dbm: expected an object of transmitter: dBm");
     }
     for (const auto& kv : s.at("rss_dbm").items()) {
-      scan.readings.push_back({kv.key(), AsNumber(kv.value(), path, where + ".rss_dbm." + kv.key())});
+      scan.readings.push_back(
+          {kv.key(), AsNumber(kv.value(), path, where + ".rss_dbm." + kv.key())});
     }
     out.push_back(std::move(scan));
   }

@@ -48,16 +48,17 @@ void WriteScans(const std::string& json_path, const std::string& ply_path,
       Put<uint32_t>(&body, static_cast<uint32_t>(i));
       Put<uint16_t>(&body, s.beam[k]);
     }
-    list.push_back({{"t_s", s.t_s},
-                    {"angle_min_rad", s.angle_min_rad},
-                    {"angle_increment_rad", s.angle_increment_rad},
-                    {"range_min_m", s.range_min_m},
-                    {"range_max_m", s.range_max_m},
-                    {"num_beams", s.num_beams},
-                    {"robot_from_sensor",
-                     {s.robot_from_sensor.x(), s.robot_from_sensor.y(), s.robot_from_sensor.theta()}},
-                    {"first_point", first},
-                    {"num_points", s.p_in_sensor.size()}});
+    list.push_back(
+        {{"t_s", s.t_s},
+         {"angle_min_rad", s.angle_min_rad},
+         {"angle_increment_rad", s.angle_increment_rad},
+         {"range_min_m", s.range_min_m},
+         {"range_max_m", s.range_max_m},
+         {"num_beams", s.num_beams},
+         {"robot_from_sensor",
+          {s.robot_from_sensor.x(), s.robot_from_sensor.y(), s.robot_from_sensor.theta()}},
+         {"first_point", first},
+         {"num_points", s.p_in_sensor.size()}});
     first += s.p_in_sensor.size();
   }
   WriteFileAtomically(
@@ -122,13 +123,14 @@ std::vector<ScanPoints> ReadScans(const std::string& json_path, const std::strin
     if (line.rfind("property ", 0) == 0) properties += line.substr(9) + ";";
   }
   if (properties != "float x;float y;float z;uint scan;ushort beam;") {
-    throw InputError(ply_path, 0, "vertex properties must be x y z (float), scan (uint), beam (ushort)");
+    throw InputError(ply_path, 0,
+                     "vertex properties must be x y z (float), scan (uint), beam (ushort)");
   }
   const size_t body = header_end + kEnd.size();
   if (data.size() - body != num_vertices * kRecordBytes) {
-    throw InputError(ply_path, 0, "body holds " + std::to_string(data.size() - body) +
-                                      " bytes, header announces " + std::to_string(num_vertices) +
-                                      " vertices");
+    throw InputError(ply_path, 0,
+                     "body holds " + std::to_string(data.size() - body) +
+                         " bytes, header announces " + std::to_string(num_vertices) + " vertices");
   }
   for (size_t i = 0; i < scans.size(); ++i) {
     if (first[i] + count[i] > num_vertices) {

@@ -20,8 +20,8 @@ void WriteTrajectoryJson(const std::string& path, const Trajectory& trajectory,
   doc["columns"] = {"t_s", "x_m", "y_m", "theta_rad"};
   Json poses = Json::array();
   for (const StampedPose& p : trajectory) {
-    poses.push_back({p.t_s, p.world_from_robot.x(), p.world_from_robot.y(),
-                     p.world_from_robot.theta()});
+    poses.push_back(
+        {p.t_s, p.world_from_robot.x(), p.world_from_robot.y(), p.world_from_robot.theta()});
   }
   doc["poses"] = std::move(poses);
   WriteJsonFile(path, doc);
@@ -41,8 +41,9 @@ Trajectory ReadTrajectoryJson(const std::string& path) {
     }
     StampedPose sp;
     sp.t_s = AsNumber(p[0], path, where + "[0]");
-    sp.world_from_robot = Se2(AsNumber(p[1], path, where + "[1]"), AsNumber(p[2], path, where + "[2]"),
-                              AsNumber(p[3], path, where + "[3]"));
+    sp.world_from_robot =
+        Se2(AsNumber(p[1], path, where + "[1]"), AsNumber(p[2], path, where + "[2]"),
+            AsNumber(p[3], path, where + "[3]"));
     if (!out.empty() && !(sp.t_s > out.back().t_s)) {
       throw InputError(path, 0, where + ": time does not increase");
     }
@@ -80,8 +81,8 @@ Trajectory ReadTrajectoryTum(const std::string& path) {
       }
     }
     // Yaw from a general quaternion (qx, qy, qz, qw).
-    const double yaw = std::atan2(2.0 * (v[7] * v[6] + v[4] * v[5]),
-                                  1.0 - 2.0 * (v[5] * v[5] + v[6] * v[6]));
+    const double yaw =
+        std::atan2(2.0 * (v[7] * v[6] + v[4] * v[5]), 1.0 - 2.0 * (v[5] * v[5] + v[6] * v[6]));
     if (!out.empty() && !(v[0] > out.back().t_s)) {
       throw InputError(path, line_no, "time does not increase");
     }

@@ -26,8 +26,9 @@ void FingerprintOptions::Visit(FieldVisitor& v) {
   v.Field("merge_window_s", &merge_window_s,
           "scans within this window (s) of the window's first scan form one fingerprint");
   v.Field("merge_rule", &merge_rule, "transmitter seen twice in a window: mean | max (of dBm)");
-  v.Field("transform", &transform, "RSS to feature: offset (max(dBm+offset_dbm,0)) | linear "
-                                   "(10^(dBm/20))");
+  v.Field("transform", &transform,
+          "RSS to feature: offset (max(dBm+offset_dbm,0)) | linear "
+          "(10^(dBm/20))");
   v.Field("offset_dbm", &offset_dbm, "offset of the 'offset' transform (dB)");
   v.Field("min_transmitters", &min_transmitters,
           "drop fingerprints with fewer transmitters than this");

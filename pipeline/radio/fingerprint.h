@@ -55,10 +55,10 @@ struct TransmitterTable {
 struct Fingerprint {
   double t_s = 0.0;  // Mean time of the merged scans: the pose-graph node time.
   int num_scans = 0;
-  std::vector<int> ids;           // Strictly increasing transmitter ids.
-  std::vector<double> features;   // Feature of each id (> 0).
-  std::vector<double> rss_dbm;    // Merged reading of each id (dBm).
-  double norm = 0.0;              // Euclidean norm of `features` over all its transmitters.
+  std::vector<int> ids;          // Strictly increasing transmitter ids.
+  std::vector<double> features;  // Feature of each id (> 0).
+  std::vector<double> rss_dbm;   // Merged reading of each id (dBm).
+  double norm = 0.0;             // Euclidean norm of `features` over all its transmitters.
 };
 
 struct FingerprintSet {

@@ -23,8 +23,7 @@ void RadioLoopOptions::Visit(FieldVisitor& v) {
 void RadioLoopOptions::Check() const {
   Require(std::isfinite(min_travel_m) && min_travel_m >= 0.0, "min_travel_m", "must be >= 0");
   Require(min_similarity >= 0.0 && min_similarity < 1.0, "min_similarity", "must be in [0, 1)");
-  Require(std::isfinite(thin_cluster_m) && thin_cluster_m >= 0.0, "thin_cluster_m",
-          "must be >= 0");
+  Require(std::isfinite(thin_cluster_m) && thin_cluster_m >= 0.0, "thin_cluster_m", "must be >= 0");
   Require(max_per_node >= 0, "max_per_node", "must be >= 0");
 }
 

@@ -104,8 +104,7 @@ std::vector<std::optional<OdometryAtFingerprint>> LocateOnOdometry(
 }
 
 std::vector<TrainingPair> TrainingPairs(const std::vector<Fingerprint>& fingerprints,
-                                        const Trajectory& odometry,
-                                        double max_path_separation_m) {
+                                        const Trajectory& odometry, double max_path_separation_m) {
   const auto located = LocateOnOdometry(fingerprints, odometry);
   std::vector<int> inside;
   for (size_t n = 0; n < located.size(); ++n) {
@@ -122,7 +121,8 @@ std::vector<TrainingPair> TrainingPairs(const std::vector<Fingerprint>& fingerpr
       pair.i = inside[a];
       pair.j = inside[b];
       pair.similarity = Similarity(fingerprints[pair.i], fingerprints[pair.j]);
-      pair.distance_m = (pb.world_from_robot.translation() - pa.world_from_robot.translation()).norm();
+      pair.distance_m =
+          (pb.world_from_robot.translation() - pa.world_from_robot.translation()).norm();
       pairs.push_back(pair);
     }
   }
@@ -143,8 +143,8 @@ RadioModel FitRadioModel(const std::vector<TrainingPair>& pairs, const TrainOpti
   const int num_bins = static_cast<int>(std::ceil(1.0 / options.bin_width - 1e-9));
   std::vector<Moments> moments(num_bins);
   for (const TrainingPair& p : pairs) {
-    const int k = std::clamp(static_cast<int>(std::floor(p.similarity / options.bin_width)), 0,
-                             num_bins - 1);
+    const int k =
+        std::clamp(static_cast<int>(std::floor(p.similarity / options.bin_width)), 0, num_bins - 1);
     moments[k].Add(p.distance_m, p.similarity);
   }
   for (int k = 0; k < num_bins; ++k) {

@@ -18,7 +18,8 @@ void RadioMapOptions::Visit(FieldVisitor& v) {
   v.Field("num_heatmaps", &num_heatmaps, "heatmaps of the most seen transmitters to write");
   v.Field("cell_m", &cell_m, "heatmap cell size (m)");
   v.Field("kernel_sigma_m", &kernel_sigma_m, "Gaussian kernel sigma of RSS interpolation (m)");
-  v.Field("max_range_m", &max_range_m, "cells farther than this from any observation are empty (m)");
+  v.Field("max_range_m", &max_range_m,
+          "cells farther than this from any observation are empty (m)");
   v.Field("margin_m", &margin_m, "margin around the fingerprint locations (m)");
   v.Field("coverage_cell_m", &coverage_cell_m, "coverage plot cell size (m)");
 }
@@ -29,8 +30,7 @@ void RadioMapOptions::Check() const {
   Require(merge_rule == "mean" || merge_rule == "max", "merge_rule", "must be 'mean' or 'max'");
   Require(num_heatmaps >= 0 && num_heatmaps <= 100, "num_heatmaps", "must be in [0, 100]");
   Require(cell_m >= 0.05 && cell_m <= 100.0, "cell_m", "must be in [0.05, 100]");
-  Require(kernel_sigma_m > 0.0 && kernel_sigma_m <= 100.0, "kernel_sigma_m",
-          "must be in (0, 100]");
+  Require(kernel_sigma_m > 0.0 && kernel_sigma_m <= 100.0, "kernel_sigma_m", "must be in (0, 100]");
   Require(max_range_m > 0.0 && max_range_m <= 1000.0, "max_range_m", "must be in (0, 1000]");
   Require(margin_m >= 0.0 && margin_m <= 1000.0, "margin_m", "must be in [0, 1000]");
   Require(coverage_cell_m >= 0.05 && coverage_cell_m <= 100.0, "coverage_cell_m",
@@ -52,8 +52,7 @@ RadioMap BuildRadioMap(const FingerprintSet& set, const Trajectory& trajectory) 
   return map;
 }
 
-void WriteRadioMapJson(const std::string& path, const RadioMap& map,
-                       const Provenance& provenance) {
+void WriteRadioMapJson(const std::string& path, const RadioMap& map, const Provenance& provenance) {
   Json doc = NewDocument("radioslam.radio_map", 1, provenance);
   doc["technology"] = TechnologyName(map.technology);
   doc["num_outside_trajectory"] = map.num_outside_trajectory;

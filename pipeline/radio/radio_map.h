@@ -39,7 +39,7 @@ struct RadioMapOptions {
 struct RadioMapEntry {
   double t_s = 0.0;
   Se2 world_from_robot;
-  std::vector<int> ids;         // Into RadioMap::transmitters.names.
+  std::vector<int> ids;  // Into RadioMap::transmitters.names.
   std::vector<double> rss_dbm;
 };
 

@@ -53,9 +53,9 @@ std::vector<SimilarPair> SimilarTo(const std::vector<Fingerprint>& fingerprints,
   for (size_t k = 0; k < a.ids.size(); ++k) {
     if (a.ids[k] >= index.num_transmitters()) continue;
     const auto& list = index.Postings(a.ids[k]);
-    auto it = std::lower_bound(
-        list.begin(), list.end(), j_begin,
-        [](const InvertedIndex::Posting& p, int j) { return p.fingerprint < j; });
+    auto it =
+        std::lower_bound(list.begin(), list.end(), j_begin,
+                         [](const InvertedIndex::Posting& p, int j) { return p.fingerprint < j; });
     for (; it != list.end(); ++it) {
       if (dot[it->fingerprint] == 0.0) touched.push_back(it->fingerprint);
       dot[it->fingerprint] += a.features[k] * it->feature;

@@ -52,8 +52,8 @@ void PutTextCentered(cv::Mat& img, const std::string& text, cv::Point center, do
                      int thickness = 1) {
   int baseline = 0;
   const cv::Size size = cv::getTextSize(text, kFont, scale, thickness, &baseline);
-  cv::putText(img, text, center - cv::Point(size.width / 2, -size.height / 2), kFont, scale,
-              kBlack, thickness, cv::LINE_AA);
+  cv::putText(img, text, center - cv::Point(size.width / 2, -size.height / 2), kFont, scale, kBlack,
+              thickness, cv::LINE_AA);
 }
 
 // Viridis-like color map from 5 anchor colors, t in [0, 1].
@@ -74,9 +74,9 @@ cv::Vec3b ColorMap(double t) {
 }  // namespace
 
 Color Palette(int i) {
-  static const Color kColors[10] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40},
-                                    {148, 103, 189}, {140, 86, 75},  {227, 119, 194}, {127, 127, 127},
-                                    {188, 189, 34},  {23, 190, 207}};
+  static const Color kColors[10] = {
+      {31, 119, 180}, {255, 127, 14},  {44, 160, 44},   {214, 39, 40},  {148, 103, 189},
+      {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
   return kColors[((i % 10) + 10) % 10];
 }
 
@@ -171,8 +171,8 @@ void Figure::SavePng(const std::string& path) const {
     const std::string t = FormatTick(y, ys);
     int baseline = 0;
     const cv::Size size = cv::getTextSize(t, kFont, 0.4, 1, &baseline);
-    cv::putText(img, t, cv::Point(left - 6 - size.width, p.y + size.height / 2), kFont, 0.4,
-                kBlack, 1, cv::LINE_AA);
+    cv::putText(img, t, cv::Point(left - 6 - size.width, p.y + size.height / 2), kFont, 0.4, kBlack,
+                1, cv::LINE_AA);
   }
   cv::rectangle(img, cv::Rect(left, top, pw, ph), kBlack, 1);
 
@@ -257,7 +257,8 @@ void SaveHeatmapPng(const std::string& path, const Heatmap& h, const std::string
   for (int r = 0; r < h.rows; ++r) {
     for (int c = 0; c < h.cols; ++c) {
       const double v = h.values[r * h.cols + c];
-      const cv::Vec3b color = std::isfinite(v) ? ColorMap((v - lo) / (hi - lo)) : cv::Vec3b(230, 230, 230);
+      const cv::Vec3b color =
+          std::isfinite(v) ? ColorMap((v - lo) / (hi - lo)) : cv::Vec3b(230, 230, 230);
       // Row 0 is the bottom of the picture.
       cv::rectangle(img, cv::Rect(left + c * scale, top + (h.rows - 1 - r) * scale, scale, scale),
                     cv::Scalar(color[0], color[1], color[2]), cv::FILLED);
@@ -315,7 +316,8 @@ void SaveSideBySide(const std::string& path, const std::vector<std::string>& png
   int x = 0;
   for (size_t i = 0; i < images.size(); ++i) {
     images[i].copyTo(out(cv::Rect(x, top, images[i].cols, images[i].rows)));
-    if (i < captions.size()) PutTextCentered(out, captions[i], cv::Point(x + images[i].cols / 2, 18), 0.6);
+    if (i < captions.size())
+      PutTextCentered(out, captions[i], cv::Point(x + images[i].cols / 2, 18), 0.6);
     x += images[i].cols + 10;
   }
   WritePng(path, out);

@@ -27,8 +27,7 @@ struct Series {
 
 class Figure {
  public:
-  Figure(int width_px, int height_px, std::string title, std::string x_label,
-         std::string y_label);
+  Figure(int width_px, int height_px, std::string title, std::string x_label, std::string y_label);
   void Add(Series series);
   // Line segments in data coordinates (e.g. walls, loop closures), drawn under the series.
   void AddSegments(const std::vector<std::array<double, 4>>& x0y0x1y1, Color color,
@@ -66,10 +65,12 @@ struct Heatmap {
   std::vector<double> values;
 };
 void SaveHeatmapPng(const std::string& path, const Heatmap& heatmap, const std::string& title,
-                    const std::string& unit, const std::vector<Eigen::Vector2d>& overlay_points = {});
+                    const std::string& unit,
+                    const std::vector<Eigen::Vector2d>& overlay_points = {});
 
 // Writes a grayscale image (row 0 = top) as PNG atomically.
-void SaveGrayPng(const std::string& path, int rows, int cols, const std::vector<unsigned char>& pixels);
+void SaveGrayPng(const std::string& path, int rows, int cols,
+                 const std::vector<unsigned char>& pixels);
 
 // Places PNG images side by side with a caption above each; writes a PNG atomically.
 void SaveSideBySide(const std::string& path, const std::vector<std::string>& pngs,

@@ -19,7 +19,10 @@ Campaign Tiny() {
     c.odometry.push_back({0.1 * i, Se2(0.04 * i, 0.0, 0.01 * i)});
     c.ground_truth.push_back({0.1 * i, Se2(0.04 * i, 0.001 * i, 0.0)});
   }
-  c.radio.push_back({0.5, Technology::kWifi, "phone0", {{"aa:00:00:00:00:01", -55.0}, {"aa:00:00:00:00:02", -99.0}}});
+  c.radio.push_back({0.5,
+                     Technology::kWifi,
+                     "phone0",
+                     {{"aa:00:00:00:00:01", -55.0}, {"aa:00:00:00:00:02", -99.0}}});
   c.radio.push_back({0.7, Technology::kLte, "phone1", {{LteCellId(1300, 17), -101.0}}});
   LaserScan s;
   s.t_s = 0.3;
@@ -86,10 +89,14 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadLine{"odometry.csv", "t,x,y,theta\n", 1, "expected header"},
         BadLine{"odometry.csv", "t_s,x_m,y_m,theta_rad\n0,0,0,0\n1,0,zero,0\n", 3, "'y_m'"},
-        BadLine{"odometry.csv", "t_s,x_m,y_m,theta_rad\n1,0,0,0\n0.5,0,0,0\n", 3, "does not increase"},
+        BadLine{"odometry.csv", "t_s,x_m,y_m,theta_rad\n1,0,0,0\n0.5,0,0,0\n", 3,
+                "does not increase"},
         BadLine{"odometry.csv", "t_s,x_m,y_m,theta_rad\n1,0,0\n", 2, "expected 4 fields"},
-        BadLine{"wifi.csv", "t_s,device,bssid,ssid,rssi_dbm,freq_mhz\n1,p,aa,s,-40,2412\n1,p,,s,-40,2412\n", 3, "bssid"},
-        BadLine{"wifi.csv", "t_s,device,bssid,ssid,rssi_dbm,freq_mhz\n1,p,aa,s,+40,2412\n", 2, "outside"},
+        BadLine{"wifi.csv",
+                "t_s,device,bssid,ssid,rssi_dbm,freq_mhz\n1,p,aa,s,-40,2412\n1,p,,s,-40,2412\n", 3,
+                "bssid"},
+        BadLine{"wifi.csv", "t_s,device,bssid,ssid,rssi_dbm,freq_mhz\n1,p,aa,s,+40,2412\n", 2,
+                "outside"},
         BadLine{"lte.csv", "t_s,device,earfcn,pci,rsrp_dbm\n1,p,1300,900,-90\n", 2, "pci"},
         BadLine{"lidar.txt", "# h\n1.0 -1 0.5 0.05 20 3 1 2\n", 2, "expected 3 ranges"},
         BadLine{"lidar.txt", "1.0 -1 0.5 0.05 20 2 1 -2\n", 1, "range 1"},

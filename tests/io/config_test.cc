@@ -55,7 +55,8 @@ TEST(Config, AppliesValuesAndKeepsDefaults) {
 TEST(Config, RejectsUnknownKeysWithLine) {
   EXPECT_EQ(ErrorOf("train:\n  width: 0.1\n  widht: 0.2\n"),
             "test.yaml:3: unknown key 'train.widht'");
-  EXPECT_EQ(ErrorOf("train:\n  inner:\n    gian: 1\n"), "test.yaml:3: unknown key 'train.inner.gian'");
+  EXPECT_EQ(ErrorOf("train:\n  inner:\n    gian: 1\n"),
+            "test.yaml:3: unknown key 'train.inner.gian'");
   EXPECT_EQ(ErrorOf("trian:\n  width: 1\n"), "test.yaml:1: unknown section 'trian'");
 }
 

@@ -82,7 +82,10 @@ TEST(TrajectoryIo, RejectsWrongSchemaAndBadPoses) {
 TEST(RadioIo, RoundTrip) {
   const std::string dir = TestDir();
   std::vector<RadioScan> scans(2);
-  scans[0] = {1.5, Technology::kWifi, "phone0", {{"aa:bb:cc:dd:ee:01", -61.0}, {"aa:bb:cc:dd:ee:02", -80.5}}};
+  scans[0] = {1.5,
+              Technology::kWifi,
+              "phone0",
+              {{"aa:bb:cc:dd:ee:01", -61.0}, {"aa:bb:cc:dd:ee:02", -80.5}}};
   scans[1] = {2.5, Technology::kLte, "phone3", {{"lte:1300:17", -97.0}}};
   WriteRadioScansJson(dir + "/f.json", scans, TestProvenance());
   const auto back = ReadRadioScansJson(dir + "/f.json");

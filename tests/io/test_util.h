@@ -12,8 +12,8 @@ namespace rs {
 // A fresh, empty directory named after the running test.
 inline std::string TestDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::string dir = std::string(RS_BINARY_DIR) + "/test_scratch/" +
-                          info->test_suite_name() + "." + info->name();
+  const std::string dir =
+      std::string(RS_BINARY_DIR) + "/test_scratch/" + info->test_suite_name() + "." + info->name();
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

@@ -55,8 +55,8 @@ TEST(Configs, UnknownKeyInAnyRegisteredSectionIsRejected) {
   for (const SectionEntry& e : RegisteredSections()) {
     const std::string path = std::string(RS_BINARY_DIR) + "/bad_" + e.section + ".yaml";
     YAML::Emitter out;
-    out << YAML::BeginMap << YAML::Key << e.section << YAML::Value << YAML::BeginMap
-        << YAML::Key << "no_such_key" << YAML::Value << 1 << YAML::EndMap << YAML::EndMap;
+    out << YAML::BeginMap << YAML::Key << e.section << YAML::Value << YAML::BeginMap << YAML::Key
+        << "no_such_key" << YAML::Value << 1 << YAML::EndMap << YAML::EndMap;
     std::ofstream(path) << out.c_str();
     EXPECT_THROW(e.load(path), InputError) << e.section;
   }
