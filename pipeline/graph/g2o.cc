@@ -1,0 +1,177 @@
+#include "pipeline/graph/g2o.h"
+
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "pipeline/core/error.h"
+#include "pipeline/io/atomic_file.h"
+
+namespace rs {
+namespace {
+
+struct RawEdge {
+  long long i, j;
+  GraphEdge edge;
+};
+
+std::vector<double> Numbers(const std::vector<std::string>& f, size_t first, size_t count,
+                            const std::string& path, int line) {
+  if (f.size() != first + count) {
+    throw InputError(path, line,
+                     f[0] + ": expected " + std::to_string(first + count - 1) + " fields, got " +
+                         std::to_string(f.size() - 1));
+  }
+  std::vector<double> v(count);
+  for (size_t k = 0; k < count; ++k) {
+    if (!ParseDouble(f[first + k], &v[k])) {
+      throw InputError(path, line, f[0] + ": field " + std::to_string(first + k) + " '" +
+                                       f[first + k] + "' is not a number");
+    }
+  }
+  return v;
+}
+
+long long Id(const std::string& token, const std::string& path, int line) {
+  long long id = 0;
+  if (!ParseInt(token, &id) || id < 0) {
+    throw InputError(path, line, "vertex id '" + token + "' is not a non-negative integer");
+  }
+  return id;
+}
+
+}  // namespace
+
+PoseGraph ReadG2o(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open file");
+  std::map<long long, Se2> vertices;
+  std::set<long long> ids, fixed;
+  std::vector<RawEdge> raw;
+  std::string text;
+  int line = 0;
+  while (std::getline(in, text)) {
+    ++line;
+    const std::vector<std::string> f = SplitWhitespace(text);
+    if (f.empty() || f[0][0] == '#') continue;
+    if (f[0] == "VERTEX_SE2") {
+      const long long id = Id(f.size() > 1 ? f[1] : "", path, line);
+      const std::vector<double> v = Numbers(f, 2, 3, path, line);
+      if (vertices.count(id)) throw InputError(path, line, "duplicate VERTEX_SE2 " + f[1]);
+      vertices[id] = Se2(v[0], v[1], v[2]);
+      ids.insert(id);
+    } else if (f[0] == "EDGE_SE2" || f[0] == "EDGE_SE2_DISTANCE") {
+      const bool se2 = f[0] == "EDGE_SE2";
+      if (f.size() < 3) throw InputError(path, line, f[0] + ": missing vertex ids");
+      RawEdge r{Id(f[1], path, line), Id(f[2], path, line), {}};
+      if (r.i == r.j) throw InputError(path, line, f[0] + ": edge from a vertex to itself");
+      const std::vector<double> v = Numbers(f, 3, se2 ? 9 : 2, path, line);
+      if (se2) {
+        r.edge.type = GraphEdge::Type::kSe2;
+        r.edge.i_from_j = Se2(v[0], v[1], v[2]);
+        Eigen::Matrix3d& m = r.edge.information;
+        m << v[3], v[4], v[5], v[4], v[6], v[7], v[5], v[7], v[8];
+        r.edge.family = "g2o";
+      } else {
+        if (!(v[0] >= 0.0) || !(v[1] > 0.0)) {
+          throw InputError(path, line, "EDGE_SE2_DISTANCE: need distance >= 0 and info > 0");
+        }
+        r.edge.type = GraphEdge::Type::kDistance;
+        r.edge.distance_m = v[0];
+        r.edge.sigma_m = 1.0 / std::sqrt(v[1]);
+        r.edge.family = "g2o-distance";
+      }
+      ids.insert(r.i);
+      ids.insert(r.j);
+      raw.push_back(r);
+    } else if (f[0] == "FIX") {
+      if (f.size() != 2) throw InputError(path, line, "FIX: expected one vertex id");
+      fixed.insert(Id(f[1], path, line));
+    } else {
+      throw InputError(path, line, "unsupported record '" + f[0] + "'");
+    }
+  }
+  if (ids.empty()) throw InputError(path, 0, "no vertices or edges");
+
+  // Vertices missing an estimate: compose the edge from the nearest lower id with one.
+  std::map<long long, std::vector<const RawEdge*>> edges_to;
+  for (const RawEdge& r : raw) {
+    edges_to[r.j].push_back(&r);
+    edges_to[r.i].push_back(&r);
+  }
+  for (long long id : ids) {
+    if (vertices.count(id)) continue;
+    const RawEdge* best = nullptr;
+    long long best_from = -1;
+    for (const RawEdge* r : edges_to[id]) {
+      if (r->edge.type != GraphEdge::Type::kSe2) continue;
+      const long long other = r->i == id ? r->j : r->i;
+      if (other < id && vertices.count(other) && other > best_from) {
+        best = r;
+        best_from = other;
+      }
+    }
+    if (best == nullptr) {
+      if (id == *ids.begin()) {
+        vertices[id] = Se2::Identity();
+        continue;
+      }
+      throw InputError(path, 0, "vertex " + std::to_string(id) +
+                                    " has no VERTEX_SE2 and no EDGE_SE2 from a lower id");
+    }
+    vertices[id] = best->i == best_from ? vertices[best_from] * best->edge.i_from_j
+                                        : vertices[best_from] * best->edge.i_from_j.Inverse();
+  }
+
+  PoseGraph graph;
+  std::map<long long, int> index;
+  for (long long id : ids) {
+    index[id] = static_cast<int>(graph.times_s.size());
+    graph.times_s.push_back(static_cast<double>(id));
+    graph.world_from_node.push_back(vertices[id]);
+  }
+  for (const RawEdge& r : raw) {
+    GraphEdge e = r.edge;
+    e.i = index[r.i];
+    e.j = index[r.j];
+    graph.edges.push_back(e);
+  }
+  graph.fixed_nodes.clear();
+  for (long long id : fixed) {
+    if (!index.count(id)) throw InputError(path, 0, "FIX of unknown vertex " + std::to_string(id));
+    graph.fixed_nodes.push_back(index[id]);
+  }
+  if (graph.fixed_nodes.empty()) graph.fixed_nodes.push_back(0);
+  return graph;
+}
+
+void WriteG2o(const std::string& path, const PoseGraph& graph) {
+  std::string out =
+      "# radioslam pose graph. Vertex ids are node indices in time order.\n"
+      "# EDGE_SE2_DISTANCE id_i id_j distance_m information_1_per_m2 (radio distance).\n";
+  char buf[512];
+  for (size_t k = 0; k < graph.world_from_node.size(); ++k) {
+    const Se2& p = graph.world_from_node[k];
+    std::snprintf(buf, sizeof(buf), "VERTEX_SE2 %zu %.10g %.10g %.10g\n", k, p.x(), p.y(),
+                  p.theta());
+    out += buf;
+  }
+  for (int k : graph.fixed_nodes) out += "FIX " + std::to_string(k) + "\n";
+  for (const GraphEdge& e : graph.edges) {
+    if (e.type == GraphEdge::Type::kSe2) {
+      const Eigen::Matrix3d& m = e.information;
+      std::snprintf(buf, sizeof(buf),
+                    "EDGE_SE2 %d %d %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g\n", e.i,
+                    e.j, e.i_from_j.x(), e.i_from_j.y(), e.i_from_j.theta(), m(0, 0), m(0, 1),
+                    m(0, 2), m(1, 1), m(1, 2), m(2, 2));
+    } else {
+      std::snprintf(buf, sizeof(buf), "EDGE_SE2_DISTANCE %d %d %.10g %.10g\n", e.i, e.j,
+                    e.distance_m, 1.0 / (e.sigma_m * e.sigma_m));
+    }
+    out += buf;
+  }
+  WriteTextAtomically(path, out);
+}
+
+}  // namespace rs

@@ -1,0 +1,269 @@
+#include "pipeline/graph/graph_builder.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <utility>
+
+#include "pipeline/core/error.h"
+#include "pipeline/core/trajectory.h"
+
+namespace rs {
+
+Eigen::Matrix3d OdometryNoiseModel::Information(double path_m, double turn_rad) const {
+  const double var_xy = xy_m_per_sqrt_m * xy_m_per_sqrt_m * path_m + xy_floor_m * xy_floor_m;
+  const double var_theta = theta_rad_per_sqrt_m * theta_rad_per_sqrt_m * path_m +
+                           theta_rad_per_sqrt_rad * theta_rad_per_sqrt_rad * turn_rad +
+                           theta_floor_rad * theta_floor_rad;
+  return Eigen::Vector3d(1.0 / var_xy, 1.0 / var_xy, 1.0 / var_theta).asDiagonal();
+}
+
+void OdometryNoiseModel::Visit(FieldVisitor& v) {
+  v.Field("xy_m_per_sqrt_m", &xy_m_per_sqrt_m,
+          "translation random walk: sigma_xy^2 grows by this^2 per m of path (m/sqrt(m))");
+  v.Field("xy_floor_m", &xy_floor_m, "translation sigma added to every step (m)");
+  v.Field("theta_rad_per_sqrt_m", &theta_rad_per_sqrt_m,
+          "heading random walk per path length (rad/sqrt(m))");
+  v.Field("theta_rad_per_sqrt_rad", &theta_rad_per_sqrt_rad,
+          "heading random walk per accumulated turn (rad/sqrt(rad))");
+  v.Field("theta_floor_rad", &theta_floor_rad, "heading sigma added to every step (rad)");
+}
+
+void OdometryNoiseModel::Check() const {
+  Require(xy_m_per_sqrt_m >= 0.0, "odometry_noise.xy_m_per_sqrt_m", "must be >= 0");
+  Require(xy_floor_m > 0.0, "odometry_noise.xy_floor_m", "must be > 0");
+  Require(theta_rad_per_sqrt_m >= 0.0, "odometry_noise.theta_rad_per_sqrt_m", "must be >= 0");
+  Require(theta_rad_per_sqrt_rad >= 0.0, "odometry_noise.theta_rad_per_sqrt_rad",
+          "must be >= 0");
+  Require(theta_floor_rad > 0.0, "odometry_noise.theta_floor_rad", "must be > 0");
+}
+
+void GraphOptions::Visit(FieldVisitor& v) {
+  v.Field("node_spacing_m", &node_spacing_m, "travelled path between odometry nodes (m)");
+  v.Field("node_spacing_rad", &node_spacing_rad, "accumulated turn between odometry nodes (rad)");
+  v.Field("node_spacing_s", &node_spacing_s, "time between odometry nodes (s)");
+  v.Field("node_time_tolerance_s", &node_time_tolerance_s,
+          "constraint times closer than this share a node (s)");
+  v.Field("odometry_edges", &odometry_edges,
+          "all: between all consecutive nodes; gaps: only where SE2 constraints do not link them");
+  v.BeginGroup("odometry_noise", "odometry edge covariance (random walk model)");
+  odometry_noise.Visit(v);
+  v.EndGroup();
+}
+
+void GraphOptions::Check() const {
+  Require(node_spacing_m > 0.0, "node_spacing_m", "must be > 0");
+  Require(node_spacing_rad > 0.0, "node_spacing_rad", "must be > 0");
+  Require(node_spacing_s > 0.0, "node_spacing_s", "must be > 0");
+  Require(node_time_tolerance_s >= 0.0 && node_time_tolerance_s < 1.0, "node_time_tolerance_s",
+          "must be in [0, 1)");
+  Require(odometry_edges == "all" || odometry_edges == "gaps", "odometry_edges",
+          "must be 'all' or 'gaps'");
+  odometry_noise.Check();
+}
+
+namespace {
+
+// Linear interpolation of a per-pose quantity (cumulative path, cumulative turn) at t_s.
+double InterpolateScalar(const Trajectory& traj, const std::vector<double>& values, double t_s) {
+  auto it = std::lower_bound(traj.begin(), traj.end(), t_s,
+                             [](const StampedPose& p, double t) { return p.t_s < t; });
+  if (it == traj.begin()) return values.front();
+  if (it == traj.end()) return values.back();
+  const size_t b = it - traj.begin();
+  const double alpha = (t_s - traj[b - 1].t_s) / (traj[b].t_s - traj[b - 1].t_s);
+  return values[b - 1] + alpha * (values[b] - values[b - 1]);
+}
+
+// Pose at t_s from the odometry; clamped to the ends (callers check the span).
+Se2 OdometryAt(const Trajectory& odometry, double t_s) {
+  if (t_s <= odometry.front().t_s) return odometry.front().world_from_robot;
+  if (t_s >= odometry.back().t_s) return odometry.back().world_from_robot;
+  return *InterpolateAt(odometry, t_s);
+}
+
+Se2 InitialAt(const Trajectory& initial, const Trajectory& odometry, double t_s) {
+  if (t_s < initial.front().t_s) {
+    const double t0 = initial.front().t_s;
+    return initial.front().world_from_robot *
+           Between(OdometryAt(odometry, t0), OdometryAt(odometry, t_s));
+  }
+  if (t_s > initial.back().t_s) {
+    const double t1 = initial.back().t_s;
+    return initial.back().world_from_robot *
+           Between(OdometryAt(odometry, t1), OdometryAt(odometry, t_s));
+  }
+  return *InterpolateAt(initial, t_s);
+}
+
+bool IsPsd(const Eigen::Matrix3d& m) {
+  if (!m.allFinite() || (m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * (1.0 + m.norm())) {
+    return false;
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
+  return eig.eigenvalues().minCoeff() >= -1e-9 * (1.0 + m.norm());
+}
+
+// Index of the node whose time is within tolerance of t_s (the nearest one).
+int NodeOf(const std::vector<double>& times, double t_s) {
+  auto it = std::lower_bound(times.begin(), times.end(), t_s);
+  int best = -1;
+  double best_dt = 0.0;
+  for (auto c : {it, it == times.begin() ? it : it - 1}) {
+    if (c == times.end()) continue;
+    const double dt = std::abs(*c - t_s);
+    if (best < 0 || dt < best_dt) {
+      best = static_cast<int>(c - times.begin());
+      best_dt = dt;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry_path,
+                         const std::vector<ConstraintFile>& files, const Trajectory* initial,
+                         const GraphOptions& options, BuildInfo* info) {
+  if (odometry.size() < 2) throw InputError(odometry_path, 0, "poses: need at least 2");
+  if (!IsTimeSorted(odometry)) throw InputError(odometry_path, 0, "poses: times not increasing");
+  if (initial != nullptr && initial->empty()) {
+    throw InputError("initial trajectory", 0, "poses: empty");
+  }
+  const double t_first = odometry.front().t_s, t_last = odometry.back().t_s;
+  const double tol = std::max(options.node_time_tolerance_s, 1e-9);
+
+  // Constraint endpoint times, validated.
+  std::vector<double> constraint_times;
+  for (const ConstraintFile& f : files) {
+    for (size_t k = 0; k < f.constraints.size(); ++k) {
+      const Constraint& c = f.constraints[k];
+      const std::string where = "constraints[" + std::to_string(k) + "]";
+      for (double t : {c.t_i_s, c.t_j_s}) {
+        if (!(t >= t_first - tol && t <= t_last + tol)) {
+          char msg[256];
+          std::snprintf(msg, sizeof(msg),
+                        ": time %.6f s is outside the odometry time span [%.6f, %.6f] s", t,
+                        t_first, t_last);
+          throw InputError(f.path, 0, where + msg);
+        }
+        constraint_times.push_back(std::clamp(t, t_first, t_last));
+      }
+      if (c.type == Constraint::Type::kSe2 && !IsPsd(c.information)) {
+        throw InputError(f.path, 0, where + ".information: not symmetric positive semi-definite");
+      }
+    }
+  }
+  std::sort(constraint_times.begin(), constraint_times.end());
+
+  // Node times: constraint times plus subsampled odometry poses (spacing counted from the
+  // previous node of either kind).
+  const std::vector<double> path_m = CumulativeDistance(odometry);
+  std::vector<double> turn_rad(odometry.size(), 0.0);
+  for (size_t k = 1; k < odometry.size(); ++k) {
+    turn_rad[k] = turn_rad[k - 1] + std::abs(NormalizeAngle(odometry[k].world_from_robot.theta() -
+                                                            odometry[k - 1].world_from_robot.theta()));
+  }
+  std::vector<double> times;
+  std::set<double> constraint_nodes;
+  double last_path = 0.0, last_turn = 0.0;
+  auto add_node = [&](double t, bool is_constraint) {
+    if (!times.empty() && t - times.back() <= tol) {
+      if (is_constraint) constraint_nodes.insert(times.back());
+      return;
+    }
+    times.push_back(t);
+    if (is_constraint) constraint_nodes.insert(t);
+    last_path = InterpolateScalar(odometry, path_m, t);
+    last_turn = InterpolateScalar(odometry, turn_rad, t);
+  };
+  size_t next_c = 0;
+  for (size_t k = 0; k < odometry.size(); ++k) {
+    const double t = odometry[k].t_s;
+    while (next_c < constraint_times.size() && constraint_times[next_c] <= t + tol) {
+      add_node(constraint_times[next_c++], true);
+    }
+    const bool ends = k == 0 || k + 1 == odometry.size();
+    if (ends || times.empty() || path_m[k] - last_path >= options.node_spacing_m ||
+        turn_rad[k] - last_turn >= options.node_spacing_rad ||
+        t - times.back() >= options.node_spacing_s) {
+      add_node(t, false);
+    }
+  }
+
+  PoseGraph graph;
+  graph.times_s = times;
+  for (double t : times) {
+    graph.world_from_node.push_back(initial ? InitialAt(*initial, odometry, t)
+                                            : OdometryAt(odometry, t));
+  }
+  BuildInfo bi;
+  bi.num_nodes = static_cast<int>(times.size());
+  bi.num_constraint_nodes = static_cast<int>(constraint_nodes.size());
+
+  // Constraint edges.
+  std::set<std::pair<int, int>> linked;  // SE2-linked node pairs (lower, higher).
+  std::set<int> se2_nodes;
+  for (const ConstraintFile& f : files) {
+    for (const Constraint& c : f.constraints) {
+      GraphEdge e;
+      e.i = NodeOf(times, std::clamp(c.t_i_s, t_first, t_last));
+      e.j = NodeOf(times, std::clamp(c.t_j_s, t_first, t_last));
+      if (e.i == e.j) {
+        ++bi.num_skipped_same_node;
+        continue;
+      }
+      e.family = c.source.empty() ? "unnamed" : c.source;
+      if (c.type == Constraint::Type::kSe2) {
+        e.type = GraphEdge::Type::kSe2;
+        e.i_from_j = c.i_from_j;
+        e.information = c.information;
+        linked.insert({std::min(e.i, e.j), std::max(e.i, e.j)});
+        se2_nodes.insert(e.i);
+        se2_nodes.insert(e.j);
+        ++bi.num_se2_edges;
+      } else {
+        e.type = GraphEdge::Type::kDistance;
+        e.distance_m = c.distance_m;
+        e.sigma_m = c.sigma_m;
+        ++bi.num_distance_edges;
+      }
+      graph.edges.push_back(e);
+    }
+  }
+
+  // Odometry edges between consecutive nodes.
+  const bool gaps = options.odometry_edges == "gaps";
+  const std::vector<int> s_nodes(se2_nodes.begin(), se2_nodes.end());
+  for (int k = 0; k + 1 < static_cast<int>(times.size()); ++k) {
+    if (gaps) {
+      if (linked.count({k, k + 1})) continue;
+      // Enclosing SE2 endpoints s <= k < k + 1 <= s'.
+      auto hi = std::lower_bound(s_nodes.begin(), s_nodes.end(), k + 1);
+      auto lo = std::upper_bound(s_nodes.begin(), s_nodes.end(), k);
+      if (hi != s_nodes.end() && lo != s_nodes.begin()) {
+        const int s = *(lo - 1), s_next = *hi;
+        if (linked.count({s, s_next}) && s_next == k + 1) continue;  // Would close a parallel path.
+      }
+    }
+    GraphEdge e;
+    e.type = GraphEdge::Type::kSe2;
+    e.i = k;
+    e.j = k + 1;
+    e.family = "odometry";
+    e.i_from_j = Between(OdometryAt(odometry, times[k]), OdometryAt(odometry, times[k + 1]));
+    const double d = InterpolateScalar(odometry, path_m, times[k + 1]) -
+                     InterpolateScalar(odometry, path_m, times[k]);
+    const double r = InterpolateScalar(odometry, turn_rad, times[k + 1]) -
+                     InterpolateScalar(odometry, turn_rad, times[k]);
+    e.information = options.odometry_noise.Information(d, r);
+    graph.edges.push_back(e);
+    ++bi.num_odometry_edges;
+  }
+  graph.fixed_nodes = {0};
+  if (info) *info = bi;
+  return graph;
+}
+
+}  // namespace rs

@@ -1,0 +1,84 @@
+// Builds the pipeline's pose graph from odometry and constraint files (docs/pipeline.md,
+// "optimize"). Nodes are identified by time:
+//   * every constraint endpoint time (t_i_s, t_j_s), merged within node_time_tolerance_s;
+//   * odometry poses subsampled whenever the robot travelled spacing_m, turned spacing_rad
+//     (accumulated |dtheta|) or spacing_s elapsed since the previous node; the first and last
+//     odometry poses are always nodes.
+// Odometry edges link consecutive nodes with the relative pose of the (interpolated) odometry
+// and a random-walk covariance (OdometryNoiseModel).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pipeline/core/options.h"
+#include "pipeline/core/types.h"
+#include "pipeline/graph/pose_graph.h"
+
+namespace rs {
+
+// Odometry edge covariance over a step with travelled path d (m) and accumulated absolute
+// heading change r (rad), as independent random walks (variances add along the path, so
+// splitting a step into two leaves the total almost unchanged):
+//   sigma_xy^2    = xy_m_per_sqrt_m^2 * d + xy_floor_m^2                 (x and y, robot frame i)
+//   sigma_theta^2 = theta_rad_per_sqrt_m^2 * d + theta_rad_per_sqrt_rad^2 * r + theta_floor_rad^2
+struct OdometryNoiseModel {
+  double xy_m_per_sqrt_m = 0.05;         // m / sqrt(m)
+  double xy_floor_m = 0.01;              // m
+  double theta_rad_per_sqrt_m = 0.01;    // rad / sqrt(m)
+  double theta_rad_per_sqrt_rad = 0.05;  // rad / sqrt(rad)
+  double theta_floor_rad = 0.002;        // rad
+
+  // Information (inverse covariance) of a step.
+  Eigen::Matrix3d Information(double path_m, double turn_rad) const;
+  void Visit(FieldVisitor& v);
+  void Check() const;
+};
+
+struct GraphOptions {
+  double node_spacing_m = 1.0;           // m of travelled path between odometry nodes
+  double node_spacing_rad = 0.3;         // rad of accumulated turning between odometry nodes
+  double node_spacing_s = 10.0;          // s between odometry nodes
+  double node_time_tolerance_s = 1e-6;   // constraint times closer than this share a node (s)
+  // "all": odometry edges between all consecutive nodes. "gaps": only where the SE2
+  // constraints do not already link the nodes (see BuildPoseGraph).
+  std::string odometry_edges = "all";
+  OdometryNoiseModel odometry_noise;
+
+  void Visit(FieldVisitor& v);
+  void Check() const;
+};
+
+// One constraints file: its path (for error messages) and its constraints.
+struct ConstraintFile {
+  std::string path;
+  std::vector<Constraint> constraints;
+};
+
+struct BuildInfo {
+  int num_nodes = 0;
+  int num_constraint_nodes = 0;  // Distinct constraint endpoint times.
+  int num_odometry_edges = 0;
+  int num_se2_edges = 0;
+  int num_distance_edges = 0;
+  int num_skipped_same_node = 0;  // Constraints whose two ends fall on the same node.
+};
+
+// Builds the graph. Initial estimates: the odometry at node times, or `initial` (when not
+// null) interpolated at node times; beyond the ends of `initial` its end pose is carried on
+// with the odometry's relative motion.
+//
+// odometry_edges "gaps": let S be the nodes that are SE2-constraint endpoints. Between two
+// consecutive S nodes s < s' that an SE2 constraint links directly, the nodes in between are
+// attached to s by an odometry chain that does not reach s' (no path parallel to the
+// constraint); every other consecutive pair gets an odometry edge (bridging the gaps of e.g.
+// an ICP chain).
+//
+// Throws InputError(file, 0, "constraints[k]...") when a constraint time is outside the odometry
+// time span or an information matrix is not symmetric positive semi-definite, and
+// InputError(odometry_path, ...) for an odometry with fewer than 2 poses.
+PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry_path,
+                         const std::vector<ConstraintFile>& files, const Trajectory* initial,
+                         const GraphOptions& options, BuildInfo* info = nullptr);
+
+}  // namespace rs

@@ -1,0 +1,104 @@
+// A 2D pose graph and its Ceres solver. Nodes are SE(2) poses (identified by time in the
+// pipeline, by index here); edges are relative-pose (SE2) or distance measurements.
+// Ceres headers stay in pose_graph.cc.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "pipeline/core/se2.h"
+
+namespace rs {
+
+struct GraphEdge {
+  enum class Type { kSe2, kDistance };
+  Type type = Type::kSe2;
+  int i = 0, j = 0;
+  // kSe2: measured i_from_j and its 3x3 information over (x, y, theta).
+  Se2 i_from_j;
+  Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
+  // kDistance: measured ||p_i - p_j|| (m) and its standard deviation (m).
+  double distance_m = 0.0;
+  double sigma_m = 1.0;
+  // Constraint family (the constraint's source: "odometry", "wifi", "icp", ...); selects the
+  // robust loss and groups residual statistics.
+  std::string family;
+};
+
+struct PoseGraph {
+  std::vector<double> times_s;       // One per node (g2o graphs: the vertex id).
+  std::vector<Se2> world_from_node;  // Estimates; initial values before Solve.
+  std::vector<GraphEdge> edges;
+  std::vector<int> fixed_nodes = {0};  // Held constant (gauge freedom).
+};
+
+// Robust loss for one family. type: "none", "huber", "cauchy"; scale in whitened units
+// (standard deviations) at which the loss turns from quadratic to robust.
+struct LossSpec {
+  std::string family;  // "*" matches any family without its own entry.
+  std::string type = "none";
+  double scale = 1.0;
+};
+
+// Parses "family:type[:scale]" (e.g. "wifi:cauchy:2", "odometry:none"); false if malformed.
+bool ParseLossSpec(const std::string& text, LossSpec* spec);
+
+struct SolverOptions {
+  int max_iterations = 100;
+  double function_tolerance = 1e-6;
+  double gradient_tolerance = 1e-10;
+  double parameter_tolerance = 1e-8;
+  int num_threads = 1;
+  // Distance residual smoothing (m): ||d|| is evaluated as sqrt(|d|^2 + eps^2), see
+  // DistanceResidual.
+  double distance_epsilon_m = 1e-3;
+  std::vector<LossSpec> losses;  // First match wins; no match = no robust loss.
+};
+
+// Residual statistics of one family, on whitened residuals (each residual block's
+// sqrt-information-weighted vector r; cost = 0.5 |r|^2 summed).
+struct FamilyStats {
+  std::string family;
+  int num_edges = 0;
+  double initial_cost = 0.0;    // 0.5 sum |r|^2 without robust loss, at the initial values.
+  double final_cost = 0.0;      // Same at the solution.
+  double rms_whitened = 0.0;    // sqrt(sum |r|^2 / num_edges) at the solution.
+  double max_whitened = 0.0;    // max |r| at the solution.
+  double rms_distance_error_m = 0.0;  // kDistance only: RMS of (||p_i - p_j|| - z).
+};
+
+struct SolveSummary {
+  double initial_cost = 0.0;  // Ceres cost (with robust losses).
+  double final_cost = 0.0;
+  int iterations = 0;  // Ceres iterations (successful + unsuccessful).
+  int successful_iterations = 0;
+  std::string termination;  // "CONVERGENCE", "NO_CONVERGENCE", "FAILURE", ...
+  bool usable = false;
+  double solve_time_s = 0.0;  // Wall clock; for reports only, never written to outputs.
+  int num_nodes = 0, num_edges = 0;
+  std::vector<FamilyStats> families;  // Sorted by family name.
+};
+
+// Optimizes graph.world_from_node in place (Levenberg-Marquardt, sparse normal Cholesky).
+// Throws std::invalid_argument for edges with out-of-range node indices.
+SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options);
+
+// Distance residual r = (sqrt(|p_i - p_j|^2 + eps^2) - z) / sigma (paper eq. for radio
+// loop closures: the measured distance between two poses' positions). Smooth everywhere:
+// at p_i == p_j the Jacobian is exactly zero instead of NaN. Evaluated through the same Ceres
+// cost function the solver uses; jacobian_i / jacobian_j (may be null) are d r / d(x, y, theta)
+// of pose i and j.
+double DistanceResidual(const Se2& world_from_i, const Se2& world_from_j, double distance_m,
+                        double sigma_m, double epsilon_m, Eigen::Vector3d* jacobian_i = nullptr,
+                        Eigen::Vector3d* jacobian_j = nullptr);
+
+// SE2 residual (g2o convention): r = L^T e with e = (R_ij^T (R_i^T (t_j - t_i) - t_ij),
+// wrap(theta_j - theta_i - theta_ij)) and information = L L^T.
+Eigen::Vector3d Se2Residual(const Se2& world_from_i, const Se2& world_from_j,
+                            const Se2& i_from_j, const Eigen::Matrix3d& information);
+
+// Sum of 0.5 |r|^2 over all edges without robust losses.
+double GraphCost(const PoseGraph& graph, double distance_epsilon_m = 1e-3);
+
+}  // namespace rs

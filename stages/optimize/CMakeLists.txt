@@ -1,0 +1,1 @@
+rs_stage(optimize DEPS rs_graph)

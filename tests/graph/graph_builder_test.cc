@@ -1,0 +1,250 @@
+#include "pipeline/graph/graph_builder.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "pipeline/core/error.h"
+#include "pipeline/core/trajectory.h"
+#include "pipeline/graph/optimize.h"
+
+namespace rs {
+namespace {
+
+// Ground truth: two laps of a 20 m x 10 m rectangle at 1 m/s, 10 Hz.
+Trajectory Rectangle() {
+  Trajectory gt;
+  const double side[4] = {20.0, 10.0, 20.0, 10.0};
+  Se2 pose;
+  double t = 0.0;
+  gt.push_back({t, pose});
+  for (int lap = 0; lap < 2; ++lap) {
+    for (int s = 0; s < 4; ++s) {
+      const int steps = static_cast<int>(side[s] * 10);
+      for (int k = 0; k < steps; ++k) {
+        pose = pose * Se2(0.1, 0.0, 0.0);
+        t += 0.1;
+        gt.push_back({t, pose});
+      }
+      for (int k = 0; k < 10; ++k) {  // Turn on the spot by 90 deg in 1 s.
+        pose = pose * Se2(0.0, 0.0, kPi / 20.0);
+        t += 0.1;
+        gt.push_back({t, pose});
+      }
+    }
+  }
+  return gt;
+}
+
+// Odometry integrating the true increments with a heading bias and seeded noise.
+Trajectory Drift(const Trajectory& gt, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  Trajectory odo = {gt.front()};
+  for (size_t k = 1; k < gt.size(); ++k) {
+    const Se2 step = Between(gt[k - 1].world_from_robot, gt[k].world_from_robot);
+    const Se2 noisy(step.x() * 1.02 + noise(rng), step.y() + noise(rng),
+                    step.theta() * 1.03 + 0.0002 + noise(rng));
+    odo.push_back({gt[k].t_s, odo.back().world_from_robot * noisy});
+  }
+  return odo;
+}
+
+// Exact distances between seeded random pairs of ground-truth poses closer than 8 m.
+std::vector<Constraint> Distances(const Trajectory& gt, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(gt.size()) - 1);
+  std::vector<Constraint> out;
+  while (out.size() < 150) {
+    const int a = pick(rng), b = pick(rng);
+    const double d =
+        (gt[a].world_from_robot.translation() - gt[b].world_from_robot.translation()).norm();
+    if (std::abs(gt[a].t_s - gt[b].t_s) < 5.0 || d > 8.0) continue;
+    Constraint c;
+    c.type = Constraint::Type::kDistance;
+    c.t_i_s = gt[a].t_s;
+    c.t_j_s = gt[b].t_s;
+    c.distance_m = d;
+    c.sigma_m = 0.1;
+    c.source = "wifi";
+    out.push_back(c);
+  }
+  return out;
+}
+
+double PositionRmse(const Trajectory& traj, const Trajectory& gt) {
+  double sum = 0.0;
+  for (const StampedPose& p : traj) {
+    sum += (p.world_from_robot.translation() - InterpolateAt(gt, p.t_s)->translation())
+               .squaredNorm();
+  }
+  return std::sqrt(sum / traj.size());
+}
+
+Trajectory Solve(const PoseGraph& built, const SolverOptions& options) {
+  PoseGraph g = built;
+  SolvePoseGraph(g, options);
+  Trajectory out;
+  for (size_t k = 0; k < g.times_s.size(); ++k) out.push_back({g.times_s[k], g.world_from_node[k]});
+  return out;
+}
+
+TEST(BuildPoseGraph, ExactDistancesPullDriftingOdometryBack) {
+  const Trajectory gt = Rectangle();
+  const Trajectory odo = Drift(gt, 7);
+  const std::vector<ConstraintFile> files = {{"wifi.json", Distances(gt, 11)}};
+  GraphOptions options;
+  BuildInfo info;
+  const PoseGraph g = BuildPoseGraph(odo, "odometry.json", files, nullptr, options, &info);
+  EXPECT_EQ(info.num_distance_edges, 150);
+  EXPECT_EQ(info.num_odometry_edges, info.num_nodes - 1);
+  EXPECT_GT(info.num_nodes, info.num_constraint_nodes);
+  Trajectory initial;
+  for (size_t k = 0; k < g.times_s.size(); ++k) {
+    initial.push_back({g.times_s[k], g.world_from_node[k]});
+  }
+  SolverOptions solver;
+  solver.losses = {{"*", "none", 1.0}};
+  const Trajectory solved = Solve(g, solver);
+  const double before = PositionRmse(initial, gt), after = PositionRmse(solved, gt);
+  RecordProperty("odometry_rmse_m", std::to_string(before));
+  RecordProperty("optimized_rmse_m", std::to_string(after));
+  EXPECT_GT(before, 3.0);  // The odometry really drifts...
+  EXPECT_LT(after, 0.25 * before);  // ...and the radio distances pull it back.
+  EXPECT_LT(after, 0.6);
+  EXPECT_EQ(solved.front().world_from_robot.x(), odo.front().world_from_robot.x());
+  EXPECT_EQ(solved.front().world_from_robot.theta(), odo.front().world_from_robot.theta());
+}
+
+TEST(BuildPoseGraph, DeterministicWithTwoThreads) {
+  const Trajectory gt = Rectangle();
+  const Trajectory odo = Drift(gt, 3);
+  const PoseGraph g =
+      BuildPoseGraph(odo, "odometry.json", {{"c.json", Distances(gt, 5)}}, nullptr, GraphOptions{});
+  SolverOptions solver;
+  solver.num_threads = 2;
+  const Trajectory a = Solve(g, solver), b = Solve(g, solver);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].world_from_robot.x(), b[k].world_from_robot.x());
+    EXPECT_EQ(a[k].world_from_robot.y(), b[k].world_from_robot.y());
+    EXPECT_EQ(a[k].world_from_robot.theta(), b[k].world_from_robot.theta());
+  }
+}
+
+TEST(BuildPoseGraph, NodesFollowSpacingAndConstraintTimes) {
+  Trajectory odo;
+  for (int k = 0; k <= 100; ++k) odo.push_back({0.1 * k, Se2(0.1 * k, 0.0, 0.0)});  // 1 m/s.
+  Constraint c;
+  c.type = Constraint::Type::kDistance;
+  c.t_i_s = 0.27;
+  c.t_j_s = 7.77;
+  GraphOptions options;
+  options.node_spacing_m = 1.95;
+  BuildInfo info;
+  const PoseGraph g = BuildPoseGraph(odo, "o.json", {{"c.json", {c}}}, nullptr, options, &info);
+  // 0, 0.27 (constraint), 2.3, 4.3, 6.3, 7.77 (constraint), 9.8 (2.03 m after 7.77), 10.
+  const std::vector<double> expected = {0.0, 0.27, 2.3, 4.3, 6.3, 7.77, 9.8, 10.0};
+  ASSERT_EQ(g.times_s.size(), expected.size());
+  for (size_t k = 0; k < expected.size(); ++k) EXPECT_NEAR(g.times_s[k], expected[k], 1e-9);
+  EXPECT_NEAR(g.world_from_node[1].x(), 0.27, 1e-12);  // Interpolated odometry.
+  EXPECT_EQ(info.num_constraint_nodes, 2);
+  // Odometry edge 0.27 -> 2.3: 2.03 m, information from the random-walk model.
+  const GraphEdge& e = g.edges[2];
+  ASSERT_EQ(e.family, "odometry");
+  EXPECT_NEAR(e.i_from_j.x(), 2.03, 1e-9);
+  EXPECT_NEAR(1.0 / e.information(0, 0), 0.05 * 0.05 * 2.03 + 0.01 * 0.01, 1e-12);
+}
+
+TEST(BuildPoseGraph, ConstraintOutsideOdometryIsInputError) {
+  Trajectory odo = {{10.0, Se2()}, {20.0, Se2(1, 0, 0)}};
+  Constraint ok, bad;
+  ok.t_i_s = 11.0;
+  ok.t_j_s = 12.0;
+  bad.t_i_s = 15.0;
+  bad.t_j_s = 25.0;
+  try {
+    BuildPoseGraph(odo, "odo.json", {{"loops.json", {ok, bad}}}, nullptr, GraphOptions{});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "loops.json");
+    EXPECT_NE(std::string(e.what()).find("constraints[1]"), std::string::npos) << e.what();
+  }
+  Constraint not_psd = ok;
+  not_psd.information(0, 0) = -1.0;
+  EXPECT_THROW(BuildPoseGraph(odo, "odo.json", {{"x.json", {not_psd}}}, nullptr, GraphOptions{}),
+               InputError);
+  EXPECT_THROW(BuildPoseGraph({odo[0]}, "odo.json", {}, nullptr, GraphOptions{}), InputError);
+}
+
+TEST(BuildPoseGraph, GapsModeOnlyBridgesTheChain) {
+  Trajectory odo;
+  for (int k = 0; k <= 100; ++k) odo.push_back({0.1 * k, Se2(0.1 * k, 0.0, 0.0)});
+  std::vector<Constraint> chain;
+  for (int k = 0; k < 10; ++k) {
+    if (k == 5) continue;  // The ICP chain breaks between 5 s and 6 s.
+    Constraint c;
+    c.t_i_s = k;
+    c.t_j_s = k + 1;
+    c.i_from_j = Se2(1.0, 0.0, 0.0);
+    c.source = "icp";
+    chain.push_back(c);
+  }
+  std::vector<Constraint> radio(1);
+  radio[0].type = Constraint::Type::kDistance;
+  radio[0].t_i_s = 2.5;
+  radio[0].t_j_s = 7.5;
+  radio[0].distance_m = 5.0;
+  GraphOptions options;
+  options.node_spacing_m = options.node_spacing_s = options.node_spacing_rad = 100.0;
+  BuildInfo all, gaps;
+  const std::vector<ConstraintFile> files = {{"icp.json", chain}, {"wifi.json", radio}};
+  BuildPoseGraph(odo, "o.json", files, nullptr, options, &all);
+  EXPECT_EQ(all.num_nodes, 13);  // 0..10 and 2.5, 7.5.
+  EXPECT_EQ(all.num_odometry_edges, 12);
+  options.odometry_edges = "gaps";
+  const PoseGraph g = BuildPoseGraph(odo, "o.json", files, nullptr, options, &gaps);
+  // 2 -> 2.5 and 7 -> 7.5 (radio nodes hang off the chain), 5 -> 6 (the chain's gap).
+  EXPECT_EQ(gaps.num_odometry_edges, 3);
+  std::vector<std::pair<double, double>> odometry_edges;
+  for (const GraphEdge& e : g.edges) {
+    if (e.family == "odometry") odometry_edges.push_back({g.times_s[e.i], g.times_s[e.j]});
+  }
+  const std::vector<std::pair<double, double>> expected = {{2.0, 2.5}, {5.0, 6.0}, {7.0, 7.5}};
+  EXPECT_EQ(odometry_edges, expected);
+  // Still solvable: every node is connected.
+  PoseGraph solved = g;
+  EXPECT_TRUE(SolvePoseGraph(solved, SolverOptions{}).usable);
+  EXPECT_NEAR(solved.world_from_node.back().x(), 10.0, 1e-6);
+}
+
+TEST(BuildPoseGraph, InitialTrajectoryIsInterpolatedAndExtended) {
+  Trajectory odo;
+  for (int k = 0; k <= 10; ++k) odo.push_back({1.0 * k, Se2(1.0 * k, 0.0, 0.0)});
+  // Initial guess covers 0..5 s only, shifted by 1 m in y.
+  const Trajectory initial = {{0.0, Se2(0, 1, 0)}, {5.0, Se2(5, 1, kPi / 2)}};
+  GraphOptions options;
+  const PoseGraph g = BuildPoseGraph(odo, "o.json", {}, &initial, options);
+  ASSERT_EQ(g.times_s.size(), 11u);
+  EXPECT_NEAR(g.world_from_node[0].y(), 1.0, 1e-12);
+  EXPECT_NEAR(g.world_from_node[5].theta(), kPi / 2, 1e-12);
+  // Beyond 5 s: the initial end pose moved on by the odometry (1 m/s forward = +y now).
+  EXPECT_NEAR(g.world_from_node[10].x(), 5.0, 1e-9);
+  EXPECT_NEAR(g.world_from_node[10].y(), 6.0, 1e-9);
+}
+
+TEST(OptimizeOptions, ChecksLossSpecs) {
+  OptimizeOptions o;
+  EXPECT_NO_THROW(o.Check());
+  o.robust_losses = {"wifi:huber"};
+  EXPECT_THROW(o.Check(), OptionError);
+  o.robust_losses = {"wifi:huber:1"};
+  o.graph.odometry_edges = "some";
+  EXPECT_THROW(o.Check(), OptionError);
+  const OptimizeOptions defaults;
+  EXPECT_EQ(defaults.Solver().losses.size(), 3u);
+}
+
+}  // namespace
+}  // namespace rs

@@ -1,0 +1,140 @@
+#include "pipeline/graph/pose_graph.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace rs {
+namespace {
+
+TEST(DistanceResidual, FiniteAndZeroJacobianAtCoincidentPoses) {
+  const Se2 a(1.0, 2.0, 0.3), b(1.0, 2.0, -1.2);
+  Eigen::Vector3d ji, jj;
+  const double r = DistanceResidual(a, b, 2.0, 0.5, 1e-3, &ji, &jj);
+  EXPECT_NEAR(r, (1e-3 - 2.0) / 0.5, 1e-12);
+  EXPECT_TRUE(ji.allFinite());
+  EXPECT_TRUE(jj.allFinite());
+  EXPECT_EQ(ji.norm(), 0.0);
+  EXPECT_EQ(jj.norm(), 0.0);
+}
+
+TEST(DistanceResidual, ValueAndJacobianMatchFiniteDifferences) {
+  const Se2 a(1.0, 2.0, 0.3), b(4.0, -2.0, 2.0);
+  Eigen::Vector3d ji, jj;
+  const double r = DistanceResidual(a, b, 4.0, 0.5, 1e-3, &ji, &jj);
+  EXPECT_NEAR(r, (std::sqrt(25.0 + 1e-6) - 4.0) / 0.5, 1e-12);
+  const double h = 1e-6;
+  for (int k = 0; k < 3; ++k) {
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    d[k] = h;
+    const Se2 a2(a.x() + d[0], a.y() + d[1], a.theta() + d[2]);
+    const Se2 b2(b.x() + d[0], b.y() + d[1], b.theta() + d[2]);
+    EXPECT_NEAR((DistanceResidual(a2, b, 4.0, 0.5, 1e-3) - r) / h, ji[k], 1e-5);
+    EXPECT_NEAR((DistanceResidual(a, b2, 4.0, 0.5, 1e-3) - r) / h, jj[k], 1e-5);
+  }
+  EXPECT_NEAR(ji[0], -3.0 / 5.0 / 0.5, 1e-6);  // d r / d x_i = -(x_j - x_i) / (|d| sigma).
+  EXPECT_EQ(ji[2], 0.0);
+}
+
+TEST(Se2Residual, ZeroAtMeasurementAndWhitenedByInformation) {
+  const Se2 a(1.0, 2.0, 3.0), i_from_j(0.5, -0.2, 0.4);
+  const Se2 b = a * i_from_j;
+  EXPECT_LT(Se2Residual(a, b, i_from_j, Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  // Perturb the heading of b by 0.1 rad: the angle residual is 0.1 * sqrt(info_theta), also
+  // across the +-pi wrap (a.theta + 0.4 = 3.4 rad wraps).
+  const Se2 b2(b.translation(), b.theta() + 0.1);
+  const Eigen::Vector3d r =
+      Se2Residual(a, b2, i_from_j, Eigen::Vector3d(1.0, 1.0, 4.0).asDiagonal());
+  EXPECT_NEAR(r[0], 0.0, 1e-12);
+  EXPECT_NEAR(r[1], 0.0, 1e-12);
+  EXPECT_NEAR(r[2], 0.2, 1e-12);
+  // Translation error is expressed in the measured frame j (g2o): shift b by 1 m along
+  // world x while b's heading is 3.4 rad.
+  const Se2 b3(b.x() + 1.0, b.y(), b.theta());
+  const Eigen::Vector3d r3 = Se2Residual(a, b3, i_from_j, Eigen::Matrix3d::Identity());
+  EXPECT_NEAR(r3[0], std::cos(b.theta()), 1e-12);
+  EXPECT_NEAR(r3[1], -std::sin(b.theta()), 1e-12);
+}
+
+TEST(ParseLossSpec, AcceptsAndRejects) {
+  LossSpec s;
+  ASSERT_TRUE(ParseLossSpec("wifi:cauchy:2.5", &s));
+  EXPECT_EQ(s.family, "wifi");
+  EXPECT_EQ(s.type, "cauchy");
+  EXPECT_EQ(s.scale, 2.5);
+  ASSERT_TRUE(ParseLossSpec("odometry:none", &s));
+  EXPECT_EQ(s.type, "none");
+  EXPECT_FALSE(ParseLossSpec("wifi:huber", &s));  // Needs a scale.
+  EXPECT_FALSE(ParseLossSpec("wifi:tukey:1", &s));
+  EXPECT_FALSE(ParseLossSpec("wifi:huber:-1", &s));
+  EXPECT_FALSE(ParseLossSpec(":none", &s));
+}
+
+// Three poses in a row, odometry says 1 m steps, a distance edge claims 0 to 2 is 3 m: the
+// solution is the weighted compromise, and the first pose is untouched.
+PoseGraph LineGraph(double sigma_odometry_m, double sigma_distance_m) {
+  PoseGraph g;
+  g.times_s = {0, 1, 2};
+  g.world_from_node = {Se2(0, 0, 0), Se2(1, 0, 0), Se2(2, 0, 0)};
+  for (int k = 0; k < 2; ++k) {
+    GraphEdge e;
+    e.i = k;
+    e.j = k + 1;
+    e.i_from_j = Se2(1, 0, 0);
+    e.information = Eigen::Vector3d(1, 1, 1e4).asDiagonal();
+    e.information.topLeftCorner<2, 2>() /= sigma_odometry_m * sigma_odometry_m;
+    e.family = "odometry";
+    g.edges.push_back(e);
+  }
+  GraphEdge d;
+  d.type = GraphEdge::Type::kDistance;
+  d.i = 0;
+  d.j = 2;
+  d.distance_m = 3.0;
+  d.sigma_m = sigma_distance_m;
+  d.family = "wifi";
+  g.edges.push_back(d);
+  return g;
+}
+
+TEST(SolvePoseGraph, WeightedCompromiseAndFixedFirstPose) {
+  PoseGraph g = LineGraph(0.1, 0.1);
+  SolverOptions options;
+  options.function_tolerance = 1e-14;
+  options.parameter_tolerance = 1e-14;
+  const SolveSummary s = SolvePoseGraph(g, options);
+  EXPECT_TRUE(s.usable);
+  EXPECT_LT(s.final_cost, s.initial_cost);
+  // Two odometry steps (variance 0.01 each) against one distance (variance 0.01):
+  // x2 = 2 + (3 - 2) * 0.02 / 0.03.
+  EXPECT_NEAR(g.world_from_node[2].x(), 2.0 + 2.0 / 3.0, 1e-4);
+  EXPECT_NEAR(g.world_from_node[1].x(), 1.0 + 1.0 / 3.0, 1e-4);
+  EXPECT_EQ(g.world_from_node[0].x(), 0.0);
+  EXPECT_EQ(g.world_from_node[0].y(), 0.0);
+  EXPECT_EQ(g.world_from_node[0].theta(), 0.0);
+  ASSERT_EQ(s.families.size(), 2u);
+  EXPECT_EQ(s.families[0].family, "odometry");
+  EXPECT_EQ(s.families[1].family, "wifi");
+  EXPECT_NEAR(s.families[1].rms_distance_error_m, 1.0 / 3.0, 1e-4);
+  EXPECT_NEAR(s.families[1].initial_cost, 0.5 * 100.0, 1e-3);
+}
+
+TEST(SolvePoseGraph, CauchyLossDownweightsAnOutlier) {
+  PoseGraph plain = LineGraph(0.1, 0.01), robust = LineGraph(0.1, 0.01);
+  SolverOptions options;
+  SolvePoseGraph(plain, options);
+  options.losses = {{"odometry", "none", 1.0}, {"*", "cauchy", 1.0}};
+  const SolveSummary s = SolvePoseGraph(robust, options);
+  EXPECT_NEAR(plain.world_from_node[2].x(), 3.0, 0.05);  // The 1 cm distance edge wins.
+  EXPECT_LT(robust.world_from_node[2].x(), 2.1);         // The 100-sigma outlier is ignored.
+  EXPECT_TRUE(s.usable);
+}
+
+TEST(SolvePoseGraph, RejectsBadEdges) {
+  PoseGraph g = LineGraph(0.1, 0.1);
+  g.edges[0].j = 7;
+  EXPECT_THROW(SolvePoseGraph(g, SolverOptions{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rs
