@@ -1,0 +1,89 @@
+// Fast 2D scan matcher: point-to-line ICP ("point-to-plane" in 2D) over a KD-tree, with a
+// Huber kernel, a correspondence distance that shrinks once the fit settles, fitness and
+// inlier counts as PCL reports them, and a covariance from the fit.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "pipeline/core/options.h"
+#include "pipeline/core/se2.h"
+#include "pipeline/lidar/kdtree2d.h"
+
+namespace rs {
+
+struct IcpOptions {
+  // Iteration cap.
+  int max_iterations = 40;
+  // Correspondence distance while the fit is coarse (m).
+  double coarse_correspondence_m = 1.0;
+  // Correspondence distance once the coarse fit has settled; also the distance within which
+  // points count as matched and enter the fitness score (m).
+  double max_correspondence_m = 0.3;
+  // Huber kernel width on point-to-line residuals (m).
+  double huber_m = 0.05;
+  // Neighbours used for a target point's line normal.
+  int normal_neighbours = 6;
+  // Neighbours beyond this distance are not used for normals (m).
+  double normal_radius_m = 0.5;
+  // A target point is used only if its neighbourhood is line-like: smallest / largest
+  // eigenvalue of the neighbour covariance below this.
+  double max_line_eigen_ratio = 0.3;
+  // Stop when an update moves less than this (m) ...
+  double convergence_translation_m = 1e-5;
+  // ... and turns less than this (rad).
+  double convergence_rotation_rad = 1e-5;
+  // Floor on the residual standard deviation used for the covariance (m).
+  double min_residual_sigma_m = 0.01;
+  // The fit's covariance is multiplied by this (ICP covariances are optimistic).
+  double covariance_scale = 4.0;
+  // Floors added to the covariance: translation (m) and rotation (rad) standard deviations.
+  double min_sigma_xy_m = 0.02;
+  double min_sigma_theta_rad = 0.005;
+
+  void Visit(FieldVisitor& v);
+  void Check() const;
+};
+
+struct IcpResult {
+  Se2 target_from_source;
+  // Mean squared point-to-point distance of source points whose nearest target point lies
+  // within max_correspondence_m (as pcl::Registration::getFitnessScore(max_range)) (m^2).
+  double fitness_m2 = 0.0;
+  int num_matched = 0;  // Source points within max_correspondence_m after the fit.
+  int num_source = 0;
+  int iterations = 0;
+  bool converged = false;
+  double rms_line_residual_m = 0.0;  // Of the point-to-line residuals used in the last step.
+  // Over (x, y, theta) in the g2o error convention of a relative-pose edge (translation error
+  // rotated into the measured frame): inverse of sigma^2 (J^T J)^-1 * scale + floors.
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
+};
+
+// A target scan prepared for repeated matching: KD-tree and line normals.
+class IcpTarget {
+ public:
+  IcpTarget(std::vector<Eigen::Vector2d> points, const IcpOptions& options);
+
+  // Aligns source points (in their own frame) starting at `guess` = target_from_source.
+  IcpResult Align(const std::vector<Eigen::Vector2d>& source, const Se2& guess) const;
+
+  // Fitness (m^2) and matched count of the source at a pose, within max_distance_m.
+  double Fitness(const std::vector<Eigen::Vector2d>& source, const Se2& target_from_source,
+                 double max_distance_m, int* num_matched) const;
+
+  size_t size() const { return tree_.size(); }
+
+ private:
+  IcpOptions options_;
+  KdTree2d tree_;
+  std::vector<Eigen::Vector2d> normals_;  // Unit normal per target point (zero = unusable).
+};
+
+// One-shot convenience: builds the target and aligns.
+IcpResult MatchScans(const std::vector<Eigen::Vector2d>& target,
+                     const std::vector<Eigen::Vector2d>& source, const Se2& guess,
+                     const IcpOptions& options);
+
+}  // namespace rs

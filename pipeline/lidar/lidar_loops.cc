@@ -1,0 +1,243 @@
+#include "pipeline/lidar/lidar_loops.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "pipeline/core/error.h"
+#include "pipeline/core/progress.h"
+#include "pipeline/core/trajectory.h"
+
+namespace rs {
+
+void LidarLoopsOptions::Visit(FieldVisitor& v) {
+  v.BeginGroup("scan_prep", "scan preparation (keep equal to lidar_odometry.scan_prep)");
+  scan_prep.Visit(v);
+  v.EndGroup();
+  v.Field("max_candidate_distance_m", &max_candidate_distance_m,
+          "candidates: radio trajectory places the pair at most this far apart (m)");
+  v.Field("min_route_separation_m", &min_route_separation_m,
+          "candidates: at least this far apart along the route (m)");
+  v.Field("max_candidates_per_keyframe", &max_candidates_per_keyframe,
+          "nearest earlier keyframes tried per keyframe");
+  v.Field("keyframe_stride", &keyframe_stride, "try every n-th keyframe as the later end");
+  v.BeginGroup("search", "correlative coarse search around the radio guess");
+  search.Visit(v);
+  v.EndGroup();
+  v.BeginGroup("icp", "fine ICP from each coarse result");
+  icp.Visit(v);
+  v.EndGroup();
+  v.Field("max_fitness_m2", &max_fitness_m2, "accept: fitness below this (m^2) (paper: 0.1)");
+  v.Field("min_matched_ratio", &min_matched_ratio,
+          "accept: matched above this share of the average point count (paper: 0.5)");
+  v.Field("cluster_route_m", &cluster_route_m,
+          "closures are neighbours when both ends are this close along the route (m)");
+  v.Field("consistency_translation_m", &consistency_translation_m,
+          "neighbours agree within this translation (m) ...");
+  v.Field("consistency_per_m", &consistency_per_m, "... plus this per metre of odometry (m/m)");
+  v.Field("consistency_rotation_rad", &consistency_rotation_rad,
+          "neighbours agree within this rotation (rad) ...");
+  v.Field("consistency_rad_per_m", &consistency_rad_per_m,
+          "... plus this per metre of odometry (rad/m)");
+  v.Field("min_consistent_neighbours", &min_consistent_neighbours,
+          "keep a closure with at least this many consistent neighbours (0 = no check)");
+}
+
+namespace {
+template <class T>
+void CheckGroup(const T& group, const std::string& prefix) {
+  try {
+    group.Check();
+  } catch (const OptionError& e) {
+    throw OptionError(prefix + "." + e.key(), std::string(e.what()).substr(e.key().size() + 2));
+  }
+}
+}  // namespace
+
+void LidarLoopsOptions::Check() const {
+  CheckGroup(scan_prep, "scan_prep");
+  CheckGroup(search, "search");
+  CheckGroup(icp, "icp");
+  Require(max_candidate_distance_m > 0.0, "max_candidate_distance_m", "must be > 0");
+  Require(min_route_separation_m >= 0.0, "min_route_separation_m", "must be >= 0");
+  Require(max_candidates_per_keyframe >= 1, "max_candidates_per_keyframe", "must be >= 1");
+  Require(keyframe_stride >= 1, "keyframe_stride", "must be >= 1");
+  Require(max_fitness_m2 > 0.0, "max_fitness_m2", "must be > 0");
+  Require(min_matched_ratio >= 0.0 && min_matched_ratio <= 1.0, "min_matched_ratio",
+          "must be in [0, 1]");
+  Require(cluster_route_m > 0.0, "cluster_route_m", "must be > 0");
+  Require(consistency_translation_m > 0.0, "consistency_translation_m", "must be > 0");
+  Require(consistency_per_m >= 0.0, "consistency_per_m", "must be >= 0");
+  Require(consistency_rotation_rad > 0.0, "consistency_rotation_rad", "must be > 0");
+  Require(consistency_rad_per_m >= 0.0, "consistency_rad_per_m", "must be >= 0");
+  Require(min_consistent_neighbours >= 0, "min_consistent_neighbours", "must be >= 0");
+}
+
+bool PassesLoopRule(double fitness_m2, int num_matched, size_t num_points_i,
+                    size_t num_points_j, const LidarLoopsOptions& options) {
+  const double avg_points = 0.5 * static_cast<double>(num_points_i + num_points_j);
+  return fitness_m2 < options.max_fitness_m2 &&
+         num_matched > options.min_matched_ratio * avg_points;
+}
+
+std::vector<std::pair<int, int>> FindLoopCandidates(const std::vector<std::optional<Se2>>& radio,
+                                                    const std::vector<double>& route_m,
+                                                    const LidarLoopsOptions& options) {
+  std::vector<std::pair<int, int>> out;
+  const int n = static_cast<int>(radio.size());
+  const double max_sq = options.max_candidate_distance_m * options.max_candidate_distance_m;
+  std::vector<std::pair<double, int>> near;
+  for (int j = 0; j < n; j += options.keyframe_stride) {
+    if (!radio[j]) continue;
+    near.clear();
+    for (int i = 0; i < j; ++i) {
+      if (!radio[i] || route_m[j] - route_m[i] < options.min_route_separation_m) continue;
+      const double d_sq = (radio[i]->translation() - radio[j]->translation()).squaredNorm();
+      if (d_sq <= max_sq) near.emplace_back(d_sq, i);
+    }
+    std::sort(near.begin(), near.end());
+    std::vector<int> picked;
+    for (const auto& [d_sq, i] : near) {
+      bool separated = true;
+      for (int p : picked) {
+        if (std::abs(route_m[p] - route_m[i]) < options.min_route_separation_m) separated = false;
+      }
+      if (!separated) continue;
+      picked.push_back(i);
+      out.emplace_back(i, j);
+      if (static_cast<int>(picked.size()) >= options.max_candidates_per_keyframe) break;
+    }
+  }
+  return out;
+}
+
+LoopClosure MatchLoop(const std::vector<Eigen::Vector2d>& scan_i,
+                      const std::vector<Eigen::Vector2d>& scan_j, const Se2& guess,
+                      const LidarLoopsOptions& options) {
+  LoopClosure best;
+  best.i_from_j = guess;
+  best.icp.fitness_m2 = std::numeric_limits<double>::infinity();
+  best.avg_points = 0.5 * static_cast<double>(scan_i.size() + scan_j.size());
+  if (scan_i.size() < 3 || scan_j.size() < 3) return best;
+  const IcpTarget target(scan_i, options.icp);
+  bool have = false;
+  for (const CorrelativeMatch& seed : CorrelativeSearch(scan_i, scan_j, guess, options.search)) {
+    const IcpResult icp = target.Align(scan_j, seed.target_from_source);
+    const bool passes =
+        PassesLoopRule(icp.fitness_m2, icp.num_matched, scan_i.size(), scan_j.size(), options);
+    const bool better = !have || (passes && !best.passes_rule) ||
+                        (passes == best.passes_rule && icp.fitness_m2 < best.icp.fitness_m2);
+    if (better) {
+      have = true;
+      best.icp = icp;
+      best.i_from_j = icp.target_from_source;
+      best.passes_rule = passes;
+      best.search_score = seed.score;
+    }
+  }
+  best.guess_correction_m = (best.i_from_j.translation() - guess.translation()).norm();
+  return best;
+}
+
+void CheckLoopConsistency(const std::vector<Se2>& odom, const std::vector<double>& route_m,
+                          const LidarLoopsOptions& o, std::vector<LoopClosure>* closures) {
+  std::vector<LoopClosure>& c = *closures;
+  for (size_t a = 0; a < c.size(); ++a) {
+    c[a].consistent = c[a].inconsistent = 0;
+    if (!c[a].passes_rule) continue;
+    for (size_t b = 0; b < c.size(); ++b) {
+      if (a == b || !c[b].passes_rule) continue;
+      const double di = std::abs(route_m[c[a].i] - route_m[c[b].i]);
+      const double dj = std::abs(route_m[c[a].j] - route_m[c[b].j]);
+      if (di > o.cluster_route_m || dj > o.cluster_route_m) continue;
+      // Cycle i_a -> i_b (odometry) -> j_b (closure b) -> j_a (odometry) vs closure a.
+      const Se2 predicted =
+          Between(odom[c[a].i], odom[c[b].i]) * c[b].i_from_j * Between(odom[c[b].j], odom[c[a].j]);
+      const Se2 error = Between(c[a].i_from_j, predicted);
+      const double used_m = di + dj;
+      const bool ok =
+          error.translation().norm() <= o.consistency_translation_m + o.consistency_per_m * used_m &&
+          std::abs(error.theta()) <= o.consistency_rotation_rad + o.consistency_rad_per_m * used_m;
+      (ok ? c[a].consistent : c[a].inconsistent) += 1;
+    }
+  }
+  for (LoopClosure& l : c) {
+    l.accepted = l.passes_rule &&
+                 (o.min_consistent_neighbours == 0 ||
+                  (l.consistent >= o.min_consistent_neighbours && l.consistent > l.inconsistent));
+  }
+}
+
+LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
+                               const std::vector<Keyframe>& keyframes,
+                               const Trajectory& radio_trajectory, const Trajectory& odometry,
+                               const LidarLoopsOptions& options) {
+  LidarLoopsResult result;
+  const size_t n = keyframes.size();
+  std::vector<PreparedScan> prepared(n);
+  std::vector<Se2> odom(n);
+  std::vector<std::optional<Se2>> radio(n);
+  std::vector<double> route_m(n, 0.0);
+  for (size_t k = 0; k < n; ++k) {
+    if (keyframes[k].scan_index < 0 || keyframes[k].scan_index >= static_cast<int>(scans.size())) {
+      throw InputError("keyframes", 0, "keyframe " + std::to_string(k) + ": no such scan");
+    }
+    prepared[k] = PrepareScan(scans[keyframes[k].scan_index], options.scan_prep);
+    const std::optional<Se2> o = InterpolateAt(odometry, keyframes[k].t_s);
+    if (!o) {
+      throw InputError("odometry", 0, "keyframe at t_s=" + std::to_string(keyframes[k].t_s) +
+                                          " is outside the odometry time range");
+    }
+    odom[k] = *o;
+    radio[k] = InterpolateAt(radio_trajectory, keyframes[k].t_s);
+    if (k > 0) route_m[k] = route_m[k - 1] + (odom[k].translation() - odom[k - 1].translation()).norm();
+  }
+  const std::vector<std::pair<int, int>> candidates = FindLoopCandidates(radio, route_m, options);
+  result.num_candidates = static_cast<int>(candidates.size());
+  Progress progress("rs-lidar-loops: matching", candidates.size());
+  for (const auto& [i, j] : candidates) {
+    LoopClosure l = MatchLoop(prepared[i].p_in_robot, prepared[j].p_in_robot,
+                              Between(*radio[i], *radio[j]), options);
+    l.i = i;
+    l.j = j;
+    l.radio_distance_m = (radio[i]->translation() - radio[j]->translation()).norm();
+    l.route_separation_m = route_m[j] - route_m[i];
+    result.num_pass_rule += l.passes_rule ? 1 : 0;
+    result.tried.push_back(std::move(l));
+    progress.Update(result.tried.size());
+  }
+  progress.Done();
+  CheckLoopConsistency(odom, route_m, options, &result.tried);
+  for (const LoopClosure& l : result.tried) {
+    if (!l.accepted) continue;
+    Constraint c;
+    c.type = Constraint::Type::kSe2;
+    c.source = "lidar-loop";
+    c.t_i_s = keyframes[l.i].t_s;
+    c.t_j_s = keyframes[l.j].t_s;
+    c.i_from_j = l.i_from_j;
+    c.information = l.icp.information;
+    c.attributes = {{"fitness", l.icp.fitness_m2},
+                    {"inliers", l.icp.num_matched},
+                    {"avg_points", l.avg_points},
+                    {"search_score", l.search_score},
+                    {"radio_distance_m", l.radio_distance_m},
+                    {"route_separation_m", l.route_separation_m},
+                    {"guess_correction_m", l.guess_correction_m},
+                    {"consistent", l.consistent},
+                    {"inconsistent", l.inconsistent}};
+    result.constraints.push_back(std::move(c));
+    ++result.num_accepted;
+  }
+  return result;
+}
+
+std::string LidarLoopsStatsJson(const LidarLoopsResult& r) {
+  std::ostringstream out;
+  out << "{\"statistics\": {\"num_candidates\": " << r.num_candidates
+      << ", \"num_pass_rule\": " << r.num_pass_rule << ", \"num_accepted\": " << r.num_accepted
+      << ", \"num_rejected_by_consistency\": " << (r.num_pass_rule - r.num_accepted) << "}}";
+  return out.str();
+}
+
+}  // namespace rs

@@ -1,0 +1,103 @@
+// LiDAR loop closures seeded by the Radio SLAM trajectory (the paper's Radio+LiDAR SLAM):
+// keyframe pairs that the radio trajectory places close together but that lie far apart
+// along the route are matched coarse-to-fine (correlative search, then ICP), accepted by the
+// paper's rule (fitness < 0.1 and matched > half the average point count) and then by a
+// geometric consistency check against the odometry chain, so no single wrong match passes.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipeline/core/options.h"
+#include "pipeline/core/types.h"
+#include "pipeline/lidar/correlative.h"
+#include "pipeline/lidar/icp.h"
+#include "pipeline/lidar/keyframes_io.h"
+#include "pipeline/lidar/scan_prep.h"
+
+namespace rs {
+
+struct LidarLoopsOptions {
+  ScanPrepOptions scan_prep;  // Group "scan_prep" (keep equal to lidar_odometry's).
+  // Candidate pairs: the radio trajectory places them at most this far apart (m) ...
+  double max_candidate_distance_m = 4.0;
+  // ... and at least this far apart along the route (odometry travelled distance) (m).
+  double min_route_separation_m = 10.0;
+  // Per keyframe j, the nearest (by radio distance) earlier keyframes tried, taken at least
+  // min_route_separation_m apart from each other along the route.
+  int max_candidates_per_keyframe = 1;
+  // Only every n-th keyframe is tried as the later end j of a loop.
+  int keyframe_stride = 1;
+  CorrelativeOptions search;  // Group "search": coarse search around the radio guess.
+  IcpOptions icp;             // Group "icp": fine alignment from each coarse result.
+  // Paper's acceptance rule: fitness below this (m^2) ...
+  double max_fitness_m2 = 0.1;
+  // ... and matched points above this share of the two scans' average point count.
+  double min_matched_ratio = 0.5;
+  // Two closures are neighbours when both their ends are this close along the route (m).
+  double cluster_route_m = 8.0;
+  // Neighbours are consistent when the loop closure -> odometry -> closure^-1 -> odometry
+  // closes within this translation (m) plus consistency_per_m per metre of odometry used ...
+  double consistency_translation_m = 0.3;
+  double consistency_per_m = 0.05;
+  // ... and this rotation (rad) plus consistency_rad_per_m per metre of odometry used.
+  double consistency_rotation_rad = 0.1;
+  double consistency_rad_per_m = 0.01;
+  // A closure is kept with at least this many consistent neighbours, and more consistent
+  // than inconsistent ones. 0 disables the check (every closure passing the rule is kept).
+  int min_consistent_neighbours = 1;
+
+  void Visit(FieldVisitor& v);
+  void Check() const;
+};
+
+// The paper's acceptance rule.
+bool PassesLoopRule(double fitness_m2, int num_matched, size_t num_points_i,
+                    size_t num_points_j, const LidarLoopsOptions& options);
+
+struct LoopClosure {
+  int i = 0, j = 0;  // Keyframe indices, i < j.
+  Se2 i_from_j;
+  IcpResult icp;
+  double avg_points = 0.0;
+  double search_score = 0.0;      // Correlative score of the seed that won.
+  double radio_distance_m = 0.0;  // ||p_i - p_j|| on the radio trajectory.
+  double route_separation_m = 0.0;
+  double guess_correction_m = 0.0;  // Translation between radio guess and result.
+  bool passes_rule = false;
+  int consistent = 0, inconsistent = 0;
+  bool accepted = false;
+};
+
+// Candidate keyframe pairs (i < j). `radio` holds the radio pose at each keyframe (nullopt
+// when unknown); `route_m` the travelled distance at each keyframe.
+std::vector<std::pair<int, int>> FindLoopCandidates(const std::vector<std::optional<Se2>>& radio,
+                                                    const std::vector<double>& route_m,
+                                                    const LidarLoopsOptions& options);
+
+// Matches one candidate pair: correlative search around `guess` (i_from_j), ICP from each
+// seed, keeps the best passing seed (or the lowest-fitness one).
+LoopClosure MatchLoop(const std::vector<Eigen::Vector2d>& scan_i,
+                      const std::vector<Eigen::Vector2d>& scan_j, const Se2& guess,
+                      const LidarLoopsOptions& options);
+
+// Sets consistent / inconsistent / accepted of closures that pass the rule, using odometry
+// poses `odom` and travelled distance `route_m` at each keyframe.
+void CheckLoopConsistency(const std::vector<Se2>& odom, const std::vector<double>& route_m,
+                          const LidarLoopsOptions& options, std::vector<LoopClosure>* closures);
+
+struct LidarLoopsResult {
+  std::vector<LoopClosure> tried;        // Every candidate, in candidate order.
+  std::vector<Constraint> constraints;   // Accepted closures (source "lidar-loop").
+  int num_candidates = 0, num_pass_rule = 0, num_accepted = 0;
+};
+
+LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
+                               const std::vector<Keyframe>& keyframes,
+                               const Trajectory& radio_trajectory, const Trajectory& odometry,
+                               const LidarLoopsOptions& options);
+
+std::string LidarLoopsStatsJson(const LidarLoopsResult& result);
+
+}  // namespace rs

@@ -1,0 +1,158 @@
+#include "pipeline/lidar/lidar_odometry.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "pipeline/core/progress.h"
+#include "pipeline/core/trajectory.h"
+
+namespace rs {
+
+void OdometryNoiseOptions::Visit(FieldVisitor& v) {
+  v.Field("sigma_xy_base_m", &sigma_xy_base_m, "translation std at zero motion (m)");
+  v.Field("sigma_xy_per_m", &sigma_xy_per_m, "added translation std per metre (m/m)");
+  v.Field("sigma_theta_base_rad", &sigma_theta_base_rad, "rotation std at zero motion (rad)");
+  v.Field("sigma_theta_per_rad", &sigma_theta_per_rad, "added rotation std per radian turned");
+  v.Field("sigma_theta_per_m", &sigma_theta_per_m, "added rotation std per metre (rad/m)");
+}
+
+void OdometryNoiseOptions::Check() const {
+  Require(sigma_xy_base_m > 0.0, "sigma_xy_base_m", "must be > 0");
+  Require(sigma_xy_per_m >= 0.0, "sigma_xy_per_m", "must be >= 0");
+  Require(sigma_theta_base_rad > 0.0, "sigma_theta_base_rad", "must be > 0");
+  Require(sigma_theta_per_rad >= 0.0, "sigma_theta_per_rad", "must be >= 0");
+  Require(sigma_theta_per_m >= 0.0, "sigma_theta_per_m", "must be >= 0");
+}
+
+Eigen::Matrix3d OdometryInformation(const Se2& i_from_j, const OdometryNoiseOptions& n) {
+  const double d_m = i_from_j.translation().norm();
+  const double turn_rad = std::abs(i_from_j.theta());
+  const double s_xy = n.sigma_xy_base_m + n.sigma_xy_per_m * d_m;
+  const double s_th =
+      n.sigma_theta_base_rad + n.sigma_theta_per_rad * turn_rad + n.sigma_theta_per_m * d_m;
+  return Eigen::Vector3d(1.0 / (s_xy * s_xy), 1.0 / (s_xy * s_xy), 1.0 / (s_th * s_th))
+      .asDiagonal();
+}
+
+void LidarOdometryOptions::Visit(FieldVisitor& v) {
+  v.BeginGroup("scan_prep", "scan preparation (shared by lidar_loops: keep equal)");
+  scan_prep.Visit(v);
+  v.EndGroup();
+  v.BeginGroup("keyframes", "keyframe selection");
+  keyframes.Visit(v);
+  v.EndGroup();
+  v.BeginGroup("icp", "point-to-line ICP between consecutive keyframes");
+  icp.Visit(v);
+  v.EndGroup();
+  v.Field("max_fitness_m2", &max_fitness_m2, "poor match (odometry fallback) above this (m^2)");
+  v.Field("min_matched_ratio", &min_matched_ratio,
+          "poor match below this share of the average point count matched");
+  v.Field("max_odometry_deviation_m", &max_odometry_deviation_m,
+          "poor match if it departs from odometry by more (m)");
+  v.Field("max_odometry_deviation_rad", &max_odometry_deviation_rad,
+          "poor match if it departs from odometry by more (rad)");
+  v.BeginGroup("odometry_noise", "odometry motion model of fallback constraints");
+  odometry_noise.Visit(v);
+  v.EndGroup();
+}
+
+namespace {
+// Prefixes an option error's key with its group.
+template <class T>
+void CheckGroup(const T& group, const std::string& prefix) {
+  try {
+    group.Check();
+  } catch (const OptionError& e) {
+    throw OptionError(prefix + "." + e.key(), std::string(e.what()).substr(e.key().size() + 2));
+  }
+}
+}  // namespace
+
+void LidarOdometryOptions::Check() const {
+  CheckGroup(scan_prep, "scan_prep");
+  CheckGroup(keyframes, "keyframes");
+  CheckGroup(icp, "icp");
+  CheckGroup(odometry_noise, "odometry_noise");
+  Require(max_fitness_m2 > 0.0, "max_fitness_m2", "must be > 0");
+  Require(min_matched_ratio >= 0.0 && min_matched_ratio <= 1.0, "min_matched_ratio",
+          "must be in [0, 1]");
+  Require(max_odometry_deviation_m > 0.0, "max_odometry_deviation_m", "must be > 0");
+  Require(max_odometry_deviation_rad > 0.0, "max_odometry_deviation_rad", "must be > 0");
+}
+
+LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
+                                     const Trajectory& odometry,
+                                     const LidarOdometryOptions& options) {
+  LidarOdometryResult result;
+  std::vector<double> times_s(scans.size());
+  std::vector<Se2> odom(scans.size());
+  std::vector<bool> usable(scans.size(), false);
+  std::vector<PreparedScan> prepared(scans.size());
+  for (size_t k = 0; k < scans.size(); ++k) {
+    times_s[k] = scans[k].t_s;
+    const std::optional<Se2> pose = InterpolateAt(odometry, scans[k].t_s);
+    if (!pose) continue;
+    odom[k] = *pose;
+    prepared[k] = PrepareScan(scans[k], options.scan_prep);
+    usable[k] = static_cast<int>(prepared[k].p_in_robot.size()) >= options.scan_prep.min_points;
+  }
+  for (bool u : usable) result.num_scans_unused += u ? 0 : 1;
+  const std::vector<int> selected = SelectKeyframes(times_s, odom, usable, options.keyframes);
+  for (int k : selected) {
+    result.keyframes.push_back(
+        {scans[k].t_s, k, static_cast<int>(prepared[k].p_in_robot.size())});
+  }
+
+  Progress progress("rs-lidar-odometry: ICP", selected.size());
+  double fitness_sum = 0.0;
+  for (size_t n = 1; n < selected.size(); ++n) {
+    const int a = selected[n - 1], b = selected[n];
+    const Se2 guess = Between(odom[a], odom[b]);
+    const IcpResult icp =
+        MatchScans(prepared[a].p_in_robot, prepared[b].p_in_robot, guess, options.icp);
+    const double avg_points =
+        0.5 * (prepared[a].p_in_robot.size() + prepared[b].p_in_robot.size());
+    const Se2 deviation = Between(guess, icp.target_from_source);
+    const bool good = icp.fitness_m2 <= options.max_fitness_m2 &&
+                      icp.num_matched >= options.min_matched_ratio * avg_points &&
+                      deviation.translation().norm() <= options.max_odometry_deviation_m &&
+                      std::abs(deviation.theta()) <= options.max_odometry_deviation_rad;
+    Constraint c;
+    c.type = Constraint::Type::kSe2;
+    c.t_i_s = scans[a].t_s;
+    c.t_j_s = scans[b].t_s;
+    c.attributes = {{"fitness", icp.fitness_m2},
+                    {"inliers", icp.num_matched},
+                    {"avg_points", avg_points},
+                    {"iterations", icp.iterations}};
+    if (good) {
+      c.source = "icp";
+      c.i_from_j = icp.target_from_source;
+      c.information = icp.information;
+      ++result.num_icp;
+      fitness_sum += icp.fitness_m2;
+    } else {
+      c.source = "odometry-fallback";
+      c.i_from_j = guess;
+      c.information = OdometryInformation(guess, options.odometry_noise);
+      ++result.num_fallback;
+    }
+    result.constraints.push_back(std::move(c));
+    progress.Update(n + 1);
+  }
+  progress.Done();
+  result.mean_fitness_m2 = result.num_icp > 0 ? fitness_sum / result.num_icp : 0.0;
+  return result;
+}
+
+std::string LidarOdometryStatsJson(const LidarOdometryResult& r) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "{\"statistics\": {\"num_keyframes\": " << r.keyframes.size()
+      << ", \"num_icp\": " << r.num_icp << ", \"num_fallback\": " << r.num_fallback
+      << ", \"num_scans_unused\": " << r.num_scans_unused
+      << ", \"mean_fitness_m2\": " << r.mean_fitness_m2 << "}}";
+  return out.str();
+}
+
+}  // namespace rs

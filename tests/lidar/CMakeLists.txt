@@ -1,0 +1,2 @@
+rs_test(lidar_test SOURCES icp_test.cc scan_prep_test.cc loops_test.cc odometry_test.cc
+        DEPS rs_lidar)
