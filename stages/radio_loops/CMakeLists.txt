@@ -1,0 +1,1 @@
+rs_stage(radio_loops DEPS rs_radio)

@@ -1,0 +1,50 @@
+// rs-radio-loops: radio loop closures (distance constraints) from fingerprint similarity.
+#include <cstdio>
+
+#include "pipeline/app/stage.h"
+#include "pipeline/core/error.h"
+#include "pipeline/io/formats.h"
+#include "pipeline/radio/loops.h"
+
+int main(int argc, char** argv) {
+  const rs::StageSpec spec{
+      "rs-radio-loops",
+      "Builds fingerprints with the options recorded in --model, finds pairs more than\n"
+      "radio_loops.min_travel_m apart along the odometry with similarity above\n"
+      "radio_loops.min_similarity (inverted index), and writes distance constraints\n"
+      "z = mu(d|s), sigma^2 = var(d|s) (radioslam.constraints JSON with top-level stats).",
+      "radio_loops",
+      {{"fingerprints", "radio scans (radioslam.fingerprints JSON)"},
+       {"odometry", "odometry trajectory (radioslam.trajectory JSON)"},
+       {"model", "distance model (radioslam.radio_model JSON from rs-train)"},
+       {"technology", "wifi or lte (must match the model)"},
+       {"out", "constraints JSON to write", true, true}}};
+  return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
+    auto options = rs::LoadStageOptions<rs::radio::RadioLoopOptions>(spec, args);
+    rs::Technology tech;
+    if (!rs::ParseTechnology(args.Get("technology"), &tech)) {
+      throw rs::InputError("--technology", 0,
+                           "'" + args.Get("technology") + "' is not wifi or lte");
+    }
+    const auto model = rs::radio::ReadRadioModelJson(args.Get("model"));
+    if (model.technology != tech) {
+      throw rs::InputError(args.Get("model"), 0,
+                           std::string("technology: model is for ") +
+                               rs::TechnologyName(model.technology) + ", --technology is " +
+                               rs::TechnologyName(tech));
+    }
+    const auto set = rs::radio::BuildFingerprints(rs::ReadRadioScansJson(args.Get("fingerprints")),
+                                                  tech, model.fingerprint);
+    const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"));
+    rs::radio::RadioLoopStats stats;
+    const auto loops = rs::radio::DetectRadioLoops(set, odometry, model, options, &stats);
+    rs::WriteConstraintsJson(
+        args.Get("out"), loops,
+        rs::StageProvenance(spec, args, options,
+                            {args.Get("fingerprints"), args.Get("odometry"), args.Get("model")}),
+        rs::radio::RadioLoopStatsJson(stats));
+    std::fprintf(stderr, "rs-radio-loops: %d fingerprints, %lld examined, %lld accepted -> %s\n",
+                 stats.num_fingerprints, stats.candidates_examined, stats.accepted,
+                 args.Get("out").c_str());
+  });
+}

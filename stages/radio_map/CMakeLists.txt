@@ -1,0 +1,1 @@
+rs_stage(radio_map DEPS rs_radio)

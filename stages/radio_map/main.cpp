@@ -1,0 +1,49 @@
+// rs-radio-map: fingerprints at their optimized poses, as JSON, CSV and heatmap PNGs.
+#include <cstdio>
+
+#include "pipeline/app/stage.h"
+#include "pipeline/core/error.h"
+#include "pipeline/io/formats.h"
+#include "pipeline/radio/radio_map.h"
+
+int main(int argc, char** argv) {
+  const rs::StageSpec spec{
+      "rs-radio-map",
+      "Merges the scans of one technology into fingerprints (radio_map.merge_window_s), places\n"
+      "each at the --trajectory pose interpolated at its time, and writes the radio map as\n"
+      "radioslam.radio_map JSON, CSV (t_s,x_m,y_m,technology,transmitter,rss_dbm) and, with\n"
+      "--plot-dir, RSS heatmaps of the most seen transmitters and a coverage plot.",
+      "radio_map",
+      {{"fingerprints", "radio scans (radioslam.fingerprints JSON)"},
+       {"trajectory", "optimized trajectory (radioslam.trajectory JSON)"},
+       {"technology", "wifi or lte"},
+       {"out-json", "radio map JSON to write", true, true},
+       {"out-csv", "radio map CSV to write", true, true},
+       {"plot-dir", "directory for the PNG plots", false, true}}};
+  return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
+    auto options = rs::LoadStageOptions<rs::radio::RadioMapOptions>(spec, args);
+    rs::Technology tech;
+    if (!rs::ParseTechnology(args.Get("technology"), &tech)) {
+      throw rs::InputError("--technology", 0,
+                           "'" + args.Get("technology") + "' is not wifi or lte");
+    }
+    rs::radio::FingerprintOptions fp;
+    fp.merge_window_s = options.merge_window_s;
+    fp.merge_rule = options.merge_rule;
+    const auto set =
+        rs::radio::BuildFingerprints(rs::ReadRadioScansJson(args.Get("fingerprints")), tech, fp);
+    const auto map = rs::radio::BuildRadioMap(set, rs::ReadTrajectoryJson(args.Get("trajectory")));
+    rs::radio::WriteRadioMapJson(
+        args.Get("out-json"), map,
+        rs::StageProvenance(spec, args, options,
+                            {args.Get("fingerprints"), args.Get("trajectory")}));
+    rs::radio::WriteRadioMapCsv(args.Get("out-csv"), map);
+    size_t plots = 0;
+    if (!args.Get("plot-dir").empty()) {
+      plots = rs::radio::SaveRadioMapPlots(args.Get("plot-dir"), map, options).size();
+    }
+    std::fprintf(stderr,
+                 "rs-radio-map: %zu fingerprints placed, %d outside the trajectory, %zu plots\n",
+                 map.entries.size(), map.num_outside_trajectory, plots);
+  });
+}

@@ -1,0 +1,1 @@
+rs_stage(train DEPS rs_radio)

@@ -1,0 +1,43 @@
+// rs-train: self-trained distance model mu(d|s), var(d|s) from fingerprints and odometry.
+#include <cstdio>
+
+#include "pipeline/app/stage.h"
+#include "pipeline/core/error.h"
+#include "pipeline/io/formats.h"
+#include "pipeline/radio/model.h"
+
+int main(int argc, char** argv) {
+  const rs::StageSpec spec{
+      "rs-train",
+      "Merges the radio scans of one technology into fingerprints, labels every pair whose\n"
+      "odometry path separation is below train.max_path_separation_m with its odometry\n"
+      "distance, bins the pairs by similarity and fits a monotone distance model\n"
+      "(radioslam.radio_model JSON) and, with --plot, a PNG of the model.",
+      "train",
+      {{"fingerprints", "radio scans (radioslam.fingerprints JSON)"},
+       {"odometry", "odometry trajectory (radioslam.trajectory JSON)"},
+       {"technology", "wifi or lte"},
+       {"out", "model JSON to write", true, true},
+       {"plot", "model PNG to write", false, true}}};
+  return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
+    auto options = rs::LoadStageOptions<rs::radio::TrainOptions>(spec, args);
+    rs::Technology tech;
+    if (!rs::ParseTechnology(args.Get("technology"), &tech)) {
+      throw rs::InputError("--technology", 0,
+                           "'" + args.Get("technology") + "' is not wifi or lte");
+    }
+    const auto scans = rs::ReadRadioScansJson(args.Get("fingerprints"));
+    const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"));
+    const auto model =
+        rs::radio::TrainRadioModel(scans, odometry, tech, options, args.Get("fingerprints"));
+    rs::radio::WriteRadioModelJson(
+        args.Get("out"), model,
+        rs::StageProvenance(spec, args, options, {args.Get("fingerprints"), args.Get("odometry")}));
+    if (args.Has("plot") && !args.Get("plot").empty()) {
+      rs::radio::SaveModelPlot(args.Get("plot"), model);
+    }
+    std::fprintf(stderr, "rs-train: %s: %d fingerprints, %lld pairs, %zu knots -> %s\n",
+                 rs::TechnologyName(tech), model.num_fingerprints, model.num_pairs,
+                 model.lookup.size(), args.Get("out").c_str());
+  });
+}

@@ -1,0 +1,162 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "pipeline/core/error.h"
+#include "pipeline/io/atomic_file.h"
+#include "pipeline/radio/model.h"
+#include "synthetic_world.h"
+#include "tests/io/test_util.h"
+
+namespace rs::radio {
+namespace {
+
+std::vector<TrainingPair> Repeat(double s, double d, int n) {
+  return std::vector<TrainingPair>(n, TrainingPair{0, 1, s, d});
+}
+
+TEST(Model, PoolingAndIsotonicFitByHand) {
+  std::vector<TrainingPair> pairs;
+  for (auto p : {Repeat(0.12, 10.0, 20), Repeat(0.52, 4.0, 20), Repeat(0.57, 6.0, 20),
+                 Repeat(0.92, 1.0, 20)}) {
+    pairs.insert(pairs.end(), p.begin(), p.end());
+  }
+  TrainOptions o;
+  o.min_bin_count = 20;
+  o.min_sigma_m = 0.5;
+  const RadioModel m = FitRadioModel(pairs, o, Technology::kWifi, "test");
+  ASSERT_EQ(m.bins.size(), 20u);
+  EXPECT_EQ(m.bins[2].count, 20);
+  EXPECT_DOUBLE_EQ(m.bins[2].mean_d_m, 10.0);
+  EXPECT_DOUBLE_EQ(m.bins[10].mean_d_m, 4.0);
+  EXPECT_DOUBLE_EQ(m.bins[11].mean_d_m, 6.0);
+  ASSERT_EQ(m.lookup.size(), 4u);
+  // 4 m at s = 0.52 and 6 m at s = 0.57 violate monotonicity: PAVA pools them to 5 m.
+  EXPECT_NEAR(m.lookup[0].mean_d_m, 10.0, 1e-12);
+  EXPECT_NEAR(m.lookup[1].mean_d_m, 5.0, 1e-12);
+  EXPECT_NEAR(m.lookup[2].mean_d_m, 5.0, 1e-12);
+  EXPECT_NEAR(m.lookup[3].mean_d_m, 1.0, 1e-12);
+  // Pooled pools keep their spread about the fitted mean: (20 * 1^2) / 19.
+  EXPECT_NEAR(m.lookup[1].var_d_m2, 20.0 / 19.0, 1e-12);
+  // Zero-spread pools get the floor min_sigma^2.
+  EXPECT_NEAR(m.lookup[0].var_d_m2, 0.25, 1e-12);
+  // Interpolation between knots at s = 0.12 (10 m) and 0.52 (5 m), clamping outside.
+  EXPECT_NEAR(m.Mean(0.32), 7.5, 1e-9);
+  EXPECT_NEAR(m.Mean(0.0), 10.0, 1e-12);
+  EXPECT_NEAR(m.Mean(1.0), 1.0, 1e-12);
+  EXPECT_NEAR(m.Mean(0.745), 3.0, 1e-9);
+
+  // Sparse bins pool: with min_bin_count 30, {0.92, 0.57} and {0.52, 0.12} form the pools.
+  o.min_bin_count = 30;
+  const RadioModel sparse = FitRadioModel(pairs, o, Technology::kWifi, "test");
+  ASSERT_EQ(sparse.lookup.size(), 2u);
+  EXPECT_NEAR(sparse.lookup[0].s, 0.32, 1e-12);
+  EXPECT_NEAR(sparse.lookup[0].mean_d_m, 7.0, 1e-12);
+  EXPECT_NEAR(sparse.lookup[1].mean_d_m, 3.5, 1e-12);
+
+  o.min_bin_count = 100;
+  EXPECT_THROW(FitRadioModel(pairs, o, Technology::kWifi, "test"), InputError);
+}
+
+TEST(Model, TrainingPairsFollowOdometryBand) {
+  const SyntheticWorld w = MakeSyntheticWorld(1, 10, 2.0, 7);
+  FingerprintOptions fo;
+  const FingerprintSet set = BuildFingerprints(w.scans, Technology::kWifi, fo);
+  const auto pairs = TrainingPairs(set.fingerprints, w.ground_truth, 10.0);
+  ASSERT_FALSE(pairs.empty());
+  const auto at = LocateOnOdometry(set.fingerprints, w.ground_truth);
+  long long brute = 0;
+  for (size_t i = 0; i < at.size(); ++i) {
+    for (size_t j = i + 1; j < at.size(); ++j) {
+      if (at[i] && at[j] && at[j]->travelled_m - at[i]->travelled_m < 10.0) ++brute;
+    }
+  }
+  EXPECT_EQ(static_cast<long long>(pairs.size()), brute);
+  for (const TrainingPair& p : pairs) {
+    EXPECT_LT(p.i, p.j);
+    EXPECT_LE(p.distance_m, 10.0 + 1e-9);  // Euclidean <= path length.
+  }
+}
+
+TEST(Model, SyntheticWorldGivesDistanceFallingWithSimilarity) {
+  const SyntheticWorld w = MakeSyntheticWorld(3, 40, 3.0, 42);
+  TrainOptions o;
+  o.max_path_separation_m = 20.0;
+  const RadioModel m = TrainRadioModel(w.scans, w.ground_truth, Technology::kWifi, o, "synthetic");
+  EXPECT_GT(m.num_fingerprints, 100);
+  EXPECT_GT(m.num_pairs, 500);
+  ASSERT_GE(m.lookup.size(), 4u);
+  for (size_t k = 1; k < m.lookup.size(); ++k) {
+    EXPECT_GT(m.lookup[k].s, m.lookup[k - 1].s);
+    EXPECT_LE(m.lookup[k].mean_d_m, m.lookup[k - 1].mean_d_m);
+  }
+  // The raw bins (before the isotonic fit) already fall with similarity: count-weighted
+  // correlation between bin similarity and bin mean distance is strongly negative.
+  double n = 0, ms = 0, md = 0;
+  for (const ModelBin& b : m.bins)
+    n += b.count, ms += b.count * b.mean_s, md += b.count * b.mean_d_m;
+  ms /= n, md /= n;
+  double cov = 0, vs = 0, vd = 0;
+  for (const ModelBin& b : m.bins) {
+    cov += b.count * (b.mean_s - ms) * (b.mean_d_m - md);
+    vs += b.count * (b.mean_s - ms) * (b.mean_s - ms);
+    vd += b.count * (b.mean_d_m - md) * (b.mean_d_m - md);
+  }
+  EXPECT_LT(cov / std::sqrt(vs * vd), -0.8);
+  // Very similar fingerprints are close, dissimilar ones far.
+  EXPECT_LT(m.Mean(0.97), 3.5);
+  EXPECT_GT(m.Mean(0.5), 8.0);
+  EXPECT_GT(m.Mean(0.5) - m.Mean(0.9), 4.0);
+  EXPECT_GE(std::sqrt(m.Variance(0.97)), o.min_sigma_m);
+}
+
+TEST(ModelIo, RoundTripAndRejection) {
+  SyntheticWorld w = MakeSyntheticWorld(2, 20, 3.0, 5);
+  for (RadioScan& s : w.scans) s.technology = Technology::kLte;
+  TrainOptions o;
+  o.fingerprint.transform = "linear";
+  o.fingerprint.merge_window_s = 1.0;
+  const RadioModel m = TrainRadioModel(w.scans, w.ground_truth, Technology::kLte, o, "synthetic");
+  const std::string dir = TestDir();
+  Provenance prov;
+  prov.tool = "radio_test";
+  WriteRadioModelJson(dir + "/model.json", m, prov);
+  const RadioModel r = ReadRadioModelJson(dir + "/model.json");
+  EXPECT_EQ(r.technology, Technology::kLte);
+  EXPECT_EQ(r.fingerprint.transform, "linear");
+  EXPECT_EQ(r.fingerprint.merge_window_s, 1.0);
+  EXPECT_EQ(r.num_pairs, m.num_pairs);
+  ASSERT_EQ(r.bins.size(), m.bins.size());
+  ASSERT_EQ(r.lookup.size(), m.lookup.size());
+  for (size_t k = 0; k < m.lookup.size(); ++k) {
+    EXPECT_EQ(r.lookup[k].s, m.lookup[k].s);
+    EXPECT_EQ(r.lookup[k].mean_d_m, m.lookup[k].mean_d_m);
+    EXPECT_EQ(r.lookup[k].var_d_m2, m.lookup[k].var_d_m2);
+  }
+  for (size_t k = 0; k < m.bins.size(); ++k) EXPECT_EQ(r.bins[k].var_d_m2, m.bins[k].var_d_m2);
+  for (double s : {0.0, 0.33, 0.71, 0.9, 1.0}) EXPECT_EQ(r.Mean(s), m.Mean(s));
+  // Same model, same bytes.
+  WriteRadioModelJson(dir + "/again.json", r, prov);
+  EXPECT_EQ(ReadFileToString(dir + "/model.json"), ReadFileToString(dir + "/again.json"));
+
+  std::string text = ReadFileToString(dir + "/model.json");
+  auto corrupt = [&](const std::string& from, const std::string& to) {
+    std::string bad = text;
+    const size_t at = bad.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    bad.replace(at, from.size(), to);
+    WriteText(dir + "/bad.json", bad);
+    EXPECT_THROW(ReadRadioModelJson(dir + "/bad.json"), InputError) << to;
+  };
+  corrupt("\"radioslam.radio_model\"", "\"radioslam.trajectory\"");
+  corrupt("\"technology\": \"lte\"", "\"technology\": \"bluetooth\"");
+  corrupt("\"transform\": \"linear\"", "\"transform\": \"db\"");
+  corrupt("\"lookup\":", "\"lookup_\":");
+  corrupt("\"var_d_m2\":", "\"var_d_m2\": -1, \"x\":");
+  WriteText(dir + "/bad.json", "{\"schema\": ");
+  EXPECT_THROW(ReadRadioModelJson(dir + "/bad.json"), InputError);
+}
+
+}  // namespace
+}  // namespace rs::radio

@@ -1,0 +1,60 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "pipeline/io/atomic_file.h"
+#include "pipeline/io/json_util.h"
+#include "pipeline/radio/radio_map.h"
+#include "synthetic_world.h"
+#include "tests/io/test_util.h"
+
+namespace rs::radio {
+namespace {
+
+TEST(RadioMap, PlacesFingerprintsAtInterpolatedPoses) {
+  std::vector<RadioScan> scans(3);
+  scans[0] = {1.0, Technology::kWifi, "p", {{"b", -50.0}, {"a", -60.0}}};
+  scans[1] = {2.5, Technology::kWifi, "p", {{"a", -70.0}}};
+  scans[2] = {30.0, Technology::kWifi, "p", {{"a", -70.0}}};  // Beyond the trajectory.
+  const Trajectory traj = {{0.0, Se2(0, 0, 0)}, {4.0, Se2(8, 4, 0)}};
+  FingerprintOptions o;
+  o.merge_window_s = 0.0;
+  const RadioMap map = BuildRadioMap(BuildFingerprints(scans, Technology::kWifi, o), traj);
+  ASSERT_EQ(map.entries.size(), 2u);
+  EXPECT_EQ(map.num_outside_trajectory, 1);
+  EXPECT_NEAR(map.entries[0].world_from_robot.x(), 2.0, 1e-12);
+  EXPECT_NEAR(map.entries[1].world_from_robot.y(), 2.5, 1e-12);
+  EXPECT_EQ(RankTransmitters(map, 5), (std::vector<int>{0, 1}));  // "a" seen twice.
+
+  const std::string dir = TestDir();
+  WriteRadioMapCsv(dir + "/map.csv", map);
+  EXPECT_EQ(ReadFileToString(dir + "/map.csv"),
+            "t_s,x_m,y_m,technology,transmitter,rss_dbm\n"
+            "1.000000,2.0000,1.0000,wifi,a,-60.00\n"
+            "1.000000,2.0000,1.0000,wifi,b,-50.00\n"
+            "2.500000,5.0000,2.5000,wifi,a,-70.00\n");
+  WriteRadioMapJson(dir + "/map.json", map, Provenance());
+  const Json doc = ReadJsonFile(dir + "/map.json");
+  CheckSchema(doc, dir + "/map.json", "radioslam.radio_map", 1);
+  ASSERT_EQ(doc["fingerprints"].size(), 2u);
+  EXPECT_EQ(doc["fingerprints"][0]["rss_dbm"]["b"].get<double>(), -50.0);
+}
+
+TEST(RadioMap, WritesHeatmapsAndCoverage) {
+  const SyntheticWorld w = MakeSyntheticWorld(1, 12, 2.0, 9);
+  const FingerprintSet set = BuildFingerprints(w.scans, Technology::kWifi, FingerprintOptions());
+  const RadioMap map = BuildRadioMap(set, w.ground_truth);
+  RadioMapOptions o;
+  o.num_heatmaps = 2;
+  const std::string dir = TestDir() + "/plots";
+  const auto files = SaveRadioMapPlots(dir, map, o);
+  ASSERT_EQ(files.size(), 3u);
+  for (const std::string& f : files) {
+    EXPECT_TRUE(std::filesystem::exists(f)) << f;
+    EXPECT_GT(std::filesystem::file_size(f), 1000u) << f;
+  }
+  EXPECT_EQ(files.back(), dir + "/coverage_wifi.png");
+}
+
+}  // namespace
+}  // namespace rs::radio
