@@ -1,0 +1,1 @@
+rs_library(rs_eval SOURCES trajectory_error.cc evaluate.cc overlay.cc DEPS rs_io rs_viz)

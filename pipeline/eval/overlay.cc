@@ -1,0 +1,48 @@
+#include "pipeline/eval/overlay.h"
+
+#include <array>
+
+#include "pipeline/viz/plot.h"
+
+namespace rs {
+namespace {
+
+viz::Series Line(const std::string& label, viz::Color color, const Trajectory& t, double width) {
+  viz::Series s;
+  s.label = label;
+  s.color = color;
+  s.width_px = width;
+  for (const StampedPose& p : t) {
+    s.x.push_back(p.world_from_robot.x());
+    s.y.push_back(p.world_from_robot.y());
+  }
+  return s;
+}
+
+}  // namespace
+
+void SaveOverlayPng(const std::string& path, const Trajectory& ground_truth,
+                    const std::vector<OverlayTrack>& tracks, const std::vector<Segment>& walls,
+                    const std::string& title, int width_px, int height_px) {
+  viz::Figure figure(width_px, height_px, title, "x (m)", "y (m)");
+  figure.SetEqualAspect(true);
+  if (!walls.empty()) {
+    std::vector<std::array<double, 4>> segments;
+    for (const Segment& w : walls) segments.push_back({w.a.x(), w.a.y(), w.b.x(), w.b.y()});
+    figure.AddSegments(segments, {170, 170, 170}, 1.0, "walls");
+  }
+  figure.Add(Line("ground truth", {0, 0, 0}, ground_truth, 2.5));
+  for (const OverlayTrack& t : tracks) {
+    viz::Color color = viz::Palette(4);
+    std::string label = t.name;
+    if (t.name == "odometry") color = viz::Palette(3);
+    if (t.name == "wifi") color = viz::Palette(0), label = "WiFi SLAM";
+    if (t.name == "lte") color = viz::Palette(1), label = "LTE SLAM";
+    if (t.name == "lidar") color = viz::Palette(2), label = "Radio+LiDAR SLAM";
+    if (t.name == "odometry") label = "odometry";
+    figure.Add(Line(label, color, t.trajectory, 1.5));
+  }
+  figure.SavePng(path);
+}
+
+}  // namespace rs

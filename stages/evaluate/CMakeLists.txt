@@ -1,0 +1,1 @@
+rs_stage(evaluate DEPS rs_eval)

@@ -1,0 +1,37 @@
+// rs-evaluate: trajectories vs ground truth -> metrics.json, Table I markdown, overlay PNG.
+#include <cstdio>
+
+#include "pipeline/app/stage.h"
+#include "pipeline/eval/evaluate.h"
+
+int main(int argc, char** argv) {
+  const rs::StageSpec spec{
+      "rs-evaluate",
+      "Computes ATE (evo-style nearest-timestamp association, optional SE2 alignment) and RPE\n"
+      "of each --trajectory NAME=PATH (NAME: odometry, wifi, lte, lidar) against the ground\n"
+      "truth; writes metrics.json (radioslam.metrics v1), a markdown table like the paper's\n"
+      "Table I (with the campaign.json summary of rs-parse) and a trajectory overlay PNG.",
+      "evaluate",
+      {{"ground-truth", "ground-truth trajectory JSON"},
+       {"campaign-summary", "campaign.json written by rs-parse"},
+       {"trajectory", "NAME=PATH, repeatable (odometry, wifi, lte, lidar)"},
+       {"walls", "walls.csv floor plan drawn under the overlay", false},
+       {"out-metrics", "metrics JSON", true, true},
+       {"out-table", "markdown table", true, true},
+       {"out-plot", "overlay PNG", true, true}}};
+  return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
+    auto options = rs::LoadStageOptions<rs::EvaluateOptions>(spec, args);
+    rs::EvaluateInputs in{args.Get("ground-truth"), args.Get("campaign-summary"), {},
+                          args.Get("walls")};
+    std::vector<std::string> files = {in.ground_truth_path, in.campaign_summary_path};
+    for (const std::string& t : args.GetAll("trajectory")) {
+      in.trajectories.push_back(rs::ParseNamedPath(t));
+      files.push_back(in.trajectories.back().second);
+    }
+    if (!in.walls_path.empty()) files.push_back(in.walls_path);
+    rs::RunEvaluate(in, options, rs::StageProvenance(spec, args, options, files),
+                    {args.Get("out-metrics"), args.Get("out-table"), args.Get("out-plot")});
+    std::fprintf(stderr, "rs-evaluate: %zu trajectories -> %s\n", in.trajectories.size(),
+                 args.Get("out-metrics").c_str());
+  });
+}
