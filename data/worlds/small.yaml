@@ -99,12 +99,12 @@ route:
               [26.5, 13.75], NW, SW]
 odometry:
   wheel_base_m: 0.5
-  left_scale: 1.004
-  right_scale: 0.997
-  wheel_noise_m_per_sqrt_m: 0.004
+  left_scale: 1.010
+  right_scale: 1.0106
+  wheel_noise_m_per_sqrt_m: 0.002
   heading_bias_rad_s: 0.0003
-  heading_bias_walk_rad_s_per_sqrt_s: 0.00001
-  heading_noise_rad_per_sqrt_s: 0.002
+  heading_bias_walk_rad_s_per_sqrt_s: 0.000003
+  heading_noise_rad_per_sqrt_s: 0.001
 wifi:
   p0_dbm: -38
   path_loss_exponent: 2.3

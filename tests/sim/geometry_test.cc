@@ -1,0 +1,71 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "pipeline/sim/geometry.h"
+#include "pipeline/sim/world.h"
+#include "tests/sim/sim_test_util.h"
+
+namespace rs {
+namespace {
+
+double BruteForceRay(const std::vector<Wall>& walls, const Eigen::Vector2d& o,
+                     const Eigen::Vector2d& d, double max_m) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Wall& w : walls) {
+    const double t = sim::RaySegmentHit(o, d, w.segment);
+    if (t >= 0.0 && t < best) best = t;
+  }
+  return best <= max_m ? best : std::numeric_limits<double>::infinity();
+}
+
+TEST(GeometryTest, GridRayCastMatchesBruteForce) {
+  const World world = LoadWorld(WorldPath("building"));
+  const sim::WallGrid grid(world.walls, 1.0);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> ux(0.5, 95.5), uy(0.5, 59.5), ua(-kPi, kPi);
+  int finite = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector2d o(ux(rng), uy(rng));
+    const double a = ua(rng);
+    const Eigen::Vector2d d(std::cos(a), std::sin(a));
+    const double expected = BruteForceRay(world.walls, o, d, 20.0);
+    const double got = grid.CastRay(o, d, 20.0);
+    if (std::isfinite(expected)) {
+      ++finite;
+      ASSERT_NEAR(got, expected, 1e-9) << "ray " << i;
+    } else {
+      ASSERT_FALSE(std::isfinite(got)) << "ray " << i;
+    }
+  }
+  EXPECT_GT(finite, 2500);
+}
+
+TEST(GeometryTest, CrossingLossCountsEachWallOnce) {
+  std::vector<Wall> walls;
+  for (int k = 0; k < 5; ++k) walls.push_back({{{2.0 + 3 * k, -5}, {2.0 + 3 * k, 5}}, 1.5 + k});
+  const sim::WallGrid grid(walls, 1.0);
+  int n = 0;
+  // Crosses all five walls: 1.5 + 2.5 + 3.5 + 4.5 + 5.5 = 17.5 dB.
+  EXPECT_NEAR(grid.CrossingLoss({0, 0.3}, {20, -0.2}, &n), 17.5, 1e-12);
+  EXPECT_EQ(n, 5);
+  EXPECT_NEAR(grid.CrossingLoss({0, 0}, {6, 0}, &n), 4.0, 1e-12);
+  EXPECT_EQ(n, 2);
+  // Endpoints far outside the grid (LTE cells) are clipped, not lost.
+  EXPECT_NEAR(grid.CrossingLoss({-800, 0.1}, {3, 0}, &n), 1.5, 1e-12);
+  EXPECT_EQ(n, 1);
+  EXPECT_NEAR(grid.CrossingLoss({0, 6}, {20, 6}, &n), 0.0, 1e-12);
+  EXPECT_EQ(n, 0);
+}
+
+TEST(GeometryTest, SegmentDistances) {
+  const Segment a{{0, 0}, {10, 0}}, b{{5, 2}, {5, 8}}, c{{5, -1}, {5, 1}};
+  EXPECT_NEAR(sim::SegmentDistance(a, b), 2.0, 1e-12);
+  EXPECT_NEAR(sim::SegmentDistance(a, c), 0.0, 1e-12);
+  EXPECT_NEAR(sim::PointSegmentDistance({13, 4}, a), 5.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace rs
