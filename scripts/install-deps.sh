@@ -10,6 +10,8 @@ PACKAGES=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   zlib1g-dev
+  # Optional ROS1 bag reading (RADIOSLAM_WITH_ROS, auto-enabled when these are installed).
+  librosbag-storage-dev libnav-msgs-dev libsensor-msgs-dev
 )
 
 missing=()

@@ -45,7 +45,7 @@ struct PdrOptions {
 struct Ilc20Options {
   // WiFi entries whose last-seen time is older than the scan by more than this are cached
   // results and are dropped (s).
-  double wifi_max_age_s = 2.0;
+  double wifi_max_age_s = 3.0;
   // How each trace's odometry segment is placed (pipeline/pdr/ilc_campaign.h):
   //   "chain": a trace starts where the previous trace's odometry ended (no ground truth);
   //   "first_waypoint": a trace starts at its first waypoint (uses one ground-truth

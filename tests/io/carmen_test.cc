@@ -1,0 +1,150 @@
+#include "pipeline/io/carmen.h"
+
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "pipeline/core/error.h"
+#include "pipeline/io/parse.h"
+#include "tests/io/test_util.h"
+
+namespace rs {
+namespace {
+
+const std::string kCarmenDir = RS_SOURCE_DIR "/../shared/datasets/carmen-corrected";
+
+std::string FlaserLine(double t_s, double x_m) {
+  std::string line = "FLASER 4 1.0 2.0 3.0 60.0 " + std::to_string(x_m) + " 0.5 0.1 " +
+                     std::to_string(x_m) + " 0.5 0.1 " + std::to_string(t_s) + " host " +
+                     std::to_string(t_s);
+  return line;
+}
+
+const char kRobotLaser[] =
+    "ROBOTLASER1 0 -1.5 3.0 1.0 20.0 0.01 0 4 1.0 2.0 25.0 4.0 0 "
+    "1.2 2.0 0.0 1.0 2.0 0.0 0.0 0.0 0.5 0.5 0.0 7.5 host 7.5\n";
+
+TEST(Carmen, PlainTextFlaserOdomAndRobotLaser) {
+  const std::string path = TestDir() + "/log.txt";
+  WriteText(path, "# comment\nPARAM robot_frontlaser_offset 0.2 nohost 0\n"
+                  "ODOM 0.0 0.0 0.0 0 0 0 1.0 host 1.0\n"
+                  "ODOM 0.1 0.0 0.0 0 0 0 2.0 host 2.0\n"
+                  "ODOM 0.1 0.0 0.0 0 0 0 0 host 0\n" +  // Out of order: skipped.
+                      FlaserLine(2.5, 1.0) + "\nNEFF 12\nSYNC x\n");
+  CarmenOptions options;
+  const CarmenLog log = ReadCarmenLog(path, options);
+  ASSERT_EQ(log.odom.size(), 2u);
+  EXPECT_EQ(log.counts.at("ODOM"), 2);
+  EXPECT_EQ(log.counts.at("out_of_order:ODOM"), 1);
+  EXPECT_EQ(log.counts.at("skipped:NEFF"), 1);
+  EXPECT_EQ(log.counts.at("skipped:SYNC"), 1);
+  ASSERT_EQ(log.scans.size(), 1u);
+  const LaserScan& s = log.scans[0];
+  EXPECT_DOUBLE_EQ(s.t_s, 2.5);
+  EXPECT_NEAR(s.angle_min_rad, -kPi / 2, 1e-12);
+  EXPECT_NEAR(s.angle_increment_rad, kPi / 4, 1e-12);  // 180 deg / 4 beams.
+  EXPECT_NEAR(s.robot_from_sensor.x(), 0.2, 1e-12);    // From PARAM.
+  EXPECT_EQ(ToPoints(s).p_in_sensor.size(), 3u);        // 60 m > range_max_m.
+  // FLASER x y theta is the laser's pose; the robot is 0.2 m behind it.
+  EXPECT_NEAR(log.laser_robot[0].world_from_robot.x(), 1.0 - 0.2 * std::cos(0.1), 1e-6);
+
+  const std::string rl = TestDir() + "/robotlaser.log";
+  WriteText(rl, kRobotLaser);
+  const CarmenLog r = ReadCarmenLog(rl, options);
+  ASSERT_EQ(r.scans.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.scans[0].angle_min_rad, -1.5);
+  EXPECT_DOUBLE_EQ(r.scans[0].angle_increment_rad, 1.0);
+  EXPECT_DOUBLE_EQ(r.scans[0].range_max_m, 20.0);
+  EXPECT_NEAR(r.robot_from_laser.x(), 0.2, 1e-9);  // Laser at (1.2, 2), robot at (1, 2).
+  EXPECT_NEAR(r.laser_robot[0].world_from_robot.y(), 2.0, 1e-12);
+  EXPECT_EQ(ToPoints(r.scans[0]).p_in_sensor.size(), 3u);  // 25 m > max_range 20 m.
+}
+
+TEST(Carmen, GzipEqualsPlain) {
+  const std::string dir = TestDir();
+  const std::string text = "ODOM 0.5 0.25 0.1 0 0 0 1.0 host 1.0\n" + FlaserLine(1.5, 2.0) + "\n";
+  WriteText(dir + "/a.log", text);
+  gzFile gz = gzopen((dir + "/a.log.gz").c_str(), "wb");
+  gzwrite(gz, text.data(), static_cast<unsigned>(text.size()));
+  gzclose(gz);
+  const CarmenLog plain = ReadCarmenLog(dir + "/a.log", CarmenOptions());
+  const CarmenLog zipped = ReadCarmenLog(dir + "/a.log.gz", CarmenOptions());
+  ASSERT_EQ(zipped.scans.size(), 1u);
+  EXPECT_EQ(zipped.scans[0].ranges_m, plain.scans[0].ranges_m);
+  EXPECT_DOUBLE_EQ(zipped.odom[0].world_from_robot.y(), 0.25);
+}
+
+TEST(Carmen, MalformedLinesNameFileAndLine) {
+  const std::string dir = TestDir();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"ODOM 1 2 x 0 0 0 1.0 h 1.0", "theta"},
+      {"ODOM 1 2 3 0 0", "at least 8 fields"},
+      {"FLASER 3 1.0 2.0", "at least 12 fields"},
+      {"FLASER -1 0 0 0 0 0 0 1 h 1", "'n'"},
+      {"FLASER 2 1.0 -2.0 0 0 0 0 0 0 1 h 1", "negative"},
+      {"FLASER 2 1.0 nan 0 0 0 0 0 0 1 h 1", "range"},
+      {"ROBOTLASER1 0 -1.5 3.0 0.0 20 0.01 0 1 1.0 0 0 0 0 0 0 0 0 0 0 0 0 1 h 1",
+       "must be positive"},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const std::string path = dir + "/bad" + std::to_string(i) + ".log";
+    WriteText(path, "ODOM 0 0 0 0 0 0 0.5 h 0.5\n" + cases[i].first + "\n");
+    try {
+      ReadCarmenLog(path, CarmenOptions());
+      ADD_FAILURE() << "accepted: " << cases[i].first;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.line(), 2) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path + ":2: "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(cases[i].second), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(ReadCarmenLog(dir + "/missing.log", CarmenOptions()), InputError);
+}
+
+TEST(Carmen, OptionsAreChecked) {
+  ParseOptions o;
+  o.format = "carmen";
+  o.carmen.ground_truth = "gps";
+  try {
+    o.Check();
+    ADD_FAILURE();
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.key(), "carmen.ground_truth");
+  }
+  o.carmen.ground_truth = "laser";
+  o.carmen.robot_from_laser = {1.0};
+  EXPECT_THROW(o.Check(), OptionError);
+}
+
+// Record counts measured on the shared corrected logs.
+TEST(Carmen, SharedCorrectedLogs) {
+  if (!std::filesystem::exists(kCarmenDir)) GTEST_SKIP() << "no shared dataset at " << kCarmenDir;
+  ParseOptions options;
+  options.format = "carmen";
+  ParseCounts counts;
+  const Campaign intel = LoadCampaign(kCarmenDir + "/intel-corrected.log.gz", options, &counts);
+  EXPECT_EQ(intel.name, "intel-corrected");
+  EXPECT_EQ(intel.scans.size(), 906u);
+  EXPECT_EQ(intel.ground_truth.size(), 906u);
+  EXPECT_EQ(intel.odometry.size(), 9722u);
+  EXPECT_EQ(counts.at("carmen.out_of_order:FLASER"), 4);
+  EXPECT_EQ(counts.at("carmen.out_of_order:ODOM"), 4819);
+  EXPECT_EQ(counts.at("carmen.skipped:NEFF"), 910);
+  EXPECT_EQ(intel.scans[0].ranges_m.size(), 180u);
+  EXPECT_NEAR(intel.scans[0].angle_increment_rad, kPi / 180.0, 1e-12);
+  EXPECT_NEAR(intel.ground_truth[0].t_s, 32.9068, 1e-9);
+  EXPECT_NEAR(intel.ground_truth[0].world_from_robot.x(), 0.600266, 1e-9);
+  EXPECT_NEAR(intel.ground_truth[0].world_from_robot.theta(), -0.354665, 1e-9);
+
+  counts.clear();
+  const Campaign aces = LoadCampaign(kCarmenDir + "/aces-corrected.log.gz", options, &counts);
+  EXPECT_EQ(aces.scans.size(), 440u);
+  EXPECT_EQ(aces.odometry.size(), 7374u);
+  EXPECT_EQ(counts.at("carmen.out_of_order:ODOM"), 440);
+  EXPECT_EQ(counts.count("carmen.out_of_order:FLASER"), 0u);
+}
+
+}  // namespace
+}  // namespace rs

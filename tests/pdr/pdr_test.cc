@@ -1,0 +1,122 @@
+#include "pipeline/pdr/pdr.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "pipeline/core/trajectory.h"
+#include "pipeline/pdr/ilc_campaign.h"
+
+namespace rs {
+namespace {
+
+const std::string kFloorDir = RS_SOURCE_DIR "/../shared/datasets/ilc20-site1-F1";
+
+Eigen::Quaterniond Yaw(double yaw_rad) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()));
+}
+
+// A walker at 2 steps/s along heading `heading_rad` (device y axis), phone flat.
+Ilc20Trace SyntheticWalk(double duration_s, double heading_rad, double swing_mps2) {
+  Ilc20Trace t;
+  const double yaw_rad = heading_rad - kPi / 2;  // Device y axis = x axis rotated by +90 deg.
+  for (int i = 0; i * 0.02 <= duration_s; ++i) {
+    const double t_s = 100.0 + i * 0.02;
+    const double a_mps2 = 9.81 + 0.5 * swing_mps2 * std::sin(2.0 * kPi * 2.0 * t_s);
+    t.accelerometer.push_back({t_s, Eigen::Vector3d(0.0, 0.0, a_mps2)});
+    t.gyroscope.push_back({t_s, Eigen::Vector3d::Zero()});
+    t.rotation.push_back({t_s, Yaw(yaw_rad)});
+  }
+  return t;
+}
+
+TEST(Pdr, DeviceYawIsTheHeadingOfTheDeviceYAxis) {
+  EXPECT_NEAR(DeviceYaw(Eigen::Quaterniond::Identity()), kPi / 2, 1e-12);  // North.
+  EXPECT_NEAR(DeviceYaw(Yaw(-kPi / 2)), 0.0, 1e-12);                       // East.
+  // Tilting the phone about its x axis (pitch) keeps the heading.
+  const Eigen::Quaterniond tilted = Yaw(0.3) * Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitX());
+  EXPECT_NEAR(DeviceYaw(tilted), kPi / 2 + 0.3, 1e-12);
+}
+
+TEST(Pdr, StepsStridesAndHeadingOfASyntheticWalk) {
+  PdrOptions o;
+  const double heading_rad = 0.7;
+  const Ilc20Trace walk = SyntheticWalk(10.0, heading_rad, 4.0);
+  const PdrResult r = RunPdr(walk, o);
+  // 2 Hz for 10 s: 20 peaks, minus the first while the low-pass settles.
+  EXPECT_GE(r.steps.size(), 19u);
+  EXPECT_LE(r.steps.size(), 20u);
+  // Weinberg: the 3 Hz low-pass attenuates the 2 Hz swing (|H| = 0.83), so
+  // stride = K * (0.83 * 4)^(1/4) with the valley-to-peak of the filtered signal.
+  const double expected_m = o.weinberg_k * std::pow(4.0 / std::sqrt(1.0 + 4.0 / 9.0), 0.25);
+  EXPECT_NEAR(r.steps[5].stride_m, expected_m, 0.02);
+  const Se2& end = r.trajectory.back().world_from_robot;
+  EXPECT_NEAR(std::atan2(end.y(), end.x()), heading_rad, 1e-6);
+  EXPECT_NEAR(end.theta(), heading_rad, 1e-6);
+  // No swing, no steps.
+  EXPECT_TRUE(RunPdr(SyntheticWalk(10.0, 0.0, 0.2), o).steps.empty());
+}
+
+TEST(Pdr, GyroscopeCarriesHeadingThroughACompassGlitch) {
+  PdrOptions o;
+  o.gyro_weight = 0.99;
+  std::vector<Vec3Sample> gyro;
+  std::vector<QuatSample> rot;
+  for (int i = 0; i < 500; ++i) {  // Standing still, compass glitches by 45 deg for 1 s.
+    const double t_s = i * 0.02;
+    gyro.push_back({t_s, Eigen::Vector3d::Zero()});
+    rot.push_back({t_s, Yaw(i >= 200 && i < 250 ? kPi / 4 : 0.0)});
+  }
+  const std::vector<HeadingSample> fused = FuseHeading(gyro, rot, o);
+  o.gyro_weight = 0.0;
+  const std::vector<HeadingSample> compass = FuseHeading(gyro, rot, o);
+  EXPECT_NEAR(compass[249].heading_rad, 0.75 * kPi, 1e-9);
+  // The filter follows 1 - 0.99^50 = 0.39 of the glitch.
+  EXPECT_NEAR(fused[249].heading_rad - kPi / 2, 0.395 * kPi / 4, 0.01);
+  EXPECT_NEAR(fused[499].heading_rad, kPi / 2, 0.05);
+}
+
+TEST(Pdr, AlignRigidRecoversATransform) {
+  const Se2 truth_from_estimate(3.0, -2.0, 0.8);
+  std::vector<Eigen::Vector2d> e = {{0, 0}, {1, 0}, {1, 2}, {-3, 1}}, t;
+  for (const auto& p : e) t.push_back(truth_from_estimate * p);
+  const Se2 fit = AlignRigid(e, t);
+  EXPECT_NEAR(fit.x(), 3.0, 1e-9);
+  EXPECT_NEAR(fit.y(), -2.0, 1e-9);
+  EXPECT_NEAR(fit.theta(), 0.8, 1e-9);
+}
+
+// PDR error against the waypoints of the shared floor (measured with the defaults:
+// per-trace mean 1.39 m, rmse 1.56 m; chained campaign mean 54.4 m; first-waypoint campaign
+// mean 3.85 m).
+TEST(Pdr, SharedFloorErrorBounds) {
+  if (!std::filesystem::exists(kFloorDir)) GTEST_SKIP() << "no shared dataset at " << kFloorDir;
+  Ilc20Options o;
+  const std::vector<Ilc20Trace> traces = ReadIlc20Floor(kFloorDir, o);
+  const IlcCampaign chained = BuildIlcCampaign(traces, "F1", o);
+  double sum_mean_m = 0.0, sum_rmse_m = 0.0, length_m = 0.0, truth_length_m = 0.0;
+  int n = 0;
+  for (size_t k = 0; k < traces.size(); ++k) {
+    const PdrError e = TracePdrError(chained.pdr[k].trajectory, traces[k].waypoints);
+    if (e.num_poses < 2) continue;
+    sum_mean_m += e.mean_m;
+    sum_rmse_m += e.rmse_m;
+    length_m += e.length_m;
+    truth_length_m += e.truth_length_m;
+    ++n;
+  }
+  EXPECT_EQ(n, 106);
+  EXPECT_LT(sum_mean_m / n, 1.7);
+  EXPECT_LT(sum_rmse_m / n, 1.9);
+  EXPECT_NEAR(length_m / truth_length_m, 0.99, 0.05);
+  EXPECT_LT(CampaignPdrError(chained, traces).mean_m, 65.0);
+  o.anchor = "first_waypoint";
+  const IlcCampaign anchored = BuildIlcCampaign(traces, "F1", o);
+  EXPECT_LT(CampaignPdrError(anchored, traces).mean_m, 4.6);
+  EXPECT_TRUE(IsTimeSorted(anchored.campaign.odometry));
+  EXPECT_TRUE(IsTimeSorted(anchored.campaign.ground_truth));
+}
+
+}  // namespace
+}  // namespace rs
