@@ -24,7 +24,8 @@ LaserScan CastScan(const WallGrid& grid, const LidarParams& p, const Se2& world_
   scan.ranges_m.resize(p.beams);
   const Eigen::Vector2d origin = world_from_sensor.translation();
   for (int k = 0; k < p.beams; ++k) {
-    const double angle = world_from_sensor.theta() + scan.angle_min_rad + k * scan.angle_increment_rad;
+    const double angle =
+        world_from_sensor.theta() + scan.angle_min_rad + k * scan.angle_increment_rad;
     const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
     const double noise = p.range_noise_m * normal(*rng);
     const bool dropout = uniform(*rng) < p.dropout_probability;

@@ -28,8 +28,7 @@ uint64_t DeriveSeed(uint64_t seed, const std::string& stream, uint64_t index) {
   return Mix(h ^ Mix(index));
 }
 
-ShadowingField::ShadowingField(double sigma_db, double decorrelation_m, uint64_t seed,
-                               int features)
+ShadowingField::ShadowingField(double sigma_db, double decorrelation_m, uint64_t seed, int features)
     : amplitude_(sigma_db * std::sqrt(2.0 / features)) {
   // Spectral density of exp(-|h| / d_c) in 2D is a bivariate Cauchy with scale 1 / d_c:
   // w = z / (|g| d_c), z ~ N(0, I2), g ~ N(0, 1).
@@ -53,8 +52,9 @@ double ShadowingField::At(const Eigen::Vector2d& p) const {
 double MeanRssDbm(const Transmitter& tx, const RadioParams& params, const WallGrid& grid,
                   const Eigen::Vector2d& p) {
   const double d_m = std::max(1.0, (p - tx.position_m).norm());
-  const double walls_db = std::min(
-      params.max_wall_loss_db, params.wall_attenuation_scale * grid.CrossingLoss(tx.position_m, p, nullptr));
+  const double walls_db =
+      std::min(params.max_wall_loss_db,
+               params.wall_attenuation_scale * grid.CrossingLoss(tx.position_m, p, nullptr));
   return tx.p0_dbm - 10.0 * tx.path_loss_exponent * std::log10(d_m) - walls_db -
          params.penetration_loss_db;
 }
@@ -84,7 +84,8 @@ std::vector<RadioScan> SimulateRadio(Technology tech, const RadioParams& params,
         heard.push_back(&tx);
       }
     }
-    const size_t n_scans = static_cast<size_t>(std::max(0.0, (t_end - dev.offset_s) / dev.period_s)) + 1;
+    const size_t n_scans =
+        static_cast<size_t>(std::max(0.0, (t_end - dev.offset_s) / dev.period_s)) + 1;
     Progress progress(std::string("simulate ") + TechnologyName(tech) + " " + dev.name, n_scans);
     for (size_t k = 0; k < n_scans; ++k) {
       progress.Update(k);
@@ -100,8 +101,8 @@ std::vector<RadioScan> SimulateRadio(Technology tech, const RadioParams& params,
         // Draw every random number for every transmitter so streams stay aligned.
         const double noise = params.noise_sigma_db * normal(rng);
         const double u = uniform(rng);
-        const double rss = MeanRssDbm(*tx, params, grid, p) + tx->shadowing.At(p) + dev.bias_db +
-                           noise;
+        const double rss =
+            MeanRssDbm(*tx, params, grid, p) + tx->shadowing.At(p) + dev.bias_db + noise;
         if (u < MissProbability(params, rss - params.threshold_dbm)) continue;
         scan.readings.push_back({tx->id, std::clamp(Round(rss, 0.1), -160.0, 0.0)});
       }

@@ -54,8 +54,8 @@ Trajectory SimulateGroundTruth(const RouteParams& route) {
       pose = EndOf(pieces.back());
     } else if (k > 0 && radius[k] > 0.0) {
       const double curvature = std::copysign(1.0 / radius[k], turn[k]);
-      pieces.push_back({pose, Eigen::Vector3d(v, 0, v * curvature),
-                        radius[k] * std::abs(turn[k]) / v});
+      pieces.push_back(
+          {pose, Eigen::Vector3d(v, 0, v * curvature), radius[k] * std::abs(turn[k]) / v});
       pose = EndOf(pieces.back());
     }
     // Re-anchor on the ideal geometry so rounding never accumulates.

@@ -11,10 +11,10 @@ namespace rs {
 
 // Options of rs-simulate (config section "simulate").
 struct SimulateOptions {
-  int seed = 1;               // Master seed of every random stream (noise, shadowing, drift).
-  bool lidar = true;          // Simulate LiDAR scans (false: lidar.txt has no scans).
-  bool wifi = true;           // Simulate WiFi scans.
-  bool lte = true;            // Simulate LTE scans.
+  int seed = 1;       // Master seed of every random stream (noise, shadowing, drift).
+  bool lidar = true;  // Simulate LiDAR scans (false: lidar.txt has no scans).
+  bool wifi = true;   // Simulate WiFi scans.
+  bool lte = true;    // Simulate LTE scans.
 
   void Visit(FieldVisitor& v) {
     v.Field("seed", &seed, "master random seed (>= 0)");

@@ -21,8 +21,7 @@ double ToNumber(const YAML::Node& node, const std::string& origin, const std::st
 
 int ToInt(const YAML::Node& node, const std::string& origin, const std::string& key) {
   long long v = 0;
-  if (!node.IsScalar() || !ParseInt(node.Scalar(), &v) || v < -2147483647LL ||
-      v > 2147483647LL) {
+  if (!node.IsScalar() || !ParseInt(node.Scalar(), &v) || v < -2147483647LL || v > 2147483647LL) {
     throw InputError(origin, LineOf(node), key + ": expected an integer");
   }
   return static_cast<int>(v);
@@ -60,8 +59,8 @@ Eigen::Vector2d ToVec2(const YAML::Node& node, const std::string& origin, const 
 StrictMap::StrictMap(const YAML::Node& node, const std::string& origin, const std::string& path)
     : node_(node), origin_(origin), path_(path) {
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
-    throw InputError(origin_, LineOf(node_), (path_.empty() ? "document" : path_) +
-                                                 ": expected a mapping");
+    throw InputError(origin_, LineOf(node_),
+                     (path_.empty() ? "document" : path_) + ": expected a mapping");
   }
 }
 

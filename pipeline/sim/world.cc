@@ -28,7 +28,8 @@ void AddPolyline(const std::vector<Eigen::Vector2d>& points, bool closed, double
   for (size_t k = 0; k + 1 < points.size(); ++k) {
     walls->push_back({{points[k], points[k + 1]}, attenuation_db});
   }
-  if (closed && points.size() > 2) walls->push_back({{points.back(), points.front()}, attenuation_db});
+  if (closed && points.size() > 2)
+    walls->push_back({{points.back(), points.front()}, attenuation_db});
 }
 
 void AddRect(double x0, double y0, double x1, double y1, double attenuation_db,
@@ -65,7 +66,8 @@ void ReadWallItem(const YAML::Node& node, const std::string& origin, const std::
   if (m.Has("rect")) {
     ++shapes;
     const auto v = sim::ToNumbers(m.Child("rect"), origin, m.Path("rect"), 4);
-    if (!(v[2] > v[0] && v[3] > v[1])) m.Fail("rect", "expected [x0, y0, x1, y1] with x1 > x0, y1 > y0");
+    if (!(v[2] > v[0] && v[3] > v[1]))
+      m.Fail("rect", "expected [x0, y0, x1, y1] with x1 > x0, y1 > y0");
     AddRect(v[0], v[1], v[2], v[3], db, walls);
   }
   if (m.Has("polyline")) {
@@ -107,8 +109,7 @@ void ReadWallItem(const YAML::Node& node, const std::string& origin, const std::
     const std::string side = r.String("doors", "none");
     const double offset = r.Number("door_offset_m", 0.0);
     const double width = r.Positive("door_width_m", default_door_m);
-    if (side != "none" && side != "south" && side != "north" && side != "west" &&
-        side != "east") {
+    if (side != "none" && side != "south" && side != "north" && side != "west" && side != "east") {
       r.Fail("doors", "expected none, south, north, west or east");
     }
     if ((axis == "x") != (side == "south" || side == "north" || side == "none")) {
@@ -135,8 +136,9 @@ void ReadWallItem(const YAML::Node& node, const std::string& origin, const std::
   }
   if (shapes != 1) {
     throw InputError(origin, sim::LineOf(node),
-                     key + ": expected exactly one of segment, rect, polyline, polygon, pillar, "
-                           "pillars, rooms");
+                     key +
+                         ": expected exactly one of segment, rect, polyline, polygon, pillar, "
+                         "pillars, rooms");
   }
   m.Finish();
 }
@@ -161,8 +163,8 @@ void CutDoor(const Door& door, const std::string& origin, std::vector<Wall>* wal
   }
   if (!cut) {
     char buf[96];
-    std::snprintf(buf, sizeof(buf), "door at (%.2f, %.2f) is not on any wall",
-                  door.p_in_world.x(), door.p_in_world.y());
+    std::snprintf(buf, sizeof(buf), "door at (%.2f, %.2f) is not on any wall", door.p_in_world.x(),
+                  door.p_in_world.y());
     throw InputError(origin, door.line, std::string("walls.doors: ") + buf);
   }
   *walls = std::move(out);
@@ -245,8 +247,8 @@ void ReadOdometry(StrictMap m, OdometryParams* o) {
   o->wheel_base_m = m.Positive("wheel_base_m", o->wheel_base_m);
   o->left_scale = m.Positive("left_scale", o->left_scale);
   o->right_scale = m.Positive("right_scale", o->right_scale);
-  o->wheel_noise_m_per_sqrt_m = m.NonNegative("wheel_noise_m_per_sqrt_m",
-                                              o->wheel_noise_m_per_sqrt_m);
+  o->wheel_noise_m_per_sqrt_m =
+      m.NonNegative("wheel_noise_m_per_sqrt_m", o->wheel_noise_m_per_sqrt_m);
   o->heading_bias_rad_s = m.Number("heading_bias_rad_s", o->heading_bias_rad_s);
   o->heading_bias_walk_rad_s_per_sqrt_s =
       m.NonNegative("heading_bias_walk_rad_s_per_sqrt_s", o->heading_bias_walk_rad_s_per_sqrt_s);
@@ -339,7 +341,8 @@ void ReadLte(StrictMap m, World* world) {
     sim::RequireSequence(bands, m.origin(), c.Path("earfcns"));
     if (bands.size() == 0) c.Fail("earfcns", "expected at least one EARFCN");
     for (size_t b = 0; b < bands.size(); ++b) {
-      cell.earfcn = sim::ToInt(bands[b], m.origin(), c.Path("earfcns") + "[" + std::to_string(b) + "]");
+      cell.earfcn =
+          sim::ToInt(bands[b], m.origin(), c.Path("earfcns") + "[" + std::to_string(b) + "]");
       if (cell.earfcn < 0) c.Fail("earfcns", "EARFCNs must be >= 0");
       if (!ids.insert({cell.earfcn, cell.pci}).second) c.Fail("pci", "duplicate (earfcn, pci)");
       world->cells.push_back(cell);
@@ -368,8 +371,8 @@ void ReadLidar(StrictMap m, LidarParams* l) {
   l->range_noise_m = m.NonNegative("range_noise_m", l->range_noise_m);
   l->dropout_probability = m.Probability("dropout_probability", l->dropout_probability);
   if (m.Has("robot_from_sensor")) {
-    const auto v = sim::ToNumbers(m.Child("robot_from_sensor"), m.origin(),
-                                  m.Path("robot_from_sensor"), 3);
+    const auto v =
+        sim::ToNumbers(m.Child("robot_from_sensor"), m.origin(), m.Path("robot_from_sensor"), 3);
     l->robot_from_sensor = Se2(v[0], v[1], v[2]);
   } else {
     m.Child("robot_from_sensor");

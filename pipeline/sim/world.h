@@ -32,10 +32,10 @@ struct RouteParams {
 
 struct OdometryParams {
   double wheel_base_m = 0.5;
-  double left_scale = 1.0;                  // Encoder distance / true distance, left wheel.
-  double right_scale = 1.0;                 // Same, right wheel.
-  double wheel_noise_m_per_sqrt_m = 0.005;  // Std of a wheel increment per sqrt(metre).
-  double heading_bias_rad_s = 0.0;          // Constant gyro-like heading bias.
+  double left_scale = 1.0;                          // Encoder distance / true distance, left wheel.
+  double right_scale = 1.0;                         // Same, right wheel.
+  double wheel_noise_m_per_sqrt_m = 0.005;          // Std of a wheel increment per sqrt(metre).
+  double heading_bias_rad_s = 0.0;                  // Constant gyro-like heading bias.
   double heading_bias_walk_rad_s_per_sqrt_s = 0.0;  // Random walk of that bias.
   double heading_noise_rad_per_sqrt_s = 0.0;        // White heading noise.
 };
@@ -43,18 +43,18 @@ struct OdometryParams {
 struct AccessPoint {
   int id = 0;  // BSSID is 02:00:00:00:hh:ll of this number.
   Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
-  double p0_dbm = 0.0;               // RSS at 1 m.
-  double path_loss_exponent = 0.0;   // n in RSS = P0 - 10 n log10(d / 1 m).
+  double p0_dbm = 0.0;              // RSS at 1 m.
+  double path_loss_exponent = 0.0;  // n in RSS = P0 - 10 n log10(d / 1 m).
   double shadowing_sigma_db = 0.0;
 };
 
 struct RadioDevice {
   std::string name;
-  double period_s = 2.0;   // Mean time between scans.
-  double jitter_s = 0.3;   // Uniform jitter of each scan time, +-.
-  double offset_s = 0.0;   // Time of the first scan.
-  double bias_db = 0.0;    // Receiver gain offset of this phone.
-  int earfcn = 0;          // LTE only: the one band this phone scans.
+  double period_s = 2.0;  // Mean time between scans.
+  double jitter_s = 0.3;  // Uniform jitter of each scan time, +-.
+  double offset_s = 0.0;  // Time of the first scan.
+  double bias_db = 0.0;   // Receiver gain offset of this phone.
+  int earfcn = 0;         // LTE only: the one band this phone scans.
 };
 
 // Radio model shared by WiFi and LTE.
@@ -66,8 +66,8 @@ struct RadioParams {
   double noise_sigma_db = 2.0;             // Per-scan Gaussian noise.
   double threshold_dbm = -95.0;            // Weaker readings are never reported.
   double miss_probability = 0.03;          // Random miss probability well above threshold.
-  double miss_ramp_db = 6.0;  // Within this margin above threshold misses rise towards 1.
-  double max_wall_loss_db = 30.0;      // Cap of the summed wall losses.
+  double miss_ramp_db = 6.0;            // Within this margin above threshold misses rise towards 1.
+  double max_wall_loss_db = 30.0;       // Cap of the summed wall losses.
   double wall_attenuation_scale = 1.0;  // Multiplies each wall's attenuation_db.
   double penetration_loss_db = 0.0;     // Constant building entry loss (LTE).
   std::vector<RadioDevice> devices;

@@ -32,7 +32,8 @@ TEST(LidarTest, PointsLieOnTheWalls) {
     for (const Eigen::Vector2f& p : points.p_in_sensor) {
       const Eigen::Vector2d p_in_world = world_from_sensor * p.cast<double>();
       double d = std::numeric_limits<double>::infinity();
-      for (const Wall& w : world.walls) d = std::min(d, sim::PointSegmentDistance(p_in_world, w.segment));
+      for (const Wall& w : world.walls)
+        d = std::min(d, sim::PointSegmentDistance(p_in_world, w.segment));
       ++total;
       within_3sigma += d <= 3 * sigma + 0.001;
       within_6sigma += d <= 6 * sigma + 0.001;

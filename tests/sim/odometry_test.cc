@@ -33,7 +33,8 @@ TEST(OdometryTest, PerfectEncodersReproduceGroundTruth) {
     ASSERT_NEAR(odom[i].world_from_robot.x(), gt[i].world_from_robot.x(), 0.01) << i;
     ASSERT_NEAR(odom[i].world_from_robot.y(), gt[i].world_from_robot.y(), 0.01) << i;
     ASSERT_NEAR(NormalizeAngle(odom[i].world_from_robot.theta() - gt[i].world_from_robot.theta()),
-                0.0, 0.002) << i;
+                0.0, 0.002)
+        << i;
   }
 }
 
@@ -73,8 +74,8 @@ TEST(OdometryTest, BuildingDriftGrowsAndIsSubstantial) {
   // Tuned for the downstream regression: substantial, but not absurd.
   EXPECT_GT(mean, 6.0);
   EXPECT_LT(mean, 30.0);
-  const double heading_error =
-      std::abs(NormalizeAngle(odom.back().world_from_robot.theta() - gt.back().world_from_robot.theta()));
+  const double heading_error = std::abs(
+      NormalizeAngle(odom.back().world_from_robot.theta() - gt.back().world_from_robot.theta()));
   EXPECT_LT(heading_error, 1.5);
 }
 

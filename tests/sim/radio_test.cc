@@ -164,10 +164,11 @@ TEST(RadioTest, PerScanNoiseThresholdAndMisses) {
   const sim::WallGrid grid({}, 1.0);
   std::vector<Transmitter> txs = {Tx(1, {0, 0}, 2.0)};
   // Standing still at 10 m for 2000 scans: the spread is the per-scan noise only.
-  const auto scans = sim::SimulateRadio(Technology::kWifi, params, txs, grid,
-                                        Stand({10, 0}, 2000.0), 2);
+  const auto scans =
+      sim::SimulateRadio(Technology::kWifi, params, txs, grid, Stand({10, 0}, 2000.0), 2);
   double sum = 0, sum2 = 0;
-  for (const RadioScan& s : scans) sum += s.readings[0].rss_dbm, sum2 += std::pow(s.readings[0].rss_dbm, 2);
+  for (const RadioScan& s : scans)
+    sum += s.readings[0].rss_dbm, sum2 += std::pow(s.readings[0].rss_dbm, 2);
   const double mean = sum / scans.size();
   EXPECT_GT(scans.size(), 1990u);
   EXPECT_NEAR(std::sqrt(sum2 / scans.size() - mean * mean), 2.0, 0.15);
@@ -175,8 +176,8 @@ TEST(RadioTest, PerScanNoiseThresholdAndMisses) {
   params.threshold_dbm = mean - 1.0;
   params.miss_probability = 0.05;
   params.miss_ramp_db = 6.0;
-  const auto weak = sim::SimulateRadio(Technology::kWifi, params, txs, grid,
-                                       Stand({10, 0}, 2000.0), 2);
+  const auto weak =
+      sim::SimulateRadio(Technology::kWifi, params, txs, grid, Stand({10, 0}, 2000.0), 2);
   for (const RadioScan& s : weak) EXPECT_GE(s.readings[0].rss_dbm, params.threshold_dbm - 0.05);
   EXPECT_LT(weak.size(), 0.4 * scans.size());
   EXPECT_GT(weak.size(), 0.05 * scans.size());
@@ -192,7 +193,10 @@ TEST(RadioTest, LteDeviceHearsOnlyItsBand) {
   const sim::WallGrid grid({}, 1.0);
   std::vector<Transmitter> txs;
   for (int band : {1300, 3050}) {
-    txs.push_back({"lte:" + std::to_string(band) + ":7", {300, 0}, -10.0, 3.0,
+    txs.push_back({"lte:" + std::to_string(band) + ":7",
+                   {300, 0},
+                   -10.0,
+                   3.0,
                    ShadowingField(6.0, 10.0, band)});
   }
   const auto scans = sim::SimulateRadio(Technology::kLte, params, txs, grid, Stand({0, 0}, 50), 1);

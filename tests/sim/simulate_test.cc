@@ -77,8 +77,10 @@ TEST(SimulateTest, CampaignRoundTripsAndStreamsAreIndependent) {
   const Campaign with_lidar = Simulate(world, options);
   EXPECT_FALSE(with_lidar.scans.empty());
   ASSERT_EQ(with_lidar.radio.size(), c.radio.size());
-  EXPECT_EQ(with_lidar.radio.back().readings.back().rss_dbm, c.radio.back().readings.back().rss_dbm);
-  EXPECT_EQ(with_lidar.odometry.back().world_from_robot.x(), c.odometry.back().world_from_robot.x());
+  EXPECT_EQ(with_lidar.radio.back().readings.back().rss_dbm,
+            c.radio.back().readings.back().rss_dbm);
+  EXPECT_EQ(with_lidar.odometry.back().world_from_robot.x(),
+            c.odometry.back().world_from_robot.x());
 }
 
 // Smallest travelled distance between two visits of the same place (within 1.5 m).
@@ -88,7 +90,8 @@ double LongestLoop(const Trajectory& gt) {
   for (size_t i = 0; i < gt.size(); i += 20) {
     for (size_t j = i + 1; j < gt.size(); j += 5) {
       if (s[j] - s[i] > best &&
-          (gt[i].world_from_robot.translation() - gt[j].world_from_robot.translation()).norm() < 1.5) {
+          (gt[i].world_from_robot.translation() - gt[j].world_from_robot.translation()).norm() <
+              1.5) {
         best = s[j] - s[i];
       }
     }
@@ -108,8 +111,10 @@ TEST(SimulateTest, BundledRoutesMeetTheSpec) {
   EXPECT_GT(LongestLoop(small), 100.0);
   // Constant speed 0.4 m/s when driving, never faster.
   for (size_t i = 1; i < small.size(); ++i) {
-    const double v = (small[i].world_from_robot.translation() - small[i - 1].world_from_robot.translation()).norm() /
-                     (small[i].t_s - small[i - 1].t_s);
+    const double v =
+        (small[i].world_from_robot.translation() - small[i - 1].world_from_robot.translation())
+            .norm() /
+        (small[i].t_s - small[i - 1].t_s);
     ASSERT_LT(v, 0.4 + 1e-6);
   }
 }

@@ -39,12 +39,15 @@ TEST(WorldTest, BssidIsLowerCaseHex) {
 
 TEST(WorldTest, UnknownKeyReportsLine) {
   ExpectError(MinimalWorldYaml() + "colour: red\n", 11, "unknown key 'colour'");
-  ExpectError(MinimalWorldYaml("", "  shadowing_sigma: 3\n"), 10, "unknown key 'wifi.shadowing_sigma'");
+  ExpectError(MinimalWorldYaml("", "  shadowing_sigma: 3\n"), 10,
+              "unknown key 'wifi.shadowing_sigma'");
 }
 
 TEST(WorldTest, WrongTypeReportsKeyAndLine) {
-  ExpectError(MinimalWorldYaml("", "  threshold_dbm: loud\n"), 10, "wifi.threshold_dbm: expected a number");
-  ExpectError(MinimalWorldYaml("    - rect: [1, 2, 3]\n"), 5, "walls.items[1].rect: expected a list of 4");
+  ExpectError(MinimalWorldYaml("", "  threshold_dbm: loud\n"), 10,
+              "wifi.threshold_dbm: expected a number");
+  ExpectError(MinimalWorldYaml("    - rect: [1, 2, 3]\n"), 5,
+              "walls.items[1].rect: expected a list of 4");
   ExpectError(MinimalWorldYaml("", "  miss_probability: 1.5\n"), 10, "must be in [0, 1]");
 }
 
@@ -62,7 +65,8 @@ TEST(WorldTest, DoorsCutGaps) {
   ASSERT_EQ(w.walls.size(), 6u);
   EXPECT_NEAR(w.walls[4].segment.b.y(), 4.0, 1e-9);
   EXPECT_NEAR(w.walls[5].segment.a.y(), 6.0, 1e-9);
-  ExpectError(MinimalWorldYaml("  doors: [[5, 5]]\n"), 5, "door at (5.00, 5.00) is not on any wall");
+  ExpectError(MinimalWorldYaml("  doors: [[5, 5]]\n"), 5,
+              "door at (5.00, 5.00) is not on any wall");
 }
 
 TEST(WorldTest, RoomsItemMakesPartitionsAndDoors) {
