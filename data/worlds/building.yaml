@@ -259,8 +259,8 @@ wifi:
     - {id: 301, position: [60, 26]}
     - {id: 302, position: [80, 24]}
 lte:
-  p0_dbm: -6
-  path_loss_exponent: 3.0
+  p0_dbm: 0
+  path_loss_exponent: 2.6
   shadowing_sigma_db: 6
   shadowing_decorrelation_m: 10
   noise_sigma_db: 2.5

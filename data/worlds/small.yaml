@@ -129,6 +129,8 @@ wifi:
     - {id: 265, position: [16, 6.5], p0_dbm: -45}
     - {id: 266, position: [30.5, 11]}
 lte:
+  p0_dbm: -6
+  path_loss_exponent: 2.6
   devices:
     - {name: phone-l1, earfcn: 1300, period_s: 1.5, jitter_s: 0.2, offset_s: 0.5}
     - {name: phone-l2, earfcn: 3050, period_s: 1.5, jitter_s: 0.2, offset_s: 0.9}
