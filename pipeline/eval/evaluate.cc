@@ -65,8 +65,8 @@ struct Evaluated {
 };
 
 Json StatsJson(const ErrorStats& s) {
-  return {{"n", s.n},           {"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median},
-          {"std", s.std},       {"min", s.min},   {"max", s.max}};
+  return {{"n", s.n},     {"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median},
+          {"std", s.std}, {"min", s.min},   {"max", s.max}};
 }
 
 double Statistic(const ErrorStats& s, const std::string& which) {
@@ -113,14 +113,15 @@ std::string TableMarkdown(const Summary& c, const std::vector<Evaluated>& result
                                                           {"wifi", "WiFi SLAM error (m)"},
                                                           {"lte", "LTE SLAM error (m)"},
                                                           {"lidar", "Radio+LiDAR SLAM error (m)"}};
-  std::string header = "| Campaign | Length (m) | Duration (s) | WiFi APs per scan / total | "
-                       "LTE cells per scan / total |";
+  std::string header =
+      "| Campaign | Length (m) | Duration (s) | WiFi APs per scan / total | "
+      "LTE cells per scan / total |";
   std::string rule = "|---|---:|---:|---:|---:|";
   const double length_m = c.gt_length_m > 0.0 ? c.gt_length_m : c.odo_length_m;
-  std::string row = "| " + (c.name.empty() ? "-" : c.name) + " | " + Fmt("%.1f", length_m) +
-                    " | " + Fmt("%.0f", c.duration_s) + " | " + Fmt("%.1f", c.tx_per_scan[0]) +
-                    " / " + Fmt("%.0f", c.tx_total[0]) + " | " + Fmt("%.1f", c.tx_per_scan[1]) +
-                    " / " + Fmt("%.0f", c.tx_total[1]) + " |";
+  std::string row = "| " + (c.name.empty() ? "-" : c.name) + " | " + Fmt("%.1f", length_m) + " | " +
+                    Fmt("%.0f", c.duration_s) + " | " + Fmt("%.1f", c.tx_per_scan[0]) + " / " +
+                    Fmt("%.0f", c.tx_total[0]) + " | " + Fmt("%.1f", c.tx_per_scan[1]) + " / " +
+                    Fmt("%.0f", c.tx_total[1]) + " |";
   for (const auto& [name, title] : columns) {
     if (!by_name.count(name)) continue;
     header += std::string(" ") + title + " |";
@@ -138,15 +139,16 @@ std::string TableMarkdown(const Summary& c, const std::vector<Evaluated>& result
         " of positions against ground truth (nearest timestamp within " +
         Fmt("%g", o.max_time_difference_s) + " s, alignment " + o.align +
         "); in parentheses the improvement over odometry. Length: ground-truth path.\n\n";
-  md += "| Trajectory | poses | matched | ATE rmse (m) | mean | median | std | min | max | "
-        "RPE trans rmse (m) | RPE rot rmse (deg) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|"
-        "---:|---:|\n";
+  md +=
+      "| Trajectory | poses | matched | ATE rmse (m) | mean | median | std | min | max | "
+      "RPE trans rmse (m) | RPE rot rmse (deg) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|"
+      "---:|---:|\n";
   for (const Evaluated& e : results) {
     const ErrorStats& s = e.ate.translation_m;
     md += "| " + e.name + " | " + std::to_string(e.num_poses) + " | " +
           std::to_string(e.ate.num_matched) + " | " + Fmt("%.3f", s.rmse) + " | " +
-          Fmt("%.3f", s.mean) + " | " + Fmt("%.3f", s.median) + " | " + Fmt("%.3f", s.std) +
-          " | " + Fmt("%.3f", s.min) + " | " + Fmt("%.3f", s.max) + " | " +
+          Fmt("%.3f", s.mean) + " | " + Fmt("%.3f", s.median) + " | " + Fmt("%.3f", s.std) + " | " +
+          Fmt("%.3f", s.min) + " | " + Fmt("%.3f", s.max) + " | " +
           Fmt("%.3f", e.rpe.translation_m.rmse) + " | " +
           Fmt("%.2f", e.rpe.rotation_rad.rmse * 180.0 / kPi) + " |\n";
   }
@@ -189,17 +191,16 @@ void RunEvaluate(const EvaluateInputs& inputs, const EvaluateOptions& options,
 
   if (!outputs.metrics_path.empty()) {
     Json doc = NewDocument("radioslam.metrics", 1, provenance);
-    doc["campaign"] = {
-        {"name", summary.name},
-        {"duration_s", summary.duration_s},
-        {"ground_truth_length_m", summary.gt_length_m},
-        {"odometry_length_m", summary.odo_length_m},
-        {"wifi",
-         {{"transmitters_per_scan", summary.tx_per_scan[0]},
-          {"num_transmitters", summary.tx_total[0]}}},
-        {"lte",
-         {{"transmitters_per_scan", summary.tx_per_scan[1]},
-          {"num_transmitters", summary.tx_total[1]}}}};
+    doc["campaign"] = {{"name", summary.name},
+                       {"duration_s", summary.duration_s},
+                       {"ground_truth_length_m", summary.gt_length_m},
+                       {"odometry_length_m", summary.odo_length_m},
+                       {"wifi",
+                        {{"transmitters_per_scan", summary.tx_per_scan[0]},
+                         {"num_transmitters", summary.tx_total[0]}}},
+                       {"lte",
+                        {{"transmitters_per_scan", summary.tx_per_scan[1]},
+                         {"num_transmitters", summary.tx_total[1]}}}};
     doc["align"] = options.align;
     doc["max_time_difference_s"] = options.max_time_difference_s;
     doc["table_statistic"] = options.table_statistic;

@@ -30,10 +30,10 @@ struct EvaluateOptions {
 const std::vector<std::string>& TrajectoryNames();
 
 struct EvaluateInputs {
-  std::string ground_truth_path;     // radioslam.trajectory JSON
+  std::string ground_truth_path;      // radioslam.trajectory JSON
   std::string campaign_summary_path;  // radioslam.campaign_summary JSON (rs-parse)
   std::vector<std::pair<std::string, std::string>> trajectories;  // name, path
-  std::string walls_path;  // walls.csv, optional ("")
+  std::string walls_path;                                         // walls.csv, optional ("")
 };
 
 struct EvaluateOutputs {

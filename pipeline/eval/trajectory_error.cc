@@ -127,8 +127,8 @@ RpeResult ComputeRpe(const Trajectory& reference, const Trajectory& estimate, do
   for (const auto& [i, j] : pairs) {
     const Se2 q = Between(reference[a.reference[i]].world_from_robot,
                           reference[a.reference[j]].world_from_robot);
-    const Se2 p = Between(estimate[a.estimate[i]].world_from_robot,
-                          estimate[a.estimate[j]].world_from_robot);
+    const Se2 p =
+        Between(estimate[a.estimate[i]].world_from_robot, estimate[a.estimate[j]].world_from_robot);
     const Se2 e = q.Inverse() * p;
     trans.push_back(e.translation().norm());
     rot.push_back(std::abs(e.theta()));

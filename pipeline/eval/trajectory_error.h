@@ -40,7 +40,7 @@ struct AteResult {
   int num_matched = 0;
   Se2 reference_from_estimate;  // Identity without alignment.
   ErrorStats translation_m;
-  ErrorStats rotation_rad;  // |wrap(theta_ref - theta_est)| after alignment.
+  ErrorStats rotation_rad;      // |wrap(theta_ref - theta_est)| after alignment.
   Trajectory aligned_estimate;  // The matched estimate poses after alignment.
 };
 

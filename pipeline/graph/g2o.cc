@@ -26,8 +26,9 @@ std::vector<double> Numbers(const std::vector<std::string>& f, size_t first, siz
   std::vector<double> v(count);
   for (size_t k = 0; k < count; ++k) {
     if (!ParseDouble(f[first + k], &v[k])) {
-      throw InputError(path, line, f[0] + ": field " + std::to_string(first + k) + " '" +
-                                       f[first + k] + "' is not a number");
+      throw InputError(path, line,
+                       f[0] + ": field " + std::to_string(first + k) + " '" + f[first + k] +
+                           "' is not a number");
     }
   }
   return v;
@@ -117,8 +118,9 @@ PoseGraph ReadG2o(const std::string& path) {
         vertices[id] = Se2::Identity();
         continue;
       }
-      throw InputError(path, 0, "vertex " + std::to_string(id) +
-                                    " has no VERTEX_SE2 and no EDGE_SE2 from a lower id");
+      throw InputError(
+          path, 0,
+          "vertex " + std::to_string(id) + " has no VERTEX_SE2 and no EDGE_SE2 from a lower id");
     }
     vertices[id] = best->i == best_from ? vertices[best_from] * best->edge.i_from_j
                                         : vertices[best_from] * best->edge.i_from_j.Inverse();

@@ -34,8 +34,7 @@ void OdometryNoiseModel::Check() const {
   Require(xy_m_per_sqrt_m >= 0.0, "odometry_noise.xy_m_per_sqrt_m", "must be >= 0");
   Require(xy_floor_m > 0.0, "odometry_noise.xy_floor_m", "must be > 0");
   Require(theta_rad_per_sqrt_m >= 0.0, "odometry_noise.theta_rad_per_sqrt_m", "must be >= 0");
-  Require(theta_rad_per_sqrt_rad >= 0.0, "odometry_noise.theta_rad_per_sqrt_rad",
-          "must be >= 0");
+  Require(theta_rad_per_sqrt_rad >= 0.0, "odometry_noise.theta_rad_per_sqrt_rad", "must be >= 0");
   Require(theta_floor_rad > 0.0, "odometry_noise.theta_floor_rad", "must be > 0");
 }
 
@@ -162,8 +161,9 @@ PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry
   const std::vector<double> path_m = CumulativeDistance(odometry);
   std::vector<double> turn_rad(odometry.size(), 0.0);
   for (size_t k = 1; k < odometry.size(); ++k) {
-    turn_rad[k] = turn_rad[k - 1] + std::abs(NormalizeAngle(odometry[k].world_from_robot.theta() -
-                                                            odometry[k - 1].world_from_robot.theta()));
+    turn_rad[k] =
+        turn_rad[k - 1] + std::abs(NormalizeAngle(odometry[k].world_from_robot.theta() -
+                                                  odometry[k - 1].world_from_robot.theta()));
   }
   std::vector<double> times;
   std::set<double> constraint_nodes;

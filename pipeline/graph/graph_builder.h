@@ -36,10 +36,10 @@ struct OdometryNoiseModel {
 };
 
 struct GraphOptions {
-  double node_spacing_m = 1.0;           // m of travelled path between odometry nodes
-  double node_spacing_rad = 0.3;         // rad of accumulated turning between odometry nodes
-  double node_spacing_s = 10.0;          // s between odometry nodes
-  double node_time_tolerance_s = 1e-6;   // constraint times closer than this share a node (s)
+  double node_spacing_m = 1.0;          // m of travelled path between odometry nodes
+  double node_spacing_rad = 0.3;        // rad of accumulated turning between odometry nodes
+  double node_spacing_s = 10.0;         // s between odometry nodes
+  double node_time_tolerance_s = 1e-6;  // constraint times closer than this share a node (s)
   // "all": odometry edges between all consecutive nodes. "gaps": only where the SE2
   // constraints do not already link the nodes (see BuildPoseGraph).
   std::string odometry_edges = "all";

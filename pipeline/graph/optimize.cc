@@ -10,8 +10,9 @@ void OptimizeOptions::Visit(FieldVisitor& v) {
   v.BeginGroup("graph", "pose graph nodes and odometry edges");
   graph.Visit(v);
   v.EndGroup();
-  v.Field("robust_losses", &robust_losses,
-          "per family 'source:none|huber|cauchy[:scale]' ('*' = any other source); scale in sigmas");
+  v.Field(
+      "robust_losses", &robust_losses,
+      "per family 'source:none|huber|cauchy[:scale]' ('*' = any other source); scale in sigmas");
   v.Field("distance_epsilon_m", &distance_epsilon_m,
           "distance residual uses sqrt(|d|^2 + eps^2) (m)");
   v.Field("max_iterations", &max_iterations, "Levenberg-Marquardt iterations");
@@ -63,9 +64,9 @@ OptimizeResult RunOptimize(const std::string& odometry_path,
   if (!initial_path.empty() && initial.empty()) throw InputError(initial_path, 0, "poses: empty");
 
   OptimizeResult result;
-  PoseGraph graph = BuildPoseGraph(odometry, odometry_path, files,
-                                   initial_path.empty() ? nullptr : &initial, options.graph,
-                                   &result.build);
+  PoseGraph graph =
+      BuildPoseGraph(odometry, odometry_path, files, initial_path.empty() ? nullptr : &initial,
+                     options.graph, &result.build);
   result.initial_graph = graph;
   result.summary = SolvePoseGraph(graph, options.Solver());
   for (size_t k = 0; k < graph.times_s.size(); ++k) {
@@ -91,12 +92,10 @@ std::string OptimizeSummaryJson(const OptimizeResult& r) {
   j["usable"] = s.usable;
   Json families = Json::object();
   for (const FamilyStats& f : s.families) {
-    families[f.family] = {{"num_edges", f.num_edges},
-                          {"initial_cost", f.initial_cost},
-                          {"final_cost", f.final_cost},
-                          {"rms_whitened", f.rms_whitened},
-                          {"max_whitened", f.max_whitened},
-                          {"rms_distance_error_m", f.rms_distance_error_m}};
+    families[f.family] = {
+        {"num_edges", f.num_edges},       {"initial_cost", f.initial_cost},
+        {"final_cost", f.final_cost},     {"rms_whitened", f.rms_whitened},
+        {"max_whitened", f.max_whitened}, {"rms_distance_error_m", f.rms_distance_error_m}};
   }
   j["families"] = std::move(families);
   return j.dump();

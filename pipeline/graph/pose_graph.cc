@@ -266,8 +266,8 @@ double DistanceResidual(const Se2& world_from_i, const Se2& world_from_j, double
   return r;
 }
 
-Eigen::Vector3d Se2Residual(const Se2& world_from_i, const Se2& world_from_j,
-                            const Se2& i_from_j, const Eigen::Matrix3d& information) {
+Eigen::Vector3d Se2Residual(const Se2& world_from_i, const Se2& world_from_j, const Se2& i_from_j,
+                            const Eigen::Matrix3d& information) {
   const Se2Cost cost(i_from_j, SqrtInformation(information));
   const Block a = ToBlock(world_from_i), b = ToBlock(world_from_j);
   Eigen::Vector3d r;

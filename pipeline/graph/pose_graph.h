@@ -61,10 +61,10 @@ struct SolverOptions {
 struct FamilyStats {
   std::string family;
   int num_edges = 0;
-  double initial_cost = 0.0;    // 0.5 sum |r|^2 without robust loss, at the initial values.
-  double final_cost = 0.0;      // Same at the solution.
-  double rms_whitened = 0.0;    // sqrt(sum |r|^2 / num_edges) at the solution.
-  double max_whitened = 0.0;    // max |r| at the solution.
+  double initial_cost = 0.0;          // 0.5 sum |r|^2 without robust loss, at the initial values.
+  double final_cost = 0.0;            // Same at the solution.
+  double rms_whitened = 0.0;          // sqrt(sum |r|^2 / num_edges) at the solution.
+  double max_whitened = 0.0;          // max |r| at the solution.
   double rms_distance_error_m = 0.0;  // kDistance only: RMS of (||p_i - p_j|| - z).
 };
 
@@ -95,8 +95,8 @@ double DistanceResidual(const Se2& world_from_i, const Se2& world_from_j, double
 
 // SE2 residual (g2o convention): r = L^T e with e = (R_ij^T (R_i^T (t_j - t_i) - t_ij),
 // wrap(theta_j - theta_i - theta_ij)) and information = L L^T.
-Eigen::Vector3d Se2Residual(const Se2& world_from_i, const Se2& world_from_j,
-                            const Se2& i_from_j, const Eigen::Matrix3d& information);
+Eigen::Vector3d Se2Residual(const Se2& world_from_i, const Se2& world_from_j, const Se2& i_from_j,
+                            const Eigen::Matrix3d& information);
 
 // Sum of 0.5 |r|^2 over all edges without robust losses.
 double GraphCost(const PoseGraph& graph, double distance_epsilon_m = 1e-3);

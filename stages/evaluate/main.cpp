@@ -21,8 +21,8 @@ int main(int argc, char** argv) {
        {"out-plot", "overlay PNG", true, true}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     auto options = rs::LoadStageOptions<rs::EvaluateOptions>(spec, args);
-    rs::EvaluateInputs in{args.Get("ground-truth"), args.Get("campaign-summary"), {},
-                          args.Get("walls")};
+    rs::EvaluateInputs in{
+        args.Get("ground-truth"), args.Get("campaign-summary"), {}, args.Get("walls")};
     std::vector<std::string> files = {in.ground_truth_path, in.campaign_summary_path};
     for (const std::string& t : args.GetAll("trajectory")) {
       in.trajectories.push_back(rs::ParseNamedPath(t));

@@ -40,9 +40,9 @@ int main(int argc, char** argv) {
     rs::WriteTrajectoryJson(args.Get("out"), result.trajectory, provenance);
     if (args.Has("out-tum")) rs::WriteTrajectoryTum(args.Get("out-tum"), result.trajectory);
     if (args.Has("out-g2o")) rs::WriteG2o(args.Get("out-g2o"), result.initial_graph);
-    std::fprintf(stderr, "rs-optimize: %d nodes, %d edges, cost %.6g -> %.6g in %d iterations (%s)\n",
-                 result.summary.num_nodes, result.summary.num_edges, result.summary.initial_cost,
-                 result.summary.final_cost, result.summary.iterations,
-                 result.summary.termination.c_str());
+    std::fprintf(
+        stderr, "rs-optimize: %d nodes, %d edges, cost %.6g -> %.6g in %d iterations (%s)\n",
+        result.summary.num_nodes, result.summary.num_edges, result.summary.initial_cost,
+        result.summary.final_cost, result.summary.iterations, result.summary.termination.c_str());
   });
 }

@@ -30,7 +30,7 @@ class EvaluateTest : public ::testing::Test {
     for (int k = 0; k <= 100; ++k) {
       const double t = 0.1 * k;
       gt.push_back({t, Se2(t, 0.0, 0.0)});
-      odo.push_back({t, Se2(t, 0.2 * t, 0.0)});  // Up to 2 m off at the end.
+      odo.push_back({t, Se2(t, 0.2 * t, 0.0)});                       // Up to 2 m off at the end.
       if (k % 10 == 0) wifi.push_back({t + 0.01, Se2(t, 0.5, 0.0)});  // 0.5 m off, 0.01 s late.
     }
     Provenance p;
@@ -99,7 +99,8 @@ TEST_F(EvaluateTest, BadInputsAreInputErrors) {
   EvaluateInputs twice = inputs_;
   twice.trajectories.push_back(twice.trajectories.front());
   EXPECT_THROW(RunEvaluate(twice, EvaluateOptions{}, Provenance{}, outputs_), InputError);
-  WriteText(dir_ + "/bad.json", "{\"schema\": \"radioslam.campaign_summary\", \"schema_version\": 1}");
+  WriteText(dir_ + "/bad.json",
+            "{\"schema\": \"radioslam.campaign_summary\", \"schema_version\": 1}");
   EvaluateInputs bad = inputs_;
   bad.campaign_summary_path = dir_ + "/bad.json";
   EXPECT_THROW(RunEvaluate(bad, EvaluateOptions{}, Provenance{}, outputs_), InputError);

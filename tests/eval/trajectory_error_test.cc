@@ -70,9 +70,9 @@ TEST(Alignment, Se2UmeyamaRecoversKnownTransform) {
 TEST(Ate, ConstantOffsetGivesThatError) {
   const Trajectory ref = Curve();
   Trajectory est = ref;
-  for (StampedPose& p : est) p.world_from_robot = Se2(p.world_from_robot.x() + 0.3,
-                                                      p.world_from_robot.y() - 0.4,
-                                                      p.world_from_robot.theta());
+  for (StampedPose& p : est)
+    p.world_from_robot =
+        Se2(p.world_from_robot.x() + 0.3, p.world_from_robot.y() - 0.4, p.world_from_robot.theta());
   const AteResult r = ComputeAte(ref, est, 0.01, "none");
   EXPECT_NEAR(r.translation_m.rmse, 0.5, 1e-12);
   EXPECT_NEAR(r.translation_m.std, 0.0, 1e-12);

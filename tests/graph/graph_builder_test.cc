@@ -3,11 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <random>
 
+#include "../io/test_util.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/trajectory.h"
 #include "pipeline/graph/optimize.h"
+#include "pipeline/io/formats.h"
+#include "pipeline/io/json_util.h"
 
 namespace rs {
 namespace {
@@ -76,8 +81,8 @@ std::vector<Constraint> Distances(const Trajectory& gt, unsigned seed) {
 double PositionRmse(const Trajectory& traj, const Trajectory& gt) {
   double sum = 0.0;
   for (const StampedPose& p : traj) {
-    sum += (p.world_from_robot.translation() - InterpolateAt(gt, p.t_s)->translation())
-               .squaredNorm();
+    sum +=
+        (p.world_from_robot.translation() - InterpolateAt(gt, p.t_s)->translation()).squaredNorm();
   }
   return std::sqrt(sum / traj.size());
 }
@@ -110,7 +115,7 @@ TEST(BuildPoseGraph, ExactDistancesPullDriftingOdometryBack) {
   const double before = PositionRmse(initial, gt), after = PositionRmse(solved, gt);
   RecordProperty("odometry_rmse_m", std::to_string(before));
   RecordProperty("optimized_rmse_m", std::to_string(after));
-  EXPECT_GT(before, 3.0);  // The odometry really drifts...
+  EXPECT_GT(before, 3.0);           // The odometry really drifts...
   EXPECT_LT(after, 0.25 * before);  // ...and the radio distances pull it back.
   EXPECT_LT(after, 0.6);
   EXPECT_EQ(solved.front().world_from_robot.x(), odo.front().world_from_robot.x());
@@ -244,6 +249,44 @@ TEST(OptimizeOptions, ChecksLossSpecs) {
   EXPECT_THROW(o.Check(), OptionError);
   const OptimizeOptions defaults;
   EXPECT_EQ(defaults.Solver().losses.size(), 3u);
+}
+
+TEST(RunOptimize, FilesInByteIdenticalTrajectoryOut) {
+  const std::string dir = TestDir();
+  const Trajectory gt = Rectangle();
+  Provenance p;
+  p.tool = "test";
+  WriteTrajectoryJson(dir + "/odometry.json", Drift(gt, 7), p);
+  WriteConstraintsJson(dir + "/wifi.json", Distances(gt, 11), p);
+  OptimizeOptions options;
+  options.num_threads = 2;
+  std::string bytes[2];
+  for (int run = 0; run < 2; ++run) {
+    const OptimizeResult r = RunOptimize(dir + "/odometry.json", {dir + "/wifi.json"}, "", options);
+    EXPECT_EQ(r.summary.termination, "CONVERGENCE");
+    EXPECT_LT(r.summary.final_cost, 0.05 * r.summary.initial_cost);
+    Provenance out = p;
+    out.extra_json.emplace_back("optimization", OptimizeSummaryJson(r));
+    const std::string path = dir + "/traj" + std::to_string(run) + ".json";
+    WriteTrajectoryJson(path, r.trajectory, out);
+    std::ifstream in(path, std::ios::binary);
+    bytes[run].assign(std::istreambuf_iterator<char>(in), {});
+    const Json summary = ReadJsonFile(path)["provenance"]["optimization"];
+    EXPECT_EQ(summary["families"]["wifi"]["num_edges"], 150);
+    EXPECT_EQ(summary["num_distance_edges"], 150);
+  }
+  EXPECT_EQ(bytes[0], bytes[1]);
+  // A constraint outside the odometry names the constraints file.
+  std::vector<Constraint> late = Distances(gt, 11);
+  late[3].t_j_s = gt.back().t_s + 5.0;
+  WriteConstraintsJson(dir + "/late.json", late, p);
+  try {
+    RunOptimize(dir + "/odometry.json", {dir + "/wifi.json", dir + "/late.json"}, "", options);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), dir + "/late.json");
+    EXPECT_NE(std::string(e.what()).find("constraints[3]"), std::string::npos);
+  }
 }
 
 }  // namespace
