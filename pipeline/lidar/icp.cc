@@ -58,15 +58,23 @@ IcpTarget::IcpTarget(std::vector<Eigen::Vector2d> points, const IcpOptions& opti
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
     for (int k : nn) mean += tree_.point(k);
     mean /= static_cast<double>(nn.size());
-    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    double cxx = 0.0, cxy = 0.0, cyy = 0.0;
     for (int k : nn) {
       const Eigen::Vector2d d = tree_.point(k) - mean;
-      cov += d * d.transpose();
+      cxx += d.x() * d.x();
+      cxy += d.x() * d.y();
+      cyy += d.y() * d.y();
     }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
-    const double lo = eig.eigenvalues()(0), hi = eig.eigenvalues()(1);
+    // Closed-form eigen decomposition of the 2x2 neighbour covariance.
+    const double half_trace = 0.5 * (cxx + cyy);
+    const double root = std::hypot(0.5 * (cxx - cyy), cxy);
+    const double lo = half_trace - root, hi = half_trace + root;
     if (!(hi > 0.0) || lo > options_.max_line_eigen_ratio * hi) continue;
-    normals_[i] = eig.eigenvectors().col(0).normalized();
+    // Eigenvector of the smallest eigenvalue: (cxy, lo - cxx) or (lo - cyy, cxy).
+    const Eigen::Vector2d a(cxy, lo - cxx), b(lo - cyy, cxy);
+    const Eigen::Vector2d& n = a.squaredNorm() >= b.squaredNorm() ? a : b;
+    const double norm = n.norm();
+    normals_[i] = norm > 0.0 ? Eigen::Vector2d(n / norm) : Eigen::Vector2d(0.0, 1.0);
   }
 }
 
@@ -95,19 +103,23 @@ IcpResult IcpTarget::Align(const std::vector<Eigen::Vector2d>& source, const Se2
   Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
   double weighted_sq = 0.0, weight_sum = 0.0;
   int used = 0;
+  double nn_sq_sum = 0.0;  // Point-to-point terms of the last iteration, for the fitness.
+  int nn_count = 0;
   for (int iter = 0; iter < options_.max_iterations; ++iter) {
     const double dist_m = fine ? options_.max_correspondence_m : options_.coarse_correspondence_m;
     const double max_sq = dist_m * dist_m;
     const double c = std::cos(theta), s = std::sin(theta);
     hessian.setZero();
     Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
-    weighted_sq = weight_sum = 0.0;
-    used = 0;
+    weighted_sq = weight_sum = nn_sq_sum = 0.0;
+    used = nn_count = 0;
     for (const Eigen::Vector2d& p : source) {
       const Eigen::Vector2d q(c * p.x() - s * p.y() + x, s * p.x() + c * p.y() + y);
       double d_sq = 0.0;
       const int k = tree_.Nearest(q, max_sq, &d_sq);
       if (k < 0) continue;
+      nn_sq_sum += d_sq;
+      ++nn_count;
       const Eigen::Vector2d& n = normals_[k];
       if (n.x() == 0.0 && n.y() == 0.0) continue;
       // Point-to-line residual r = n . (T p - q_k), Jacobian over (x, y, theta).
@@ -144,8 +156,16 @@ IcpResult IcpTarget::Align(const std::vector<Eigen::Vector2d>& source, const Se2
     }
   }
   result.target_from_source = Se2(x, y, theta);
-  result.fitness_m2 = Fitness(source, result.target_from_source, options_.max_correspondence_m,
-                              &result.num_matched);
+  if (result.converged) {
+    // The last step moved less than the convergence thresholds: its correspondences (at
+    // max_correspondence_m) give the fitness at the final pose.
+    result.num_matched = nn_count;
+    result.fitness_m2 =
+        nn_count > 0 ? nn_sq_sum / nn_count : std::numeric_limits<double>::infinity();
+  } else {
+    result.fitness_m2 = Fitness(source, result.target_from_source,
+                                options_.max_correspondence_m, &result.num_matched);
+  }
   result.rms_line_residual_m = weight_sum > 0 ? std::sqrt(weighted_sq / weight_sum) : 0.0;
 
   // Covariance of the fit: sigma^2 (J^T W J)^-1, sigma^2 from the weighted residuals.

@@ -30,9 +30,9 @@ struct IcpOptions {
   // eigenvalue of the neighbour covariance below this.
   double max_line_eigen_ratio = 0.3;
   // Stop when an update moves less than this (m) ...
-  double convergence_translation_m = 1e-5;
+  double convergence_translation_m = 1e-4;
   // ... and turns less than this (rad).
-  double convergence_rotation_rad = 1e-5;
+  double convergence_rotation_rad = 1e-4;
   // Floor on the residual standard deviation used for the covariance (m).
   double min_residual_sigma_m = 0.01;
   // The fit's covariance is multiplied by this (ICP covariances are optimistic).

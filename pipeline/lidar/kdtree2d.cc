@@ -82,18 +82,19 @@ int KdTree2d::Nearest(const Eigen::Vector2d& query, double max_distance_sq,
   return index_[best];
 }
 
-void KdTree2d::SearchK(int lo, int hi, const Eigen::Vector2d& q, int k, double* bound_sq,
-                       std::vector<std::pair<double, int>>* heap) const {
+void KdTree2d::SearchK(int lo, int hi, const Eigen::Vector2d& q, int k, Best* best,
+                       int* count) const {
+  // best[0..count) sorted by distance; insertion keeps at most k entries.
   auto consider = [&](int s) {
     const double d = (points_[s] - q).squaredNorm();
-    if (d >= *bound_sq) return;
-    heap->emplace_back(d, s);
-    std::push_heap(heap->begin(), heap->end());
-    if (static_cast<int>(heap->size()) > k) {
-      std::pop_heap(heap->begin(), heap->end());
-      heap->pop_back();
+    if (d >= best[k - 1].d_sq) return;
+    int pos = std::min(*count, k - 1);
+    while (pos > 0 && best[pos - 1].d_sq > d) {
+      best[pos] = best[pos - 1];
+      --pos;
     }
-    if (static_cast<int>(heap->size()) == k) *bound_sq = heap->front().first;
+    best[pos] = {d, s};
+    if (*count < k) ++*count;
   };
   if (hi - lo <= kLeafSize) {
     for (int s = lo; s < hi; ++s) consider(s);
@@ -104,11 +105,11 @@ void KdTree2d::SearchK(int lo, int hi, const Eigen::Vector2d& q, int k, double* 
   const double diff = q[axis] - points_[mid][axis];
   consider(mid);
   if (diff < 0) {
-    SearchK(lo, mid, q, k, bound_sq, heap);
-    if (diff * diff < *bound_sq) SearchK(mid + 1, hi, q, k, bound_sq, heap);
+    SearchK(lo, mid, q, k, best, count);
+    if (diff * diff < best[k - 1].d_sq) SearchK(mid + 1, hi, q, k, best, count);
   } else {
-    SearchK(mid + 1, hi, q, k, bound_sq, heap);
-    if (diff * diff < *bound_sq) SearchK(lo, mid, q, k, bound_sq, heap);
+    SearchK(mid + 1, hi, q, k, best, count);
+    if (diff * diff < best[k - 1].d_sq) SearchK(lo, mid, q, k, best, count);
   }
 }
 
@@ -116,12 +117,12 @@ void KdTree2d::KNearest(const Eigen::Vector2d& query, int k, double max_distance
                         std::vector<int>* indices) const {
   indices->clear();
   if (k <= 0 || points_.empty()) return;
-  std::vector<std::pair<double, int>> heap;
-  heap.reserve(k + 1);
-  double bound_sq = max_distance_sq;
-  SearchK(0, static_cast<int>(points_.size()), query, k, &bound_sq, &heap);
-  std::sort(heap.begin(), heap.end());
-  for (const auto& e : heap) indices->push_back(index_[e.second]);
+  k = std::min(k, kMaxK);
+  Best best[kMaxK];
+  for (int i = 0; i < k; ++i) best[i] = {max_distance_sq, -1};
+  int count = 0;
+  SearchK(0, static_cast<int>(points_.size()), query, k, best, &count);
+  for (int i = 0; i < count; ++i) indices->push_back(index_[best[i].slot]);
 }
 
 }  // namespace rs

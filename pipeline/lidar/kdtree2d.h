@@ -8,6 +8,7 @@ namespace rs {
 
 class KdTree2d {
  public:
+  static constexpr int kMaxK = 32;
   KdTree2d() = default;
   explicit KdTree2d(std::vector<Eigen::Vector2d> points);
 
@@ -15,7 +16,7 @@ class KdTree2d {
   // below max_distance_sq, or -1. Writes its squared distance.
   int Nearest(const Eigen::Vector2d& query, double max_distance_sq, double* distance_sq) const;
 
-  // Up to k nearest points within max_distance_sq, sorted by distance.
+  // Up to k (at most kMaxK) nearest points within max_distance_sq, sorted by distance.
   void KNearest(const Eigen::Vector2d& query, int k, double max_distance_sq,
                 std::vector<int>* indices) const;
 
@@ -26,8 +27,11 @@ class KdTree2d {
  private:
   void Build(int lo, int hi);
   void Search(int lo, int hi, const Eigen::Vector2d& q, int* best, double* best_sq) const;
-  void SearchK(int lo, int hi, const Eigen::Vector2d& q, int k, double* bound_sq,
-               std::vector<std::pair<double, int>>* heap) const;
+  struct Best {
+    double d_sq;
+    int slot;
+  };
+  void SearchK(int lo, int hi, const Eigen::Vector2d& q, int k, Best* best, int* count) const;
 
   std::vector<Eigen::Vector2d> points_;  // Permuted into tree order.
   std::vector<int> index_;               // Tree slot -> original index.
