@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "pipeline/core/trajectory.h"
+#include "pipeline/sim/geometry.h"
 #include "pipeline/sim/route.h"
 #include "pipeline/sim/simulate.h"
 #include "tests/io/test_util.h"
@@ -137,6 +138,60 @@ TEST(SimulateTest, BuildingRadioCoverage) {
   EXPECT_GT(per_scan, 8.0);
   EXPECT_LT(per_scan, 30.0);
   EXPECT_GT(lte_scans, 5000u);
+
+  // Revisits (same place, > 5 min apart) give similar WiFi fingerprints of one phone; places
+  // 15-25 m apart do not: mean |dRSS| over common access points.
+  std::vector<const RadioScan*> phone;
+  for (const RadioScan& s : c.radio) {
+    if (s.device == "phone-w1") phone.push_back(&s);
+  }
+  auto where = [&](const RadioScan* s) {
+    return InterpolateAt(c.ground_truth, s->t_s)->translation();
+  };
+  auto mean_abs_diff = [](const RadioScan* a, const RadioScan* b) {
+    double sum = 0.0;
+    int n = 0;
+    for (const RssReading& ra : a->readings) {
+      for (const RssReading& rb : b->readings) {
+        if (ra.transmitter_id == rb.transmitter_id) sum += std::abs(ra.rss_dbm - rb.rss_dbm), ++n;
+      }
+    }
+    return n > 0 ? sum / n : -1.0;
+  };
+  double near_sum = 0, far_sum = 0;
+  int near_n = 0, far_n = 0;
+  for (size_t i = 0; i < phone.size(); i += 3) {
+    for (size_t j = i + 1; j < phone.size(); j += 2) {
+      const double d = (where(phone[i]) - where(phone[j])).norm();
+      const double diff = mean_abs_diff(phone[i], phone[j]);
+      if (diff < 0) continue;
+      if (d < 1.0 && phone[j]->t_s - phone[i]->t_s > 300) near_sum += diff, ++near_n;
+      if (d > 15 && d < 25) far_sum += diff, ++far_n;
+    }
+  }
+  ASSERT_GT(near_n, 50);
+  ASSERT_GT(far_n, 1000);
+  EXPECT_LT(near_sum / near_n, 4.5);
+  EXPECT_GT(far_sum / far_n, near_sum / near_n + 3.0);
+}
+
+TEST(SimulateTest, RobotAndLidarStayInFreeSpace) {
+  for (const char* name : {"small", "building"}) {
+    const World world = LoadWorld(WorldPath(name));
+    const Trajectory gt = sim::SimulateGroundTruth(world.route);
+    double min_robot = 1e9, min_sensor = 1e9;
+    for (size_t i = 0; i < gt.size(); i += 2) {
+      const Eigen::Vector2d robot = gt[i].world_from_robot.translation();
+      const Eigen::Vector2d sensor =
+          (gt[i].world_from_robot * world.lidar.robot_from_sensor).translation();
+      for (const Wall& w : world.walls) {
+        min_robot = std::min(min_robot, sim::PointSegmentDistance(robot, w.segment));
+        min_sensor = std::min(min_sensor, sim::PointSegmentDistance(sensor, w.segment));
+      }
+    }
+    EXPECT_GT(min_robot, 0.2) << name;
+    EXPECT_GT(min_sensor, 0.1) << name;
+  }
 }
 
 }  // namespace
