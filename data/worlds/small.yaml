@@ -100,9 +100,9 @@ route:
 odometry:
   wheel_base_m: 0.5
   left_scale: 1.010
-  right_scale: 1.0106
+  right_scale: 1.0110
   wheel_noise_m_per_sqrt_m: 0.002
-  heading_bias_rad_s: 0.0003
+  heading_bias_rad_s: 0.0006
   heading_bias_walk_rad_s_per_sqrt_s: 0.000003
   heading_noise_rad_per_sqrt_s: 0.001
 wifi:
