@@ -1,0 +1,149 @@
+#include "pipeline/map/occupancy.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "pipeline/io/formats.h"
+#include "pipeline/map/map_quality.h"
+#include "pipeline/map/rasterize.h"
+#include "tests/io/test_util.h"
+#include "tests/lidar/synthetic_scans.h"
+
+namespace rs {
+namespace {
+
+std::vector<Segment> SquareRoom() {
+  auto s = [](double x0, double y0, double x1, double y1) {
+    return Segment{Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y1)};
+  };
+  return {s(0, 0, 6, 0), s(6, 0, 6, 6), s(6, 6, 0, 6), s(0, 6, 0, 0)};
+}
+
+// Scans of the square room from a loop of exact poses.
+std::vector<PosedScan> RoomScans() {
+  std::mt19937 rng(9);
+  std::vector<PosedScan> out;
+  for (int k = 0; k < 12; ++k) {
+    const double a = 2 * kPi * k / 12;
+    const Se2 world_from_robot(3 + 1.5 * std::cos(a), 3 + 1.5 * std::sin(a), a + kPi / 2);
+    const ScanPoints s = test::CastScan(SquareRoom(), world_from_robot, Se2(), 0.01, &rng);
+    out.push_back({world_from_robot, test::ToDouble(s)});
+  }
+  return out;
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(OccupancyTest, SquareRoomAtExactPosesMatchesWalls) {
+  const OccupancyOptions o;
+  const OccupancyGrid g = BuildOccupancyGrid(RoomScans(), o);
+  const MapQuality q = EvaluateMapQuality(g, SquareRoom(), o.occupied_thresh);
+  EXPECT_GT(q.occupied_cells, 400);
+  EXPECT_GE(q.occupied_near_wall_share, 0.90);
+  EXPECT_GE(q.observed_wall_share, 0.95);
+  EXPECT_NEAR(q.wall_length_m, 24.0, 1e-9);
+  // The room's centre is free, far outside is unknown.
+  int c = 0, r = 0;
+  ASSERT_TRUE(g.CellOf(Eigen::Vector2d(3.0, 3.0), &c, &r));
+  EXPECT_LT(g.Probability(c, r), o.free_thresh);
+  ASSERT_TRUE(g.CellOf(Eigen::Vector2d(-0.8, -0.8), &c, &r));
+  EXPECT_FALSE(g.observed[r * g.cols + c]);
+  // A map from wrong poses (rotated by 5 deg about the centre) scores worse.
+  auto wrong = RoomScans();
+  for (auto& s : wrong) s.world_from_sensor = Se2(3, 3, 0.09) * Se2(-3, -3, 0) * s.world_from_sensor;
+  const MapQuality bad = EvaluateMapQuality(BuildOccupancyGrid(wrong, o), SquareRoom(), 0.65);
+  EXPECT_LT(bad.occupied_near_wall_share, 0.6);
+}
+
+TEST(OccupancyTest, MapServerPgmAndYamlConventions) {
+  const std::string dir = TestDir();
+  OccupancyOptions o;
+  o.resolution_m = 0.5;
+  o.margin_m = 0.0;
+  OccupancyGrid g = MakeGrid(Eigen::Vector2d(-1.0, 2.0), Eigen::Vector2d(1.0, 3.0), o);
+  ASSERT_EQ(g.cols, 4);
+  ASSERT_EQ(g.rows, 2);
+  // Bottom-left cell occupied, top-left free, the rest unknown.
+  g.log_odds[0] = 2.0f;
+  g.observed[0] = 1;
+  g.log_odds[1 * g.cols + 0] = -2.0f;
+  g.observed[1 * g.cols + 0] = 1;
+  g.observed[1] = 1;  // Observed but undecided (p = 0.5): unknown.
+  WriteMapServer(dir + "/map.pgm", dir + "/map.yaml", g, o);
+  const std::string pgm = ReadAll(dir + "/map.pgm");
+  const std::string header = "P5\n4 2\n255\n";
+  ASSERT_EQ(pgm.size(), header.size() + 8);
+  EXPECT_EQ(pgm.substr(0, header.size()), header);
+  const auto* px = reinterpret_cast<const unsigned char*>(pgm.data() + header.size());
+  // PGM row 0 = top = grid row 1.
+  EXPECT_EQ(px[0], 254);  // top-left: free
+  EXPECT_EQ(px[1], 205);
+  EXPECT_EQ(px[4], 0);    // bottom-left: occupied
+  EXPECT_EQ(px[5], 205);  // observed, undecided
+  EXPECT_EQ(px[7], 205);  // never observed
+  const std::string yaml = ReadAll(dir + "/map.yaml");
+  EXPECT_NE(yaml.find("image: map.pgm\n"), std::string::npos);
+  EXPECT_NE(yaml.find("resolution: 0.500000\n"), std::string::npos);
+  EXPECT_NE(yaml.find("origin: [-1.000000, 2.000000, 0.000000]\n"), std::string::npos);
+  EXPECT_NE(yaml.find("negate: 0\n"), std::string::npos);
+  EXPECT_NE(yaml.find("occupied_thresh: 0.650000\n"), std::string::npos);
+  EXPECT_NE(yaml.find("free_thresh: 0.196000\n"), std::string::npos);
+  // The lower-left pixel's lower-left corner is the origin.
+  int c = -1, r = -1;
+  ASSERT_TRUE(g.CellOf(Eigen::Vector2d(-0.99, 2.01), &c, &r));
+  EXPECT_EQ(c, 0);
+  EXPECT_EQ(r, 0);
+}
+
+TEST(RasterizeTest, WritesMapsCloudQualityAndComparison) {
+  const std::string dir = TestDir();
+  std::mt19937 rng(4);
+  std::vector<ScanPoints> scans;
+  std::vector<Keyframe> keyframes;
+  Trajectory truth, shifted;
+  for (int k = 0; k < 8; ++k) {
+    const Se2 pose(1.5 + 0.4 * k, 2.0 + 0.2 * k, 0.3 * k);
+    scans.push_back(test::CastScan(SquareRoom(), pose, Se2(0.1, 0.0, 0.0), 0.01, &rng, 541,
+                                   10.0 + k));
+    keyframes.push_back({10.0 + k, k, 0});
+    truth.push_back({10.0 + k, pose});
+    shifted.push_back({10.0 + k, Se2(0.0, 0.3 * k, 0.05 * k) * truth.back().world_from_robot});
+  }
+  RasterizeOptions o;
+  Provenance prov;
+  prov.tool = "test";
+  const RasterizeSummary s = RunRasterize(scans, keyframes, truth, {{"drifted", shifted}},
+                                          SquareRoom(), o, dir, prov);
+  ASSERT_EQ(s.maps.size(), 2u);
+  EXPECT_EQ(s.maps[0].scans_used, 8);
+  EXPECT_GE(s.maps[0].quality.occupied_near_wall_share, 0.9);
+  EXPECT_LT(s.maps[1].quality.occupied_near_wall_share,
+            s.maps[0].quality.occupied_near_wall_share);
+  for (const char* f : {"map.pgm", "map.yaml", "map.png", "map_cloud.ply", "map_quality.json",
+                        "map_compare.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
+  }
+  // The merged cloud parses as PLY with one vertex per integrated point.
+  size_t points = 0;
+  for (const auto& sc : scans) points += sc.p_in_sensor.size();
+  const std::string ply = ReadAll(dir + "/map_cloud.ply");
+  const size_t end = ply.find("end_header\n");
+  ASSERT_NE(end, std::string::npos);
+  EXPECT_NE(ply.find("element vertex " + std::to_string(points) + "\n"), std::string::npos);
+  EXPECT_EQ(ply.size() - end - 11, points * 12);
+  float x = 0, y = 0;
+  std::memcpy(&x, ply.data() + end + 11, 4);
+  std::memcpy(&y, ply.data() + end + 15, 4);
+  EXPECT_TRUE(x > -0.1 && x < 6.1 && y > -0.1 && y < 6.1);
+}
+
+}  // namespace
+}  // namespace rs
