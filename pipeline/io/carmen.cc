@@ -33,7 +33,8 @@ class LineReader {
     int err = 0;
     gzerror(file_, &err);
     if (err != Z_OK && err != Z_STREAM_END) {
-      throw InputError(path_, line_no_ + 1, "cannot decompress: " + std::string(gzerror(file_, &err)));
+      throw InputError(path_, line_no_ + 1,
+                       "cannot decompress: " + std::string(gzerror(file_, &err)));
     }
     if (line->empty()) return false;
     ++line_no_;
@@ -56,17 +57,17 @@ struct Tokens {
 
   void Need(size_t n, const char* what) const {
     if (t.size() < n) {
-      throw InputError(path, line_no, t[0] + ": expected at least " + std::to_string(n) +
-                                          " fields (" + what + "), found " +
-                                          std::to_string(t.size()));
+      throw InputError(path, line_no,
+                       t[0] + ": expected at least " + std::to_string(n) + " fields (" + what +
+                           "), found " + std::to_string(t.size()));
     }
   }
   double Num(size_t k, const char* field) const {
     double v;
     if (k >= t.size() || !ParseDouble(t[k], &v)) {
-      throw InputError(path, line_no,
-                       t[0] + " field '" + field + "': '" + (k < t.size() ? t[k] : "") +
-                           "' is not a number");
+      throw InputError(
+          path, line_no,
+          t[0] + " field '" + field + "': '" + (k < t.size() ? t[k] : "") + "' is not a number");
     }
     return v;
   }
@@ -159,8 +160,8 @@ CarmenLog ReadCarmenLog(const std::string& path, const CarmenOptions& options) {
         k = 2 + n;
         world_from_laser = Se2(tok.Num(k, "x"), tok.Num(k + 1, "y"), tok.Num(k + 2, "theta"));
         world_from_robot = world_from_laser * log.robot_from_laser.Inverse();
-        odom_from_robot = Se2(tok.Num(k + 3, "odom_x"), tok.Num(k + 4, "odom_y"),
-                              tok.Num(k + 5, "odom_theta"));
+        odom_from_robot =
+            Se2(tok.Num(k + 3, "odom_x"), tok.Num(k + 4, "odom_y"), tok.Num(k + 5, "odom_theta"));
         k += 6;
         mount_known = true;
       } else {
@@ -180,10 +181,10 @@ CarmenLog ReadCarmenLog(const std::string& path, const CarmenOptions& options) {
           throw InputError(path, reader.line_no(),
                            "ROBOTLASER1 fields 'fov'/'resolution': must be positive");
         }
-        scan.range_max_m = max_range_m > 0.0 ? std::min(max_range_m, options.range_max_m)
-                                             : options.range_max_m;
-        world_from_laser = Se2(tok.Num(k, "laser_x"), tok.Num(k + 1, "laser_y"),
-                               tok.Num(k + 2, "laser_theta"));
+        scan.range_max_m =
+            max_range_m > 0.0 ? std::min(max_range_m, options.range_max_m) : options.range_max_m;
+        world_from_laser =
+            Se2(tok.Num(k, "laser_x"), tok.Num(k + 1, "laser_y"), tok.Num(k + 2, "laser_theta"));
         world_from_robot = Se2(tok.Num(k + 3, "robot_x"), tok.Num(k + 4, "robot_y"),
                                tok.Num(k + 5, "robot_theta"));
         odom_from_robot = world_from_robot;

@@ -22,9 +22,10 @@ struct CarmenOptions {
   // Field of view of FLASER scans (deg); beam k is at -fov/2 + k * fov / n.
   double flaser_fov_deg = 180.0;
   // Returns outside [range_min_m, range_max_m] are no return (m). ROBOTLASER1's own
-  // maximum range is used when it is smaller.
+  // maximum range is used when it is smaller. The default drops the "no return" values of
+  // the shared logs: 50 m in aces-corrected, 81.83 m in intel-corrected.
   double range_min_m = 0.05;
-  double range_max_m = 50.0;
+  double range_max_m = 49.9;
   // Mounting pose of the laser on the robot {x_m, y_m, theta_rad}. Empty: from the log's
   // PARAM robot_frontlaser_offset (x only), else identity. ROBOTLASER1 gives it per scan.
   std::vector<double> robot_from_laser;
@@ -41,11 +42,11 @@ struct CarmenOptions {
 
 // What a CARMEN log holds, after dropping records whose time does not increase.
 struct CarmenLog {
-  Trajectory odom;                 // ODOM poses.
-  Trajectory laser_odom;           // Robot odometry poses of the laser messages.
-  Trajectory laser_robot;          // Robot poses (world_from_robot) of the laser messages.
-  std::vector<LaserScan> scans;    // One per laser message, same order as laser_robot.
-  Se2 robot_from_laser;            // From options, PARAM or the first ROBOTLASER1.
+  Trajectory odom;               // ODOM poses.
+  Trajectory laser_odom;         // Robot odometry poses of the laser messages.
+  Trajectory laser_robot;        // Robot poses (world_from_robot) of the laser messages.
+  std::vector<LaserScan> scans;  // One per laser message, same order as laser_robot.
+  Se2 robot_from_laser;          // From options, PARAM or the first ROBOTLASER1.
   // Counters: "ODOM", "FLASER", "ROBOTLASER1" (kept records), "PARAM", "skipped:<TYPE>"
   // (unknown message types), "out_of_order:<TYPE>" (time not after the previous record).
   std::map<std::string, long long> counts;

@@ -17,8 +17,8 @@ long long Millis(const std::vector<std::string>& f, size_t k, const char* field,
                  const std::string& path, int line_no) {
   long long v;
   if (!ParseInt(f[k], &v) || v < 0) {
-    throw InputError(path, line_no, std::string("field '") + field + "': '" + f[k] +
-                                        "' is not a Unix time in ms");
+    throw InputError(path, line_no,
+                     std::string("field '") + field + "': '" + f[k] + "' is not a Unix time in ms");
   }
   return v;
 }
@@ -27,8 +27,8 @@ double Number(const std::vector<std::string>& f, size_t k, const char* field,
               const std::string& path, int line_no) {
   double v;
   if (!ParseDouble(f[k], &v)) {
-    throw InputError(path, line_no, f[1] + " field '" + field + "': '" + f[k] +
-                                        "' is not a number");
+    throw InputError(path, line_no,
+                     f[1] + " field '" + field + "': '" + f[k] + "' is not a number");
   }
   return v;
 }
@@ -36,10 +36,10 @@ double Number(const std::vector<std::string>& f, size_t k, const char* field,
 void NeedFields(const std::vector<std::string>& f, size_t lo, size_t hi, const std::string& path,
                 int line_no) {
   if (f.size() < lo || f.size() > hi) {
-    throw InputError(path, line_no, f[1] + ": expected " + std::to_string(lo) +
-                                        (hi > lo ? "-" + std::to_string(hi) : std::string()) +
-                                        " tab-separated fields, found " +
-                                        std::to_string(f.size()));
+    throw InputError(path, line_no,
+                     f[1] + ": expected " + std::to_string(lo) +
+                         (hi > lo ? "-" + std::to_string(hi) : std::string()) +
+                         " tab-separated fields, found " + std::to_string(f.size()));
   }
 }
 
@@ -147,20 +147,19 @@ Ilc20Trace ReadIlc20Trace(const std::string& path, long long origin_ms,
     const std::string& type = f[1];
     if (type == "TYPE_WAYPOINT") {
       NeedFields(f, 4, 4, path, line_no);
-      trace.waypoints.push_back(
-          {seconds(t_ms), Eigen::Vector2d(Number(f, 2, "x", path, line_no),
-                                          Number(f, 3, "y", path, line_no))});
+      trace.waypoints.push_back({seconds(t_ms), Eigen::Vector2d(Number(f, 2, "x", path, line_no),
+                                                                Number(f, 3, "y", path, line_no))});
     } else if (type == "TYPE_WIFI") {
       NeedFields(f, 7, 7, path, line_no);
       std::string bssid = f[3];
       if (!ValidBssid(&bssid)) {
-        throw InputError(path, line_no, "TYPE_WIFI field 'bssid': '" + f[3] +
-                                            "' is not a MAC address");
+        throw InputError(path, line_no,
+                         "TYPE_WIFI field 'bssid': '" + f[3] + "' is not a MAC address");
       }
       const double rssi_dbm = Number(f, 4, "rssi", path, line_no);
       if (rssi_dbm < -160.0 || rssi_dbm > 0.0) {
-        throw InputError(path, line_no, "TYPE_WIFI field 'rssi': " + f[4] +
-                                            " dBm is outside [-160, 0]");
+        throw InputError(path, line_no,
+                         "TYPE_WIFI field 'rssi': " + f[4] + " dBm is outside [-160, 0]");
       }
       const double freq_mhz = Number(f, 5, "frequency", path, line_no);
       if (freq_mhz <= 0.0) {
@@ -197,8 +196,8 @@ Ilc20Trace ReadIlc20Trace(const std::string& path, long long origin_ms,
       if (n2 > 1.0 + 1e-3) {
         throw InputError(path, line_no, "TYPE_ROTATION_VECTOR: |(x, y, z)| exceeds 1");
       }
-      const double w = f.size() == 7 ? Number(f, 5, "w", path, line_no)
-                                     : std::sqrt(std::max(0.0, 1.0 - n2));
+      const double w =
+          f.size() == 7 ? Number(f, 5, "w", path, line_no) : std::sqrt(std::max(0.0, 1.0 - n2));
       Number(f, f.size() - 1, "accuracy", path, line_no);
       Eigen::Quaterniond q(w, x, y, z);
       if (q.norm() < 0.5) throw InputError(path, line_no, "TYPE_ROTATION_VECTOR: not a rotation");

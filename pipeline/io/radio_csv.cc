@@ -83,8 +83,9 @@ class CsvTable {
       if (line.empty() || line[0] == '#') continue;
       if (!SplitCsv(line, &fields_)) throw InputError(path_, line_no_, "unterminated quote");
       if (fields_.size() != num_columns_) {
-        throw InputError(path_, line_no_, "expected " + std::to_string(num_columns_) +
-                                              " fields, found " + std::to_string(fields_.size()));
+        throw InputError(path_, line_no_,
+                         "expected " + std::to_string(num_columns_) + " fields, found " +
+                             std::to_string(fields_.size()));
       }
       return true;
     }
@@ -215,9 +216,9 @@ std::vector<RadioScan> ReadLteCsv(const std::string& path, const RadioCsvOptions
     const long long pci = t.Integer("pci", 0, 503);
     const long long earfcn = t.Integer("earfcn", 0, 262143);
     const double rsrp_dbm = Rss(t, "rsrp");
-    const std::string id = options.lte_id == "ci" ? "lte:ci:" + std::to_string(ci)
-                                                  : LteCellId(static_cast<int>(earfcn),
-                                                              static_cast<int>(pci));
+    const std::string id = options.lte_id == "ci"
+                               ? "lte:ci:" + std::to_string(ci)
+                               : LteCellId(static_cast<int>(earfcn), static_cast<int>(pci));
     Append(&scans, t_s, Technology::kLte, device, {id, rsrp_dbm});
   }
   return scans;

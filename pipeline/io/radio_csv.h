@@ -41,7 +41,6 @@ std::vector<RadioScan> ReadLteCsv(const std::string& path, const RadioCsvOptions
 std::vector<RadioScan> ReadRadioCsvFiles(const std::string& base_dir,
                                          const RadioCsvOptions& options);
 // The resolved paths, for provenance.
-std::vector<std::string> RadioCsvFiles(const std::string& base_dir,
-                                       const RadioCsvOptions& options);
+std::vector<std::string> RadioCsvFiles(const std::string& base_dir, const RadioCsvOptions& options);
 
 }  // namespace rs

@@ -32,8 +32,8 @@ std::vector<HeadingSample> FuseHeading(const std::vector<Vec3Sample>& gyroscope,
     prev_t_s = g.t_s;
     const double predicted_rad = heading_rad + yaw_rate_rps * dt_s;
     const double measured_rad = DeviceYaw(world_from_device);
-    heading_rad = NormalizeAngle(
-        predicted_rad + (1.0 - options.gyro_weight) * NormalizeAngle(measured_rad - predicted_rad));
+    heading_rad = NormalizeAngle(predicted_rad + (1.0 - options.gyro_weight) *
+                                                     NormalizeAngle(measured_rad - predicted_rad));
     out.push_back({g.t_s, heading_rad});
   }
   return out;
@@ -88,8 +88,7 @@ double HeadingAt(const std::vector<HeadingSample>& headings, double t_s) {
 PdrResult RunPdr(const Ilc20Trace& trace, const PdrOptions& options) {
   PdrResult result;
   if (trace.accelerometer.empty() || trace.rotation.empty()) return result;
-  const std::vector<HeadingSample> headings =
-      FuseHeading(trace.gyroscope, trace.rotation, options);
+  const std::vector<HeadingSample> headings = FuseHeading(trace.gyroscope, trace.rotation, options);
   result.steps = DetectSteps(trace.accelerometer, options);
   const double t0_s = std::min(trace.accelerometer.front().t_s, trace.rotation.front().t_s);
   Eigen::Vector2d p_in_world = Eigen::Vector2d::Zero();

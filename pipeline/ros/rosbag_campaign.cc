@@ -38,18 +38,20 @@ Campaign ReadRosbag(const std::string& path, const RosbagOptions& options, Parse
     for (const rosbag::MessageInstance& m : view) {
       const std::string& topic = m.getTopic();
       const bool is_odometry = topic == options.odometry_topic;
-      const bool is_truth = topic == options.ground_truth_topic && !options.ground_truth_topic.empty();
+      const bool is_truth =
+          topic == options.ground_truth_topic && !options.ground_truth_topic.empty();
       if (is_odometry || is_truth) {
         const nav_msgs::Odometry::ConstPtr odom = m.instantiate<nav_msgs::Odometry>();
         if (odom == nullptr) {
-          throw InputError(path, 0, "topic '" + topic + "': expected nav_msgs/Odometry, found " +
-                                        m.getDataType());
+          throw InputError(
+              path, 0,
+              "topic '" + topic + "': expected nav_msgs/Odometry, found " + m.getDataType());
         }
         if (is_odometry && !options.base_frame.empty() &&
             odom->child_frame_id != options.base_frame) {
-          throw InputError(path, 0, "topic '" + topic + "': child_frame_id '" +
-                                        odom->child_frame_id + "', expected '" +
-                                        options.base_frame + "'");
+          throw InputError(path, 0,
+                           "topic '" + topic + "': child_frame_id '" + odom->child_frame_id +
+                               "', expected '" + options.base_frame + "'");
         }
         const double t_s =
             options.time_source == "header" ? odom->header.stamp.toSec() : m.getTime().toSec();
@@ -68,9 +70,9 @@ Campaign ReadRosbag(const std::string& path, const RosbagOptions& options, Parse
       } else {
         const sensor_msgs::LaserScan::ConstPtr scan = m.instantiate<sensor_msgs::LaserScan>();
         if (scan == nullptr) {
-          throw InputError(path, 0, "topic '" + topic +
-                                        "': expected sensor_msgs/LaserScan, found " +
-                                        m.getDataType());
+          throw InputError(
+              path, 0,
+              "topic '" + topic + "': expected sensor_msgs/LaserScan, found " + m.getDataType());
         }
         LaserScan s;
         s.t_s = options.time_source == "header" ? scan->header.stamp.toSec() : m.getTime().toSec();
@@ -81,10 +83,11 @@ Campaign ReadRosbag(const std::string& path, const RosbagOptions& options, Parse
         s.robot_from_sensor = c.robot_from_lidar;
         s.ranges_m = scan->ranges;
         if (!(s.angle_increment_rad != 0.0) || !(s.range_max_m > s.range_min_m)) {
-          throw InputError(path, 0, "topic '" + topic + "': bad geometry (angle_increment " +
-                                        std::to_string(s.angle_increment_rad) + ", range " +
-                                        std::to_string(s.range_min_m) + ".." +
-                                        std::to_string(s.range_max_m) + ")");
+          throw InputError(path, 0,
+                           "topic '" + topic + "': bad geometry (angle_increment " +
+                               std::to_string(s.angle_increment_rad) + ", range " +
+                               std::to_string(s.range_min_m) + ".." +
+                               std::to_string(s.range_max_m) + ")");
         }
         if (!c.scans.empty() && !(s.t_s > c.scans.back().t_s)) {
           Count(counts, "out_of_order:" + topic);

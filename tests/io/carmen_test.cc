@@ -28,11 +28,13 @@ const char kRobotLaser[] =
 
 TEST(Carmen, PlainTextFlaserOdomAndRobotLaser) {
   const std::string path = TestDir() + "/log.txt";
-  WriteText(path, "# comment\nPARAM robot_frontlaser_offset 0.2 nohost 0\n"
-                  "ODOM 0.0 0.0 0.0 0 0 0 1.0 host 1.0\n"
-                  "ODOM 0.1 0.0 0.0 0 0 0 2.0 host 2.0\n"
-                  "ODOM 0.1 0.0 0.0 0 0 0 0 host 0\n" +  // Out of order: skipped.
-                      FlaserLine(2.5, 1.0) + "\nNEFF 12\nSYNC x\n");
+  WriteText(path,
+            "# comment\nPARAM robot_frontlaser_offset 0.2 nohost 0\n"
+            "ODOM 0.0 0.0 0.0 0 0 0 1.0 host 1.0\n"
+            "ODOM 0.1 0.0 0.0 0 0 0 2.0 host 2.0\n"
+            "ODOM 0.1 0.0 0.0 0 0 0 0 host 0\n" +  // Out of order: skipped.
+                FlaserLine(2.5, 1.0) +
+                "\nNEFF 12\nSYNC x\n");
   CarmenOptions options;
   const CarmenLog log = ReadCarmenLog(path, options);
   ASSERT_EQ(log.odom.size(), 2u);
@@ -46,7 +48,7 @@ TEST(Carmen, PlainTextFlaserOdomAndRobotLaser) {
   EXPECT_NEAR(s.angle_min_rad, -kPi / 2, 1e-12);
   EXPECT_NEAR(s.angle_increment_rad, kPi / 4, 1e-12);  // 180 deg / 4 beams.
   EXPECT_NEAR(s.robot_from_sensor.x(), 0.2, 1e-12);    // From PARAM.
-  EXPECT_EQ(ToPoints(s).p_in_sensor.size(), 3u);        // 60 m > range_max_m.
+  EXPECT_EQ(ToPoints(s).p_in_sensor.size(), 3u);       // 60 m > range_max_m.
   // FLASER x y theta is the laser's pose; the robot is 0.2 m behind it.
   EXPECT_NEAR(log.laser_robot[0].world_from_robot.x(), 1.0 - 0.2 * std::cos(0.1), 1e-6);
 

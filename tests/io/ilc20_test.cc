@@ -23,8 +23,8 @@ const char kTrace[] =
     "10020\tTYPE_ROTATION_VECTOR\t0.0\t0.0\t0.0\t3\n"
     "10020\tTYPE_MAGNETIC_FIELD\t1\t2\t3\t3\n"
     "12000\tTYPE_WIFI\tnet\tAA:bb:cc:dd:ee:01\t-50\t2412\t11900\n"
-    "12000\tTYPE_WIFI\tnet\taa:bb:cc:dd:ee:02\t-60\t5180\t8000\n"     // 4 s old: stale.
-    "12000\tTYPE_WIFI\tnet\taa:bb:cc:dd:ee:01\t-45\t2412\t11950\n"    // Duplicate: stronger.
+    "12000\tTYPE_WIFI\tnet\taa:bb:cc:dd:ee:02\t-60\t5180\t8000\n"   // 4 s old: stale.
+    "12000\tTYPE_WIFI\tnet\taa:bb:cc:dd:ee:01\t-45\t2412\t11950\n"  // Duplicate: stronger.
     "13000\tTYPE_WIFI\t\taa:bb:cc:dd:ee:03\t-70\t2437\t12999\n"
     "14010\tTYPE_WAYPOINT\t5.0\t2.0\n"
     "11010\tTYPE_WAYPOINT\t2.0\t2.0\n"
