@@ -33,7 +33,7 @@ void SaveModelPlot(const std::string& path, const RadioModel& model) {
     bins.y_err.push_back(std::sqrt(b.var_d_m2));
   }
   viz::Series mean = MakeSeries("fitted mu(s)", viz::Series::Style::kLine, 1);
-  viz::Series upper = MakeSeries("fitted mu +- sigma", viz::Series::Style::kLine, 2);
+  viz::Series upper = MakeSeries("mu +- sigma", viz::Series::Style::kLine, 2);
   viz::Series lower = MakeSeries("", viz::Series::Style::kLine, 2);
   upper.width_px = lower.width_px = 1.0;
   for (const ModelKnot& k : model.lookup) {
