@@ -84,11 +84,11 @@ struct SolveSummary {
 // Throws std::invalid_argument for edges with out-of-range node indices.
 SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options);
 
-// Distance residual r = (sqrt(|p_i - p_j|^2 + eps^2) - z) / sigma (paper eq. for radio
-// loop closures: the measured distance between two poses' positions). Smooth everywhere:
-// at p_i == p_j the Jacobian is exactly zero instead of NaN. Evaluated through the same Ceres
-// cost function the solver uses; jacobian_i / jacobian_j (may be null) are d r / d(x, y, theta)
-// of pose i and j.
+// Distance residual r = (sqrt(|p_i - p_j|^2 + eps^2) - z) / sigma: the paper's radio loop
+// closure, a distance z (from the fingerprint similarity model) between two positions. Smooth
+// everywhere: at p_i == p_j the Jacobian is exactly zero instead of NaN. Evaluated through the same
+// Ceres cost function the solver uses; jacobian_i / jacobian_j (may be null) are d r / d(x, y,
+// theta) of pose i and j.
 double DistanceResidual(const Se2& world_from_i, const Se2& world_from_j, double distance_m,
                         double sigma_m, double epsilon_m, Eigen::Vector3d* jacobian_i = nullptr,
                         Eigen::Vector3d* jacobian_j = nullptr);

@@ -72,8 +72,8 @@ TEST(G2o, EdgesOnlyGraphComposesOdometryAndBadLinesAreInputErrors) {
   EXPECT_THROW(ReadG2o(dir + "/missing.g2o"), InputError);
 }
 
-// Final costs measured with this solver (SolverOptions defaults, 1 thread); the benchmark's
-// known optimum is chi^2 = 2 * cost ~ 45.
+// Costs measured with this solver (SolverOptions defaults, 1 thread) on 2026-12-13; the
+// intel.g2o vertices are the dataset's initial guess.
 TEST(G2oBenchmark, IntelConverges) {
   const std::string path = kPoseGraphs + "intel.g2o";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "dataset absent: " << path;

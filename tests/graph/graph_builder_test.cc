@@ -276,6 +276,16 @@ TEST(RunOptimize, FilesInByteIdenticalTrajectoryOut) {
     EXPECT_EQ(summary["num_distance_edges"], 150);
   }
   EXPECT_EQ(bytes[0], bytes[1]);
+  // Restarting from the optimized trajectory (--initial) stays at the solution.
+  const OptimizeResult again =
+      RunOptimize(dir + "/odometry.json", {dir + "/wifi.json"}, dir + "/traj0.json", options);
+  const Trajectory first = ReadTrajectoryJson(dir + "/traj0.json");
+  ASSERT_EQ(again.trajectory.size(), first.size());
+  EXPECT_NEAR(again.summary.initial_cost, again.summary.final_cost,
+              1e-3 * again.summary.final_cost);
+  for (size_t k = 0; k < first.size(); ++k) {
+    EXPECT_NEAR(again.trajectory[k].world_from_robot.x(), first[k].world_from_robot.x(), 1e-3);
+  }
   // A constraint outside the odometry names the constraints file.
   std::vector<Constraint> late = Distances(gt, 11);
   late[3].t_j_s = gt.back().t_s + 5.0;
