@@ -1,0 +1,124 @@
+// ICP odometry chain and radio-seeded loop closures on a simulated ring-corridor run.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "pipeline/core/trajectory.h"
+#include "pipeline/io/campaign.h"
+#include "pipeline/io/formats.h"
+#include "pipeline/lidar/lidar_loops.h"
+#include "pipeline/lidar/lidar_odometry.h"
+#include "tests/io/test_util.h"
+#include "tests/lidar/synthetic_scans.h"
+
+namespace rs {
+namespace {
+
+struct SimRun {
+  Trajectory truth, odometry, radio;
+  std::vector<ScanPoints> scans;
+  SimRun() {
+    std::mt19937 rng(2024);
+    truth = test::RingPath(1.4, 0.2, 0.5);  // 0.4 m/s, 2 Hz scans.
+    const Se2 mount(0.2, 0.0, 0.0);
+    const auto walls = test::RingCorridor();
+    // Odometry: 2% scale error and 0.01 rad/m heading drift; radio: 1.5 m / 0.05 rad bias
+    // plus 0.5 m noise.
+    std::normal_distribution<double> radio_noise(0.0, 0.5);
+    Se2 odom = truth.front().world_from_robot;
+    for (size_t k = 0; k < truth.size(); ++k) {
+      if (k > 0) {
+        const Se2 d = Between(truth[k - 1].world_from_robot, truth[k].world_from_robot);
+        const double dist = d.translation().norm();
+        odom = odom * Se2(1.02 * d.x(), 1.02 * d.y(), d.theta() + 0.01 * dist);
+      }
+      odometry.push_back({truth[k].t_s, odom});
+      if (k % 5 == 0) {
+        radio.push_back({truth[k].t_s, Se2(1.5 + radio_noise(rng), -1.0 + radio_noise(rng), 0.05) *
+                                           truth[k].world_from_robot});
+      }
+      scans.push_back(
+          test::CastScan(walls, truth[k].world_from_robot, mount, 0.01, &rng, 1081, truth[k].t_s));
+    }
+  }
+};
+
+const SimRun& TheRun() {
+  static const SimRun run;
+  return run;
+}
+
+Se2 TruthBetween(const SimRun& r, double t_i, double t_j) {
+  return Between(*InterpolateAt(r.truth, t_i), *InterpolateAt(r.truth, t_j));
+}
+
+TEST(LidarOdometryTest, ChainIsAccurateWithFewFallbacks) {
+  const SimRun& r = TheRun();
+  const LidarOdometryOptions options;
+  const LidarOdometryResult result = RunLidarOdometry(r.scans, r.odometry, options);
+  // 67 m at one keyframe per 3 scans (0.6 m; more at corners).
+  EXPECT_GT(result.keyframes.size(), 105u);
+  EXPECT_LT(result.keyframes.size(), 175u);
+  ASSERT_EQ(result.constraints.size(), result.keyframes.size() - 1);
+  EXPECT_LE(result.num_fallback, static_cast<int>(result.constraints.size() / 20));
+  std::vector<double> trans_err, odo_err;
+  for (const Constraint& c : result.constraints) {
+    const Se2 truth = TruthBetween(r, c.t_i_s, c.t_j_s);
+    if (c.source == "icp") trans_err.push_back(Between(truth, c.i_from_j).translation().norm());
+    odo_err.push_back(Between(truth, Between(*InterpolateAt(r.odometry, c.t_i_s),
+                                             *InterpolateAt(r.odometry, c.t_j_s)))
+                          .translation()
+                          .norm());
+  }
+  std::sort(trans_err.begin(), trans_err.end());
+  std::sort(odo_err.begin(), odo_err.end());
+  EXPECT_LT(trans_err[trans_err.size() / 2], 0.01);
+  EXPECT_LT(trans_err[trans_err.size() * 95 / 100], 0.03);
+  EXPECT_LT(trans_err[trans_err.size() / 2], odo_err[odo_err.size() / 2]);
+}
+
+TEST(LidarOdometryTest, FallsBackToOdometryOnGarbageScan) {
+  SimRun r = TheRun();
+  std::vector<ScanPoints> scans(r.scans.begin(), r.scans.begin() + 40);
+  // Scan 20 is replaced by returns of another place.
+  std::mt19937 rng(1);
+  scans[20] = test::CastScan(test::Room(), Se2(5, 3, 1), Se2(0.2, 0, 0), 0.01, &rng, 1081,
+                             scans[20].t_s);
+  LidarOdometryOptions options;
+  options.keyframes.min_translation_m = 0.15;  // Every scan is a keyframe.
+  const LidarOdometryResult result = RunLidarOdometry(scans, r.odometry, options);
+  ASSERT_EQ(result.keyframes.size(), 40u);
+  EXPECT_EQ(result.num_fallback, 2);  // 19 -> 20 and 20 -> 21.
+  EXPECT_EQ(result.constraints[19].source, "odometry-fallback");
+  EXPECT_EQ(result.constraints[20].source, "odometry-fallback");
+  EXPECT_EQ(result.constraints[18].source, "icp");
+}
+
+TEST(LidarLoopsTest, RadioSeededClosuresAreCorrect) {
+  const SimRun& r = TheRun();
+  const LidarOdometryResult odo = RunLidarOdometry(r.scans, r.odometry, LidarOdometryOptions());
+  const LidarLoopsOptions options;
+  const LidarLoopsResult loops = RunLidarLoops(r.scans, odo.keyframes, r.radio, r.odometry, options);
+  EXPECT_GT(loops.num_candidates, 20);
+  EXPECT_GE(loops.num_accepted, 10);
+  std::printf("loops: %d candidates, %d pass rule, %d accepted\n", loops.num_candidates,
+              loops.num_pass_rule, loops.num_accepted);
+  for (const Constraint& c : loops.constraints) {
+    EXPECT_EQ(c.source, "lidar-loop");
+    const Se2 err = Between(TruthBetween(r, c.t_i_s, c.t_j_s), c.i_from_j);
+    EXPECT_LT(err.translation().norm(), 0.05) << c.t_i_s << " " << c.t_j_s;
+    EXPECT_LT(std::abs(err.theta()), 0.01);
+  }
+  // Write the run for the stage executables (manual end-to-end runs).
+  const std::string dir = TestDir();
+  Provenance prov;
+  prov.tool = "test";
+  WriteScans(dir + "/scans.json", dir + "/scans.ply", r.scans, prov);
+  WriteTrajectoryJson(dir + "/odometry.json", r.odometry, prov);
+  WriteTrajectoryJson(dir + "/traj_wifi.json", r.radio, prov);
+  WriteTrajectoryJson(dir + "/ground_truth.json", r.truth, prov);
+  WriteWallsCsv(dir + "/walls.csv", test::RingCorridor());
+}
+
+}  // namespace
+}  // namespace rs

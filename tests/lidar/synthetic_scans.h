@@ -72,3 +72,55 @@ inline std::vector<Eigen::Vector2d> ToDouble(const ScanPoints& s) {
 }
 
 }  // namespace rs::test
+
+namespace rs::test {
+
+// A ring corridor (outer 16 m x 12 m, 2 m wide) with niches and pillars at irregular
+// spacing so that corridor sections are not self-similar.
+inline std::vector<Segment> RingCorridor() {
+  auto s = [](double x0, double y0, double x1, double y1) {
+    return Segment{Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y1)};
+  };
+  std::vector<Segment> w = {s(0, 0, 16, 0), s(16, 0, 16, 12), s(16, 12, 0, 12), s(0, 12, 0, 0),
+                            s(2, 2, 14, 2), s(14, 2, 14, 10), s(14, 10, 2, 10), s(2, 10, 2, 2)};
+  // Boxes on the inner wall and pillars in the corridor.
+  const double boxes[][4] = {{3.5, 2, 4.2, 2.4},   {7.0, 2, 8.5, 2.3},  {11.0, 2, 11.4, 2.6},
+                             {14, 3.0, 14.5, 3.8},  {14, 6.5, 14.3, 8.0}, {12.0, 9.6, 12.8, 10},
+                             {8.0, 9.5, 8.4, 10},   {4.0, 9.7, 5.5, 10}, {1.6, 8.0, 2, 8.9},
+                             {1.5, 4.0, 2, 4.4},    {9.5, 0, 10.3, 0.5}, {15.4, 5, 16, 5.7},
+                             {5.8, 11.6, 6.9, 12},  {0, 6.2, 0.3, 7.5}};
+  for (const auto& b : boxes) {
+    w.push_back(s(b[0], b[1], b[2], b[1]));
+    w.push_back(s(b[2], b[1], b[2], b[3]));
+    w.push_back(s(b[2], b[3], b[0], b[3]));
+    w.push_back(s(b[0], b[3], b[0], b[1]));
+  }
+  return w;
+}
+
+// Ground truth poses around the ring's centreline (1, 1) -> (15, 1) -> (15, 11) -> (1, 11),
+// counter-clockwise, `laps` laps, `step_m` apart, turning smoothly at the corners.
+inline Trajectory RingPath(double laps, double step_m, double dt_s) {
+  const Eigen::Vector2d corners[4] = {{1, 1}, {15, 1}, {15, 11}, {1, 11}};
+  const double perimeter = 48.0;
+  Trajectory out;
+  const int n = static_cast<int>(laps * perimeter / step_m);
+  for (int k = 0; k <= n; ++k) {
+    double s = std::fmod(k * step_m, perimeter);
+    int side = 0;
+    double lengths[4] = {14, 10, 14, 10};
+    while (s > lengths[side]) {
+      s -= lengths[side];
+      side = (side + 1) % 4;
+    }
+    const Eigen::Vector2d a = corners[side], b = corners[(side + 1) % 4];
+    const Eigen::Vector2d p = a + (b - a) * (s / lengths[side]);
+    // Heading blends into the next side over the last 0.5 m.
+    const double heading = side * kPi / 2;
+    const double blend = std::max(0.0, (s - (lengths[side] - 0.5)) / 0.5);
+    out.push_back({k * dt_s, Se2(p, heading + blend * kPi / 2)});
+  }
+  return out;
+}
+
+}  // namespace rs::test

@@ -1,0 +1,1 @@
+rs_stage(lidar_loops DEPS rs_lidar)

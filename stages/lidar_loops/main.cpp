@@ -1,0 +1,42 @@
+// rs-lidar-loops: LiDAR loop closures seeded by the Radio SLAM trajectory.
+#include <cstdio>
+
+#include "pipeline/app/stage.h"
+#include "pipeline/io/formats.h"
+#include "pipeline/lidar/lidar_loops.h"
+
+int main(int argc, char** argv) {
+  const rs::StageSpec spec{
+      "rs-lidar-loops",
+      "Finds keyframe pairs that the Radio SLAM trajectory places close together but that are\n"
+      "far apart along the route, matches them coarse-to-fine (correlative search, then ICP)\n"
+      "from the radio guess, accepts a match when fitness < 0.1 and matched points > half the\n"
+      "average point count (paper) and when neighbouring closures agree with it through the\n"
+      "odometry chain. Writes the accepted closures (source 'lidar-loop').",
+      "lidar_loops",
+      {{"scans", "scans.json from rs-parse"},
+       {"points", "scans.ply from rs-parse"},
+       {"keyframes", "keyframes JSON from rs-lidar-odometry"},
+       {"trajectory", "Radio SLAM trajectory JSON (e.g. traj_wifi.json)"},
+       {"odometry", "odometry.json from rs-parse"},
+       {"out", "loop closure constraints JSON", true, true}}};
+  return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
+    auto options = rs::LoadStageOptions<rs::LidarLoopsOptions>(spec, args);
+    const auto scans = rs::ReadScans(args.Get("scans"), args.Get("points"));
+    const auto keyframes = rs::ReadKeyframesJson(args.Get("keyframes"), &scans);
+    const auto radio = rs::ReadTrajectoryJson(args.Get("trajectory"));
+    const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"));
+    const rs::LidarLoopsResult result =
+        rs::RunLidarLoops(scans, keyframes, radio, odometry, options);
+    rs::WriteConstraintsJson(
+        args.Get("out"), result.constraints,
+        rs::StageProvenance(spec, args, options,
+                            {args.Get("scans"), args.Get("points"), args.Get("keyframes"),
+                             args.Get("trajectory"), args.Get("odometry")}),
+        rs::LidarLoopsStatsJson(result));
+    std::fprintf(stderr,
+                 "rs-lidar-loops: %d candidates, %d pass fitness/inlier rule, %d accepted "
+                 "after the consistency check\n",
+                 result.num_candidates, result.num_pass_rule, result.num_accepted);
+  });
+}

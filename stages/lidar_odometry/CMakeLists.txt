@@ -1,0 +1,1 @@
+rs_stage(lidar_odometry DEPS rs_lidar)

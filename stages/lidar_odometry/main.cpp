@@ -1,0 +1,37 @@
+// rs-lidar-odometry: keyframes + ICP odometry chain (Radio+LiDAR SLAM front end).
+#include <cstdio>
+
+#include "pipeline/app/stage.h"
+#include "pipeline/io/formats.h"
+#include "pipeline/lidar/lidar_odometry.h"
+
+int main(int argc, char** argv) {
+  const rs::StageSpec spec{
+      "rs-lidar-odometry",
+      "Prepares the LiDAR scans, selects keyframes by travelled distance / rotation / time,\n"
+      "and registers consecutive keyframes with point-to-line ICP seeded by odometry. Writes\n"
+      "one SE2 constraint per keyframe pair (source 'icp', or 'odometry-fallback' when the\n"
+      "match is poor) and the keyframe list (radioslam.keyframes) for the later LiDAR stages.",
+      "lidar_odometry",
+      {{"scans", "scans.json from rs-parse"},
+       {"points", "scans.ply from rs-parse"},
+       {"odometry", "odometry.json from rs-parse"},
+       {"out-constraints", "ICP chain constraints JSON", true, true},
+       {"out-keyframes", "keyframes JSON", true, true}}};
+  return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
+    auto options = rs::LoadStageOptions<rs::LidarOdometryOptions>(spec, args);
+    const auto scans = rs::ReadScans(args.Get("scans"), args.Get("points"));
+    const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"));
+    const rs::LidarOdometryResult result = rs::RunLidarOdometry(scans, odometry, options);
+    const rs::Provenance provenance = rs::StageProvenance(
+        spec, args, options, {args.Get("scans"), args.Get("points"), args.Get("odometry")});
+    rs::WriteConstraintsJson(args.Get("out-constraints"), result.constraints, provenance,
+                             rs::LidarOdometryStatsJson(result));
+    rs::WriteKeyframesJson(args.Get("out-keyframes"), result.keyframes, provenance);
+    std::fprintf(stderr,
+                 "rs-lidar-odometry: %zu scans, %zu keyframes, %d ICP, %d odometry fallbacks, "
+                 "mean fitness %.4f m^2\n",
+                 scans.size(), result.keyframes.size(), result.num_icp, result.num_fallback,
+                 result.mean_fitness_m2);
+  });
+}

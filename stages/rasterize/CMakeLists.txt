@@ -1,0 +1,1 @@
+rs_stage(rasterize DEPS rs_map)
