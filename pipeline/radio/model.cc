@@ -149,8 +149,9 @@ RadioModel FitRadioModel(const std::vector<TrainingPair>& pairs, const TrainOpti
   }
   for (int k = 0; k < num_bins; ++k) {
     ModelBin bin;
-    bin.s_lo = k * options.bin_width;
-    bin.s_hi = std::min(1.0, (k + 1) * options.bin_width);
+    // Rounded to 1e-12 so the file shows 0.85, not 0.8500000000000001.
+    bin.s_lo = std::round(k * options.bin_width * 1e12) / 1e12;
+    bin.s_hi = std::min(1.0, std::round((k + 1) * options.bin_width * 1e12) / 1e12);
     bin.count = static_cast<int>(moments[k].n);
     if (bin.count > 0) {
       bin.mean_s = moments[k].sum_s / bin.count;

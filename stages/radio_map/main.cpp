@@ -4,6 +4,7 @@
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
 #include "pipeline/io/formats.h"
+#include "pipeline/radio/model.h"
 #include "pipeline/radio/radio_map.h"
 
 int main(int argc, char** argv) {
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
       "radio_map",
       {{"fingerprints", "radio scans (radioslam.fingerprints JSON)"},
        {"trajectory", "optimized trajectory (radioslam.trajectory JSON)"},
+       {"model", "distance model: use its fingerprint options instead of radio_map's", false},
        {"technology", "wifi or lte"},
        {"out-json", "radio map JSON to write", true, true},
        {"out-csv", "radio map CSV to write", true, true},
@@ -30,13 +32,20 @@ int main(int argc, char** argv) {
     rs::radio::FingerprintOptions fp;
     fp.merge_window_s = options.merge_window_s;
     fp.merge_rule = options.merge_rule;
+    if (!args.Get("model").empty()) {  // The model's fingerprint options win: same nodes.
+      const auto model = rs::radio::ReadRadioModelJson(args.Get("model"));
+      if (model.technology != tech) {
+        throw rs::InputError(args.Get("model"), 0, "technology: model is not for --technology");
+      }
+      fp = model.fingerprint;
+    }
+    std::vector<std::string> inputs = {args.Get("fingerprints"), args.Get("trajectory")};
+    if (!args.Get("model").empty()) inputs.push_back(args.Get("model"));
     const auto set =
         rs::radio::BuildFingerprints(rs::ReadRadioScansJson(args.Get("fingerprints")), tech, fp);
     const auto map = rs::radio::BuildRadioMap(set, rs::ReadTrajectoryJson(args.Get("trajectory")));
-    rs::radio::WriteRadioMapJson(
-        args.Get("out-json"), map,
-        rs::StageProvenance(spec, args, options,
-                            {args.Get("fingerprints"), args.Get("trajectory")}));
+    rs::radio::WriteRadioMapJson(args.Get("out-json"), map,
+                                 rs::StageProvenance(spec, args, options, inputs));
     rs::radio::WriteRadioMapCsv(args.Get("out-csv"), map);
     size_t plots = 0;
     if (!args.Get("plot-dir").empty()) {
