@@ -18,11 +18,12 @@ Eigen::Quaterniond Yaw(double yaw_rad) {
 }
 
 // A walker at 2 steps/s along heading `heading_rad` (device y axis), phone flat.
-Ilc20Trace SyntheticWalk(double duration_s, double heading_rad, double swing_mps2) {
+Ilc20Trace SyntheticWalk(double duration_s, double heading_rad, double swing_mps2,
+                         double t0_s = 100.0) {
   Ilc20Trace t;
   const double yaw_rad = heading_rad - kPi / 2;  // Device y axis = x axis rotated by +90 deg.
   for (int i = 0; i * 0.02 <= duration_s; ++i) {
-    const double t_s = 100.0 + i * 0.02;
+    const double t_s = t0_s + i * 0.02;
     const double a_mps2 = 9.81 + 0.5 * swing_mps2 * std::sin(2.0 * kPi * 2.0 * t_s);
     t.accelerometer.push_back({t_s, Eigen::Vector3d(0.0, 0.0, a_mps2)});
     t.gyroscope.push_back({t_s, Eigen::Vector3d::Zero()});
@@ -75,6 +76,43 @@ TEST(Pdr, GyroscopeCarriesHeadingThroughACompassGlitch) {
   // The filter follows 1 - 0.99^50 = 0.39 of the glitch.
   EXPECT_NEAR(fused[249].heading_rad - kPi / 2, 0.395 * kPi / 4, 0.01);
   EXPECT_NEAR(fused[499].heading_rad, kPi / 2, 0.05);
+}
+
+TEST(IlcCampaign, ChainAndFirstWaypointAnchoring) {
+  Ilc20Trace a = SyntheticWalk(10.0, 0.0, 4.0, 100.0);
+  a.name = "a";
+  a.waypoints = {{100.0, {10.0, 10.0}}, {110.0, {20.0, 10.0}}};
+  a.wifi = {{105.0, Technology::kWifi, "a", {{"aa:00:00:00:00:01", -60.0}}}};
+  Ilc20Trace b = SyntheticWalk(10.0, kPi / 2, 4.0, 200.0);
+  b.name = "b";
+  b.waypoints = {{200.0, {50.0, 50.0}}, {210.0, {50.0, 60.0}}};
+  b.wifi = {{201.0, Technology::kWifi, "b", {{"aa:00:00:00:00:01", -70.0}}}};
+  Ilc20Options o;
+  const IlcCampaign chained = BuildIlcCampaign({a, b}, "two", o);
+  ASSERT_EQ(chained.odometry_per_trace.size(), 2u);
+  const Trajectory& seg_a = chained.odometry_per_trace[0];
+  const Trajectory& seg_b = chained.odometry_per_trace[1];
+  EXPECT_NEAR(seg_a.front().world_from_robot.translation().norm(), 0.0, 1e-12);
+  EXPECT_NEAR(
+      (seg_b.front().world_from_robot.translation() - seg_a.back().world_from_robot.translation())
+          .norm(),
+      0.0, 1e-12);
+  EXPECT_EQ(chained.campaign.odometry.size(), seg_a.size() + seg_b.size());
+  EXPECT_TRUE(IsTimeSorted(chained.campaign.odometry));
+  ASSERT_EQ(chained.campaign.radio.size(), 2u);
+  EXPECT_EQ(chained.campaign.radio[1].device, "b");
+  // Ground truth only inside each trace's waypoint span, heading along the segment.
+  EXPECT_TRUE(IsTimeSorted(chained.campaign.ground_truth));
+  for (const StampedPose& p : chained.campaign.ground_truth) {
+    EXPECT_TRUE((p.t_s >= 100.0 && p.t_s <= 110.0) || (p.t_s >= 200.0 && p.t_s <= 210.0));
+    EXPECT_NEAR(p.world_from_robot.theta(), p.t_s < 150.0 ? 0.0 : kPi / 2, 1e-12);
+  }
+  o.anchor = "first_waypoint";
+  const IlcCampaign anchored = BuildIlcCampaign({a, b}, "two", o);
+  EXPECT_NEAR(anchored.odometry_per_trace[1].front().world_from_robot.x(), 50.0, 1e-9);
+  EXPECT_NEAR(anchored.odometry_per_trace[1].front().world_from_robot.y(), 50.0, 1e-9);
+  // Both walks agree with their waypoints' directions: the fitted rotation is ~0.
+  EXPECT_NEAR(anchored.odometry_per_trace[1].back().world_from_robot.theta(), kPi / 2, 1e-6);
 }
 
 TEST(Pdr, AlignRigidRecoversATransform) {
