@@ -85,6 +85,13 @@ TEST(Rosbag, WritesAndReadsBackWithRadioCsv) {
   ASSERT_EQ(c.radio.size(), 1u);
   EXPECT_EQ(c.radio[0].readings.size(), 1u);  // -105 dBm < min_rss_dbm.
   EXPECT_NEAR(c.radio[0].t_s, 100.35, 1e-9);
+
+  // With the bag's record times the last odometry message (header 100.9, recorded 101.0)
+  // is in order.
+  o.rosbag.time_source = "bag";
+  const Campaign by_record = LoadRosbagCampaign(path, o);
+  ASSERT_EQ(by_record.odometry.size(), 11u);
+  EXPECT_NEAR(by_record.odometry.back().t_s, 101.0, 1e-9);
 }
 
 TEST(Rosbag, BadBagsAreInputErrors) {
