@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/progress.h"
@@ -81,6 +82,9 @@ std::vector<SimilarPair> Thin(std::vector<SimilarPair> pairs, const std::vector<
 std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajectory& odometry,
                                          const RadioModel& model, const RadioLoopOptions& options,
                                          RadioLoopStats* stats) {
+  if (set.technology != model.technology) {
+    throw std::invalid_argument("DetectRadioLoops: fingerprints and model differ in technology");
+  }
   RadioLoopStats local;
   local.num_fingerprints = static_cast<int>(set.fingerprints.size());
   // Keep the fingerprints inside the odometry span, with their travelled distance.

@@ -222,6 +222,12 @@ RadioModel TrainRadioModel(const std::vector<RadioScan>& scans, const Trajectory
                            Technology technology, const TrainOptions& options,
                            const std::string& input_name) {
   const FingerprintSet set = BuildFingerprints(scans, technology, options.fingerprint);
+  if (set.fingerprints.empty()) {
+    throw InputError(input_name, 0,
+                     std::string("no ") + TechnologyName(technology) + " fingerprints (" +
+                         std::to_string(set.num_scans_used) + " scans, " +
+                         std::to_string(set.num_dropped) + " dropped by min_transmitters)");
+  }
   const std::vector<TrainingPair> pairs =
       TrainingPairs(set.fingerprints, odometry, options.max_path_separation_m);
   RadioModel model = FitRadioModel(pairs, options, technology, input_name);

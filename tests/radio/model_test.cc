@@ -111,6 +111,13 @@ TEST(Model, SyntheticWorldGivesDistanceFallingWithSimilarity) {
   EXPECT_GE(std::sqrt(m.Variance(0.97)), o.min_sigma_m);
 }
 
+TEST(Model, NoScansOfTheTechnologyIsAnInputError) {
+  const SyntheticWorld w = MakeSyntheticWorld(1, 10, 2.0, 3);  // WiFi only.
+  EXPECT_THROW(TrainRadioModel(w.scans, w.ground_truth, Technology::kLte, TrainOptions(), "x"),
+               InputError);
+  EXPECT_THROW(TrainRadioModel(w.scans, {}, Technology::kWifi, TrainOptions(), "x"), InputError);
+}
+
 TEST(ModelIo, RoundTripAndRejection) {
   SyntheticWorld w = MakeSyntheticWorld(2, 20, 3.0, 5);
   for (RadioScan& s : w.scans) s.technology = Technology::kLte;
