@@ -20,5 +20,11 @@ foreach(layer viz pdr ros sim radio lidar graph map eval)
 endforeach()
 
 # All stages' options by section (top layer: may depend on every library).
-set(RS_REGISTRY_DEPS rs_app)
+set(RS_REGISTRY_DEPS rs_app rs_sim rs_radio rs_graph rs_eval)
+if(RADIOSLAM_WITH_LIDAR)
+  list(APPEND RS_REGISTRY_DEPS rs_lidar rs_map)
+endif()
 rs_library(rs_registry SOURCES app/registry.cc DEPS ${RS_REGISTRY_DEPS})
+if(RADIOSLAM_WITH_LIDAR)
+  target_compile_definitions(rs_registry PRIVATE RS_WITH_LIDAR)
+endif()

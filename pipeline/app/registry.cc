@@ -1,6 +1,19 @@
 #include "pipeline/app/registry.h"
 
+#include <charconv>
+
+#include "pipeline/eval/evaluate.h"
+#include "pipeline/graph/optimize.h"
 #include "pipeline/io/parse.h"
+#include "pipeline/radio/loops.h"
+#include "pipeline/radio/model.h"
+#include "pipeline/radio/radio_map.h"
+#include "pipeline/sim/simulate.h"
+#ifdef RS_WITH_LIDAR
+#include "pipeline/lidar/lidar_loops.h"
+#include "pipeline/lidar/lidar_odometry.h"
+#include "pipeline/map/rasterize.h"
+#endif
 
 namespace rs {
 namespace {
@@ -27,6 +40,61 @@ class KeyCollector : public FieldVisitor {
   std::vector<std::string> prefix_;
 };
 
+// Writes fields as commented YAML: the doc string above each key.
+class DocWriter : public FieldVisitor {
+ public:
+  explicit DocWriter(int indent) : indent_(indent) {}
+  void Field(const char* k, double* v, const char* doc) override { Emit(k, Number(*v), doc); }
+  void Field(const char* k, int* v, const char* doc) override {
+    Emit(k, std::to_string(*v), doc);
+  }
+  void Field(const char* k, bool* v, const char* doc) override {
+    Emit(k, *v ? "true" : "false", doc);
+  }
+  void Field(const char* k, std::string* v, const char* doc) override {
+    Emit(k, Quote(*v), doc);
+  }
+  void Field(const char* k, std::vector<double>* v, const char* doc) override {
+    std::string s = "[";
+    for (size_t i = 0; i < v->size(); ++i) s += (i ? ", " : "") + Number((*v)[i]);
+    Emit(k, s + "]", doc);
+  }
+  void Field(const char* k, std::vector<std::string>* v, const char* doc) override {
+    std::string s = "[";
+    for (size_t i = 0; i < v->size(); ++i) s += (i ? ", " : "") + Quote((*v)[i]);
+    Emit(k, s + "]", doc);
+  }
+  void BeginGroup(const char* k, const char* doc) override {
+    Emit(k, "", doc);
+    indent_ += 2;
+  }
+  void EndGroup() override { indent_ -= 2; }
+  std::string text;
+
+ private:
+  static std::string Number(double v) {
+    char buffer[64];
+    auto r = std::to_chars(buffer, buffer + sizeof(buffer), v);
+    std::string s(buffer, r.ptr);
+    // YAML reads "1e-06" as a string; give exponents a mantissa dot.
+    const size_t e = s.find('e');
+    if (e != std::string::npos && s.find('.') == std::string::npos) s.insert(e, ".0");
+    return s;
+  }
+  static std::string Quote(const std::string& s) {
+    const bool plain = !s.empty() && s.find_first_of(":#{}[],&*!|>'\"%@`") == std::string::npos &&
+                       s != "true" && s != "false" && s != "null" && s.front() != ' ' &&
+                       s.front() != '-' && s.back() != ' ';
+    return plain ? s : "\"" + s + "\"";
+  }
+  void Emit(const char* key, const std::string& value, const char* doc) {
+    const std::string pad(indent_, ' ');
+    if (doc && *doc) text += pad + "# " + doc + "\n";
+    text += pad + key + ":" + (value.empty() ? "" : " " + value) + "\n";
+  }
+  int indent_;
+};
+
 template <class Options, const char* kSection>
 std::string Load(const std::string& path) {
   Options o = LoadOptions<Options>(path, kSection);
@@ -44,19 +112,51 @@ std::vector<std::string> Keys() {
   o.Visit(c);
   return c.keys;
 }
-
-template <class Options, const char* kSection>
-SectionEntry Make() {
-  return {kSection, &Load<Options, kSection>, &Defaults<Options>, &Keys<Options>};
+template <class Options>
+std::string DocYaml() {
+  Options o;
+  DocWriter w(2);
+  o.Visit(w);
+  return w.text;
 }
 
-constexpr char kParse[] = "parse";
+template <class Options, const char* kSection>
+SectionEntry Make(const char* summary) {
+  return {kSection, summary, &Load<Options, kSection>, &Defaults<Options>, &Keys<Options>,
+          &DocYaml<Options>};
+}
+
+constexpr char kSimulate[] = "simulate", kParse[] = "parse", kTrain[] = "train",
+               kRadioLoops[] = "radio_loops", kOptimize[] = "optimize",
+               kRadioMap[] = "radio_map", kOptimizeLidar[] = "optimize_lidar",
+               kEvaluate[] = "evaluate";
+#ifdef RS_WITH_LIDAR
+constexpr char kLidarOdometry[] = "lidar_odometry", kLidarLoops[] = "lidar_loops",
+               kRasterize[] = "rasterize";
+#endif
 
 }  // namespace
 
 const std::vector<SectionEntry>& RegisteredSections() {
   static const std::vector<SectionEntry> kEntries = {
-      Make<ParseOptions, kParse>(),
+      Make<SimulateOptions, kSimulate>("rs-simulate: campaign simulator"),
+      Make<ParseOptions, kParse>("rs-parse: campaign logs -> intermediate files"),
+      Make<radio::TrainOptions, kTrain>("rs-train: self-trained distance model (per technology)"),
+      Make<radio::RadioLoopOptions, kRadioLoops>("rs-radio-loops: radio loop closures"),
+      Make<OptimizeOptions, kOptimize>("rs-optimize: Radio SLAM pose graph"),
+      Make<radio::RadioMapOptions, kRadioMap>("rs-radio-map: fingerprints at optimized poses"),
+#ifdef RS_WITH_LIDAR
+      Make<LidarOdometryOptions, kLidarOdometry>(
+          "rs-lidar-odometry: scan preparation, keyframes, consecutive ICP"),
+      Make<LidarLoopsOptions, kLidarLoops>(
+          "rs-lidar-loops: LiDAR loop closures seeded by the Radio SLAM trajectory"),
+#endif
+      Make<OptimizeOptions, kOptimizeLidar>(
+          "rs-optimize --section optimize_lidar: the Radio+LiDAR pose graph"),
+#ifdef RS_WITH_LIDAR
+      Make<RasterizeOptions, kRasterize>("rs-rasterize: occupancy grid and point cloud"),
+#endif
+      Make<EvaluateOptions, kEvaluate>("rs-evaluate: trajectory errors against ground truth"),
   };
   return kEntries;
 }
@@ -64,6 +164,14 @@ const std::vector<SectionEntry>& RegisteredSections() {
 void ValidateConfigFile(const std::string& path) {
   LoadConfigSection(path, "", [](FieldVisitor&) {});  // Sections and syntax.
   for (const SectionEntry& e : RegisteredSections()) e.load(path);
+}
+
+std::string DefaultConfigYaml() {
+  std::string out;
+  for (const SectionEntry& e : RegisteredSections()) {
+    out += "\n# " + e.summary + "\n" + e.section + ":\n" + e.doc_yaml();
+  }
+  return out;
 }
 
 }  // namespace rs

@@ -11,17 +11,24 @@ namespace rs {
 
 struct SectionEntry {
   std::string section;
+  std::string summary;  // Which stage reads the section.
   // Loads the section of `path` into default options, checks them, and returns their JSON.
   std::string (*load)(const std::string& path);
   // The default options' JSON.
   std::string (*defaults)();
   // Dotted keys of every field (groups as "group.key").
   std::vector<std::string> (*keys)();
+  // The default options as YAML lines (indented by 2), each key below its doc comment.
+  std::string (*doc_yaml)();
 };
 
 const std::vector<SectionEntry>& RegisteredSections();
 
 // Loads and checks every registered section of a config file; throws InputError.
 void ValidateConfigFile(const std::string& path);
+
+// Every registered section with its defaults and doc comments: the body of
+// configs/default.yaml (after its header comment).
+std::string DefaultConfigYaml();
 
 }  // namespace rs

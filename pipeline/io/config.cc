@@ -173,7 +173,7 @@ void ApplyDocument(const YAML::Node& root, const std::string& origin, const std:
 const std::vector<std::string>& KnownConfigSections() {
   static const std::vector<std::string> kSections = {
       "simulate",  "parse",          "train",       "radio_loops",    "optimize",  "radio_map",
-      "scan_prep", "lidar_odometry", "lidar_loops", "optimize_lidar", "rasterize", "evaluate"};
+      "lidar_odometry", "lidar_loops", "optimize_lidar", "rasterize", "evaluate"};
   return kSections;
 }
 
@@ -205,6 +205,23 @@ void ThrowOptionError(const std::string& path, const std::string& section, const
   throw InputError(
       path.empty() ? "<defaults>" : path, 0,
       section + "." + e.key() + ": " + std::string(e.what()).substr(e.key().size() + 2));
+}
+
+std::string ExtractSectionYaml(const std::string& path, const std::string& section) {
+  const auto& known = KnownConfigSections();
+  if (std::find(known.begin(), known.end(), section) == known.end()) {
+    throw InputError(path, 0, "'" + section + "' is not a stage section");
+  }
+  LoadConfigSection(path, "", [](FieldVisitor&) {});  // Syntax and section names.
+  std::ifstream in(path);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const YAML::Node root = YAML::Load(buffer.str());
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << section << YAML::Value
+      << (root.IsMap() && root[section] ? root[section] : YAML::Node(YAML::NodeType::Map))
+      << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
 }
 
 std::string FieldsToJson(const VisitFn& visit) {

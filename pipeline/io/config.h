@@ -24,6 +24,10 @@ void LoadConfigSection(const std::string& path, const std::string& section, cons
 void LoadConfigSectionFromString(const std::string& yaml_text, const std::string& origin,
                                  const std::string& section, const VisitFn& visit);
 
+// The text of a one-section config file holding `section` of the file at `path`
+// (an empty section when the file has none).
+std::string ExtractSectionYaml(const std::string& path, const std::string& section);
+
 // Serializes the fields to JSON text (for provenance) and to YAML text (canonical form).
 std::string FieldsToJson(const VisitFn& visit);
 std::string FieldsToYaml(const VisitFn& visit);

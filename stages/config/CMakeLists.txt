@@ -1,1 +1,1 @@
-rs_stage(config DEPS rs_io)
+rs_stage(config DEPS rs_registry)

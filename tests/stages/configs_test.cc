@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "pipeline/app/registry.h"
 #include "pipeline/core/error.h"
@@ -48,6 +49,28 @@ TEST(Configs, DefaultYamlDocumentsEveryKeyWithItsDefault) {
     std::sort(keys.begin(), keys.end());
     EXPECT_EQ(documented, keys) << "section " << e.section;
     EXPECT_EQ(e.load(path), e.defaults()) << "section " << e.section << " differs from defaults";
+  }
+}
+
+TEST(Configs, DefaultYamlIsTheGeneratedDocumentation) {
+  std::ifstream in(kConfigs + "/default.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  // The file = a header comment + the generated body (regenerate with
+  // `build/bin/rs-config --write-defaults configs/default.yaml`).
+  const std::string body = DefaultConfigYaml();
+  ASSERT_GE(text.str().size(), body.size());
+  EXPECT_EQ(text.str().substr(text.str().size() - body.size()), body);
+}
+
+TEST(Configs, EveryKnownSectionIsRegistered) {
+  std::vector<std::string> registered;
+  for (const SectionEntry& e : RegisteredSections()) registered.push_back(e.section);
+  for (const std::string& s : KnownConfigSections()) {
+#ifndef RS_WITH_LIDAR
+    if (s == "lidar_odometry" || s == "lidar_loops" || s == "rasterize") continue;
+#endif
+    EXPECT_NE(std::find(registered.begin(), registered.end(), s), registered.end()) << s;
   }
 }
 
