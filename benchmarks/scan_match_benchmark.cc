@@ -31,9 +31,9 @@ std::vector<Wall> Room() {
   auto w = [](double x0, double y0, double x1, double y1) {
     return Wall{Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y1)};
   };
-  return {w(0, 0, 12, 0),    w(12, 0, 12, 8),   w(12, 8, 0, 8),   w(0, 8, 0, 0),
-          w(5, 3, 5.6, 3),   w(5.6, 3, 5.6, 3.6), w(5.6, 3.6, 5, 3.6), w(5, 3.6, 5, 3),
-          w(8, 0, 8, 2),     w(8, 2, 10, 2),    w(1, 6, 2.5, 7.2), w(3, 8, 3, 6.5)};
+  return {w(0, 0, 12, 0),  w(12, 0, 12, 8),     w(12, 8, 0, 8),      w(0, 8, 0, 0),
+          w(5, 3, 5.6, 3), w(5.6, 3, 5.6, 3.6), w(5.6, 3.6, 5, 3.6), w(5, 3.6, 5, 3),
+          w(8, 0, 8, 2),   w(8, 2, 10, 2),      w(1, 6, 2.5, 7.2),   w(3, 8, 3, 6.5)};
 }
 
 // 600 beams over 270 deg, 20 m max range, Gaussian range noise.
@@ -138,8 +138,8 @@ void RunPcl(benchmark::State& state, bool tuned) {
     benchmark::DoNotOptimize(aligned.points.data());
     state.PauseTiming();
     const Eigen::Matrix4f t = icp.getFinalTransformation();
-    errors.Add(p.target_from_source,
-               Se2(t(0, 3), t(1, 3), std::atan2(t(1, 0), t(0, 0))), icp.getFitnessScore());
+    errors.Add(p.target_from_source, Se2(t(0, 3), t(1, 3), std::atan2(t(1, 0), t(0, 0))),
+               icp.getFitnessScore());
     state.ResumeTiming();
   }
   errors.Report(state);

@@ -7,7 +7,8 @@
 namespace rs {
 
 void CorrelativeOptions::Visit(FieldVisitor& v) {
-  v.Field("linear_window_m", &linear_window_m, "translation search half-width around the guess (m)");
+  v.Field("linear_window_m", &linear_window_m,
+          "translation search half-width around the guess (m)");
   v.Field("angular_window_rad", &angular_window_rad,
           "rotation search half-width around the guess (rad)");
   v.Field("angular_step_rad", &angular_step_rad, "rotation step (rad)");
@@ -99,8 +100,7 @@ Grid BlockMax(const Grid& g, int f) {
 
 std::vector<CorrelativeMatch> CorrelativeSearch(const std::vector<Eigen::Vector2d>& target,
                                                 const std::vector<Eigen::Vector2d>& source,
-                                                const Se2& guess,
-                                                const CorrelativeOptions& o) {
+                                                const Se2& guess, const CorrelativeOptions& o) {
   std::vector<CorrelativeMatch> out;
   if (target.empty() || source.empty()) return out;
   const Grid fine = LikelihoodGrid(target, o);
@@ -108,13 +108,13 @@ std::vector<CorrelativeMatch> CorrelativeSearch(const std::vector<Eigen::Vector2
   const Grid block = BlockMax(fine, f);
 
   std::vector<Eigen::Vector2d> src;
-  const double stride =
-      std::max(1.0, static_cast<double>(source.size()) / o.max_source_points);
+  const double stride = std::max(1.0, static_cast<double>(source.size()) / o.max_source_points);
   for (double i = 0; i < source.size(); i += stride) src.push_back(source[static_cast<size_t>(i)]);
   const double n = static_cast<double>(src.size());
 
   const int reach = static_cast<int>(std::ceil(o.linear_window_m / fine.res));
-  const int num_angles = 2 * static_cast<int>(std::floor(o.angular_window_rad / o.angular_step_rad)) + 1;
+  const int num_angles =
+      2 * static_cast<int>(std::floor(o.angular_window_rad / o.angular_step_rad)) + 1;
   // (bound, angle index, ox, oy) of the best coarse cells.
   using Coarse = std::tuple<double, int, int, int>;
   std::vector<Coarse> coarse;
@@ -157,8 +157,7 @@ std::vector<CorrelativeMatch> CorrelativeSearch(const std::vector<Eigen::Vector2
     }
     refined.emplace_back(best, a, bx, by);
   }
-  std::sort(refined.begin(), refined.end(),
-            [](const auto& l, const auto& r) { return l > r; });
+  std::sort(refined.begin(), refined.end(), [](const auto& l, const auto& r) { return l > r; });
   for (const auto& [score, a, x, y] : refined) {
     bool duplicate = false;
     const double theta = guess.theta() + (a - num_angles / 2) * o.angular_step_rad;

@@ -78,9 +78,8 @@ IcpTarget::IcpTarget(std::vector<Eigen::Vector2d> points, const IcpOptions& opti
   }
 }
 
-double IcpTarget::Fitness(const std::vector<Eigen::Vector2d>& source,
-                          const Se2& target_from_source, double max_distance_m,
-                          int* num_matched) const {
+double IcpTarget::Fitness(const std::vector<Eigen::Vector2d>& source, const Se2& target_from_source,
+                          double max_distance_m, int* num_matched) const {
   const double max_sq = max_distance_m * max_distance_m;
   double sum = 0.0;
   int matched = 0;
@@ -163,8 +162,8 @@ IcpResult IcpTarget::Align(const std::vector<Eigen::Vector2d>& source, const Se2
     result.fitness_m2 =
         nn_count > 0 ? nn_sq_sum / nn_count : std::numeric_limits<double>::infinity();
   } else {
-    result.fitness_m2 = Fitness(source, result.target_from_source,
-                                options_.max_correspondence_m, &result.num_matched);
+    result.fitness_m2 = Fitness(source, result.target_from_source, options_.max_correspondence_m,
+                                &result.num_matched);
   }
   result.rms_line_residual_m = weight_sum > 0 ? std::sqrt(weighted_sq / weight_sum) : 0.0;
 
@@ -175,8 +174,7 @@ IcpResult IcpTarget::Align(const std::vector<Eigen::Vector2d>& source, const Se2
   if (used < 3) fit_information.setZero();
   // Regularize degenerate directions (corridors) before inverting: at most 1e6 m^2 variance.
   const Eigen::Matrix3d fit_covariance =
-      (fit_information + 1e-6 * Eigen::Matrix3d::Identity()).inverse() *
-      options_.covariance_scale;
+      (fit_information + 1e-6 * Eigen::Matrix3d::Identity()).inverse() * options_.covariance_scale;
   Eigen::Matrix3d covariance = fit_covariance;
   covariance(0, 0) += options_.min_sigma_xy_m * options_.min_sigma_xy_m;
   covariance(1, 1) += options_.min_sigma_xy_m * options_.min_sigma_xy_m;

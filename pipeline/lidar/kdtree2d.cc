@@ -43,8 +43,7 @@ void KdTree2d::Build(int lo, int hi) {
   Build(mid + 1, hi);
 }
 
-void KdTree2d::Search(int lo, int hi, const Eigen::Vector2d& q, int* best,
-                      double* best_sq) const {
+void KdTree2d::Search(int lo, int hi, const Eigen::Vector2d& q, int* best, double* best_sq) const {
   if (hi - lo <= kLeafSize) {
     for (int s = lo; s < hi; ++s) {
       const double d = (points_[s] - q).squaredNorm();

@@ -43,8 +43,8 @@ std::vector<Keyframe> ReadKeyframesJson(const std::string& path,
     }
     if (scans != nullptr) {
       if (k.scan_index >= static_cast<int>(scans->size())) {
-        throw InputError(path, 0, where + ".scan_index: beyond the " +
-                                      std::to_string(scans->size()) + " scans");
+        throw InputError(
+            path, 0, where + ".scan_index: beyond the " + std::to_string(scans->size()) + " scans");
       }
       if (std::abs((*scans)[k.scan_index].t_s - k.t_s) > 1e-6) {
         throw InputError(path, 0, where + ".t_s: differs from the scan's time (other scans file?)");

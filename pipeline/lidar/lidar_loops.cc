@@ -73,8 +73,8 @@ void LidarLoopsOptions::Check() const {
   Require(min_consistent_neighbours >= 0, "min_consistent_neighbours", "must be >= 0");
 }
 
-bool PassesLoopRule(double fitness_m2, int num_matched, size_t num_points_i,
-                    size_t num_points_j, const LidarLoopsOptions& options) {
+bool PassesLoopRule(double fitness_m2, int num_matched, size_t num_points_i, size_t num_points_j,
+                    const LidarLoopsOptions& options) {
   const double avg_points = 0.5 * static_cast<double>(num_points_i + num_points_j);
   return fitness_m2 < options.max_fitness_m2 &&
          num_matched > options.min_matched_ratio * avg_points;
@@ -156,7 +156,8 @@ void CheckLoopConsistency(const std::vector<Se2>& odom, const std::vector<double
       const Se2 error = Between(c[a].i_from_j, predicted);
       const double used_m = di + dj;
       const bool ok =
-          error.translation().norm() <= o.consistency_translation_m + o.consistency_per_m * used_m &&
+          error.translation().norm() <=
+              o.consistency_translation_m + o.consistency_per_m * used_m &&
           std::abs(error.theta()) <= o.consistency_rotation_rad + o.consistency_rad_per_m * used_m;
       (ok ? c[a].consistent : c[a].inconsistent) += 1;
     }
@@ -185,12 +186,14 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
     prepared[k] = PrepareScan(scans[keyframes[k].scan_index], options.scan_prep);
     const std::optional<Se2> o = InterpolateAt(odometry, keyframes[k].t_s);
     if (!o) {
-      throw InputError("odometry", 0, "keyframe at t_s=" + std::to_string(keyframes[k].t_s) +
-                                          " is outside the odometry time range");
+      throw InputError("odometry", 0,
+                       "keyframe at t_s=" + std::to_string(keyframes[k].t_s) +
+                           " is outside the odometry time range");
     }
     odom[k] = *o;
     radio[k] = InterpolateAt(radio_trajectory, keyframes[k].t_s);
-    if (k > 0) route_m[k] = route_m[k - 1] + (odom[k].translation() - odom[k - 1].translation()).norm();
+    if (k > 0)
+      route_m[k] = route_m[k - 1] + (odom[k].translation() - odom[k - 1].translation()).norm();
   }
   const std::vector<std::pair<int, int>> candidates = FindLoopCandidates(radio, route_m, options);
   result.num_candidates = static_cast<int>(candidates.size());

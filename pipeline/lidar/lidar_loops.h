@@ -53,8 +53,8 @@ struct LidarLoopsOptions {
 };
 
 // The paper's acceptance rule.
-bool PassesLoopRule(double fitness_m2, int num_matched, size_t num_points_i,
-                    size_t num_points_j, const LidarLoopsOptions& options);
+bool PassesLoopRule(double fitness_m2, int num_matched, size_t num_points_i, size_t num_points_j,
+                    const LidarLoopsOptions& options);
 
 struct LoopClosure {
   int i = 0, j = 0;  // Keyframe indices, i < j.
@@ -88,8 +88,8 @@ void CheckLoopConsistency(const std::vector<Se2>& odom, const std::vector<double
                           const LidarLoopsOptions& options, std::vector<LoopClosure>* closures);
 
 struct LidarLoopsResult {
-  std::vector<LoopClosure> tried;        // Every candidate, in candidate order.
-  std::vector<Constraint> constraints;   // Accepted closures (source "lidar-loop").
+  std::vector<LoopClosure> tried;       // Every candidate, in candidate order.
+  std::vector<Constraint> constraints;  // Accepted closures (source "lidar-loop").
   int num_candidates = 0, num_pass_rule = 0, num_accepted = 0;
 };
 

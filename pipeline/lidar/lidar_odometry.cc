@@ -99,8 +99,7 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
   for (bool u : usable) result.num_scans_unused += u ? 0 : 1;
   const std::vector<int> selected = SelectKeyframes(times_s, odom, usable, options.keyframes);
   for (int k : selected) {
-    result.keyframes.push_back(
-        {scans[k].t_s, k, static_cast<int>(prepared[k].p_in_robot.size())});
+    result.keyframes.push_back({scans[k].t_s, k, static_cast<int>(prepared[k].p_in_robot.size())});
   }
 
   Progress progress("rs-lidar-odometry: ICP", selected.size());
@@ -110,8 +109,7 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
     const Se2 guess = Between(odom[a], odom[b]);
     const IcpResult icp =
         MatchScans(prepared[a].p_in_robot, prepared[b].p_in_robot, guess, options.icp);
-    const double avg_points =
-        0.5 * (prepared[a].p_in_robot.size() + prepared[b].p_in_robot.size());
+    const double avg_points = 0.5 * (prepared[a].p_in_robot.size() + prepared[b].p_in_robot.size());
     const Se2 deviation = Between(guess, icp.target_from_source);
     const bool good = icp.fitness_m2 <= options.max_fitness_m2 &&
                       icp.num_matched >= options.min_matched_ratio * avg_points &&

@@ -18,11 +18,11 @@ namespace rs {
 
 // Odometry motion model: standard deviations growing with the relative motion.
 struct OdometryNoiseOptions {
-  double sigma_xy_base_m = 0.02;        // Translation std at zero motion (m).
-  double sigma_xy_per_m = 0.05;         // Added translation std per metre travelled.
-  double sigma_theta_base_rad = 0.01;   // Rotation std at zero motion (rad).
-  double sigma_theta_per_rad = 0.05;    // Added rotation std per radian turned.
-  double sigma_theta_per_m = 0.02;      // Added rotation std per metre travelled (rad/m).
+  double sigma_xy_base_m = 0.02;       // Translation std at zero motion (m).
+  double sigma_xy_per_m = 0.05;        // Added translation std per metre travelled.
+  double sigma_theta_base_rad = 0.01;  // Rotation std at zero motion (rad).
+  double sigma_theta_per_rad = 0.05;   // Added rotation std per radian turned.
+  double sigma_theta_per_m = 0.02;     // Added rotation std per metre travelled (rad/m).
 
   void Visit(FieldVisitor& v);
   void Check() const;
@@ -54,7 +54,7 @@ struct LidarOdometryResult {
   std::vector<Constraint> constraints;  // One per consecutive keyframe pair.
   int num_icp = 0;
   int num_fallback = 0;
-  int num_scans_unused = 0;  // Outside the odometry time range or too few points.
+  int num_scans_unused = 0;      // Outside the odometry time range or too few points.
   double mean_fitness_m2 = 0.0;  // Over accepted ICP matches.
 };
 

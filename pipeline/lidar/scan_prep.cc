@@ -25,8 +25,8 @@ void ScanPrepOptions::Check() const {
   Require(range_max_m > range_min_m, "range_max_m", "must be > range_min_m");
   Require(excluded_beams.size() % 2 == 0, "excluded_beams", "must hold pairs [first, last]");
   for (size_t i = 0; i + 1 < excluded_beams.size(); i += 2) {
-    Require(excluded_beams[i] >= 0 && excluded_beams[i] <= excluded_beams[i + 1],
-            "excluded_beams", "each pair needs 0 <= first <= last");
+    Require(excluded_beams[i] >= 0 && excluded_beams[i] <= excluded_beams[i + 1], "excluded_beams",
+            "each pair needs 0 <= first <= last");
   }
   Require(isolated_point_m >= 0.0, "isolated_point_m", "must be >= 0");
   Require(robot_from_sensor.empty() || robot_from_sensor.size() == 3, "robot_from_sensor",
@@ -63,14 +63,13 @@ std::vector<Eigen::Vector2d> VoxelDownsample(const std::vector<Eigen::Vector2d>&
 PreparedScan PrepareScan(const ScanPoints& scan, const ScanPrepOptions& options) {
   PreparedScan out;
   out.t_s = scan.t_s;
-  out.robot_from_sensor =
-      options.robot_from_sensor.size() == 3
-          ? Se2(options.robot_from_sensor[0], options.robot_from_sensor[1],
-                options.robot_from_sensor[2])
-          : scan.robot_from_sensor;
+  out.robot_from_sensor = options.robot_from_sensor.size() == 3
+                              ? Se2(options.robot_from_sensor[0], options.robot_from_sensor[1],
+                                    options.robot_from_sensor[2])
+                              : scan.robot_from_sensor;
   const double r_min = std::max(options.range_min_m, scan.range_min_m);
-  const double r_max = std::min(options.range_max_m, scan.range_max_m > 0 ? scan.range_max_m
-                                                                          : options.range_max_m);
+  const double r_max =
+      std::min(options.range_max_m, scan.range_max_m > 0 ? scan.range_max_m : options.range_max_m);
   // Range limits, excluded beams, non-finite points.
   std::vector<Eigen::Vector2d> kept;
   kept.reserve(scan.p_in_sensor.size());
@@ -95,8 +94,7 @@ PreparedScan PrepareScan(const ScanPoints& scan, const ScanPrepOptions& options)
   for (size_t k = 0; k < kept.size(); ++k) {
     if (options.isolated_point_m > 0.0) {
       const bool near_prev = k > 0 && (kept[k] - kept[k - 1]).squaredNorm() <= iso_sq;
-      const bool near_next =
-          k + 1 < kept.size() && (kept[k] - kept[k + 1]).squaredNorm() <= iso_sq;
+      const bool near_next = k + 1 < kept.size() && (kept[k] - kept[k + 1]).squaredNorm() <= iso_sq;
       if (!near_prev && !near_next) continue;
     }
     clean.push_back(out.robot_from_sensor * kept[k]);
@@ -130,8 +128,7 @@ void KeyframeOptions::Check() const {
 
 std::vector<int> SelectKeyframes(const std::vector<double>& times_s,
                                  const std::vector<Se2>& odom_from_robot,
-                                 const std::vector<bool>& usable,
-                                 const KeyframeOptions& options) {
+                                 const std::vector<bool>& usable, const KeyframeOptions& options) {
   std::vector<int> keyframes;
   double travelled_m = 0.0;
   int last = -1, prev_usable = -1;

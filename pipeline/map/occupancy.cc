@@ -25,8 +25,7 @@ void OccupancyOptions::Check() const {
   Require(miss_log_odds < 0.0, "miss_log_odds", "must be < 0");
   Require(min_log_odds < 0.0, "min_log_odds", "must be < 0");
   Require(max_log_odds > 0.0, "max_log_odds", "must be > 0");
-  Require(occupied_thresh > 0.5 && occupied_thresh < 1.0, "occupied_thresh",
-          "must be in (0.5, 1)");
+  Require(occupied_thresh > 0.5 && occupied_thresh < 1.0, "occupied_thresh", "must be in (0.5, 1)");
   Require(free_thresh > 0.0 && free_thresh < 0.5, "free_thresh", "must be in (0, 0.5)");
   Require(margin_m >= 0.0, "margin_m", "must be >= 0");
 }
@@ -171,7 +170,8 @@ void WriteMapServer(const std::string& pgm_path, const std::string& yaml_path,
       pgm_path,
       [&](std::ostream& out) {
         out << "P5\n" << g.cols << " " << g.rows << "\n255\n";
-        out.write(reinterpret_cast<const char*>(px.data()), static_cast<std::streamsize>(px.size()));
+        out.write(reinterpret_cast<const char*>(px.data()),
+                  static_cast<std::streamsize>(px.size()));
       },
       true);
   const std::string image = pgm_path.substr(pgm_path.find_last_of('/') + 1);

@@ -62,10 +62,10 @@ std::vector<PosedScan> PoseScans(const std::vector<ScanPoints>& scans,
       ++*skipped;
       continue;
     }
-    const Se2 mount = o.robot_from_sensor.size() == 3
-                          ? Se2(o.robot_from_sensor[0], o.robot_from_sensor[1],
-                                o.robot_from_sensor[2])
-                          : s.robot_from_sensor;
+    const Se2 mount =
+        o.robot_from_sensor.size() == 3
+            ? Se2(o.robot_from_sensor[0], o.robot_from_sensor[1], o.robot_from_sensor[2])
+            : s.robot_from_sensor;
     PosedScan p;
     p.world_from_sensor = *world_from_robot * mount;
     for (const auto& q : s.p_in_sensor) {
@@ -93,8 +93,7 @@ Json QualityJson(const RasterizeSummary::Map& m) {
 }  // namespace
 
 RasterizeSummary RunRasterize(const std::vector<ScanPoints>& scans,
-                              const std::vector<Keyframe>& keyframes,
-                              const Trajectory& trajectory,
+                              const std::vector<Keyframe>& keyframes, const Trajectory& trajectory,
                               const std::vector<NamedTrajectory>& compare,
                               const std::vector<Segment>& walls, const RasterizeOptions& options,
                               const std::string& out_dir, const Provenance& provenance) {

@@ -61,8 +61,7 @@ struct RasterizeSummary {
 // trajectories also map_compare_<k>.png and map_compare.png (comparison maps, then the main
 // map, side by side, on a common grid); with walls, map_quality.json for every map.
 RasterizeSummary RunRasterize(const std::vector<ScanPoints>& scans,
-                              const std::vector<Keyframe>& keyframes,
-                              const Trajectory& trajectory,
+                              const std::vector<Keyframe>& keyframes, const Trajectory& trajectory,
                               const std::vector<NamedTrajectory>& compare,
                               const std::vector<Segment>& walls, const RasterizeOptions& options,
                               const std::string& out_dir, const Provenance& provenance);

@@ -25,8 +25,8 @@ int main(int argc, char** argv) {
        {"compare", "NAME=trajectory.json to compare with (repeatable)", false}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     auto options = rs::LoadStageOptions<rs::RasterizeOptions>(spec, args);
-    std::vector<std::string> inputs = {args.Get("scans"), args.Get("points"),
-                                       args.Get("keyframes"), args.Get("trajectory")};
+    std::vector<std::string> inputs = {args.Get("scans"), args.Get("points"), args.Get("keyframes"),
+                                       args.Get("trajectory")};
     const auto scans = rs::ReadScans(args.Get("scans"), args.Get("points"));
     const auto keyframes = rs::ReadKeyframesJson(args.Get("keyframes"), &scans);
     const auto trajectory = rs::ReadTrajectoryJson(args.Get("trajectory"));
@@ -45,8 +45,8 @@ int main(int argc, char** argv) {
       inputs.push_back(args.Get("walls"));
     }
     const rs::RasterizeSummary summary =
-        rs::RunRasterize(scans, keyframes, trajectory, compare, walls, options,
-                         args.Get("out-dir"), rs::StageProvenance(spec, args, options, inputs));
+        rs::RunRasterize(scans, keyframes, trajectory, compare, walls, options, args.Get("out-dir"),
+                         rs::StageProvenance(spec, args, options, inputs));
     for (const auto& m : summary.maps) {
       std::fprintf(stderr, "rs-rasterize: %s: %d scans", m.name.c_str(), m.scans_used);
       if (m.has_quality) {

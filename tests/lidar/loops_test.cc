@@ -42,7 +42,7 @@ TEST(LoopConsistencyTest, RejectsWrongAndLoneClosures) {
   const Revisit r;
   const LidarLoopsOptions o;
   std::vector<LoopClosure> c = {r.Closure(5, 35), r.Closure(6, 34), r.Closure(7, 33),
-                                r.Closure(8, 32, Se2(1.5, 0.0, 0.0)),  // wrong by 1.5 m
+                                r.Closure(8, 32, Se2(1.5, 0.0, 0.0)),    // wrong by 1.5 m
                                 r.Closure(18, 22, Se2(0.8, 0.4, 0.2))};  // wrong and alone
   CheckLoopConsistency(r.odom, r.route_m, o, &c);
   EXPECT_TRUE(c[0].accepted);

@@ -82,8 +82,8 @@ TEST(LidarOdometryTest, FallsBackToOdometryOnGarbageScan) {
   std::vector<ScanPoints> scans(r.scans.begin(), r.scans.begin() + 40);
   // Scan 20 is replaced by returns of another place.
   std::mt19937 rng(1);
-  scans[20] = test::CastScan(test::Room(), Se2(5, 3, 1), Se2(0.2, 0, 0), 0.01, &rng, 1081,
-                             scans[20].t_s);
+  scans[20] =
+      test::CastScan(test::Room(), Se2(5, 3, 1), Se2(0.2, 0, 0), 0.01, &rng, 1081, scans[20].t_s);
   LidarOdometryOptions options;
   options.keyframes.min_translation_m = 0.15;  // Every scan is a keyframe.
   const LidarOdometryResult result = RunLidarOdometry(scans, r.odometry, options);
@@ -98,7 +98,8 @@ TEST(LidarLoopsTest, RadioSeededClosuresAreCorrect) {
   const SimRun& r = TheRun();
   const LidarOdometryResult odo = RunLidarOdometry(r.scans, r.odometry, LidarOdometryOptions());
   const LidarLoopsOptions options;
-  const LidarLoopsResult loops = RunLidarLoops(r.scans, odo.keyframes, r.radio, r.odometry, options);
+  const LidarLoopsResult loops =
+      RunLidarLoops(r.scans, odo.keyframes, r.radio, r.odometry, options);
   EXPECT_GT(loops.num_candidates, 20);
   EXPECT_GE(loops.num_accepted, 10);
   std::printf("loops: %d candidates, %d pass rule, %d accepted\n", loops.num_candidates,

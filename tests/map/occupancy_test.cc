@@ -58,7 +58,8 @@ TEST(OccupancyTest, SquareRoomAtExactPosesMatchesWalls) {
   EXPECT_FALSE(g.observed[r * g.cols + c]);
   // A map from wrong poses (rotated by 5 deg about the centre) scores worse.
   auto wrong = RoomScans();
-  for (auto& s : wrong) s.world_from_sensor = Se2(3, 3, 0.09) * Se2(-3, -3, 0) * s.world_from_sensor;
+  for (auto& s : wrong)
+    s.world_from_sensor = Se2(3, 3, 0.09) * Se2(-3, -3, 0) * s.world_from_sensor;
   const MapQuality bad = EvaluateMapQuality(BuildOccupancyGrid(wrong, o), SquareRoom(), 0.65);
   EXPECT_LT(bad.occupied_near_wall_share, 0.6);
 }
@@ -111,8 +112,8 @@ TEST(RasterizeTest, WritesMapsCloudQualityAndComparison) {
   Trajectory truth, shifted;
   for (int k = 0; k < 8; ++k) {
     const Se2 pose(1.5 + 0.4 * k, 2.0 + 0.2 * k, 0.3 * k);
-    scans.push_back(test::CastScan(SquareRoom(), pose, Se2(0.1, 0.0, 0.0), 0.01, &rng, 541,
-                                   10.0 + k));
+    scans.push_back(
+        test::CastScan(SquareRoom(), pose, Se2(0.1, 0.0, 0.0), 0.01, &rng, 541, 10.0 + k));
     keyframes.push_back({10.0 + k, k, 0});
     truth.push_back({10.0 + k, pose});
     shifted.push_back({10.0 + k, Se2(0.0, 0.3 * k, 0.05 * k) * truth.back().world_from_robot});
@@ -120,15 +121,14 @@ TEST(RasterizeTest, WritesMapsCloudQualityAndComparison) {
   RasterizeOptions o;
   Provenance prov;
   prov.tool = "test";
-  const RasterizeSummary s = RunRasterize(scans, keyframes, truth, {{"drifted", shifted}},
-                                          SquareRoom(), o, dir, prov);
+  const RasterizeSummary s =
+      RunRasterize(scans, keyframes, truth, {{"drifted", shifted}}, SquareRoom(), o, dir, prov);
   ASSERT_EQ(s.maps.size(), 2u);
   EXPECT_EQ(s.maps[0].scans_used, 8);
   EXPECT_GE(s.maps[0].quality.occupied_near_wall_share, 0.9);
-  EXPECT_LT(s.maps[1].quality.occupied_near_wall_share,
-            s.maps[0].quality.occupied_near_wall_share);
-  for (const char* f : {"map.pgm", "map.yaml", "map.png", "map_cloud.ply", "map_quality.json",
-                        "map_compare.png"}) {
+  EXPECT_LT(s.maps[1].quality.occupied_near_wall_share, s.maps[0].quality.occupied_near_wall_share);
+  for (const char* f :
+       {"map.pgm", "map.yaml", "map.png", "map_cloud.ply", "map_quality.json", "map_compare.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
   }
   // The merged cloud parses as PLY with one vertex per integrated point.
