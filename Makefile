@@ -14,6 +14,8 @@
 
 SHELL := /bin/bash
 .DELETE_ON_ERROR:
+# Keep every intermediate file (models, loops, configs): they are the debugging surface.
+.SECONDARY:
 .SUFFIXES:
 MAKEFLAGS += --no-builtin-rules
 

@@ -159,6 +159,8 @@ optimize:
   parameter_tolerance: 1.0e-08
   # Ceres threads
   num_threads: 1
+  # constraint sources used from the files; empty = all
+  sources: []
 
 # rs-radio-map: fingerprints at optimized poses
 radio_map:
@@ -362,7 +364,7 @@ optimize_lidar:
     # constraint times closer than this share a node (s)
     node_time_tolerance_s: 1.0e-06
     # all: between all consecutive nodes; gaps: only where SE2 constraints do not link them
-    odometry_edges: all
+    odometry_edges: gaps
     # odometry edge covariance (random walk model)
     odometry_noise:
       # translation random walk: sigma_xy^2 grows by this^2 per m of path (m/sqrt(m))
@@ -389,6 +391,8 @@ optimize_lidar:
   parameter_tolerance: 1.0e-08
   # Ceres threads
   num_threads: 1
+  # constraint sources used from the files; empty = all
+  sources: [icp, odometry-fallback, lidar-loop]
 
 # rs-rasterize: occupancy grid and point cloud
 rasterize:

@@ -151,7 +151,7 @@ const std::vector<SectionEntry>& RegisteredSections() {
       Make<LidarLoopsOptions, kLidarLoops>(
           "rs-lidar-loops: LiDAR loop closures seeded by the Radio SLAM trajectory"),
 #endif
-      Make<OptimizeOptions, kOptimizeLidar>(
+      Make<OptimizeLidarOptions, kOptimizeLidar>(
           "rs-optimize --section optimize_lidar: the Radio+LiDAR pose graph"),
 #ifdef RS_WITH_LIDAR
       Make<RasterizeOptions, kRasterize>("rs-rasterize: occupancy grid and point cloud"),

@@ -1,5 +1,7 @@
 #include "pipeline/graph/optimize.h"
 
+#include <algorithm>
+
 #include "pipeline/core/error.h"
 #include "pipeline/io/formats.h"
 #include "pipeline/io/json_util.h"
@@ -20,6 +22,7 @@ void OptimizeOptions::Visit(FieldVisitor& v) {
   v.Field("gradient_tolerance", &gradient_tolerance, "stop at this gradient max-norm");
   v.Field("parameter_tolerance", &parameter_tolerance, "stop at this relative step");
   v.Field("num_threads", &num_threads, "Ceres threads");
+  v.Field("sources", &sources, "constraint sources used from the files; empty = all");
 }
 
 void OptimizeOptions::Check() const {
@@ -58,7 +61,20 @@ OptimizeResult RunOptimize(const std::string& odometry_path,
                            const std::string& initial_path, const OptimizeOptions& options) {
   const Trajectory odometry = ReadTrajectoryJson(odometry_path);
   std::vector<ConstraintFile> files;
-  for (const std::string& p : constraint_paths) files.push_back({p, ReadConstraintsJson(p)});
+  for (const std::string& p : constraint_paths) {
+    std::vector<Constraint> constraints = ReadConstraintsJson(p);
+    if (!options.sources.empty()) {
+      std::vector<Constraint> kept;
+      for (Constraint& c : constraints) {
+        if (std::find(options.sources.begin(), options.sources.end(), c.source) !=
+            options.sources.end()) {
+          kept.push_back(std::move(c));
+        }
+      }
+      constraints = std::move(kept);
+    }
+    files.push_back({p, std::move(constraints)});
+  }
   Trajectory initial;
   if (!initial_path.empty()) initial = ReadTrajectoryJson(initial_path);
   if (!initial_path.empty() && initial.empty()) throw InputError(initial_path, 0, "poses: empty");

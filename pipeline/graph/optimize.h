@@ -23,10 +23,22 @@ struct OptimizeOptions {
   double gradient_tolerance = 1e-10;  // max norm of the projected gradient
   double parameter_tolerance = 1e-8;  // relative step size
   int num_threads = 1;                // Ceres threads (>1 may change the last bits; see docs)
+  // Constraint sources taken from the constraint files ("wifi", "icp", ...); empty = all.
+  std::vector<std::string> sources;
 
   void Visit(FieldVisitor& v);
   void Check() const;
   SolverOptions Solver() const;
+};
+
+// Section "optimize_lidar": the second, Radio+LiDAR optimisation. Same keys; its defaults
+// take the ICP chain (odometry only across its gaps) and the LiDAR loop closures. Radio
+// constraints join when "wifi" / "lte" is added to `sources`.
+struct OptimizeLidarOptions : OptimizeOptions {
+  OptimizeLidarOptions() {
+    graph.odometry_edges = "gaps";
+    sources = {"icp", "odometry-fallback", "lidar-loop"};
+  }
 };
 
 struct OptimizeResult {

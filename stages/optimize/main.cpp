@@ -28,7 +28,9 @@ int main(int argc, char** argv) {
     if (section != "optimize" && section != "optimize_lidar") {
       throw rs::InputError("--section", 0, "must be optimize or optimize_lidar");
     }
-    auto options = rs::LoadOptions<rs::OptimizeOptions>(args.config(), section);
+    rs::OptimizeOptions options =
+        section == "optimize" ? rs::LoadOptions<rs::OptimizeOptions>(args.config(), section)
+                              : rs::LoadOptions<rs::OptimizeLidarOptions>(args.config(), section);
     const std::vector<std::string> constraints = args.GetAll("constraints");
     const rs::OptimizeResult result =
         rs::RunOptimize(args.Get("odometry"), constraints, args.Get("initial"), options);
