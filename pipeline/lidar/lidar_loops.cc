@@ -146,7 +146,8 @@ void CheckLoopConsistency(const std::vector<Se2>& odom, const std::vector<double
     c[a].consistent = c[a].inconsistent = 0;
     if (!c[a].passes_rule) continue;
     for (size_t b = 0; b < c.size(); ++b) {
-      if (a == b || !c[b].passes_rule) continue;
+      // Closures sharing a keyframe are not independent evidence (one scan matched twice).
+      if (a == b || !c[b].passes_rule || c[a].i == c[b].i || c[a].j == c[b].j) continue;
       const double di = std::abs(route_m[c[a].i] - route_m[c[b].i]);
       const double dj = std::abs(route_m[c[a].j] - route_m[c[b].j]);
       if (di > o.cluster_route_m || dj > o.cluster_route_m) continue;

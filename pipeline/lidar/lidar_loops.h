@@ -35,7 +35,8 @@ struct LidarLoopsOptions {
   double max_fitness_m2 = 0.1;
   // ... and matched points above this share of the two scans' average point count.
   double min_matched_ratio = 0.5;
-  // Two closures are neighbours when both their ends are this close along the route (m).
+  // Two closures are neighbours when both their ends are this close along the route (m)
+  // and they share neither keyframe.
   double cluster_route_m = 8.0;
   // Neighbours are consistent when the loop closure -> odometry -> closure^-1 -> odometry
   // closes within this translation (m) plus consistency_per_m per metre of odometry used ...

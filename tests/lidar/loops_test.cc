@@ -59,6 +59,13 @@ TEST(LoopConsistencyTest, RejectsWrongAndLoneClosures) {
   std::vector<LoopClosure> lone = {r.Closure(10, 30, Se2(0.0, 1.0, 0.0))};
   CheckLoopConsistency(r.odom, r.route_m, o, &lone);
   EXPECT_FALSE(lone[0].accepted);
+  // Two wrong closures of one scan (same i, neighbouring j) agree with each other but are
+  // not independent: both rejected.
+  std::vector<LoopClosure> twins = {r.Closure(10, 30, Se2(0.0, 5.0, 0.0)),
+                                    r.Closure(10, 31, Se2(0.0, 5.0, 0.0))};
+  CheckLoopConsistency(r.odom, r.route_m, o, &twins);
+  EXPECT_FALSE(twins[0].accepted);
+  EXPECT_FALSE(twins[1].accepted);
   // With the check off, it would.
   LidarLoopsOptions off = o;
   off.min_consistent_neighbours = 0;
