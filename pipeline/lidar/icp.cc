@@ -14,6 +14,10 @@ void IcpOptions::Visit(FieldVisitor& v) {
           "correspondence distance of the fine fit, the fitness score and the matched count (m)");
   v.Field("huber_m", &huber_m, "Huber kernel width on point-to-line residuals (m)");
   v.Field("normal_neighbours", &normal_neighbours, "neighbours for a target point's normal");
+  v.Field("scan_order_normals", &scan_order_normals,
+          "normals from scan-order neighbours (k-NN when too few); false = always k-NN");
+  v.Field("scan_order_normals", &scan_order_normals,
+          "normals from scan-order neighbours (k-NN when too few); false = always k-NN");
   v.Field("normal_radius_m", &normal_radius_m, "neighbours farther are ignored for normals (m)");
   v.Field("max_line_eigen_ratio", &max_line_eigen_ratio,
           "use a target point only if its neighbourhood is line-like (eigenvalue ratio below)");
@@ -52,8 +56,19 @@ IcpTarget::IcpTarget(std::vector<Eigen::Vector2d> points, const IcpOptions& opti
   normals_.assign(n, Eigen::Vector2d::Zero());
   std::vector<int> nn;
   const double radius_sq = options_.normal_radius_m * options_.normal_radius_m;
+  const int half_window = options_.normal_neighbours / 2;
   for (int i = 0; i < n; ++i) {
-    tree_.KNearest(tree_.point(i), options_.normal_neighbours, radius_sq, &nn);
+    // Points come in scan order: the neighbours along the scan within the radius are the
+    // line's points. Too few (scan order broken, gaps) -> k-NN search.
+    nn.clear();
+    if (options_.scan_order_normals) {
+      for (int k = std::max(0, i - half_window); k <= std::min(n - 1, i + half_window); ++k) {
+        if ((tree_.point(k) - tree_.point(i)).squaredNorm() <= radius_sq) nn.push_back(k);
+      }
+    }
+    if (static_cast<int>(nn.size()) < std::min(3, half_window + 1)) {
+      tree_.KNearest(tree_.point(i), options_.normal_neighbours, radius_sq, &nn);
+    }
     if (nn.size() < 3) continue;
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
     for (int k : nn) mean += tree_.point(k);

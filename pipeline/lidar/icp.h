@@ -24,6 +24,10 @@ struct IcpOptions {
   double huber_m = 0.05;
   // Neighbours used for a target point's line normal.
   int normal_neighbours = 6;
+  // Target points are in scan order (PrepareScan keeps it): take a point's normal from its
+  // scan-order neighbours (normal_neighbours / 2 on each side) within normal_radius_m, and
+  // search the k nearest only when fewer than 3 qualify. false: always the k-NN search.
+  bool scan_order_normals = true;
   // Neighbours beyond this distance are not used for normals (m).
   double normal_radius_m = 0.5;
   // A target point is used only if its neighbourhood is line-like: smallest / largest
@@ -61,7 +65,8 @@ struct IcpResult {
   Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
 };
 
-// A target scan prepared for repeated matching: KD-tree and line normals.
+// A target scan prepared for repeated matching: KD-tree and line normals. Points should be
+// in scan order (see IcpOptions::scan_order_normals).
 class IcpTarget {
  public:
   IcpTarget(std::vector<Eigen::Vector2d> points, const IcpOptions& options);
