@@ -1,5 +1,6 @@
 #include "pipeline/lidar/lidar_loops.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -30,6 +31,8 @@ void LidarLoopsOptions::Visit(FieldVisitor& v) {
   v.Field("max_fitness_m2", &max_fitness_m2, "accept: fitness below this (m^2) (paper: 0.1)");
   v.Field("min_matched_ratio", &min_matched_ratio,
           "accept: matched above this share of the average point count (paper: 0.5)");
+  v.Field("max_translation_sigma_m", &max_translation_sigma_m,
+          "drop closures whose fit leaves a larger translation std in some direction (m); 0 = off");
   v.Field("cluster_route_m", &cluster_route_m,
           "closures are neighbours when both ends are this close along the route (m)");
   v.Field("consistency_translation_m", &consistency_translation_m,
@@ -39,6 +42,8 @@ void LidarLoopsOptions::Visit(FieldVisitor& v) {
           "neighbours agree within this rotation (rad) ...");
   v.Field("consistency_rad_per_m", &consistency_rad_per_m,
           "... plus this per metre of odometry (rad/m)");
+  v.Field("min_consistent_share", &min_consistent_share,
+          "... and at least this share of its neighbours consistent");
   v.Field("min_consistent_neighbours", &min_consistent_neighbours,
           "keep a closure with at least this many consistent neighbours (0 = no check)");
 }
@@ -65,12 +70,15 @@ void LidarLoopsOptions::Check() const {
   Require(max_fitness_m2 > 0.0, "max_fitness_m2", "must be > 0");
   Require(min_matched_ratio >= 0.0 && min_matched_ratio <= 1.0, "min_matched_ratio",
           "must be in [0, 1]");
+  Require(max_translation_sigma_m >= 0.0, "max_translation_sigma_m", "must be >= 0");
   Require(cluster_route_m > 0.0, "cluster_route_m", "must be > 0");
   Require(consistency_translation_m > 0.0, "consistency_translation_m", "must be > 0");
   Require(consistency_per_m >= 0.0, "consistency_per_m", "must be >= 0");
   Require(consistency_rotation_rad > 0.0, "consistency_rotation_rad", "must be > 0");
   Require(consistency_rad_per_m >= 0.0, "consistency_rad_per_m", "must be >= 0");
   Require(min_consistent_neighbours >= 0, "min_consistent_neighbours", "must be >= 0");
+  Require(min_consistent_share >= 0.0 && min_consistent_share <= 1.0, "min_consistent_share",
+          "must be in [0, 1]");
 }
 
 bool PassesLoopRule(double fitness_m2, int num_matched, size_t num_points_i, size_t num_points_j,
@@ -136,18 +144,27 @@ LoopClosure MatchLoop(const std::vector<Eigen::Vector2d>& scan_i,
     }
   }
   best.guess_correction_m = (best.i_from_j.translation() - guess.translation()).norm();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(best.icp.covariance.topLeftCorner<2, 2>());
+  best.max_translation_sigma_m = std::sqrt(std::max(0.0, eig.eigenvalues()(1)));
+  best.well_constrained = options.max_translation_sigma_m <= 0.0 ||
+                          best.max_translation_sigma_m <= options.max_translation_sigma_m;
   return best;
 }
 
 void CheckLoopConsistency(const std::vector<Se2>& odom, const std::vector<double>& route_m,
                           const LidarLoopsOptions& o, std::vector<LoopClosure>* closures) {
   std::vector<LoopClosure>& c = *closures;
-  for (size_t a = 0; a < c.size(); ++a) {
+  const int n = static_cast<int>(c.size());
+  auto eligible = [&](int a) { return c[a].passes_rule && c[a].well_constrained; };
+  // Neighbour lists with the pairwise verdict (true = consistent).
+  std::vector<std::vector<std::pair<int, bool>>> neighbours(n);
+  for (int a = 0; a < n; ++a) {
     c[a].consistent = c[a].inconsistent = 0;
-    if (!c[a].passes_rule) continue;
-    for (size_t b = 0; b < c.size(); ++b) {
+    c[a].accepted = false;
+    if (!eligible(a)) continue;
+    for (int b = 0; b < n; ++b) {
       // Closures sharing a keyframe are not independent evidence (one scan matched twice).
-      if (a == b || !c[b].passes_rule || c[a].i == c[b].i || c[a].j == c[b].j) continue;
+      if (a == b || !eligible(b) || c[a].i == c[b].i || c[a].j == c[b].j) continue;
       const double di = std::abs(route_m[c[a].i] - route_m[c[b].i]);
       const double dj = std::abs(route_m[c[a].j] - route_m[c[b].j]);
       if (di > o.cluster_route_m || dj > o.cluster_route_m) continue;
@@ -160,14 +177,42 @@ void CheckLoopConsistency(const std::vector<Se2>& odom, const std::vector<double
           error.translation().norm() <=
               o.consistency_translation_m + o.consistency_per_m * used_m &&
           std::abs(error.theta()) <= o.consistency_rotation_rad + o.consistency_rad_per_m * used_m;
+      neighbours[a].emplace_back(b, ok);
       (ok ? c[a].consistent : c[a].inconsistent) += 1;
     }
   }
-  for (LoopClosure& l : c) {
-    l.accepted = l.passes_rule &&
-                 (o.min_consistent_neighbours == 0 ||
-                  (l.consistent >= o.min_consistent_neighbours && l.consistent > l.inconsistent));
+  std::vector<bool> alive(n);
+  for (int a = 0; a < n; ++a) alive[a] = eligible(a);
+  if (o.min_consistent_neighbours > 0) {
+    auto share = [&](int a) {
+      const int total = c[a].consistent + c[a].inconsistent;
+      return total > 0 ? static_cast<double>(c[a].consistent) / total : 0.0;
+    };
+    auto fails = [&](int a) {
+      return c[a].consistent < o.min_consistent_neighbours || share(a) < o.min_consistent_share;
+    };
+    // Greedy consensus: drop the failing closure with the lowest consistent share (ties: more
+    // inconsistent neighbours, then the earlier one), update its neighbours, repeat.
+    while (true) {
+      int worst = -1;
+      for (int a = 0; a < n; ++a) {
+        if (!alive[a] || !fails(a)) continue;
+        if (worst < 0 || share(a) < share(worst) ||
+            (share(a) == share(worst) && c[a].inconsistent > c[worst].inconsistent)) {
+          worst = a;
+        }
+      }
+      if (worst < 0) break;
+      alive[worst] = false;
+      for (int a = 0; a < n; ++a) {
+        if (!alive[a]) continue;
+        for (const auto& [b, ok] : neighbours[a]) {
+          if (b == worst) (ok ? c[a].consistent : c[a].inconsistent) -= 1;
+        }
+      }
+    }
   }
+  for (int a = 0; a < n; ++a) c[a].accepted = alive[a];
 }
 
 LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
@@ -207,6 +252,7 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
     l.radio_distance_m = (radio[i]->translation() - radio[j]->translation()).norm();
     l.route_separation_m = route_m[j] - route_m[i];
     result.num_pass_rule += l.passes_rule ? 1 : 0;
+    result.num_degenerate += l.passes_rule && !l.well_constrained ? 1 : 0;
     result.tried.push_back(std::move(l));
     progress.Update(result.tried.size());
   }
@@ -228,6 +274,7 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
                     {"radio_distance_m", l.radio_distance_m},
                     {"route_separation_m", l.route_separation_m},
                     {"guess_correction_m", l.guess_correction_m},
+                    {"max_translation_sigma_m", l.max_translation_sigma_m},
                     {"consistent", l.consistent},
                     {"inconsistent", l.inconsistent}};
     result.constraints.push_back(std::move(c));
@@ -239,8 +286,9 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
 std::string LidarLoopsStatsJson(const LidarLoopsResult& r) {
   std::ostringstream out;
   out << "{\"statistics\": {\"num_candidates\": " << r.num_candidates
-      << ", \"num_pass_rule\": " << r.num_pass_rule << ", \"num_accepted\": " << r.num_accepted
-      << ", \"num_rejected_by_consistency\": " << (r.num_pass_rule - r.num_accepted) << "}}";
+      << ", \"num_pass_rule\": " << r.num_pass_rule << ", \"num_degenerate\": " << r.num_degenerate
+      << ", \"num_accepted\": " << r.num_accepted << ", \"num_rejected_by_consistency\": "
+      << (r.num_pass_rule - r.num_degenerate - r.num_accepted) << "}}";
   return out.str();
 }
 

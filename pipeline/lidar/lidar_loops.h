@@ -35,6 +35,9 @@ struct LidarLoopsOptions {
   double max_fitness_m2 = 0.1;
   // ... and matched points above this share of the two scans' average point count.
   double min_matched_ratio = 0.5;
+  // A closure whose fit leaves a translation standard deviation above this in some direction
+  // (corridors: the match cannot tell where along it) is not used (m); 0 disables.
+  double max_translation_sigma_m = 0.03;
   // Two closures are neighbours when both their ends are this close along the route (m)
   // and they share neither keyframe.
   double cluster_route_m = 8.0;
@@ -45,9 +48,13 @@ struct LidarLoopsOptions {
   // ... and this rotation (rad) plus consistency_rad_per_m per metre of odometry used.
   double consistency_rotation_rad = 0.1;
   double consistency_rad_per_m = 0.01;
-  // A closure is kept with at least this many consistent neighbours, and more consistent
-  // than inconsistent ones. 0 disables the check (every closure passing the rule is kept).
+  // A closure is kept with at least this many consistent neighbours and at least
+  // min_consistent_share of its neighbours consistent; failing closures are dropped one at a
+  // time, lowest share first, and the survivors' counts updated (greedy consensus). Wrong
+  // matches in aliased corridors agree with each other but not with the correct ones.
+  // min_consistent_neighbours 0 disables the check (every closure passing the rule is kept).
   int min_consistent_neighbours = 1;
+  double min_consistent_share = 0.75;
 
   void Visit(FieldVisitor& v);
   void Check() const;
@@ -67,6 +74,8 @@ struct LoopClosure {
   double route_separation_m = 0.0;
   double guess_correction_m = 0.0;  // Translation between radio guess and result.
   bool passes_rule = false;
+  bool well_constrained = true;  // Largest translation std of the fit <= the option.
+  double max_translation_sigma_m = 0.0;
   int consistent = 0, inconsistent = 0;
   bool accepted = false;
 };
@@ -83,15 +92,16 @@ LoopClosure MatchLoop(const std::vector<Eigen::Vector2d>& scan_i,
                       const std::vector<Eigen::Vector2d>& scan_j, const Se2& guess,
                       const LidarLoopsOptions& options);
 
-// Sets consistent / inconsistent / accepted of closures that pass the rule, using odometry
-// poses `odom` and travelled distance `route_m` at each keyframe.
+// Sets accepted (and the consistent / inconsistent neighbour counts among the accepted) of
+// closures that pass the rule and are well constrained, using odometry poses `odom` and travelled
+// distance `route_m` at each keyframe.
 void CheckLoopConsistency(const std::vector<Se2>& odom, const std::vector<double>& route_m,
                           const LidarLoopsOptions& options, std::vector<LoopClosure>* closures);
 
 struct LidarLoopsResult {
   std::vector<LoopClosure> tried;       // Every candidate, in candidate order.
   std::vector<Constraint> constraints;  // Accepted closures (source "lidar-loop").
-  int num_candidates = 0, num_pass_rule = 0, num_accepted = 0;
+  int num_candidates = 0, num_pass_rule = 0, num_degenerate = 0, num_accepted = 0;
 };
 
 LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,

@@ -35,8 +35,9 @@ int main(int argc, char** argv) {
                              args.Get("trajectory"), args.Get("odometry")}),
         rs::LidarLoopsStatsJson(result));
     std::fprintf(stderr,
-                 "rs-lidar-loops: %d candidates, %d pass fitness/inlier rule, %d accepted "
-                 "after the consistency check\n",
-                 result.num_candidates, result.num_pass_rule, result.num_accepted);
+                 "rs-lidar-loops: %d candidates, %d pass fitness/inlier rule, %d of them "
+                 "degenerate, %d accepted after the consistency check\n",
+                 result.num_candidates, result.num_pass_rule, result.num_degenerate,
+                 result.num_accepted);
   });
 }

@@ -49,7 +49,7 @@ TEST(LoopConsistencyTest, RejectsWrongAndLoneClosures) {
   EXPECT_TRUE(c[1].accepted);
   EXPECT_TRUE(c[2].accepted);
   EXPECT_EQ(c[0].consistent, 2);
-  EXPECT_EQ(c[0].inconsistent, 1);
+  EXPECT_EQ(c[0].inconsistent, 0);  // Counts among the survivors.
   EXPECT_FALSE(c[3].accepted);
   EXPECT_EQ(c[3].consistent, 0);
   EXPECT_FALSE(c[4].accepted);
@@ -66,6 +66,15 @@ TEST(LoopConsistencyTest, RejectsWrongAndLoneClosures) {
   CheckLoopConsistency(r.odom, r.route_m, o, &twins);
   EXPECT_FALSE(twins[0].accepted);
   EXPECT_FALSE(twins[1].accepted);
+  // Aliasing: two wrong closures shifted alike (a corridor with regular doors) agree with each
+  // other; the three correct ones agree with each other. Greedy consensus keeps the latter.
+  std::vector<LoopClosure> aliased = {r.Closure(5, 35), r.Closure(7, 33), r.Closure(9, 31),
+                                      r.Closure(6, 34, Se2(3.5, 0.0, 0.0)),
+                                      r.Closure(8, 32, Se2(3.5, 0.0, 0.0))};
+  CheckLoopConsistency(r.odom, r.route_m, o, &aliased);
+  EXPECT_TRUE(aliased[0].accepted && aliased[1].accepted && aliased[2].accepted);
+  EXPECT_FALSE(aliased[3].accepted);
+  EXPECT_FALSE(aliased[4].accepted);
   // With the check off, it would.
   LidarLoopsOptions off = o;
   off.min_consistent_neighbours = 0;
@@ -113,6 +122,19 @@ TEST(MatchLoopTest, RecoversClosureFromRadioGuessMetresOff) {
   EXPECT_LT(err.translation().norm(), 0.03);
   EXPECT_LT(std::abs(err.theta()), 0.01);
   EXPECT_GT(l.guess_correction_m, 1.5);
+}
+
+TEST(MatchLoopTest, CorridorMatchIsDegenerate) {
+  std::mt19937 rng(6);
+  const std::vector<Segment> corridor = {{Eigen::Vector2d(-30, -1), Eigen::Vector2d(30, -1)},
+                                         {Eigen::Vector2d(-30, 1), Eigen::Vector2d(30, 1)}};
+  ScanPrepOptions prep;
+  const auto a = PrepareScan(test::CastScan(corridor, Se2(0, 0, 0), Se2(), 0.01, &rng), prep);
+  const auto b = PrepareScan(test::CastScan(corridor, Se2(2, 0.2, 0.1), Se2(), 0.01, &rng), prep);
+  const LoopClosure l = MatchLoop(a.p_in_robot, b.p_in_robot, Se2(1, 0, 0), LidarLoopsOptions());
+  EXPECT_TRUE(l.passes_rule);        // The walls fit ...
+  EXPECT_FALSE(l.well_constrained);  // ... but not where along the corridor.
+  EXPECT_GT(l.max_translation_sigma_m, 0.1);
 }
 
 }  // namespace
