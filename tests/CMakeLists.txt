@@ -1,12 +1,12 @@
 # rs_test(NAME SOURCES ... DEPS ...): one GoogleTest binary per pipeline layer.
 function(rs_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     RS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RS_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT 600)
+    PROPERTIES TIMEOUT 600 ${ARG_PROPERTIES})
 endfunction()
 
 rs_test(core_test SOURCES core/se2_test.cc core/trajectory_test.cc core/sha256_test.cc
@@ -18,3 +18,19 @@ foreach(layer viz pdr ros sim radio lidar graph map eval stages)
     add_subdirectory(${layer})
   endif()
 endforeach()
+
+# End-to-end regression on the sample worlds: the Makefile pipeline with the stages just
+# built (fixtures run_small / run_building), then assertions on its outputs
+# (tests/stages/regression_test.cc).
+if(RADIOSLAM_WITH_LIDAR)
+  foreach(world small building)
+    add_test(NAME pipeline.${world}
+      COMMAND make -C ${PROJECT_SOURCE_DIR} --no-print-directory pipeline
+        BUILD=${PROJECT_BINARY_DIR} WORLD=data/worlds/${world}.yaml
+        OUT=${PROJECT_BINARY_DIR}/regression/${world})
+    set_tests_properties(pipeline.${world} PROPERTIES FIXTURES_SETUP run_${world} TIMEOUT 1500
+      ENVIRONMENT "MAKEFLAGS=;MAKELEVEL=;MFLAGS=")
+  endforeach()
+  rs_test(regression_test SOURCES stages/regression_test.cc DEPS rs_io
+    PROPERTIES FIXTURES_REQUIRED "run_small;run_building")
+endif()

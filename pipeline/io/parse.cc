@@ -71,7 +71,8 @@ void RosbagOptions::Check() const {
 
 void ParseOptions::Visit(FieldVisitor& v) {
   v.Field("format", &format, "input format: native | carmen | ilc20 | rosbag");
-  v.Field("min_rss_dbm", &min_rss_dbm, "drop readings weaker than this (dBm)");
+  v.Field("min_rss_dbm", &min_rss_dbm, "drop WiFi readings weaker than this (dBm)");
+  v.Field("min_rsrp_dbm", &min_rsrp_dbm, "drop LTE readings (RSRP) weaker than this (dBm)");
   v.Field("lidar_stride", &lidar_stride, "keep every n-th LiDAR scan");
   VisitGroup(v, "carmen", "CARMEN logs (format carmen)", &carmen);
   VisitGroup(v, "ilc20", "ILC 2.0 smartphone traces (format ilc20)", &ilc20);
@@ -83,6 +84,7 @@ void ParseOptions::Check() const {
   Require(format == "native" || format == "carmen" || format == "ilc20" || format == "rosbag",
           "format", "must be native, carmen, ilc20 or rosbag");
   Require(min_rss_dbm <= 0.0 && min_rss_dbm >= -160.0, "min_rss_dbm", "must be in [-160, 0]");
+  Require(min_rsrp_dbm <= 0.0 && min_rsrp_dbm >= -160.0, "min_rsrp_dbm", "must be in [-160, 0]");
   Require(lidar_stride >= 1, "lidar_stride", "must be >= 1");
   Require(format != "native" || (radio_csv.wifi_files.empty() && radio_csv.lte_files.empty()),
           "radio_csv", "native campaigns carry their own wifi.csv/lte.csv");
@@ -124,10 +126,11 @@ void FinishCampaign(const std::string& input, const ParseOptions& options, Campa
                      [](const RadioScan& a, const RadioScan& b) { return a.t_s < b.t_s; });
   }
   for (RadioScan& s : c->radio) {
-    s.readings.erase(
-        std::remove_if(s.readings.begin(), s.readings.end(),
-                       [&](const RssReading& r) { return r.rss_dbm < options.min_rss_dbm; }),
-        s.readings.end());
+    const double min_dbm =
+        s.technology == Technology::kLte ? options.min_rsrp_dbm : options.min_rss_dbm;
+    s.readings.erase(std::remove_if(s.readings.begin(), s.readings.end(),
+                                    [&](const RssReading& r) { return r.rss_dbm < min_dbm; }),
+                     s.readings.end());
   }
   c->radio.erase(std::remove_if(c->radio.begin(), c->radio.end(),
                                 [](const RadioScan& s) { return s.readings.empty(); }),

@@ -44,6 +44,8 @@ struct ParseOptions {
   std::string format = "native";
   // Readings weaker than this are dropped, as a phone's detection threshold would (dBm).
   double min_rss_dbm = -100.0;
+  // LTE readings (RSRP) weaker than this are dropped (dBm); RSRP spans about -140..-44 dBm.
+  double min_rsrp_dbm = -140.0;
   // Keep every n-th LiDAR scan (1 keeps all).
   int lidar_stride = 1;
   CarmenOptions carmen;

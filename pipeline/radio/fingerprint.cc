@@ -29,7 +29,8 @@ void FingerprintOptions::Visit(FieldVisitor& v) {
   v.Field("transform", &transform,
           "RSS to feature: offset (max(dBm+offset_dbm,0)) | linear "
           "(10^(dBm/20))");
-  v.Field("offset_dbm", &offset_dbm, "offset of the 'offset' transform (dB)");
+  v.Field("offset_dbm", &offset_dbm, "offset of the 'offset' transform for WiFi (dB)");
+  v.Field("lte_offset_dbm", &lte_offset_dbm, "offset of the 'offset' transform for LTE (dB)");
   v.Field("min_transmitters", &min_transmitters,
           "drop fingerprints with fewer transmitters than this");
 }
@@ -42,6 +43,8 @@ void FingerprintOptions::Check() const {
   Require(ParseFeatureTransform(transform, &t), "transform", "must be 'offset' or 'linear'");
   Require(std::isfinite(offset_dbm) && offset_dbm > 0.0 && offset_dbm <= 200.0, "offset_dbm",
           "must be in (0, 200]");
+  Require(std::isfinite(lte_offset_dbm) && lte_offset_dbm > 0.0 && lte_offset_dbm <= 200.0,
+          "lte_offset_dbm", "must be in (0, 200]");
   Require(min_transmitters >= 1, "min_transmitters", "must be >= 1");
 }
 
@@ -114,7 +117,7 @@ FingerprintSet BuildFingerprints(const std::vector<RadioScan>& scans, Technology
     double norm2 = 0.0;
     for (const auto& [id, acc] : merged) {
       const double dbm = use_max ? acc.first : acc.first / acc.second;
-      const double f = Feature(dbm, transform, options.offset_dbm);
+      const double f = Feature(dbm, transform, options.OffsetFor(tech));
       if (!(f > 0.0)) continue;
       fp.ids.push_back(id);
       fp.features.push_back(f);

@@ -16,15 +16,18 @@ namespace rs::radio {
 struct RadioLoopOptions {
   // Candidates must be more than this far apart in travelled odometry distance (m).
   double min_travel_m = 100.0;
-  // Candidates must have an Eq. 2 similarity above this.
-  double min_similarity = 0.7;
+  // Candidates must have an Eq. 2 similarity above this. The paper uses 0.7 (configs/paper.yaml);
+  // on the sample worlds 0.7 admits tens of thousands of closures between places 20+ m apart
+  // and WiFi SLAM ends worse than odometry, while 0.9 with thinning and the linear transform
+  // gives 3.0 m against odometry's 12.4 m (docs/results.md).
+  double min_similarity = 0.9;
   // Thinning 1 (0 = off): for each fingerprint i, its accepted partners j (j > i) are split into
   // clusters of consecutive fingerprints whose travelled distances differ by less than this (m);
   // only the most similar pair of each cluster is kept (neighbouring j carry nearly the same
   // information about the same place).
-  double thin_cluster_m = 0.0;
+  double thin_cluster_m = 5.0;
   // Thinning 2 (0 = off): at most this many closures per fingerprint i (the most similar).
-  int max_per_node = 0;
+  int max_per_node = 3;
 
   void Visit(FieldVisitor& v);
   void Check() const;

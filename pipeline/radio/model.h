@@ -20,7 +20,8 @@ struct TrainOptions {
   FingerprintOptions fingerprint;
   // Only pairs whose odometry path separation (difference of travelled distance) is below this
   // are labelled with their odometry distance; odometry drift is small over short travel (m).
-  double max_path_separation_m = 15.0;
+  // 25 m lets the model reach the distances that a 0.9 similarity still admits.
+  double max_path_separation_m = 25.0;
   // Width r of the similarity bins (the paper uses 0.05).
   double bin_width = 0.05;
   // Adjacent bins are pooled, from high similarity downwards, until a pool holds this many

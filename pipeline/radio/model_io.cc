@@ -18,6 +18,7 @@ void WriteRadioModelJson(const std::string& path, const RadioModel& model,
                         {"merge_rule", f.merge_rule},
                         {"transform", f.transform},
                         {"offset_dbm", f.offset_dbm},
+                        {"lte_offset_dbm", f.lte_offset_dbm},
                         {"min_transmitters", f.min_transmitters}};
   doc["bin_width"] = model.bin_width;
   doc["training"] = {{"max_path_separation_m", model.max_path_separation_m},
@@ -77,6 +78,7 @@ RadioModel ReadRadioModelJson(const std::string& path) {
   fo.merge_rule = GetString(f, "merge_rule", path, "fingerprint");
   fo.transform = GetString(f, "transform", path, "fingerprint");
   fo.offset_dbm = GetNumber(f, "offset_dbm", path, "fingerprint");
+  fo.lte_offset_dbm = GetNumber(f, "lte_offset_dbm", path, "fingerprint");
   fo.min_transmitters = GetCount(f, "min_transmitters", path, "fingerprint");
   try {
     fo.Check();
