@@ -2,7 +2,8 @@
 #
 #   make run                          simulate the sample world and run both SLAM variants
 #   make run WORLD=data/worlds/building.yaml
-#   make run CAMPAIGN=/path/to/campaign OUT=out/mine   a recorded native campaign
+#   make run CAMPAIGN=/path/to/campaign OUT=out/mine   a recorded campaign (format per CONFIG)
+#   make run CAMPAIGN=... LIDAR=0 TECHS=wifi           Radio SLAM only, WiFi only
 #   make test                         build and run every test through ctest
 #   make bench                        scan-matching and similarity benchmarks
 #   make results                      regenerate docs/results.md
@@ -70,20 +71,29 @@ clean:
 # `run` builds first, then runs the pipeline in a sub-make so the stage binaries exist.
 run: build
 	$(MAKE) --no-print-directory pipeline BUILD=$(BUILD) CONFIG=$(CONFIG) WORLD=$(WORLD) \
-	  CAMPAIGN=$(CAMPAIGN) OUT=$(OUT)
+	  CAMPAIGN=$(CAMPAIGN) OUT=$(OUT) LIDAR=$(LIDAR)
 	@scripts/summary.sh $(OUT)
 
 results: build
-	scripts/make-results.sh
+	scripts/make-results.sh $(BUILD)
 
 P := $(OUT)/parsed
 R := $(OUT)/radio
 L := $(OUT)/lidar
 M := $(OUT)/map
 C := $(OUT)/config
-TECHS := wifi lte
+# Technologies to run Radio SLAM on (TECHS=wifi for logs without LTE).
+TECHS ?= wifi lte
 
-pipeline: radio lidar $(OUT)/eval/metrics.json
+# LIDAR=0 runs Radio SLAM only (campaigns without a LiDAR, e.g. smartphone traces).
+LIDAR ?= 1
+ifeq ($(LIDAR),1)
+  LIDAR_TRAJ := $(L)/traj_lidar.json
+  pipeline: radio lidar $(OUT)/eval/metrics.json
+else
+  LIDAR_TRAJ :=
+  pipeline: radio $(OUT)/eval/metrics.json
+endif
 
 # One-section config files; rs-config rewrites them only when their content changes.
 $(C)/%.yaml: $(CONFIG) $(BIN)/rs-config
@@ -164,13 +174,14 @@ $(M)/map.pgm $(M)/map.yaml &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json
 
 # Evaluation against ground truth (skipped with a message when the campaign has none).
 $(OUT)/eval/metrics.json: $(P)/campaign.json $(P)/odometry.json \
-    $(foreach t,$(TECHS),$(R)/traj_$(t).json) $(L)/traj_lidar.json $(C)/evaluate.yaml \
+    $(foreach t,$(TECHS),$(R)/traj_$(t).json) $(LIDAR_TRAJ) $(C)/evaluate.yaml \
     $(BIN)/rs-evaluate
 	@if [ ! -f $(P)/ground_truth.json ]; then \
 	  echo "evaluate: $(CAMPAIGN_DIR) has no ground truth; skipping"; exit 0; fi; \
 	$(BIN)/rs-evaluate --ground-truth $(P)/ground_truth.json --campaign-summary $(P)/campaign.json \
-	  --trajectory odometry=$(P)/odometry.json --trajectory wifi=$(R)/traj_wifi.json \
-	  --trajectory lte=$(R)/traj_lte.json --trajectory lidar=$(L)/traj_lidar.json \
+	  --trajectory odometry=$(P)/odometry.json \
+	  $(foreach t,$(TECHS),--trajectory $(t)=$(R)/traj_$(t).json) \
+	  $(if $(LIDAR_TRAJ),--trajectory lidar=$(LIDAR_TRAJ)) \
 	  $(if $(wildcard $(P)/walls.csv),--walls $(P)/walls.csv) \
 	  --config $(C)/evaluate.yaml --out-metrics $@ --out-table $(OUT)/eval/table.md \
 	  --out-plot $(OUT)/eval/overlay.png

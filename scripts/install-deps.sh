@@ -9,7 +9,7 @@ PACKAGES=(
   libpcl-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  zlib1g-dev
+  zlib1g-dev python3
   # Optional ROS1 bag reading (RADIOSLAM_WITH_ROS, auto-enabled when these are installed).
   librosbag-storage-dev libnav-msgs-dev libsensor-msgs-dev
 )

@@ -34,3 +34,16 @@ if(RADIOSLAM_WITH_LIDAR)
   rs_test(regression_test SOURCES stages/regression_test.cc DEPS rs_io
     PROPERTIES FIXTURES_REQUIRED "run_small;run_building")
 endif()
+
+# Real smartphone traces (ILC 2.0, ../shared): WiFi SLAM with PDR odometry. Skipped (exit 77)
+# when the shared datasets are absent.
+set(RS_ILC20_DIR ${PROJECT_SOURCE_DIR}/../shared/datasets/ilc20-site1-F1)
+add_test(NAME pipeline.ilc20
+  COMMAND sh -c "if [ ! -d '${RS_ILC20_DIR}' ]; then echo 'skipped: ${RS_ILC20_DIR} is absent'; exit 77; fi; \
+    exec make -C '${PROJECT_SOURCE_DIR}' --no-print-directory pipeline BUILD='${PROJECT_BINARY_DIR}' \
+    CAMPAIGN='${RS_ILC20_DIR}' CONFIG=configs/ilc20.yaml LIDAR=0 TECHS=wifi \
+    OUT='${PROJECT_BINARY_DIR}/regression/ilc20'")
+set_tests_properties(pipeline.ilc20 PROPERTIES FIXTURES_SETUP run_ilc20 TIMEOUT 900
+  SKIP_RETURN_CODE 77 ENVIRONMENT "MAKEFLAGS=;MAKELEVEL=;MFLAGS=")
+rs_test(real_data_test SOURCES stages/real_data_test.cc DEPS rs_io
+  PROPERTIES FIXTURES_REQUIRED run_ilc20)
