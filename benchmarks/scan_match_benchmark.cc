@@ -2,7 +2,7 @@
 // point-to-line ICP (pipeline/lidar/icp.h) on the SAME pairs of 600-point scans, ray cast in
 // a room-like environment with 1 cm range noise and a known relative motion of 0.3 m / 5 deg.
 // Both start from the identity. Counters: translation error (mm) and rotation error (deg)
-// against the known truth, averaged over all matches, and the mean fitness (m^2).
+// against the known truth and the fitness (m^2), each averaged over the 16 pairs.
 // The paper reports 13.04 ms per 600-point match with PCL.
 #include <benchmark/benchmark.h>
 #include <pcl/point_cloud.h>
@@ -119,53 +119,55 @@ struct Errors {
   }
 };
 
-void RunPcl(benchmark::State& state, bool tuned) {
+// PCL's ICP, default settings or tuned (1 m correspondence distance, 50 iterations).
+Se2 MatchPcl(const Pair& p, bool tuned, double* fitness_m2) {
+  pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+  if (tuned) {
+    icp.setMaxCorrespondenceDistance(1.0);
+    icp.setMaximumIterations(50);
+    icp.setTransformationEpsilon(1e-10);
+  }
+  icp.setInputSource(p.pcl_source);
+  icp.setInputTarget(p.pcl_target);
+  pcl::PointCloud<pcl::PointXYZ> aligned;
+  icp.align(aligned);
+  const Eigen::Matrix4f t = icp.getFinalTransformation();
+  if (fitness_m2 != nullptr) *fitness_m2 = icp.getFitnessScore();
+  return Se2(t(0, 3), t(1, 3), std::atan2(t(1, 0), t(0, 0)));
+}
+
+// Accuracy over every pair once (untimed), then the timed loop cycles through the pairs.
+template <class Match>
+void Run(benchmark::State& state, const Match& match) {
   const auto& pairs = Pairs();
   Errors errors;
+  for (const Pair& p : pairs) {
+    double fitness = 0.0;
+    const Se2 estimate = match(p, &fitness);
+    errors.Add(p.target_from_source, estimate, fitness);
+  }
   size_t k = 0;
-  pcl::PointCloud<pcl::PointXYZ> aligned;
   for (auto _ : state) {
-    const Pair& p = pairs[k++ % pairs.size()];
-    pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-    if (tuned) {
-      icp.setMaxCorrespondenceDistance(1.0);
-      icp.setMaximumIterations(50);
-      icp.setTransformationEpsilon(1e-10);
-    }
-    icp.setInputSource(p.pcl_source);
-    icp.setInputTarget(p.pcl_target);
-    icp.align(aligned);
-    benchmark::DoNotOptimize(aligned.points.data());
-    state.PauseTiming();
-    const Eigen::Matrix4f t = icp.getFinalTransformation();
-    errors.Add(p.target_from_source, Se2(t(0, 3), t(1, 3), std::atan2(t(1, 0), t(0, 0))),
-               icp.getFitnessScore());
-    state.ResumeTiming();
+    const Se2 estimate = match(pairs[k++ % pairs.size()], nullptr);
+    benchmark::DoNotOptimize(estimate);
   }
   errors.Report(state);
 }
 
-void BM_PclIcpDefault(benchmark::State& state) { RunPcl(state, false); }
-void BM_PclIcpTuned(benchmark::State& state) { RunPcl(state, true); }
-
+void BM_PclIcpDefault(benchmark::State& state) {
+  Run(state, [](const Pair& p, double* f) { return MatchPcl(p, false, f); });
+}
+void BM_PclIcpTuned(benchmark::State& state) {
+  Run(state, [](const Pair& p, double* f) { return MatchPcl(p, true, f); });
+}
 void BM_PointToLineIcp(benchmark::State& state) {
-  const auto& pairs = Pairs();
   const rs::IcpOptions options;
-  Errors errors;
-  size_t k = 0;
-  double iterations = 0.0;
-  for (auto _ : state) {
-    const Pair& p = pairs[k++ % pairs.size()];
+  Run(state, [&](const Pair& p, double* f) {
     // Includes building the target's KD-tree and normals, as PCL's align() does.
     const rs::IcpResult r = rs::MatchScans(p.target, p.source, Se2(), options);
-    benchmark::DoNotOptimize(r);
-    state.PauseTiming();
-    errors.Add(p.target_from_source, r.target_from_source, r.fitness_m2);
-    iterations += r.iterations;
-    state.ResumeTiming();
-  }
-  errors.Report(state);
-  state.counters["icp_iterations"] = iterations / std::max(1, errors.n);
+    if (f != nullptr) *f = r.fitness_m2;
+    return r.target_from_source;
+  });
 }
 
 BENCHMARK(BM_PclIcpDefault)->Unit(benchmark::kMillisecond);
