@@ -20,8 +20,10 @@ simulate:
 parse:
   # input format: native | carmen | ilc20 | rosbag
   format: native
-  # drop readings weaker than this (dBm)
+  # drop WiFi readings weaker than this (dBm)
   min_rss_dbm: -100
+  # drop LTE readings (RSRP) weaker than this (dBm)
+  min_rsrp_dbm: -140
   # keep every n-th LiDAR scan
   lidar_stride: 1
   # CARMEN logs (format carmen)
@@ -94,13 +96,15 @@ train:
     # transmitter seen twice in a window: mean | max (of dBm)
     merge_rule: mean
     # RSS to feature: offset (max(dBm+offset_dbm,0)) | linear (10^(dBm/20))
-    transform: offset
-    # offset of the 'offset' transform (dB)
+    transform: linear
+    # offset of the 'offset' transform for WiFi (dB)
     offset_dbm: 100
+    # offset of the 'offset' transform for LTE (dB)
+    lte_offset_dbm: 140
     # drop fingerprints with fewer transmitters than this
     min_transmitters: 1
   # training pairs: odometry travelled-distance difference below this (m)
-  max_path_separation_m: 15
+  max_path_separation_m: 25
   # similarity bin width r
   bin_width: 0.05
   # bins are pooled (from high similarity down) until a pool has this many pairs
@@ -113,11 +117,11 @@ radio_loops:
   # candidates must be more than this far apart along the odometry path (m)
   min_travel_m: 100
   # candidates must have similarity above this
-  min_similarity: 0.7
+  min_similarity: 0.9
   # keep the best partner per cluster of partners closer than this along the path (m); 0 = off
-  thin_cluster_m: 0
+  thin_cluster_m: 5
   # at most this many closures per fingerprint; 0 = off
-  max_per_node: 0
+  max_per_node: 3
 
 # rs-optimize: Radio SLAM pose graph
 optimize:
@@ -221,6 +225,10 @@ lidar_odometry:
     huber_m: 0.05
     # neighbours for a target point's normal
     normal_neighbours: 6
+    # normals from scan-order neighbours (k-NN when too few); false = always k-NN
+    scan_order_normals: true
+    # normals from scan-order neighbours (k-NN when too few); false = always k-NN
+    scan_order_normals: true
     # neighbours farther are ignored for normals (m)
     normal_radius_m: 0.5
     # use a target point only if its neighbourhood is line-like (eigenvalue ratio below)
@@ -318,6 +326,10 @@ lidar_loops:
     huber_m: 0.05
     # neighbours for a target point's normal
     normal_neighbours: 6
+    # normals from scan-order neighbours (k-NN when too few); false = always k-NN
+    scan_order_normals: true
+    # normals from scan-order neighbours (k-NN when too few); false = always k-NN
+    scan_order_normals: true
     # neighbours farther are ignored for normals (m)
     normal_radius_m: 0.5
     # use a target point only if its neighbourhood is line-like (eigenvalue ratio below)
@@ -338,6 +350,8 @@ lidar_loops:
   max_fitness_m2: 0.1
   # accept: matched above this share of the average point count (paper: 0.5)
   min_matched_ratio: 0.5
+  # drop closures whose fit leaves a larger translation std in some direction (m); 0 = off
+  max_translation_sigma_m: 0.03
   # closures are neighbours when both ends are this close along the route (m)
   cluster_route_m: 8
   # neighbours agree within this translation (m) ...
@@ -348,6 +362,8 @@ lidar_loops:
   consistency_rotation_rad: 0.1
   # ... plus this per metre of odometry (rad/m)
   consistency_rad_per_m: 0.01
+  # ... and at least this share of its neighbours consistent
+  min_consistent_share: 0.75
   # keep a closure with at least this many consistent neighbours (0 = no check)
   min_consistent_neighbours: 1
 
