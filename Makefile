@@ -15,8 +15,6 @@
 
 SHELL := /bin/bash
 .DELETE_ON_ERROR:
-# Keep every intermediate file (models, loops, configs): they are the debugging surface.
-.SECONDARY:
 .SUFFIXES:
 MAKEFLAGS += --no-builtin-rules
 
@@ -89,13 +87,17 @@ TECHS ?= wifi lte
 LIDAR ?= 1
 ifeq ($(LIDAR),1)
   LIDAR_TRAJ := $(L)/traj_lidar.json
-  pipeline: radio lidar $(OUT)/eval/metrics.json
+  pipeline: configs radio lidar $(OUT)/eval/metrics.json
 else
   LIDAR_TRAJ :=
-  pipeline: radio $(OUT)/eval/metrics.json
+  pipeline: configs radio $(OUT)/eval/metrics.json
 endif
 
 # One-section config files; rs-config rewrites them only when their content changes.
+SECTIONS := simulate parse train radio_loops optimize radio_map lidar_odometry lidar_loops \
+  optimize_lidar rasterize evaluate
+configs: $(foreach s,$(SECTIONS),$(C)/$(s).yaml)
+.PHONY: configs
 $(C)/%.yaml: $(CONFIG) $(BIN)/rs-config
 	@mkdir -p $(C)
 	$(BIN)/rs-config --in $(CONFIG) --section $* --out $@
@@ -114,8 +116,10 @@ PARSED := $(addprefix $(P)/,odometry.json odometry.tum fingerprints.json scans.j
 $(PARSED) &: $(CAMPAIGN_FILES) $(C)/parse.yaml $(BIN)/rs-parse
 	$(BIN)/rs-parse --campaign $(CAMPAIGN_DIR) --config $(C)/parse.yaml --out $(P)
 
-# Radio SLAM, once per technology.
-radio: $(foreach t,$(TECHS),$(R)/traj_$(t).json $(R)/radio_map_$(t).json)
+# Radio SLAM, once per technology. Every output is named here so that make treats none
+# as intermediate: models, loops and config sections are kept, as the debugging surface.
+radio: $(foreach t,$(TECHS),$(R)/model_$(t).json $(R)/loops_$(t).json $(R)/traj_$(t).json \
+  $(R)/radio_map_$(t).json)
 
 $(R)/model_%.json $(R)/model_%.png: $(P)/fingerprints.json $(P)/odometry.json $(C)/train.yaml \
     $(BIN)/rs-train
@@ -140,7 +144,8 @@ $(R)/radio_map_%.json $(R)/radio_map_%.csv: $(P)/fingerprints.json $(R)/traj_%.j
 	  --out-csv $(R)/radio_map_$*.csv --plot-dir $(R)/radio_map_$*
 
 # Radio+LiDAR SLAM, seeded by the WiFi SLAM trajectory.
-lidar: $(L)/traj_lidar.json $(M)/map.pgm
+lidar: $(L)/icp.json $(L)/loops_radio_seeded.json $(L)/traj_lidar_pass1.json \
+  $(L)/loops_lidar.json $(L)/traj_lidar.json $(M)/map.pgm
 
 $(L)/icp.json $(L)/keyframes.json &: $(P)/scans.json $(P)/scans.ply $(P)/odometry.json \
     $(C)/lidar_odometry.yaml $(BIN)/rs-lidar-odometry
@@ -148,18 +153,36 @@ $(L)/icp.json $(L)/keyframes.json &: $(P)/scans.json $(P)/scans.ply $(P)/odometr
 	  --odometry $(P)/odometry.json --config $(C)/lidar_odometry.yaml \
 	  --out-constraints $(L)/icp.json --out-keyframes $(L)/keyframes.json
 
-$(L)/loops_lidar.json: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json $(R)/traj_wifi.json \
-    $(P)/odometry.json $(C)/lidar_loops.yaml $(BIN)/rs-lidar-loops
+# LiDAR loop closures, pass 1 (the paper's method): candidates where the WiFi SLAM
+# trajectory says the robot came back; then the first Radio+LiDAR optimisation.
+$(L)/loops_radio_seeded.json: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json \
+    $(R)/traj_wifi.json $(P)/odometry.json $(C)/lidar_loops.yaml $(BIN)/rs-lidar-loops
 	$(BIN)/rs-lidar-loops --scans $(P)/scans.json --points $(P)/scans.ply \
 	  --keyframes $(L)/keyframes.json --trajectory $(R)/traj_wifi.json \
 	  --odometry $(P)/odometry.json --config $(C)/lidar_loops.yaml --out $@
 
+$(L)/traj_lidar_pass1.json: $(P)/odometry.json $(L)/icp.json $(L)/loops_radio_seeded.json \
+    $(R)/loops_wifi.json $(R)/traj_wifi.json $(C)/optimize_lidar.yaml $(BIN)/rs-optimize
+	$(BIN)/rs-optimize --section optimize_lidar --odometry $(P)/odometry.json \
+	  --constraints $(L)/icp.json --constraints $(L)/loops_radio_seeded.json \
+	  --constraints $(R)/loops_wifi.json --initial $(R)/traj_wifi.json \
+	  --config $(C)/optimize_lidar.yaml --out $@
+
+# Pass 2: the same search seeded by the pass-1 trajectory, whose metre-level radio errors
+# are gone, finds the revisits the radio trajectory placed too far apart; then the final
+# optimisation. (Radio constraints join when optimize_lidar.sources lists them.)
+$(L)/loops_lidar.json: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json \
+    $(L)/traj_lidar_pass1.json $(P)/odometry.json $(C)/lidar_loops.yaml $(BIN)/rs-lidar-loops
+	$(BIN)/rs-lidar-loops --scans $(P)/scans.json --points $(P)/scans.ply \
+	  --keyframes $(L)/keyframes.json --trajectory $(L)/traj_lidar_pass1.json \
+	  --odometry $(P)/odometry.json --config $(C)/lidar_loops.yaml --out $@
+
 $(L)/traj_lidar.json $(L)/traj_lidar.tum $(L)/graph_lidar.g2o &: $(P)/odometry.json \
-    $(L)/icp.json $(L)/loops_lidar.json $(R)/loops_wifi.json $(R)/traj_wifi.json \
+    $(L)/icp.json $(L)/loops_lidar.json $(R)/loops_wifi.json $(L)/traj_lidar_pass1.json \
     $(C)/optimize_lidar.yaml $(BIN)/rs-optimize
 	$(BIN)/rs-optimize --section optimize_lidar --odometry $(P)/odometry.json \
 	  --constraints $(L)/icp.json --constraints $(L)/loops_lidar.json \
-	  --constraints $(R)/loops_wifi.json --initial $(R)/traj_wifi.json \
+	  --constraints $(R)/loops_wifi.json --initial $(L)/traj_lidar_pass1.json \
 	  --config $(C)/optimize_lidar.yaml --out $(L)/traj_lidar.json \
 	  --out-tum $(L)/traj_lidar.tum --out-g2o $(L)/graph_lidar.g2o
 

@@ -28,11 +28,11 @@ if(RADIOSLAM_WITH_LIDAR)
       COMMAND make -C ${PROJECT_SOURCE_DIR} --no-print-directory pipeline
         BUILD=${PROJECT_BINARY_DIR} WORLD=data/worlds/${world}.yaml
         OUT=${PROJECT_BINARY_DIR}/regression/${world})
-    set_tests_properties(pipeline.${world} PROPERTIES FIXTURES_SETUP run_${world} TIMEOUT 1500
+    set_tests_properties(pipeline.${world} PROPERTIES FIXTURES_SETUP sample_worlds TIMEOUT 1500
       ENVIRONMENT "MAKEFLAGS=;MAKELEVEL=;MFLAGS=")
   endforeach()
   rs_test(regression_test SOURCES stages/regression_test.cc DEPS rs_io
-    PROPERTIES FIXTURES_REQUIRED "run_small;run_building")
+    PROPERTIES FIXTURES_REQUIRED sample_worlds)
 endif()
 
 # Real smartphone traces (ILC 2.0, ../shared): WiFi SLAM with PDR odometry. Skipped (exit 77)

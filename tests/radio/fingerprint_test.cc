@@ -22,6 +22,7 @@ RadioScan Scan(double t_s, const std::string& device, std::vector<RssReading> re
 
 FingerprintOptions NoMerge() {
   FingerprintOptions o;
+  o.transform = "offset";  // The paper's transform, as the expected values assume.
   o.merge_window_s = 0.0;
   return o;
 }
@@ -106,6 +107,7 @@ TEST(Fingerprints, MergeWindowAcrossDevicesPerTechnology) {
       Scan(3.0, "b", {{"X", -40}}),
   };
   FingerprintOptions o;
+  o.transform = "offset";  // The paper's transform, as the expected values assume.
   o.merge_window_s = 2.5;
   const auto mean = BuildFingerprints(scans, Technology::kWifi, o);
   ASSERT_EQ(mean.fingerprints.size(), 2u);  // {0, 1, 2} and {3}.
@@ -133,6 +135,8 @@ TEST(Fingerprints, MergeWindowAcrossDevicesPerTechnology) {
 
 TEST(Fingerprints, OptionsCheckNamesNestedKey) {
   TrainOptions o;
+  o.fingerprint.transform = "offset";
+  o.max_path_separation_m = 15.0;
   o.fingerprint.merge_rule = "median";
   try {
     o.Check();

@@ -39,6 +39,7 @@ RandomCase MakeRandomCase(int num_fingerprints, int num_transmitters, unsigned s
     c.odometry.push_back({static_cast<double>(n), Se2(n, 0.0, 0.0)});
   }
   FingerprintOptions o;
+  o.transform = "offset";  // The paper's transform, as the expected values assume.
   o.merge_window_s = 0.0;
   c.set = BuildFingerprints(scans, Technology::kWifi, o);
   return c;
@@ -54,6 +55,9 @@ TEST(InvertedIndex, CandidatesEqualBruteForce) {
   const RandomCase c = MakeRandomCase(400, 30, 3);
   ASSERT_EQ(c.set.fingerprints.size(), 400u);
   RadioLoopOptions o;
+  o.min_similarity = 0.7;  // Paper settings, no thinning (tests set their own).
+  o.thin_cluster_m = 0.0;
+  o.max_per_node = 0;
   o.min_travel_m = 25.5;
   o.min_similarity = 0.6;
   RadioLoopStats stats;
@@ -86,6 +90,9 @@ TEST(InvertedIndex, CandidatesEqualBruteForce) {
 TEST(RadioLoops, ConstraintsCarryModelValues) {
   const RandomCase c = MakeRandomCase(200, 20, 11);
   RadioLoopOptions o;
+  o.min_similarity = 0.7;  // Paper settings, no thinning (tests set their own).
+  o.thin_cluster_m = 0.0;
+  o.max_per_node = 0;
   o.min_travel_m = 10.0;
   const RadioModel model = SimpleModel();
   const auto loops = DetectRadioLoops(c.set, c.odometry, model, o, nullptr);
@@ -110,6 +117,9 @@ TEST(RadioLoops, ConstraintsCarryModelValues) {
 TEST(RadioLoops, ThinningKeepsTheBest) {
   const RandomCase c = MakeRandomCase(300, 15, 5);
   RadioLoopOptions o;
+  o.min_similarity = 0.7;  // Paper settings, no thinning (tests set their own).
+  o.thin_cluster_m = 0.0;
+  o.max_per_node = 0;
   o.min_travel_m = 5.0;
   o.min_similarity = 0.5;
   const auto all = DetectRadioLoops(c.set, c.odometry, SimpleModel(), o, nullptr);
@@ -140,12 +150,17 @@ TEST(RadioLoops, SyntheticWorldClosuresAreTrue) {
   // Three loops of the rectangle: closures must connect places that are really close.
   const SyntheticWorld w = MakeSyntheticWorld(3, 40, 3.0, 42);
   TrainOptions t;
+  t.fingerprint.transform = "offset";
+  t.max_path_separation_m = 15.0;
   // Merge the two phones' scans of each second only: fingerprints 1 m apart, so training pairs
   // cover short distances too (with 3 m spacing no training pair could be closer than 3 m).
   t.fingerprint.merge_window_s = 0.5;
   const RadioModel model = TrainRadioModel(w.scans, w.ground_truth, Technology::kWifi, t, "syn");
   const FingerprintSet set = BuildFingerprints(w.scans, Technology::kWifi, model.fingerprint);
   RadioLoopOptions o;
+  o.min_similarity = 0.7;  // Paper settings, no thinning (tests set their own).
+  o.thin_cluster_m = 0.0;
+  o.max_per_node = 0;
   o.min_similarity = 0.9;
   RadioLoopStats stats;
   const auto loops = DetectRadioLoops(set, w.ground_truth, model, o, &stats);

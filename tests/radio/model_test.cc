@@ -23,6 +23,8 @@ TEST(Model, PoolingAndIsotonicFitByHand) {
     pairs.insert(pairs.end(), p.begin(), p.end());
   }
   TrainOptions o;
+  o.fingerprint.transform = "offset";
+  o.max_path_separation_m = 15.0;
   o.min_bin_count = 20;
   o.min_sigma_m = 0.5;
   const RadioModel m = FitRadioModel(pairs, o, Technology::kWifi, "test");
@@ -62,6 +64,7 @@ TEST(Model, PoolingAndIsotonicFitByHand) {
 TEST(Model, TrainingPairsFollowOdometryBand) {
   const SyntheticWorld w = MakeSyntheticWorld(1, 10, 2.0, 7);
   FingerprintOptions fo;
+  fo.transform = "offset";  // The paper's transform, as the expected values assume.
   const FingerprintSet set = BuildFingerprints(w.scans, Technology::kWifi, fo);
   const auto pairs = TrainingPairs(set.fingerprints, w.ground_truth, 10.0);
   ASSERT_FALSE(pairs.empty());
@@ -82,6 +85,8 @@ TEST(Model, TrainingPairsFollowOdometryBand) {
 TEST(Model, SyntheticWorldGivesDistanceFallingWithSimilarity) {
   const SyntheticWorld w = MakeSyntheticWorld(3, 40, 3.0, 42);
   TrainOptions o;
+  o.fingerprint.transform = "offset";
+  o.max_path_separation_m = 15.0;
   o.max_path_separation_m = 20.0;
   const RadioModel m = TrainRadioModel(w.scans, w.ground_truth, Technology::kWifi, o, "synthetic");
   EXPECT_GT(m.num_fingerprints, 100);
@@ -122,6 +127,8 @@ TEST(ModelIo, RoundTripAndRejection) {
   SyntheticWorld w = MakeSyntheticWorld(2, 20, 3.0, 5);
   for (RadioScan& s : w.scans) s.technology = Technology::kLte;
   TrainOptions o;
+  o.fingerprint.transform = "offset";
+  o.max_path_separation_m = 15.0;
   o.fingerprint.transform = "linear";
   o.fingerprint.merge_window_s = 1.0;
   const RadioModel m = TrainRadioModel(w.scans, w.ground_truth, Technology::kLte, o, "synthetic");
