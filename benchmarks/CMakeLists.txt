@@ -1,4 +1,14 @@
-# Benchmarks are added by the layers that need them.
+# Google Benchmark targets (`make bench` runs every bin/*_benchmark).
+
+# Solve times of the standard 2D pose-graph benchmarks (../shared/datasets/posegraphs-2d).
+add_executable(graph_benchmark graph_benchmark.cc)
+target_link_libraries(graph_benchmark PRIVATE rs_graph benchmark::benchmark)
+target_compile_definitions(graph_benchmark PRIVATE RS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Eq. 2 similarity of WiFi fingerprints (the paper: 0.029 ms with 44 MACs) and the
+# inverted-index candidate search.
+add_executable(similarity_benchmark similarity_benchmark.cc)
+target_link_libraries(similarity_benchmark PRIVATE rs_radio benchmark::benchmark)
 if(RADIOSLAM_WITH_LIDAR AND TARGET rs_lidar)
   # Our point-to-line ICP against PCL's default ICP on the same 600-point scan pairs.
   add_executable(scan_match_benchmark scan_match_benchmark.cc)

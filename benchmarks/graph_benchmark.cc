@@ -1,6 +1,6 @@
 // Solve times of the standard 2D pose-graph benchmarks (../shared/datasets/posegraphs-2d)
 // with SolvePoseGraph's defaults. Counters report the initial and final cost and iterations.
-//   build-*/bin/graph_benchmark [--benchmark_filter=intel]
+//   build/bin/graph_benchmark [--benchmark_filter=intel]
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
