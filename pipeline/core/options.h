@@ -35,6 +35,14 @@ class FieldVisitor {
   virtual void EndGroup() = 0;
 };
 
+// Visits a nested options struct as the group `key`.
+template <class Group>
+void VisitGroup(FieldVisitor& v, const char* key, const char* doc, Group* group) {
+  v.BeginGroup(key, doc);
+  group->Visit(v);
+  v.EndGroup();
+}
+
 // Throws OptionError(key, what) unless `ok`.
 inline void Require(bool ok, const char* key, const char* what) {
   if (!ok) throw OptionError(key, what);

@@ -46,9 +46,7 @@ void GraphOptions::Visit(FieldVisitor& v) {
           "constraint times closer than this share a node (s)");
   v.Field("odometry_edges", &odometry_edges,
           "all: between all consecutive nodes; gaps: only where SE2 constraints do not link them");
-  v.BeginGroup("odometry_noise", "odometry edge covariance (random walk model)");
-  odometry_noise.Visit(v);
-  v.EndGroup();
+  VisitGroup(v, "odometry_noise", "odometry edge covariance (random walk model)", &odometry_noise);
 }
 
 void GraphOptions::Check() const {

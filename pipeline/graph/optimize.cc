@@ -9,9 +9,7 @@
 namespace rs {
 
 void OptimizeOptions::Visit(FieldVisitor& v) {
-  v.BeginGroup("graph", "pose graph nodes and odometry edges");
-  graph.Visit(v);
-  v.EndGroup();
+  VisitGroup(v, "graph", "pose graph nodes and odometry edges", &graph);
   v.Field(
       "robust_losses", &robust_losses,
       "per family 'source:none|huber|cauchy[:scale]' ('*' = any other source); scale in sigmas");

@@ -94,9 +94,7 @@ void PdrOptions::Check() const {
 void Ilc20Options::Visit(FieldVisitor& v) {
   v.Field("wifi_max_age_s", &wifi_max_age_s, "drop WiFi entries last seen longer before (s)");
   v.Field("anchor", &anchor, "trace odometry placement: chain | first_waypoint");
-  v.BeginGroup("pdr", "pedestrian dead reckoning");
-  pdr.Visit(v);
-  v.EndGroup();
+  VisitGroup(v, "pdr", "pedestrian dead reckoning", &pdr);
 }
 
 void Ilc20Options::Check() const {

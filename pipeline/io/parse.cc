@@ -26,13 +26,6 @@ void CheckGroup(const char* name, const Group& group) {
   }
 }
 
-template <class Group>
-void VisitGroup(FieldVisitor& v, const char* name, const char* doc, Group* group) {
-  v.BeginGroup(name, doc);
-  group->Visit(v);
-  v.EndGroup();
-}
-
 void AddCounts(const std::map<std::string, long long>& from, const std::string& prefix,
                ParseCounts* counts) {
   if (counts == nullptr) return;

@@ -12,9 +12,8 @@
 namespace rs {
 
 void LidarLoopsOptions::Visit(FieldVisitor& v) {
-  v.BeginGroup("scan_prep", "scan preparation (keep equal to lidar_odometry.scan_prep)");
-  scan_prep.Visit(v);
-  v.EndGroup();
+  VisitGroup(v, "scan_prep", "scan preparation (keep equal to lidar_odometry.scan_prep)",
+             &scan_prep);
   v.Field("max_candidate_distance_m", &max_candidate_distance_m,
           "candidates: radio trajectory places the pair at most this far apart (m)");
   v.Field("min_route_separation_m", &min_route_separation_m,
@@ -22,12 +21,8 @@ void LidarLoopsOptions::Visit(FieldVisitor& v) {
   v.Field("max_candidates_per_keyframe", &max_candidates_per_keyframe,
           "nearest earlier keyframes tried per keyframe");
   v.Field("keyframe_stride", &keyframe_stride, "try every n-th keyframe as the later end");
-  v.BeginGroup("search", "correlative coarse search around the radio guess");
-  search.Visit(v);
-  v.EndGroup();
-  v.BeginGroup("icp", "fine ICP from each coarse result");
-  icp.Visit(v);
-  v.EndGroup();
+  VisitGroup(v, "search", "correlative coarse search around the radio guess", &search);
+  VisitGroup(v, "icp", "fine ICP from each coarse result", &icp);
   v.Field("max_fitness_m2", &max_fitness_m2, "accept: fitness below this (m^2) (paper: 0.1)");
   v.Field("min_matched_ratio", &min_matched_ratio,
           "accept: matched above this share of the average point count (paper: 0.5)");

@@ -35,15 +35,9 @@ Eigen::Matrix3d OdometryInformation(const Se2& i_from_j, const OdometryNoiseOpti
 }
 
 void LidarOdometryOptions::Visit(FieldVisitor& v) {
-  v.BeginGroup("scan_prep", "scan preparation (shared by lidar_loops: keep equal)");
-  scan_prep.Visit(v);
-  v.EndGroup();
-  v.BeginGroup("keyframes", "keyframe selection");
-  keyframes.Visit(v);
-  v.EndGroup();
-  v.BeginGroup("icp", "point-to-line ICP between consecutive keyframes");
-  icp.Visit(v);
-  v.EndGroup();
+  VisitGroup(v, "scan_prep", "scan preparation (shared by lidar_loops: keep equal)", &scan_prep);
+  VisitGroup(v, "keyframes", "keyframe selection", &keyframes);
+  VisitGroup(v, "icp", "point-to-line ICP between consecutive keyframes", &icp);
   v.Field("max_fitness_m2", &max_fitness_m2, "poor match (odometry fallback) above this (m^2)");
   v.Field("min_matched_ratio", &min_matched_ratio,
           "poor match below this share of the average point count matched");
@@ -51,9 +45,7 @@ void LidarOdometryOptions::Visit(FieldVisitor& v) {
           "poor match if it departs from odometry by more (m)");
   v.Field("max_odometry_deviation_rad", &max_odometry_deviation_rad,
           "poor match if it departs from odometry by more (rad)");
-  v.BeginGroup("odometry_noise", "odometry motion model of fallback constraints");
-  odometry_noise.Visit(v);
-  v.EndGroup();
+  VisitGroup(v, "odometry_noise", "odometry motion model of fallback constraints", &odometry_noise);
 }
 
 namespace {

@@ -10,9 +10,7 @@
 namespace rs {
 
 void RasterizeOptions::Visit(FieldVisitor& v) {
-  v.BeginGroup("grid", "occupancy grid");
-  grid.Visit(v);
-  v.EndGroup();
+  VisitGroup(v, "grid", "occupancy grid", &grid);
   v.Field("keyframes_only", &keyframes_only,
           "integrate only keyframe scans (false: every scan the trajectory covers)");
   v.Field("range_min_m", &range_min_m, "returns closer are not integrated (m)");

@@ -10,9 +10,8 @@
 namespace rs::radio {
 
 void TrainOptions::Visit(FieldVisitor& v) {
-  v.BeginGroup("fingerprint", "how scans become fingerprints (recorded in the model)");
-  fingerprint.Visit(v);
-  v.EndGroup();
+  VisitGroup(v, "fingerprint", "how scans become fingerprints (recorded in the model)",
+             &fingerprint);
   v.Field("max_path_separation_m", &max_path_separation_m,
           "training pairs: odometry travelled-distance difference below this (m)");
   v.Field("bin_width", &bin_width, "similarity bin width r");
