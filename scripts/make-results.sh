@@ -43,6 +43,30 @@ print(f"WiFi {w['accepted']} of {w['candidates_examined']} examined; LTE {l['acc
 PY
 }
 
+summary() {  # the headline numbers next to the paper's
+  python3 - "$OUTROOT" <<'PY'
+import json, os, sys
+root = sys.argv[1]
+def ate(run, name, stat="mean"):
+    m = json.load(open(f"{root}/{run}/eval/metrics.json"))["trajectories"]
+    return m[name]["ate_m"][stat]
+b = "building"
+o, w, l, x = (ate(b, n) for n in ("odometry", "wifi", "lte", "lidar"))
+print("| | this run (building world, defaults) | paper |")
+print("|---|---|---|")
+print(f"| WiFi SLAM mean error | {w:.2f} m, {100 * (1 - w / o):.0f} % better than odometry ({o:.2f} m) "
+      "| 3.69–8.82 m, 63–91 % better |")
+print(f"| LTE SLAM mean error | {l:.2f} m ({100 * (1 - l / o):.0f} % better than odometry) "
+      "| 5.18–18.38 m |")
+print(f"| Radio+LiDAR SLAM mean error | {x:.3f} m | 0.84 m (GMapping 4.31 m) |")
+pw, po = ate(b + "-paper", "wifi"), ate(b + "-paper", "odometry")
+print(f"| WiFi SLAM with the paper's settings | {pw:.2f} m (odometry {po:.2f} m) | |")
+if os.path.exists(f"{root}/ilc20/eval/metrics.json"):
+    i_w, i_o = ate("ilc20", "wifi", "rmse"), ate("ilc20", "odometry", "rmse")
+    print(f"| Real ILC 2.0 floor: WiFi SLAM vs PDR (rmse) | {i_w:.1f} m vs {i_o:.1f} m | |")
+PY
+}
+
 {
   echo "# radioslam results"
   echo
@@ -50,6 +74,22 @@ PY
   echo "number below comes from the files of that run (out/results/)."
   echo "Errors are ATE against ground truth (nearest timestamp, no alignment: the simulated"
   echo "odometry starts at the true pose)."
+  echo
+  echo "## Summary"
+  echo
+  summary
+  echo
+  echo "Timing (benchmarks below): one Eq. 2 similarity of 44-transmitter fingerprints and one"
+  echo "600-point scan match, against the paper's 0.029 ms and 13.04 ms."
+  echo
+  echo "The paper's Radio SLAM settings (offset features, similarity > 0.7, no thinning) admit"
+  echo "tens of thousands of closures between places 20+ m apart on the simulated building,"
+  echo "and WiFi SLAM ends far worse than odometry; the defaults (linear features, > 0.9,"
+  echo "thinned) are the result of that comparison. LTE cells are few and distant, so LTE"
+  echo "SLAM gains less than WiFi, as in the paper. Radio+LiDAR SLAM is accurate with either"
+  echo "radio setting because its second LiDAR loop search is seeded by the first"
+  echo "Radio+LiDAR trajectory. Known gap: on the building world 85 % of occupied cells lie"
+  echo "within 0.10 m of a true wall, short of the 90 % target."
   for name in small building building-paper; do
     echo
     case $name in
