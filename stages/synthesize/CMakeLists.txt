@@ -1,0 +1,1 @@
+rs_stage(synthesize DEPS rs_sim)

@@ -1,0 +1,77 @@
+// rs-synthesize: a real campaign with ground truth + simulated wheel odometry and/or radio.
+#include <sys/stat.h>
+#include <cstdio>
+
+#include "pipeline/app/stage.h"
+#include "pipeline/core/error.h"
+#include "pipeline/core/trajectory.h"
+#include "pipeline/sim/synthesize.h"
+
+namespace {
+bool YesNo(const rs::Args& args, const std::string& flag, bool fallback) {
+  const std::string& v = args.Get(flag);
+  if (v.empty()) return fallback;
+  if (v != "yes" && v != "no") throw rs::InputError("--" + flag, 0, flag + ": expected yes|no");
+  return v == "yes";
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const rs::StageSpec spec{
+      "rs-synthesize",
+      "Adds simulated sensors to a real campaign with ground truth: wheel odometry from the\n"
+      "drift model (the radio world's odometry section, else the defaults) and WiFi/LTE scans\n"
+      "of the radio world's APs/cells, both along the ground truth. Real LiDAR scans and ground\n"
+      "truth are kept. Reads a native campaign (--campaign-in) or rs-parse output (--parsed-in);\n"
+      "writes a native campaign plus synthesized.json (what was synthesized, seed, inputs).",
+      "",
+      {{"campaign-in", "native campaign directory", false},
+       {"parsed-in", "rs-parse output directory (ground_truth.json, scans.json/.ply)", false},
+       {"out", "output native campaign directory", true, true},
+       {"radio-world", "world YAML whose APs/cells/odometry are used", false},
+       {"seed", "master random seed (default 1)", false},
+       {"odometry", "yes|no: synthesize odometry (default yes)", false},
+       {"radio", "yes|no: synthesize radio (default yes with --radio-world)", false},
+       {"walls", "yes|no: apply the radio world's wall losses (default yes)", false}}};
+  return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
+    if (args.Has("campaign-in") == args.Has("parsed-in")) {
+      throw rs::InputError("rs-synthesize", 0, "give exactly one of --campaign-in, --parsed-in");
+    }
+    rs::SynthesizeOptions options;
+    const bool have_world = args.Has("radio-world");
+    const rs::World world = have_world ? rs::LoadWorld(args.Get("radio-world")) : rs::World{};
+    if (have_world) options.drift = world.odometry;
+    if (args.Has("seed")) options.seed = std::stoi(args.Get("seed"));
+    options.odometry = YesNo(args, "odometry", true);
+    options.radio = YesNo(args, "radio", have_world);
+    options.walls = YesNo(args, "walls", true);
+    std::vector<std::string> inputs;
+    rs::Campaign real;
+    if (args.Has("campaign-in")) {
+      real = rs::ReadNativeCampaign(args.Get("campaign-in"));
+      inputs = rs::NativeCampaignFiles(args.Get("campaign-in"));
+    } else {
+      const std::string dir = args.Get("parsed-in");
+      real = rs::ReadParsedCampaign(dir);
+      for (const char* f : {"ground_truth.json", "odometry.json", "fingerprints.json", "scans.json",
+                            "scans.ply", "campaign.json", "walls.csv"}) {
+        struct stat st;
+        if (::stat((dir + "/" + f).c_str(), &st) == 0) inputs.push_back(dir + "/" + f);
+      }
+    }
+    if (have_world) inputs.push_back(args.Get("radio-world"));
+    rs::SynthesisSummary summary;
+    const rs::Campaign out = rs::Synthesize(real, options, have_world ? &world : nullptr, &summary);
+    rs::WriteNativeCampaign(args.Get("out"), out);
+    rs::WriteSynthesizedJson(args.Get("out") + "/synthesized.json", options, summary,
+                             rs::StageProvenance(spec, args, options, inputs));
+    std::string what;
+    for (const std::string& s : summary.synthesized) what += (what.empty() ? "" : "+") + s;
+    std::fprintf(stderr,
+                 "rs-synthesize: %s: synthesized %s along %.1f m of ground truth: %zu odometry "
+                 "poses, %zu WiFi + %zu LTE scans; kept %zu LiDAR scans -> %s\n",
+                 out.name.c_str(), what.empty() ? "nothing" : what.c_str(),
+                 rs::PathLength(out.ground_truth), summary.num_odometry, summary.num_wifi_scans,
+                 summary.num_lte_scans, out.scans.size(), args.Get("out").c_str());
+  });
+}
