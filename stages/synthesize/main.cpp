@@ -14,6 +14,18 @@ bool YesNo(const rs::Args& args, const std::string& flag, bool fallback) {
   if (v != "yes" && v != "no") throw rs::InputError("--" + flag, 0, flag + ": expected yes|no");
   return v == "yes";
 }
+int Seed(const rs::Args& args) {
+  const std::string& v = args.Get("seed");
+  if (v.empty()) return 1;
+  size_t used = 0;
+  int seed = -1;
+  try {
+    seed = std::stoi(v, &used);
+  } catch (const std::exception&) {
+  }
+  if (used != v.size() || seed < 0) throw rs::InputError("--seed", 0, "seed: expected an int >= 0");
+  return seed;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -41,7 +53,7 @@ int main(int argc, char** argv) {
     const bool have_world = args.Has("radio-world");
     const rs::World world = have_world ? rs::LoadWorld(args.Get("radio-world")) : rs::World{};
     if (have_world) options.drift = world.odometry;
-    if (args.Has("seed")) options.seed = std::stoi(args.Get("seed"));
+    options.seed = Seed(args);
     options.odometry = YesNo(args, "odometry", true);
     options.radio = YesNo(args, "radio", have_world);
     options.walls = YesNo(args, "walls", true);
