@@ -16,6 +16,33 @@ simulate:
   # simulate LTE scans
   lte: true
 
+# rs-synthesize: simulated odometry / radio on a real campaign's ground truth
+synthesize:
+  # master random seed (>= 0)
+  seed: 1
+  # replace the odometry by simulated wheel odometry
+  odometry: true
+  # add WiFi/LTE scans of the radio world
+  radio: true
+  # apply the radio world's wall losses
+  walls: true
+  # wheel odometry drift model (pipeline/sim/odometry.h)
+  drift:
+    # wheel base (m)
+    wheel_base_m: 0.5
+    # left encoder distance / true distance
+    left_scale: 1.01
+    # right encoder distance / true distance
+    right_scale: 1.011
+    # wheel increment noise (m per sqrt(m))
+    wheel_noise_m_per_sqrt_m: 0.002
+    # constant heading bias (rad/s)
+    heading_bias_rad_s: 6.0e-04
+    # random walk of the heading bias (rad/s per sqrt(s))
+    heading_bias_walk_rad_s_per_sqrt_s: 3.0e-06
+    # white heading noise (rad per sqrt(s))
+    heading_noise_rad_per_sqrt_s: 0.001
+
 # rs-parse: campaign logs -> intermediate files
 parse:
   # input format: native | carmen | ilc20 | rosbag

@@ -9,6 +9,7 @@
 #include "pipeline/radio/model.h"
 #include "pipeline/radio/radio_map.h"
 #include "pipeline/sim/simulate.h"
+#include "pipeline/sim/synthesize.h"
 #ifdef RS_WITH_LIDAR
 #include "pipeline/lidar/lidar_loops.h"
 #include "pipeline/lidar/lidar_odometry.h"
@@ -45,15 +46,11 @@ class DocWriter : public FieldVisitor {
  public:
   explicit DocWriter(int indent) : indent_(indent) {}
   void Field(const char* k, double* v, const char* doc) override { Emit(k, Number(*v), doc); }
-  void Field(const char* k, int* v, const char* doc) override {
-    Emit(k, std::to_string(*v), doc);
-  }
+  void Field(const char* k, int* v, const char* doc) override { Emit(k, std::to_string(*v), doc); }
   void Field(const char* k, bool* v, const char* doc) override {
     Emit(k, *v ? "true" : "false", doc);
   }
-  void Field(const char* k, std::string* v, const char* doc) override {
-    Emit(k, Quote(*v), doc);
-  }
+  void Field(const char* k, std::string* v, const char* doc) override { Emit(k, Quote(*v), doc); }
   void Field(const char* k, std::vector<double>* v, const char* doc) override {
     std::string s = "[";
     for (size_t i = 0; i < v->size(); ++i) s += (i ? ", " : "") + Number((*v)[i]);
@@ -122,12 +119,12 @@ std::string DocYaml() {
 
 template <class Options, const char* kSection>
 SectionEntry Make(const char* summary) {
-  return {kSection, summary, &Load<Options, kSection>, &Defaults<Options>, &Keys<Options>,
-          &DocYaml<Options>};
+  return {kSection,           summary,        &Load<Options, kSection>,
+          &Defaults<Options>, &Keys<Options>, &DocYaml<Options>};
 }
 
-constexpr char kSimulate[] = "simulate", kParse[] = "parse", kTrain[] = "train",
-               kRadioLoops[] = "radio_loops", kOptimize[] = "optimize",
+constexpr char kSimulate[] = "simulate", kSynthesize[] = "synthesize", kParse[] = "parse",
+               kTrain[] = "train", kRadioLoops[] = "radio_loops", kOptimize[] = "optimize",
                kRadioMap[] = "radio_map", kOptimizeLidar[] = "optimize_lidar",
                kEvaluate[] = "evaluate";
 #ifdef RS_WITH_LIDAR
@@ -140,6 +137,8 @@ constexpr char kLidarOdometry[] = "lidar_odometry", kLidarLoops[] = "lidar_loops
 const std::vector<SectionEntry>& RegisteredSections() {
   static const std::vector<SectionEntry> kEntries = {
       Make<SimulateOptions, kSimulate>("rs-simulate: campaign simulator"),
+      Make<SynthesizeOptions, kSynthesize>(
+          "rs-synthesize: simulated odometry / radio on a real campaign's ground truth"),
       Make<ParseOptions, kParse>("rs-parse: campaign logs -> intermediate files"),
       Make<radio::TrainOptions, kTrain>("rs-train: self-trained distance model (per technology)"),
       Make<radio::RadioLoopOptions, kRadioLoops>("rs-radio-loops: radio loop closures"),

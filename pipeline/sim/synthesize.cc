@@ -36,6 +36,18 @@ std::vector<RadioScan> RadioAlong(Technology tech, const RadioParams& params,
 
 }  // namespace
 
+OdometryParams SmallWorldDrift() {
+  OdometryParams p;
+  p.wheel_base_m = 0.5;
+  p.left_scale = 1.010;
+  p.right_scale = 1.011;
+  p.wheel_noise_m_per_sqrt_m = 0.002;
+  p.heading_bias_rad_s = 0.0006;
+  p.heading_bias_walk_rad_s_per_sqrt_s = 0.000003;
+  p.heading_noise_rad_per_sqrt_s = 0.001;
+  return p;
+}
+
 void SynthesizeOptions::Visit(FieldVisitor& v) {
   v.Field("seed", &seed, "master random seed (>= 0)");
   v.Field("odometry", &odometry, "replace the odometry by simulated wheel odometry");

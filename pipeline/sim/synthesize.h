@@ -17,12 +17,17 @@
 
 namespace rs {
 
+// The wheel-odometry drift of data/worlds/small.yaml (1 % / 1.1 % wheel scale errors,
+// 0.0006 rad/s heading bias with a random walk).
+OdometryParams SmallWorldDrift();
+
 struct SynthesizeOptions {
   int seed = 1;          // Master seed of the odometry and radio random streams (>= 0).
   bool odometry = true;  // Replace the odometry by simulated wheel odometry along the truth.
-  bool radio = true;     // Add WiFi / LTE scans of the radio world (needs a world).
+  bool radio = true;     // Add WiFi / LTE scans of the radio world (when one is given).
   bool walls = true;     // Apply the radio world's wall losses (false: free-space model).
-  OdometryParams drift;  // Drift model (the stage copies the radio world's odometry section).
+  // Wheel-odometry drift model; the defaults are the drift of data/worlds/small.yaml.
+  OdometryParams drift = SmallWorldDrift();
 
   void Visit(FieldVisitor& v);
   void Check() const;

@@ -7,56 +7,27 @@
 #include "pipeline/core/trajectory.h"
 #include "pipeline/sim/synthesize.h"
 
-namespace {
-bool YesNo(const rs::Args& args, const std::string& flag, bool fallback) {
-  const std::string& v = args.Get(flag);
-  if (v.empty()) return fallback;
-  if (v != "yes" && v != "no") throw rs::InputError("--" + flag, 0, flag + ": expected yes|no");
-  return v == "yes";
-}
-int Seed(const rs::Args& args) {
-  const std::string& v = args.Get("seed");
-  if (v.empty()) return 1;
-  size_t used = 0;
-  int seed = -1;
-  try {
-    seed = std::stoi(v, &used);
-  } catch (const std::exception&) {
-  }
-  if (used != v.size() || seed < 0) throw rs::InputError("--seed", 0, "seed: expected an int >= 0");
-  return seed;
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   const rs::StageSpec spec{
       "rs-synthesize",
       "Adds simulated sensors to a real campaign with ground truth: wheel odometry from the\n"
-      "drift model (the radio world's odometry section, else the defaults) and WiFi/LTE scans\n"
+      "drift model (config section synthesize.drift) and WiFi/LTE scans\n"
       "of the radio world's APs/cells, both along the ground truth. Real LiDAR scans and ground\n"
       "truth are kept. Reads a native campaign (--campaign-in) or rs-parse output (--parsed-in);\n"
       "writes a native campaign plus synthesized.json (what was synthesized, seed, inputs).",
-      "",
+      "synthesize",
       {{"campaign-in", "native campaign directory", false},
        {"parsed-in", "rs-parse output directory (ground_truth.json, scans.json/.ply)", false},
        {"out", "output native campaign directory", true, true},
-       {"radio-world", "world YAML whose APs/cells/odometry are used", false},
-       {"seed", "master random seed (default 1)", false},
-       {"odometry", "yes|no: synthesize odometry (default yes)", false},
-       {"radio", "yes|no: synthesize radio (default yes with --radio-world)", false},
-       {"walls", "yes|no: apply the radio world's wall losses (default yes)", false}}};
+       {"radio-world", "world YAML whose APs and cells are simulated", false}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     if (args.Has("campaign-in") == args.Has("parsed-in")) {
       throw rs::InputError("rs-synthesize", 0, "give exactly one of --campaign-in, --parsed-in");
     }
-    rs::SynthesizeOptions options;
+    auto options = rs::LoadStageOptions<rs::SynthesizeOptions>(spec, args);
     const bool have_world = args.Has("radio-world");
     const rs::World world = have_world ? rs::LoadWorld(args.Get("radio-world")) : rs::World{};
-    if (have_world) options.drift = world.odometry;
-    options.seed = Seed(args);
-    options.odometry = YesNo(args, "odometry", true);
-    options.radio = YesNo(args, "radio", have_world);
-    options.walls = YesNo(args, "walls", true);
+    options.radio = options.radio && have_world;
     std::vector<std::string> inputs;
     rs::Campaign real;
     if (args.Has("campaign-in")) {

@@ -105,7 +105,8 @@ TEST(SynthesizeTest, ZeroDriftReproducesGroundTruth) {
   const Campaign real = SquareCampaign(2);
   SynthesizeOptions o;
   o.radio = false;
-  o.drift.wheel_noise_m_per_sqrt_m = 0.0;  // Scales 1, no bias, no noise.
+  o.drift = OdometryParams();  // Scales 1, no bias, no noise:
+  o.drift.wheel_noise_m_per_sqrt_m = 0.0;
   const Campaign out = Synthesize(real, o, nullptr);
   ASSERT_EQ(out.odometry.size(), real.ground_truth.size());
   for (size_t i = 0; i < out.odometry.size(); ++i) {
