@@ -23,6 +23,17 @@ if [ -d "$ILC" ]; then
     LIDAR=0 TECHS=wifi OUT="$OUTROOT/ilc20" >"$OUTROOT/ilc20.log" 2>&1 ||
     { echo "pipeline ilc20 failed; see $OUTROOT/ilc20.log" >&2; exit 1; }
 fi
+CARMEN=../shared/datasets/carmen-corrected
+for log in intel aces; do
+  [ -f "$CARMEN/$log-corrected.log.gz" ] || continue
+  d="$OUTROOT/carmen-$log"
+  { "$BUILD/bin/rs-parse" --campaign "$CARMEN/$log-corrected.log.gz" --config configs/carmen.yaml \
+      --out "$d/real" &&
+    "$BUILD/bin/rs-synthesize" --parsed-in "$d/real" --radio-world data/worlds/carmen-radio.yaml \
+      --out "$d/campaign" &&
+    make --no-print-directory pipeline BUILD="$BUILD" CAMPAIGN="$d/campaign" OUT="$d"; } \
+    >"$d.log" 2>&1 || { echo "pipeline carmen-$log failed; see $d.log" >&2; exit 1; }
+done
 
 map_quality() {  # map_quality OUT -> "near-wall share / observed share" of the final map
   python3 - "$1/map/map_quality.json" <<'PY'
@@ -113,6 +124,18 @@ PY
     echo
     cat "$OUTROOT/ilc20/eval/table.md"
   fi
+  for log in intel aces; do
+    [ -f "$OUTROOT/carmen-$log/eval/table.md" ] || continue
+    echo
+    echo "## Real LiDAR log: CARMEN $log (corrected), with synthesized odometry and radio"
+    echo
+    echo "Real scans and corrected poses (ground truth); wheel odometry drift and WiFi/LTE from"
+    echo "data/worlds/carmen-radio.yaml simulated along the ground truth by rs-synthesize (the"
+    echo "radio world covers the intel building; for aces it is only a partial fit). Ground"
+    echo "truth has one pose per laser scan, so only radio nodes within 0.05 s of one are scored."
+    echo
+    cat "$OUTROOT/carmen-$log/eval/table.md"
+  done
   echo
   echo "## Benchmarks"
   echo
