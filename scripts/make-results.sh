@@ -22,6 +22,11 @@ if [ -d "$ILC" ]; then
   make --no-print-directory pipeline BUILD="$BUILD" CAMPAIGN="$ILC" CONFIG=configs/ilc20.yaml \
     LIDAR=0 TECHS=wifi OUT="$OUTROOT/ilc20" >"$OUTROOT/ilc20.log" 2>&1 ||
     { echo "pipeline ilc20 failed; see $OUTROOT/ilc20.log" >&2; exit 1; }
+  # The same model trained on true distances (waypoints as the "odometry" labels).
+  "$BUILD/bin/rs-train" --fingerprints "$OUTROOT/ilc20/parsed/fingerprints.json" \
+    --odometry "$OUTROOT/ilc20/parsed/ground_truth.json" --technology wifi \
+    --config "$OUTROOT/ilc20/config/train.yaml" --out "$OUTROOT/ilc20/radio/model_wifi_true.json" \
+    --plot "$OUTROOT/ilc20/radio/model_wifi_true.png" >>"$OUTROOT/ilc20.log" 2>&1
 fi
 CARMEN=../shared/datasets/carmen-corrected
 for log in intel aces; do
@@ -123,6 +128,25 @@ PY
     echo "waypoints as ground truth; errors after an SE2 alignment (PDR has no absolute frame)."
     echo
     cat "$OUTROOT/ilc20/eval/table.md"
+    echo
+    echo "Self-trained model (labels: PDR distances of pairs less than"
+    echo "train.max_path_separation_m apart) against the same model trained on true distances"
+    echo "(labels from the waypoints), per similarity bin: mean ± std of the distance, pairs."
+    echo
+    python3 - "$OUTROOT/ilc20/radio" <<'PY'
+import json, sys
+d = sys.argv[1]
+a = json.load(open(f"{d}/model_wifi.json"))["bins"]
+b = json.load(open(f"{d}/model_wifi_true.json"))["bins"]
+print("| similarity | self-trained (PDR) | true distances |")
+print("|---|---|---|")
+for x, y in zip(a, b):
+    if x["count"] < 20 and y["count"] < 20:
+        continue
+    f = lambda z: (f"{z['mean_d_m']:.1f} ± {z['var_d_m2'] ** 0.5:.1f} m ({z['count']})"
+                   if z["count"] else "–")
+    print(f"| {x['s_lo']:.2f}–{x['s_hi']:.2f} | {f(x)} | {f(y)} |")
+PY
   fi
   for log in intel aces; do
     [ -f "$OUTROOT/carmen-$log/eval/table.md" ] || continue
