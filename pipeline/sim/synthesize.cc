@@ -128,6 +128,15 @@ Campaign Synthesize(const Campaign& real, const SynthesizeOptions& options,
   return out;
 }
 
+std::vector<std::string> ParsedCampaignFiles(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const char* f : {"ground_truth.json", "odometry.json", "fingerprints.json", "scans.json",
+                        "scans.ply", "campaign.json", "walls.csv"}) {
+    if (FileExists(dir + "/" + f)) out.push_back(dir + "/" + f);
+  }
+  return out;
+}
+
 Campaign ReadParsedCampaign(const std::string& dir) {
   Campaign c;
   const std::string summary_path = dir + "/campaign.json";

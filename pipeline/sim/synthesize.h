@@ -56,6 +56,9 @@ Campaign Synthesize(const Campaign& real, const SynthesizeOptions& options,
 // beam index, beams without a point are 0 (no return).
 Campaign ReadParsedCampaign(const std::string& dir);
 
+// The files of an rs-parse output directory that exist, for input hashes.
+std::vector<std::string> ParsedCampaignFiles(const std::string& dir);
+
 // Writes `synthesized.json` (schema radioslam.synthesized v1): what was synthesized and kept,
 // the seed, the drift model and counts, with the provenance (input hashes).
 void WriteSynthesizedJson(const std::string& path, const SynthesizeOptions& options,

@@ -1,5 +1,4 @@
 // rs-synthesize: a real campaign with ground truth + simulated wheel odometry and/or radio.
-#include <sys/stat.h>
 #include <cstdio>
 
 #include "pipeline/app/stage.h"
@@ -34,13 +33,8 @@ int main(int argc, char** argv) {
       real = rs::ReadNativeCampaign(args.Get("campaign-in"));
       inputs = rs::NativeCampaignFiles(args.Get("campaign-in"));
     } else {
-      const std::string dir = args.Get("parsed-in");
-      real = rs::ReadParsedCampaign(dir);
-      for (const char* f : {"ground_truth.json", "odometry.json", "fingerprints.json", "scans.json",
-                            "scans.ply", "campaign.json", "walls.csv"}) {
-        struct stat st;
-        if (::stat((dir + "/" + f).c_str(), &st) == 0) inputs.push_back(dir + "/" + f);
-      }
+      real = rs::ReadParsedCampaign(args.Get("parsed-in"));
+      inputs = rs::ParsedCampaignFiles(args.Get("parsed-in"));
     }
     if (have_world) inputs.push_back(args.Get("radio-world"));
     rs::SynthesisSummary summary;
