@@ -292,6 +292,12 @@ lidar_odometry:
     sigma_theta_per_rad: 0.05
     # added rotation std per metre (rad/m)
     sigma_theta_per_m: 0.02
+  # also register keyframe n against n - h for each h (>= 2; source icp-skip)
+  skip_hops: [2, 4, 8, 16]
+  # reject a skip edge departing from the composed chain by more (m)
+  skip_max_deviation_m: 0.1
+  # reject a skip edge departing from the composed chain by more (rad)
+  skip_max_deviation_rad: 0.02
 
 # rs-lidar-loops: LiDAR loop closures seeded by the Radio SLAM trajectory
 lidar_loops:
@@ -435,7 +441,7 @@ optimize_lidar:
   # Ceres threads
   num_threads: 1
   # constraint sources used from the files; empty = all
-  sources: [icp, odometry-fallback, lidar-loop]
+  sources: [icp, icp-skip, odometry-fallback, lidar-loop]
 
 # rs-rasterize: occupancy grid and point cloud
 rasterize:

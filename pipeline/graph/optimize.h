@@ -37,7 +37,7 @@ struct OptimizeOptions {
 struct OptimizeLidarOptions : OptimizeOptions {
   OptimizeLidarOptions() {
     graph.odometry_edges = "gaps";
-    sources = {"icp", "odometry-fallback", "lidar-loop"};
+    sources = {"icp", "icp-skip", "odometry-fallback", "lidar-loop"};
   }
 };
 

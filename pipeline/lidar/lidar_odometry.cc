@@ -46,6 +46,12 @@ void LidarOdometryOptions::Visit(FieldVisitor& v) {
   v.Field("max_odometry_deviation_rad", &max_odometry_deviation_rad,
           "poor match if it departs from odometry by more (rad)");
   VisitGroup(v, "odometry_noise", "odometry motion model of fallback constraints", &odometry_noise);
+  v.Field("skip_hops", &skip_hops,
+          "also register keyframe n against n - h for each h (>= 2; source icp-skip)");
+  v.Field("skip_max_deviation_m", &skip_max_deviation_m,
+          "reject a skip edge departing from the composed chain by more (m)");
+  v.Field("skip_max_deviation_rad", &skip_max_deviation_rad,
+          "reject a skip edge departing from the composed chain by more (rad)");
 }
 
 namespace {
@@ -70,6 +76,11 @@ void LidarOdometryOptions::Check() const {
           "must be in [0, 1]");
   Require(max_odometry_deviation_m > 0.0, "max_odometry_deviation_m", "must be > 0");
   Require(max_odometry_deviation_rad > 0.0, "max_odometry_deviation_rad", "must be > 0");
+  Require(skip_max_deviation_m > 0.0, "skip_max_deviation_m", "must be > 0");
+  Require(skip_max_deviation_rad > 0.0, "skip_max_deviation_rad", "must be > 0");
+  for (double h : skip_hops) {
+    Require(h >= 2 && h == std::floor(h), "skip_hops", "every hop must be an integer >= 2");
+  }
 }
 
 LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
@@ -94,33 +105,39 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
     result.keyframes.push_back({scans[k].t_s, k, static_cast<int>(prepared[k].p_in_robot.size())});
   }
 
+  // Registers keyframe b against a from `guess` into *c; false when the match fails the rules.
+  auto register_pair = [&](int a, int b, const Se2& guess, Constraint* c, double* fitness_m2) {
+    const IcpResult icp =
+        MatchScans(prepared[a].p_in_robot, prepared[b].p_in_robot, guess, options.icp);
+    const double avg_points = 0.5 * (prepared[a].p_in_robot.size() + prepared[b].p_in_robot.size());
+    const Se2 deviation = Between(guess, icp.target_from_source);
+    c->type = Constraint::Type::kSe2;
+    c->t_i_s = scans[a].t_s;
+    c->t_j_s = scans[b].t_s;
+    c->attributes = {{"fitness", icp.fitness_m2},
+                     {"inliers", icp.num_matched},
+                     {"avg_points", avg_points},
+                     {"iterations", icp.iterations}};
+    c->i_from_j = icp.target_from_source;
+    c->information = icp.information;
+    *fitness_m2 = icp.fitness_m2;
+    return icp.fitness_m2 <= options.max_fitness_m2 &&
+           icp.num_matched >= options.min_matched_ratio * avg_points &&
+           deviation.translation().norm() <= options.max_odometry_deviation_m &&
+           std::abs(deviation.theta()) <= options.max_odometry_deviation_rad;
+  };
+
   Progress progress("rs-lidar-odometry: ICP", selected.size());
   double fitness_sum = 0.0;
   for (size_t n = 1; n < selected.size(); ++n) {
     const int a = selected[n - 1], b = selected[n];
     const Se2 guess = Between(odom[a], odom[b]);
-    const IcpResult icp =
-        MatchScans(prepared[a].p_in_robot, prepared[b].p_in_robot, guess, options.icp);
-    const double avg_points = 0.5 * (prepared[a].p_in_robot.size() + prepared[b].p_in_robot.size());
-    const Se2 deviation = Between(guess, icp.target_from_source);
-    const bool good = icp.fitness_m2 <= options.max_fitness_m2 &&
-                      icp.num_matched >= options.min_matched_ratio * avg_points &&
-                      deviation.translation().norm() <= options.max_odometry_deviation_m &&
-                      std::abs(deviation.theta()) <= options.max_odometry_deviation_rad;
     Constraint c;
-    c.type = Constraint::Type::kSe2;
-    c.t_i_s = scans[a].t_s;
-    c.t_j_s = scans[b].t_s;
-    c.attributes = {{"fitness", icp.fitness_m2},
-                    {"inliers", icp.num_matched},
-                    {"avg_points", avg_points},
-                    {"iterations", icp.iterations}};
-    if (good) {
+    double fitness_m2 = 0.0;
+    if (register_pair(a, b, guess, &c, &fitness_m2)) {
       c.source = "icp";
-      c.i_from_j = icp.target_from_source;
-      c.information = icp.information;
       ++result.num_icp;
-      fitness_sum += icp.fitness_m2;
+      fitness_sum += fitness_m2;
     } else {
       c.source = "odometry-fallback";
       c.i_from_j = guess;
@@ -132,6 +149,36 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
   }
   progress.Done();
   result.mean_fitness_m2 = result.num_icp > 0 ? fitness_sum / result.num_icp : 0.0;
+
+  // Skip edges, seeded by the chain composed from the consecutive constraints above.
+  std::vector<Se2> chain(selected.size());  // chain[n] = keyframe 0 from keyframe n.
+  for (size_t n = 1; n < selected.size(); ++n) {
+    chain[n] = chain[n - 1] * result.constraints[n - 1].i_from_j;
+  }
+  Progress skip_progress("rs-lidar-odometry: skip edges", selected.size());
+  for (size_t n = 1; n < selected.size(); ++n) {
+    for (double hop : options.skip_hops) {
+      const int h = static_cast<int>(hop);
+      if (static_cast<size_t>(h) > n) continue;
+      Constraint c;
+      double fitness_m2 = 0.0;
+      const size_t m = n - h;
+      const Se2 guess = Between(chain[m], chain[n]);
+      const bool good = register_pair(selected[m], selected[n], guess, &c, &fitness_m2);
+      const Se2 deviation = Between(guess, c.i_from_j);
+      if (!good || deviation.translation().norm() > options.skip_max_deviation_m ||
+          std::abs(deviation.theta()) > options.skip_max_deviation_rad) {
+        ++result.num_skip_rejected;
+        continue;
+      }
+      c.source = "icp-skip";
+      c.attributes.push_back({"hop", static_cast<double>(h)});
+      result.constraints.push_back(std::move(c));
+      ++result.num_skip;
+    }
+    skip_progress.Update(n + 1);
+  }
+  skip_progress.Done();
   return result;
 }
 
@@ -140,6 +187,7 @@ std::string LidarOdometryStatsJson(const LidarOdometryResult& r) {
   out.precision(17);
   out << "{\"statistics\": {\"num_keyframes\": " << r.keyframes.size()
       << ", \"num_icp\": " << r.num_icp << ", \"num_fallback\": " << r.num_fallback
+      << ", \"num_skip\": " << r.num_skip << ", \"num_skip_rejected\": " << r.num_skip_rejected
       << ", \"num_scans_unused\": " << r.num_scans_unused
       << ", \"mean_fitness_m2\": " << r.mean_fitness_m2 << "}}";
   return out.str();

@@ -44,6 +44,17 @@ struct LidarOdometryOptions {
   // ... or by more than this rotation (rad).
   double max_odometry_deviation_rad = 0.3;
   OdometryNoiseOptions odometry_noise;  // Group "odometry_noise".
+  // Skip edges: keyframe n is also registered against keyframe n - h for every h listed
+  // (h >= 2), starting from the composed chain. They bound the heading random walk of the
+  // chain (one match over a long baseline replaces h short ones). Accepted by the same
+  // rules as chain matches (source "icp-skip"); a failed skip edge is dropped, not replaced.
+  std::vector<double> skip_hops = {2, 4, 8, 16};  // Integers.
+  // A skip edge is also rejected if it departs from the composed chain by more than this
+  // (m): the chain is good to centimetres over these hops, so a larger move is a slide
+  // along a featureless corridor, not a correction ...
+  double skip_max_deviation_m = 0.1;
+  // ... or by more than this rotation (rad).
+  double skip_max_deviation_rad = 0.02;
 
   void Visit(FieldVisitor& v);
   void Check() const;
@@ -51,9 +62,11 @@ struct LidarOdometryOptions {
 
 struct LidarOdometryResult {
   std::vector<Keyframe> keyframes;
-  std::vector<Constraint> constraints;  // One per consecutive keyframe pair.
+  std::vector<Constraint> constraints;  // One per consecutive pair, then the skip edges.
   int num_icp = 0;
   int num_fallback = 0;
+  int num_skip = 0;              // Accepted skip edges.
+  int num_skip_rejected = 0;     // Skip edges that failed the acceptance rules.
   int num_scans_unused = 0;      // Outside the odometry time range or too few points.
   double mean_fitness_m2 = 0.0;  // Over accepted ICP matches.
 };

@@ -59,10 +59,14 @@ TEST(LidarOdometryTest, ChainIsAccurateWithFewFallbacks) {
   // 67 m at one keyframe per 3 scans (0.6 m; more at corners).
   EXPECT_GT(result.keyframes.size(), 105u);
   EXPECT_LT(result.keyframes.size(), 175u);
-  ASSERT_EQ(result.constraints.size(), result.keyframes.size() - 1);
-  EXPECT_LE(result.num_fallback, static_cast<int>(result.constraints.size() / 20));
+  const size_t num_chain = result.keyframes.size() - 1;
+  ASSERT_EQ(result.constraints.size(), num_chain + result.num_skip);
+  EXPECT_LE(result.num_fallback, static_cast<int>(num_chain / 20));
   std::vector<double> trans_err, odo_err;
-  for (const Constraint& c : result.constraints) {
+  for (size_t k = 0; k < num_chain; ++k) {
+    const Constraint& c = result.constraints[k];
+    EXPECT_EQ(c.t_i_s, result.keyframes[k].t_s);
+    EXPECT_EQ(c.t_j_s, result.keyframes[k + 1].t_s);
     const Se2 truth = TruthBetween(r, c.t_i_s, c.t_j_s);
     if (c.source == "icp") trans_err.push_back(Between(truth, c.i_from_j).translation().norm());
     odo_err.push_back(Between(truth, Between(*InterpolateAt(r.odometry, c.t_i_s),
@@ -92,6 +96,72 @@ TEST(LidarOdometryTest, FallsBackToOdometryOnGarbageScan) {
   EXPECT_EQ(result.constraints[19].source, "odometry-fallback");
   EXPECT_EQ(result.constraints[20].source, "odometry-fallback");
   EXPECT_EQ(result.constraints[18].source, "icp");
+  // No skip edge reaches the garbage scan; the others bridge it.
+  int bridging = 0;
+  for (size_t k = 39; k < result.constraints.size(); ++k) {
+    const Constraint& c = result.constraints[k];
+    EXPECT_EQ(c.source, "icp-skip");
+    EXPECT_NE(c.t_i_s, scans[20].t_s);
+    EXPECT_NE(c.t_j_s, scans[20].t_s);
+    if (c.t_i_s < scans[20].t_s && c.t_j_s > scans[20].t_s) ++bridging;
+  }
+  EXPECT_GE(bridging, 4);
+  EXPECT_GT(result.num_skip_rejected, 0);
+}
+
+double Attribute(const Constraint& c, const std::string& key) {
+  for (const auto& [k, v] : c.attributes) {
+    if (k == key) return v;
+  }
+  return -1.0;
+}
+
+// A skip edge measures the relative pose over h keyframes in one match, so its heading error
+// is well below that of the h chain matches composed.
+TEST(LidarOdometryTest, SkipEdgesBeatTheComposedChain) {
+  const SimRun& r = TheRun();
+  const LidarOdometryResult result = RunLidarOdometry(r.scans, r.odometry, LidarOdometryOptions());
+  const size_t num_chain = result.keyframes.size() - 1;
+  std::vector<Se2> chain(result.keyframes.size());
+  for (size_t k = 0; k < num_chain; ++k) {
+    chain[k + 1] = chain[k] * result.constraints[k].i_from_j;
+  }
+  auto index_of = [&](double t_s) {
+    for (size_t k = 0; k < result.keyframes.size(); ++k) {
+      if (result.keyframes[k].t_s == t_s) return k;
+    }
+    return result.keyframes.size();
+  };
+  std::vector<double> skip_err_rad, chain_err_rad;
+  int counts[17] = {};
+  for (size_t k = num_chain; k < result.constraints.size(); ++k) {
+    const Constraint& c = result.constraints[k];
+    ASSERT_EQ(c.source, "icp-skip");
+    const int hop = static_cast<int>(Attribute(c, "hop"));
+    ASSERT_TRUE(hop == 2 || hop == 4 || hop == 8 || hop == 16) << hop;
+    ++counts[hop];
+    const size_t i = index_of(c.t_i_s), j = index_of(c.t_j_s);
+    ASSERT_EQ(j - i, static_cast<size_t>(hop));
+    const Se2 truth = TruthBetween(r, c.t_i_s, c.t_j_s);
+    const Se2 err = Between(truth, c.i_from_j);
+    EXPECT_LT(err.translation().norm(), 0.05) << c.t_i_s << " " << c.t_j_s;
+    if (hop != 4) continue;
+    skip_err_rad.push_back(std::abs(err.theta()));
+    chain_err_rad.push_back(std::abs(Between(truth, Between(chain[i], chain[j])).theta()));
+  }
+  std::printf("skip edges per hop: 2: %d, 4: %d, 8: %d, 16: %d of %zu keyframes\n", counts[2],
+              counts[4], counts[8], counts[16], num_chain + 1);
+  // The short hops almost always overlap on this narrow ring; the long ones around corners
+  // mostly do not.
+  EXPECT_GT(counts[2], static_cast<int>(num_chain * 9 / 10));
+  EXPECT_GT(counts[4], static_cast<int>(num_chain * 7 / 10));
+  std::sort(skip_err_rad.begin(), skip_err_rad.end());
+  std::sort(chain_err_rad.begin(), chain_err_rad.end());
+  const double skip_median = skip_err_rad[skip_err_rad.size() / 2];
+  const double chain_median = chain_err_rad[chain_err_rad.size() / 2];
+  std::printf("hop 4 heading error median: skip edge %.5f rad, composed chain %.5f rad\n",
+              skip_median, chain_median);
+  EXPECT_LT(skip_median, 0.85 * chain_median);
 }
 
 TEST(LidarLoopsTest, RadioSeededClosuresAreCorrect) {

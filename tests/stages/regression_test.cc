@@ -20,8 +20,8 @@ class Pipeline : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
     if (!std::filesystem::exists(Out(GetParam()) + "/eval/metrics.json")) {
-      GTEST_SKIP() << "no pipeline output in " << Out(GetParam())
-                   << " (run ctest so the pipeline." << GetParam() << " fixture runs first)";
+      GTEST_SKIP() << "no pipeline output in " << Out(GetParam()) << " (run ctest so the pipeline."
+                   << GetParam() << " fixture runs first)";
     }
     metrics_ = ReadJsonFile(Out(GetParam()) + "/eval/metrics.json");
   }
@@ -43,15 +43,16 @@ TEST_P(Pipeline, OccupiedCellsLieOnTrueWalls) {
   ASSERT_FALSE(q["maps"].empty());
   const Json& final_map = q["maps"][0];
   EXPECT_EQ(final_map["name"], "Radio+LiDAR SLAM");
-  // Regression guard at the measured level with margin: 100 % on small, 85.2 % on building
-  // (docs/results.md). The acceptance target of Radio+LiDAR SLAM is 90 % on building and is
-  // not reached yet (pose errors of ~0.08 m spread wall cells past the 0.10 m tolerance).
-  EXPECT_GE(final_map["occupied_near_wall_share"].get<double>(), 0.80);
+  // The acceptance target of Radio+LiDAR SLAM (issue 4): at least 90 % of the occupied cells
+  // within 0.10 m of a true wall. Measured 99.5 % on building, 98.7 % on small
+  // (docs/results.md).
+  EXPECT_GE(final_map["occupied_near_wall_share"].get<double>(), 0.90);
 }
 
 // Every accepted LiDAR loop closure agrees with the final trajectory within 0.3 m.
 TEST_P(Pipeline, NoAcceptedLidarLoopContradictsTheFinalTrajectory) {
-  const std::vector<Constraint> loops = ReadConstraintsJson(Out(GetParam()) + "/lidar/loops_lidar.json");
+  const std::vector<Constraint> loops =
+      ReadConstraintsJson(Out(GetParam()) + "/lidar/loops_lidar.json");
   const Trajectory final_traj = ReadTrajectoryJson(Out(GetParam()) + "/lidar/traj_lidar.json");
   ASSERT_FALSE(loops.empty());
   double worst_m = 0.0;
