@@ -4,6 +4,10 @@
 #   make run WORLD=data/worlds/building.yaml
 #   make run CAMPAIGN=/path/to/campaign OUT=out/mine   a recorded campaign (format per CONFIG)
 #   make run CAMPAIGN=... LIDAR=0 TECHS=wifi           Radio SLAM only, WiFi only
+#   make run LOG=../shared/datasets/carmen-corrected/intel-corrected.log.gz \
+#     LOG_CONFIG=configs/carmen.yaml RADIO_WORLD=data/worlds/carmen-intel-radio.yaml
+#                                     a real log with ground truth: rs-parse (LOG_CONFIG) ->
+#                                     rs-synthesize (odometry drift + radio of RADIO_WORLD) -> run
 #   make test                         build and run every test through ctest
 #   make bench                        scan-matching and similarity benchmarks
 #   make results                      regenerate docs/results.md
@@ -24,7 +28,14 @@ JOBS ?= 2
 CONFIG ?= configs/default.yaml
 WORLD ?= data/worlds/small.yaml
 CAMPAIGN ?=
-ifeq ($(CAMPAIGN),)
+# A real log to add synthesized sensors to (see the header), its parse config and radio world.
+LOG ?=
+LOG_CONFIG ?= configs/carmen.yaml
+RADIO_WORLD ?=
+ifneq ($(LOG),)
+  OUT ?= out/$(basename $(basename $(notdir $(LOG))))
+  CAMPAIGN_DIR := $(OUT)/campaign
+else ifeq ($(CAMPAIGN),)
   OUT ?= out/$(basename $(notdir $(WORLD)))
   CAMPAIGN_DIR := $(OUT)/campaign
 else
@@ -69,7 +80,8 @@ clean:
 # `run` builds first, then runs the pipeline in a sub-make so the stage binaries exist.
 run: build
 	$(MAKE) --no-print-directory pipeline BUILD=$(BUILD) CONFIG=$(CONFIG) WORLD=$(WORLD) \
-	  CAMPAIGN=$(CAMPAIGN) OUT=$(OUT) LIDAR=$(LIDAR)
+	  CAMPAIGN=$(CAMPAIGN) OUT=$(OUT) LIDAR=$(LIDAR) LOG=$(LOG) LOG_CONFIG=$(LOG_CONFIG) \
+	  RADIO_WORLD=$(RADIO_WORLD)
 	@scripts/summary.sh $(OUT)
 
 results: build
@@ -94,7 +106,7 @@ else
 endif
 
 # One-section config files; rs-config rewrites them only when their content changes.
-SECTIONS := simulate parse train radio_loops optimize radio_map lidar_odometry lidar_loops \
+SECTIONS := simulate synthesize parse train radio_loops optimize radio_map lidar_odometry lidar_loops \
   optimize_lidar rasterize evaluate
 configs: $(foreach s,$(SECTIONS),$(C)/$(s).yaml)
 .PHONY: configs
@@ -102,7 +114,19 @@ $(C)/%.yaml: $(CONFIG) $(BIN)/rs-config
 	@mkdir -p $(C)
 	$(BIN)/rs-config --in $(CONFIG) --section $* --out $@
 
-ifeq ($(CAMPAIGN),)
+ifneq ($(LOG),)
+# The real log, parsed with its own config, then completed by rs-synthesize.
+REAL := $(OUT)/real
+REAL_FILES := $(addprefix $(REAL)/,ground_truth.json odometry.json fingerprints.json scans.json \
+  scans.ply campaign.json)
+$(REAL_FILES) &: $(LOG) $(LOG_CONFIG) $(BIN)/rs-parse
+	$(BIN)/rs-parse --campaign $(LOG) --config $(LOG_CONFIG) --out $(REAL)
+CAMPAIGN_FILES := $(addprefix $(CAMPAIGN_DIR)/,campaign.yaml odometry.csv wifi.csv lte.csv \
+  lidar.txt ground_truth.csv synthesized.json)
+$(CAMPAIGN_FILES) &: $(REAL_FILES) $(RADIO_WORLD) $(C)/synthesize.yaml $(BIN)/rs-synthesize
+	$(BIN)/rs-synthesize --parsed-in $(REAL) $(if $(RADIO_WORLD),--radio-world $(RADIO_WORLD)) \
+	  --config $(C)/synthesize.yaml --out $(CAMPAIGN_DIR)
+else ifeq ($(CAMPAIGN),)
 CAMPAIGN_FILES := $(addprefix $(CAMPAIGN_DIR)/,campaign.yaml odometry.csv wifi.csv lte.csv \
   lidar.txt ground_truth.csv walls.csv)
 $(CAMPAIGN_FILES) &: $(WORLD) $(C)/simulate.yaml $(BIN)/rs-simulate

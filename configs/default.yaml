@@ -26,6 +26,12 @@ synthesize:
   radio: true
   # apply the radio world's wall losses
   walls: true
+  # resample the ground truth to this rate (Hz; real poses kept; 0 = as is)
+  ground_truth_rate_hz: 10
+  # longer gaps between real poses are not interpolated (s)
+  max_interpolation_gap_s: 60
+  # gaps between real poses farther apart are not interpolated (m)
+  max_interpolation_step_m: 2
   # wheel odometry drift model (pipeline/sim/odometry.h)
   drift:
     # wheel base (m)

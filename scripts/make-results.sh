@@ -32,19 +32,32 @@ CARMEN=../shared/datasets/carmen-corrected
 for log in intel aces; do
   [ -f "$CARMEN/$log-corrected.log.gz" ] || continue
   d="$OUTROOT/carmen-$log"
-  { "$BUILD/bin/rs-parse" --campaign "$CARMEN/$log-corrected.log.gz" --config configs/carmen.yaml \
-      --out "$d/real" &&
-    "$BUILD/bin/rs-synthesize" --parsed-in "$d/real" --radio-world data/worlds/carmen-radio.yaml \
-      --out "$d/campaign" &&
-    make --no-print-directory pipeline BUILD="$BUILD" CAMPAIGN="$d/campaign" OUT="$d"; } \
+  make --no-print-directory pipeline BUILD="$BUILD" LOG="$CARMEN/$log-corrected.log.gz" \
+    LOG_CONFIG=configs/carmen.yaml RADIO_WORLD="data/worlds/carmen-$log-radio.yaml" OUT="$d" \
     >"$d.log" 2>&1 || { echo "pipeline carmen-$log failed; see $d.log" >&2; exit 1; }
 done
+
+# Images linked from results.md: the final CARMEN maps and the building map comparison.
+mkdir -p docs/img
+for log in intel aces; do
+  m="$OUTROOT/carmen-$log/map/map.png"
+  if [ -f "$m" ]; then cp "$m" "docs/img/carmen-$log-map.png"; fi
+done
+cp "$OUTROOT/building/map/map_compare.png" docs/img/building-map-compare.png
 
 map_quality() {  # map_quality OUT -> "near-wall share / observed share" of the final map
   python3 - "$1/map/map_quality.json" <<'PY'
 import json, sys
 m = json.load(open(sys.argv[1]))["maps"][0]
 print(f"{100 * m['occupied_near_wall_share']:.1f} % / {100 * m['observed_wall_share']:.1f} %")
+PY
+}
+icp_stats() {  # icp_stats OUT -> chain and skip edges of rs-lidar-odometry
+  python3 - "$1/lidar/icp.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))["statistics"]
+print(f"{s['num_keyframes']} keyframes, {s['num_icp']} ICP matches, {s['num_fallback']} odometry "
+      f"fallbacks, {s['num_skip']} skip edges ({s['num_skip_rejected']} rejected)")
 PY
 }
 loop_stats() {  # loop_stats OUT -> accepted radio and LiDAR closures
@@ -104,8 +117,8 @@ PY
   echo "thinned) are the result of that comparison. LTE cells are few and distant, so LTE"
   echo "SLAM gains less than WiFi, as in the paper. Radio+LiDAR SLAM is accurate with either"
   echo "radio setting because its second LiDAR loop search is seeded by the first"
-  echo "Radio+LiDAR trajectory. Known gap: on the building world 85 % of occupied cells lie"
-  echo "within 0.10 m of a true wall, short of the 90 % target."
+  echo "Radio+LiDAR trajectory. Its ICP chain carries skip edges (keyframe n against n - 2,"
+  echo "4, 8, 16), which bound the heading drift between loop closures."
   for name in small building building-paper; do
     echo
     case $name in
@@ -119,6 +132,13 @@ PY
     echo "- Occupancy map (Radio+LiDAR SLAM poses): occupied cells within 0.10 m of a true wall /"
     echo "  share of true wall length observed: $(map_quality "$OUTROOT/$name")."
     echo "- Loop closures: $(loop_stats "$OUTROOT/$name")."
+    echo "- ICP chain: $(icp_stats "$OUTROOT/$name")."
+    if [ "$name" = building ]; then
+      echo
+      echo "Maps from the odometry, WiFi SLAM and Radio+LiDAR SLAM poses (rs-rasterize --compare):"
+      echo
+      echo "![building maps](img/building-map-compare.png)"
+    fi
   done
   if [ -f "$OUTROOT/ilc20/eval/table.md" ]; then
     echo
@@ -153,12 +173,19 @@ PY
     echo
     echo "## Real LiDAR log: CARMEN $log (corrected), with synthesized odometry and radio"
     echo
-    echo "Real scans and corrected poses (ground truth); wheel odometry drift and WiFi/LTE from"
-    echo "data/worlds/carmen-radio.yaml simulated along the ground truth by rs-synthesize (the"
-    echo "radio world covers the intel building; for aces it is only a partial fit). Ground"
-    echo "truth has one pose per laser scan, so only radio nodes within 0.05 s of one are scored."
+    echo "\`make run LOG=$CARMEN/$log-corrected.log.gz LOG_CONFIG=configs/carmen.yaml"
+    echo "RADIO_WORLD=data/worlds/carmen-$log-radio.yaml\`: real scans and corrected poses (ground"
+    echo "truth); wheel odometry drift and WiFi/LTE of data/worlds/carmen-$log-radio.yaml simulated"
+    echo "along the ground truth by rs-synthesize. The corrected log has one pose per scan; it is"
+    echo "resampled to 10 Hz by interpolation (synthesize.ground_truth_rate_hz, real poses kept),"
+    echo "and the synthesized sensors are generated along, and scored against, that truth."
     echo
     cat "$OUTROOT/carmen-$log/eval/table.md"
+    echo
+    echo "Final map: occupancy grid at the Radio+LiDAR SLAM poses (0.05 m cells; black occupied,"
+    echo "white free, grey unknown)."
+    echo
+    echo "![CARMEN $log map, Radio+LiDAR SLAM](img/carmen-$log-map.png)"
   done
   echo
   echo "## Benchmarks"

@@ -1,4 +1,4 @@
-# Radio world for rs-synthesize on the CARMEN corrected logs (intel-corrected, whose ground
+# Radio world for rs-synthesize on the CARMEN intel-corrected log (Intel Research Lab, whose ground
 # truth spans x -9.2..16.5 m, y -22.1..3.9 m). Format: see data/worlds/small.yaml. Only the
 # odometry, wifi and lte sections matter to rs-synthesize; the APs and cells are invented (the
 # logs have no radio), placed in and around the Intel lab's extent.
@@ -7,7 +7,7 @@
 #          real interior walls are unknown. (The world format needs at least one wall.)
 #   route  required by the world format; unused by rs-synthesize (it drives the real truth).
 #   lidar  unused by rs-synthesize (the real LiDAR is kept).
-name: carmen-radio
+name: carmen-intel-radio
 walls:
   attenuation_db: 8
   items:

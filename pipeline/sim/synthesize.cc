@@ -53,6 +53,12 @@ void SynthesizeOptions::Visit(FieldVisitor& v) {
   v.Field("odometry", &odometry, "replace the odometry by simulated wheel odometry");
   v.Field("radio", &radio, "add WiFi/LTE scans of the radio world");
   v.Field("walls", &walls, "apply the radio world's wall losses");
+  v.Field("ground_truth_rate_hz", &ground_truth_rate_hz,
+          "resample the ground truth to this rate (Hz; real poses kept; 0 = as is)");
+  v.Field("max_interpolation_gap_s", &max_interpolation_gap_s,
+          "longer gaps between real poses are not interpolated (s)");
+  v.Field("max_interpolation_step_m", &max_interpolation_step_m,
+          "gaps between real poses farther apart are not interpolated (m)");
   v.BeginGroup("drift", "wheel odometry drift model (pipeline/sim/odometry.h)");
   v.Field("wheel_base_m", &drift.wheel_base_m, "wheel base (m)");
   v.Field("left_scale", &drift.left_scale, "left encoder distance / true distance");
@@ -69,6 +75,10 @@ void SynthesizeOptions::Visit(FieldVisitor& v) {
 
 void SynthesizeOptions::Check() const {
   Require(seed >= 0, "seed", "must be >= 0");
+  Require(ground_truth_rate_hz >= 0.0 && ground_truth_rate_hz <= 1000.0, "ground_truth_rate_hz",
+          "must be in [0, 1000]");
+  Require(max_interpolation_gap_s > 0.0, "max_interpolation_gap_s", "must be > 0");
+  Require(max_interpolation_step_m > 0.0, "max_interpolation_step_m", "must be > 0");
   Require(drift.wheel_base_m > 0.0, "drift.wheel_base_m", "must be > 0");
   Require(drift.left_scale > 0.0 && drift.right_scale > 0.0, "drift.left_scale",
           "wheel scales must be > 0");
@@ -76,6 +86,31 @@ void SynthesizeOptions::Check() const {
               drift.heading_bias_walk_rad_s_per_sqrt_s >= 0.0 &&
               drift.heading_noise_rad_per_sqrt_s >= 0.0,
           "drift", "noise levels must be >= 0");
+}
+
+Trajectory ResampleTrajectory(const Trajectory& real, double rate_hz, double max_gap_s,
+                              double max_step_m) {
+  if (rate_hz <= 0.0 || real.size() < 2) return real;
+  Trajectory out;
+  const double t0_s = real.front().t_s;
+  for (size_t k = 0; k + 1 < real.size(); ++k) {
+    out.push_back(real[k]);
+    const double ta = real[k].t_s, tb = real[k + 1].t_s;
+    const Se2& a = real[k].world_from_robot;
+    const Se2 a_from_b = Between(a, real[k + 1].world_from_robot);
+    if (tb - ta > max_gap_s || a_from_b.translation().norm() > max_step_m) continue;
+    // Grid times strictly inside (ta, tb), 1 ms away from the real poses.
+    for (long i = static_cast<long>(std::floor((ta - t0_s) * rate_hz)) + 1;; ++i) {
+      const double t = t0_s + i / rate_hz;
+      if (t >= tb - 1e-3) break;
+      if (t <= ta + 1e-3) continue;
+      const double w = (t - ta) / (tb - ta);
+      const Se2 step(w * a_from_b.x(), w * a_from_b.y(), w * a_from_b.theta());
+      out.push_back({t, a * step});
+    }
+  }
+  out.push_back(real.back());
+  return out;
 }
 
 Campaign Synthesize(const Campaign& real, const SynthesizeOptions& options,
@@ -90,13 +125,18 @@ Campaign Synthesize(const Campaign& real, const SynthesizeOptions& options,
   const uint64_t seed = static_cast<uint64_t>(options.seed);
   SynthesisSummary s;
   Campaign out = real;  // Scans, ground truth, mounting pose, walls and real radio kept as is.
+  out.ground_truth =
+      ResampleTrajectory(real.ground_truth, options.ground_truth_rate_hz,
+                         options.max_interpolation_gap_s, options.max_interpolation_step_m);
+  s.num_ground_truth_real = real.ground_truth.size();
+  s.num_ground_truth_interpolated = out.ground_truth.size() - real.ground_truth.size();
   s.kept = {"ground_truth"};
   if (!real.scans.empty()) s.kept.push_back("scans");
   if (!real.radio.empty()) s.kept.push_back("radio");
   if (options.odometry) {
     // Same stream name as rs-simulate, so a simulated truth gives the simulator's odometry.
     std::mt19937_64 rng(sim::DeriveSeed(seed, "odometry"));
-    out.odometry = sim::SimulateOdometry(real.ground_truth, options.drift, &rng);
+    out.odometry = sim::SimulateOdometry(out.ground_truth, options.drift, &rng);
     s.synthesized.push_back("odometry");
   } else if (!real.odometry.empty()) {
     s.kept.push_back("odometry");
@@ -105,7 +145,7 @@ Campaign Synthesize(const Campaign& real, const SynthesizeOptions& options,
     const World& w = *radio_world;
     s.radio_world = w.name;
     const sim::WallGrid grid(options.walls ? w.walls : std::vector<Wall>{}, 1.0);
-    const Trajectory& gt = real.ground_truth;
+    const Trajectory& gt = out.ground_truth;
     if (!w.aps.empty() && !w.wifi.devices.empty()) {
       auto scans = RadioAlong(Technology::kWifi, w.wifi, sim::WifiTransmitters(w, seed), grid, gt,
                               sim::DeriveSeed(seed, "wifi-scans"));
@@ -193,6 +233,9 @@ void WriteSynthesizedJson(const std::string& path, const SynthesizeOptions& opti
                     {"heading_bias_walk_rad_s_per_sqrt_s", d.heading_bias_walk_rad_s_per_sqrt_s},
                     {"heading_noise_rad_per_sqrt_s", d.heading_noise_rad_per_sqrt_s}};
   }
+  doc["ground_truth_rate_hz"] = options.ground_truth_rate_hz;
+  doc["num_ground_truth_real"] = summary.num_ground_truth_real;
+  doc["num_ground_truth_interpolated"] = summary.num_ground_truth_interpolated;
   doc["num_odometry"] = summary.num_odometry;
   doc["num_wifi_scans"] = summary.num_wifi_scans;
   doc["num_lte_scans"] = summary.num_lte_scans;

@@ -26,6 +26,17 @@ struct SynthesizeOptions {
   bool odometry = true;  // Replace the odometry by simulated wheel odometry along the truth.
   bool radio = true;     // Add WiFi / LTE scans of the radio world (when one is given).
   bool walls = true;     // Apply the radio world's wall losses (false: free-space model).
+  // Resample the ground truth to this rate (Hz) before synthesis, by SE2 interpolation
+  // between consecutive real poses at most max_interpolation_gap_s and
+  // max_interpolation_step_m apart; the real poses are kept. The synthesized odometry and radio are
+  // generated along, and scored against, this truth. Real corrected logs have one pose per scan
+  // (0.3-3 s apart). 0 = keep the real poses.
+  double ground_truth_rate_hz = 10.0;
+  // Gaps between real poses longer than this (s) are not interpolated (the corrected CARMEN
+  // logs keep a pose per ~1 m of motion, so a slow stretch can be tens of seconds) ...
+  double max_interpolation_gap_s = 60.0;
+  // ... nor gaps over which the robot moved farther than this (m).
+  double max_interpolation_step_m = 2.0;
   // Wheel-odometry drift model; the defaults are the drift of data/worlds/small.yaml.
   OdometryParams drift = SmallWorldDrift();
 
@@ -35,18 +46,25 @@ struct SynthesizeOptions {
 
 // What Synthesize did, for the provenance file.
 struct SynthesisSummary {
-  std::vector<std::string> synthesized;  // "odometry", "wifi", "lte".
-  std::vector<std::string> kept;         // "ground_truth", "scans", "radio", "odometry".
+  std::vector<std::string> synthesized;      // "odometry", "wifi", "lte".
+  std::vector<std::string> kept;             // "ground_truth", "scans", "radio", "odometry".
+  size_t num_ground_truth_real = 0;          // Real poses kept.
+  size_t num_ground_truth_interpolated = 0;  // Poses added by resampling.
   size_t num_odometry = 0;
   size_t num_wifi_scans = 0;
   size_t num_lte_scans = 0;
   std::string radio_world;  // World name ("" without a world).
 };
 
-// Keeps real.scans, real.ground_truth, real.robot_from_lidar and real.walls; replaces the
-// odometry (options.odometry) and adds radio scans from `radio_world` (options.radio; the
-// real radio scans are kept too). Throws InputError when the ground truth is empty or radio
-// is requested without a world.
+// Real poses plus interpolated ones on the grid t0 + k / rate_hz strictly inside every gap of
+// at most max_gap_s and max_step_m (SE2 interpolation, angles normalized).
+Trajectory ResampleTrajectory(const Trajectory& real, double rate_hz, double max_gap_s,
+                              double max_step_m);
+
+// Keeps real.scans, the real poses of real.ground_truth (resampled, see the options),
+// real.robot_from_lidar and real.walls; replaces the odometry (options.odometry) and adds radio
+// scans from `radio_world` (options.radio; the real radio scans are kept too). Throws InputError
+// when the ground truth is empty or radio is requested without a world.
 Campaign Synthesize(const Campaign& real, const SynthesizeOptions& options,
                     const World* radio_world, SynthesisSummary* summary = nullptr);
 

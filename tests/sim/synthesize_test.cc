@@ -158,6 +158,33 @@ TEST(SynthesizeTest, RadioScansAtThePeriodWithPathLoss) {
   }
 }
 
+TEST(SynthesizeTest, ResampleKeepsRealPosesAndInterpolatesShortGaps) {
+  const Trajectory real = {{kT0, Se2(0, 0, 3.0)},
+                           {kT0 + 1.0, Se2(1, 2, -3.0)},  // Turns +0.283 rad through pi.
+                           {kT0 + 1.5, Se2(1, 3, -3.0)},
+                           {kT0 + 10.0, Se2(5, 3, 0.0)},   // 8.5 s gap: not interpolated.
+                           {kT0 + 10.5, Se2(8, 3, 0.0)}};  // 3 m step: not interpolated.
+  const Trajectory out = ResampleTrajectory(real, 10.0, 5.0, 2.5);
+  ASSERT_EQ(out.size(), 5u + 9u + 4u);
+  ASSERT_TRUE(IsTimeSorted(out));
+  EXPECT_EQ(out[0].t_s, kT0);
+  EXPECT_EQ(out[10].t_s, kT0 + 1.0);
+  EXPECT_EQ(out[15].t_s, kT0 + 1.5);
+  EXPECT_EQ(out[16].t_s, kT0 + 10.0);
+  const Se2& mid = out[5].world_from_robot;  // t0 + 0.5 s.
+  // Times near 1e9 s carry ~1e-7 s of rounding.
+  EXPECT_NEAR(out[5].t_s - kT0, 0.5, 1e-6);
+  EXPECT_NEAR(mid.x(), 0.5, 1e-6);
+  EXPECT_NEAR(mid.y(), 1.0, 1e-6);
+  EXPECT_NEAR(mid.theta(), NormalizeAngle(3.0 + 0.5 * (2 * kPi - 6.0)), 1e-6);
+  EXPECT_NEAR(out[12].world_from_robot.y(), 2.4, 1e-6);  // t0 + 1.2 s.
+  EXPECT_EQ(ResampleTrajectory(real, 0.0, 5.0, 2.0).size(), real.size());
+  // A truth already on the grid gets nothing new.
+  const Campaign square = SquareCampaign(1);
+  EXPECT_EQ(ResampleTrajectory(square.ground_truth, 10.0, 5.0, 2.0).size(),
+            square.ground_truth.size());
+}
+
 TEST(SynthesizeTest, RadioNeedsAWorldAndTruthIsRequired) {
   const Campaign real = SquareCampaign(1);
   EXPECT_THROW(Synthesize(real, SynthesizeOptions{}, nullptr), InputError);
@@ -193,13 +220,33 @@ TEST(SynthesizeTest, CarmenIntelGetsOdometryAndRadio) {
   parse.format = "carmen";
   const Campaign real = LoadCampaign(log, parse);
   ASSERT_GT(real.ground_truth.size(), 100u);
-  const World world = LoadWorld(std::string(RS_SOURCE_DIR) + "/data/worlds/carmen-radio.yaml");
+  const World world =
+      LoadWorld(std::string(RS_SOURCE_DIR) + "/data/worlds/carmen-intel-radio.yaml");
   SynthesizeOptions o;
   o.drift = world.odometry;
   SynthesisSummary summary;
   const Campaign out = Synthesize(real, o, &world, &summary);
   EXPECT_EQ(out.scans.size(), real.scans.size());
-  EXPECT_EQ(out.odometry.size(), real.ground_truth.size());
+  // One real pose per scan, 0.3-14 s and up to 1.2 m apart: resampled to 10 Hz, every real pose
+  // kept.
+  EXPECT_EQ(summary.num_ground_truth_real, real.ground_truth.size());
+  EXPECT_EQ(out.ground_truth.size(),
+            real.ground_truth.size() + summary.num_ground_truth_interpolated);
+  EXPECT_GT(summary.num_ground_truth_interpolated, 20000u);
+  for (size_t i = 0, j = 0; i < real.ground_truth.size(); ++i) {
+    while (j < out.ground_truth.size() && out.ground_truth[j].t_s < real.ground_truth[i].t_s) ++j;
+    ASSERT_LT(j, out.ground_truth.size());
+    ASSERT_EQ(out.ground_truth[j].t_s, real.ground_truth[i].t_s);
+    ASSERT_EQ(out.ground_truth[j].world_from_robot.x(), real.ground_truth[i].world_from_robot.x());
+  }
+  EXPECT_EQ(out.odometry.size(), out.ground_truth.size());
+  // Every synthesized radio scan has a truth pose within 0.05 s (scored by rs-evaluate).
+  size_t scored = 0;
+  for (const RadioScan& s : out.radio) {
+    const int k = NearestIndex(out.ground_truth, s.t_s);
+    if (std::abs(out.ground_truth[k].t_s - s.t_s) <= 0.05) ++scored;
+  }
+  EXPECT_GT(scored, out.radio.size() * 99 / 100);
   const double duration_s = real.ground_truth.back().t_s - real.ground_truth.front().t_s;
   // Two WiFi phones (2.0 s, 2.5 s) and one LTE phone (1.5 s); the APs cover the lab.
   EXPECT_NEAR(static_cast<double>(summary.num_wifi_scans), duration_s / 2.0 + duration_s / 2.5,
