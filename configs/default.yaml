@@ -220,7 +220,7 @@ radio_map:
 
 # rs-lidar-odometry: scan preparation, keyframes, consecutive ICP
 lidar_odometry:
-  # scan preparation (shared by lidar_loops: keep equal)
+  # scan preparation (recorded in keyframes.json for the later LiDAR stages)
   scan_prep:
     # drop returns closer than this (m)
     range_min_m: 0.1
@@ -307,24 +307,6 @@ lidar_odometry:
 
 # rs-lidar-loops: LiDAR loop closures seeded by the Radio SLAM trajectory
 lidar_loops:
-  # scan preparation (keep equal to lidar_odometry.scan_prep)
-  scan_prep:
-    # drop returns closer than this (m)
-    range_min_m: 0.1
-    # drop returns farther than this (m)
-    range_max_m: 20
-    # inclusive beam index ranges to drop: [first0, last0, first1, last1, ...]
-    excluded_beams: []
-    # drop a point whose neighbouring beams' points are both farther (m); 0 = off
-    isolated_point_m: 0.3
-    # sensor mounting [x_m, y_m, theta_rad]; empty = from the scan metadata
-    robot_from_sensor: []
-    # voxel grid cell for downsampling (m); 0 = off
-    voxel_m: 0.1
-    # cap on points per scan after the voxel grid; 0 = none
-    max_points: 0
-    # scans with fewer prepared points are not used
-    min_points: 30
   # candidates: radio trajectory places the pair at most this far apart (m)
   max_candidate_distance_m: 4
   # candidates: at least this far apart along the route (m)

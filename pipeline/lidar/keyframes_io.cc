@@ -3,15 +3,19 @@
 #include <cmath>
 
 #include "pipeline/core/error.h"
+#include "pipeline/io/config.h"
 #include "pipeline/io/json_util.h"
 
 namespace rs {
 
 constexpr char kKeyframesSchema[] = "radioslam.keyframes";
+constexpr int kKeyframesVersion = 2;
 
 void WriteKeyframesJson(const std::string& path, const std::vector<Keyframe>& keyframes,
-                        const Provenance& provenance) {
-  Json doc = NewDocument(kKeyframesSchema, 1, provenance);
+                        const ScanPrepOptions& scan_prep, const Provenance& provenance) {
+  Json doc = NewDocument(kKeyframesSchema, kKeyframesVersion, provenance);
+  ScanPrepOptions prep = scan_prep;
+  doc["scan_prep"] = Json::parse(FieldsToJson([&](FieldVisitor& v) { prep.Visit(v); }));
   Json list = Json::array();
   for (const Keyframe& k : keyframes) {
     list.push_back({{"t_s", k.t_s}, {"scan_index", k.scan_index}, {"num_points", k.num_points}});
@@ -21,9 +25,31 @@ void WriteKeyframesJson(const std::string& path, const std::vector<Keyframe>& ke
 }
 
 std::vector<Keyframe> ReadKeyframesJson(const std::string& path,
-                                        const std::vector<ScanPoints>* scans) {
+                                        const std::vector<ScanPoints>* scans,
+                                        ScanPrepOptions* scan_prep) {
   const Json doc = ReadJsonFile(path);
-  CheckSchema(doc, path, kKeyframesSchema, 1);
+  CheckSchema(doc, path, kKeyframesSchema, kKeyframesVersion);
+  if (GetNumber(doc, "schema_version", path, "") < kKeyframesVersion) {
+    throw InputError(path, 0,
+                     "schema_version: 1 has no scan_prep; re-run rs-lidar-odometry to write v2");
+  }
+  if (!doc.contains("scan_prep") || !doc["scan_prep"].is_object()) {
+    throw InputError(path, 0, "scan_prep: missing or not an object");
+  }
+  if (scan_prep != nullptr) {
+    // JSON is YAML: the strict config loader checks keys and types. The options are read as
+    // group scan_prep of a lidar_odometry section, where they come from.
+    ScanPrepOptions prep;
+    const Json wrapped = {{"lidar_odometry", {{"scan_prep", doc["scan_prep"]}}}};
+    const VisitFn visit = [&](FieldVisitor& v) { VisitGroup(v, "scan_prep", "", &prep); };
+    LoadConfigSectionFromString(wrapped.dump(), path, "lidar_odometry", visit);
+    try {
+      prep.Check();
+    } catch (const OptionError& e) {
+      throw InputError(path, 0, std::string("scan_prep.") + e.what());
+    }
+    *scan_prep = prep;
+  }
   const Json& list = GetArray(doc, "keyframes", path, "");
   std::vector<Keyframe> out;
   for (size_t i = 0; i < list.size(); ++i) {

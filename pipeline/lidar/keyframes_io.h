@@ -1,7 +1,10 @@
-// Keyframes shared by the LiDAR stages: radioslam.keyframes v1 (JSON).
-//   {"schema": "radioslam.keyframes", "schema_version": 1, "provenance": {...},
+// Keyframes shared by the LiDAR stages: radioslam.keyframes v2 (JSON).
+//   {"schema": "radioslam.keyframes", "schema_version": 2, "provenance": {...},
+//    "scan_prep": {...lidar_odometry.scan_prep...},
 //    "keyframes": [{"t_s": 12.5, "scan_index": 40, "num_points": 412}, ...]}
-// scan_index indexes the scans.json list; times strictly increase.
+// scan_index indexes the scans.json list; times strictly increase. scan_prep is the scan
+// preparation the keyframes were selected with; the later LiDAR stages prepare the same
+// scans with it, so it is configured once (lidar_odometry.scan_prep).
 #pragma once
 
 #include <string>
@@ -9,6 +12,7 @@
 
 #include "pipeline/core/types.h"
 #include "pipeline/io/provenance.h"
+#include "pipeline/lidar/scan_prep.h"
 
 namespace rs {
 
@@ -19,10 +23,12 @@ struct Keyframe {
 };
 
 void WriteKeyframesJson(const std::string& path, const std::vector<Keyframe>& keyframes,
-                        const Provenance& provenance);
-// Throws InputError on a malformed file; `num_scans` > 0 also checks scan_index < num_scans
-// and that each keyframe's time equals its scan's time when `scans` is given.
+                        const ScanPrepOptions& scan_prep, const Provenance& provenance);
+// Throws InputError on a malformed file (also a v1 file, which has no scan_prep). With
+// `scans`, also checks scan_index < scans->size() and that each keyframe's time equals its
+// scan's time. With `scan_prep`, fills it from the file (checked).
 std::vector<Keyframe> ReadKeyframesJson(const std::string& path,
-                                        const std::vector<ScanPoints>* scans = nullptr);
+                                        const std::vector<ScanPoints>* scans = nullptr,
+                                        ScanPrepOptions* scan_prep = nullptr);
 
 }  // namespace rs

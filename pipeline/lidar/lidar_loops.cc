@@ -12,8 +12,6 @@
 namespace rs {
 
 void LidarLoopsOptions::Visit(FieldVisitor& v) {
-  VisitGroup(v, "scan_prep", "scan preparation (keep equal to lidar_odometry.scan_prep)",
-             &scan_prep);
   v.Field("max_candidate_distance_m", &max_candidate_distance_m,
           "candidates: radio trajectory places the pair at most this far apart (m)");
   v.Field("min_route_separation_m", &min_route_separation_m,
@@ -55,7 +53,6 @@ void CheckGroup(const T& group, const std::string& prefix) {
 }  // namespace
 
 void LidarLoopsOptions::Check() const {
-  CheckGroup(scan_prep, "scan_prep");
   CheckGroup(search, "search");
   CheckGroup(icp, "icp");
   Require(max_candidate_distance_m > 0.0, "max_candidate_distance_m", "must be > 0");
@@ -212,8 +209,8 @@ void CheckLoopConsistency(const std::vector<Se2>& odom, const std::vector<double
 
 LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
                                const std::vector<Keyframe>& keyframes,
-                               const Trajectory& radio_trajectory, const Trajectory& odometry,
-                               const LidarLoopsOptions& options) {
+                               const ScanPrepOptions& scan_prep, const Trajectory& radio_trajectory,
+                               const Trajectory& odometry, const LidarLoopsOptions& options) {
   LidarLoopsResult result;
   const size_t n = keyframes.size();
   std::vector<PreparedScan> prepared(n);
@@ -224,7 +221,7 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
     if (keyframes[k].scan_index < 0 || keyframes[k].scan_index >= static_cast<int>(scans.size())) {
       throw InputError("keyframes", 0, "keyframe " + std::to_string(k) + ": no such scan");
     }
-    prepared[k] = PrepareScan(scans[keyframes[k].scan_index], options.scan_prep);
+    prepared[k] = PrepareScan(scans[keyframes[k].scan_index], scan_prep);
     const std::optional<Se2> o = InterpolateAt(odometry, keyframes[k].t_s);
     if (!o) {
       throw InputError("odometry", 0,

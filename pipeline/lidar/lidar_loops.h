@@ -19,7 +19,6 @@
 namespace rs {
 
 struct LidarLoopsOptions {
-  ScanPrepOptions scan_prep;  // Group "scan_prep" (keep equal to lidar_odometry's).
   // Candidate pairs: the radio trajectory places them at most this far apart (m) ...
   double max_candidate_distance_m = 4.0;
   // ... and at least this far apart along the route (odometry travelled distance) (m).
@@ -104,10 +103,11 @@ struct LidarLoopsResult {
   int num_candidates = 0, num_pass_rule = 0, num_degenerate = 0, num_accepted = 0;
 };
 
+// `scan_prep` is the preparation the keyframes were selected with (from keyframes.json).
 LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
                                const std::vector<Keyframe>& keyframes,
-                               const Trajectory& radio_trajectory, const Trajectory& odometry,
-                               const LidarLoopsOptions& options);
+                               const ScanPrepOptions& scan_prep, const Trajectory& radio_trajectory,
+                               const Trajectory& odometry, const LidarLoopsOptions& options);
 
 std::string LidarLoopsStatsJson(const LidarLoopsResult& result);
 

@@ -35,7 +35,9 @@ Eigen::Matrix3d OdometryInformation(const Se2& i_from_j, const OdometryNoiseOpti
 }
 
 void LidarOdometryOptions::Visit(FieldVisitor& v) {
-  VisitGroup(v, "scan_prep", "scan preparation (shared by lidar_loops: keep equal)", &scan_prep);
+  VisitGroup(v, "scan_prep",
+             "scan preparation (recorded in keyframes.json for the later LiDAR stages)",
+             &scan_prep);
   VisitGroup(v, "keyframes", "keyframe selection", &keyframes);
   VisitGroup(v, "icp", "point-to-line ICP between consecutive keyframes", &icp);
   v.Field("max_fitness_m2", &max_fitness_m2, "poor match (odometry fallback) above this (m^2)");

@@ -23,11 +23,12 @@ int main(int argc, char** argv) {
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     auto options = rs::LoadStageOptions<rs::LidarLoopsOptions>(spec, args);
     const auto scans = rs::ReadScans(args.Get("scans"), args.Get("points"));
-    const auto keyframes = rs::ReadKeyframesJson(args.Get("keyframes"), &scans);
+    rs::ScanPrepOptions scan_prep;  // As rs-lidar-odometry prepared the keyframes.
+    const auto keyframes = rs::ReadKeyframesJson(args.Get("keyframes"), &scans, &scan_prep);
     const auto radio = rs::ReadTrajectoryJson(args.Get("trajectory"));
     const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"));
     const rs::LidarLoopsResult result =
-        rs::RunLidarLoops(scans, keyframes, radio, odometry, options);
+        rs::RunLidarLoops(scans, keyframes, scan_prep, radio, odometry, options);
     rs::WriteConstraintsJson(
         args.Get("out"), result.constraints,
         rs::StageProvenance(spec, args, options,

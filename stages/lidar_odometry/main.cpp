@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
         spec, args, options, {args.Get("scans"), args.Get("points"), args.Get("odometry")});
     rs::WriteConstraintsJson(args.Get("out-constraints"), result.constraints, provenance,
                              rs::LidarOdometryStatsJson(result));
-    rs::WriteKeyframesJson(args.Get("out-keyframes"), result.keyframes, provenance);
+    rs::WriteKeyframesJson(args.Get("out-keyframes"), result.keyframes, options.scan_prep,
+                           provenance);
     std::fprintf(stderr,
                  "rs-lidar-odometry: %zu scans, %zu keyframes, %d ICP, %d odometry fallbacks, "
                  "mean fitness %.4f m^2; %d skip edges (%d rejected)\n",

@@ -169,7 +169,7 @@ TEST(LidarLoopsTest, RadioSeededClosuresAreCorrect) {
   const LidarOdometryResult odo = RunLidarOdometry(r.scans, r.odometry, LidarOdometryOptions());
   const LidarLoopsOptions options;
   const LidarLoopsResult loops =
-      RunLidarLoops(r.scans, odo.keyframes, r.radio, r.odometry, options);
+      RunLidarLoops(r.scans, odo.keyframes, ScanPrepOptions(), r.radio, r.odometry, options);
   EXPECT_GT(loops.num_candidates, 20);
   EXPECT_GE(loops.num_accepted, 10);
   std::printf("loops: %d candidates, %d pass rule, %d accepted\n", loops.num_candidates,

@@ -85,15 +85,43 @@ TEST(KeyframesIoTest, RoundTripAndErrors) {
   const std::string dir = TestDir();
   Provenance prov;
   prov.tool = "test";
-  WriteKeyframesJson(dir + "/k.json", {{1.5, 3, 100}, {2.5, 7, 90}}, prov);
-  const auto k = ReadKeyframesJson(dir + "/k.json");
+  ScanPrepOptions prep;
+  prep.voxel_m = 0.07;
+  prep.range_max_m = 12.5;
+  prep.excluded_beams = {0, 10};
+  WriteKeyframesJson(dir + "/k.json", {{1.5, 3, 100}, {2.5, 7, 90}}, prep, prov);
+  ScanPrepOptions back;
+  const auto k = ReadKeyframesJson(dir + "/k.json", nullptr, &back);
   ASSERT_EQ(k.size(), 2u);
   EXPECT_EQ(k[1].scan_index, 7);
   EXPECT_DOUBLE_EQ(k[1].t_s, 2.5);
+  EXPECT_DOUBLE_EQ(back.voxel_m, 0.07);
+  EXPECT_DOUBLE_EQ(back.range_max_m, 12.5);
+  EXPECT_EQ(back.excluded_beams, (std::vector<double>{0, 10}));
+  EXPECT_EQ(back.min_points, prep.min_points);
+  const std::string prep_json = R"("scan_prep": {"voxel_m": 0.1})";
   WriteText(dir + "/bad.json",
-            R"({"schema": "radioslam.keyframes", "schema_version": 1,
+            R"({"schema": "radioslam.keyframes", "schema_version": 2, )" + prep_json + R"(,
                 "keyframes": [{"t_s": 2, "scan_index": 1}, {"t_s": 1, "scan_index": 2}]})");
   EXPECT_THROW(ReadKeyframesJson(dir + "/bad.json"), InputError);
+  // v1 (no scan_prep), an unknown scan_prep key, a bad value.
+  auto expect_error = [&](const std::string& text, const std::string& needle) {
+    WriteText(dir + "/bad.json", text);
+    try {
+      ReadKeyframesJson(dir + "/bad.json", nullptr, &back);
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expect_error(R"({"schema": "radioslam.keyframes", "schema_version": 1, "keyframes": []})",
+               "re-run rs-lidar-odometry");
+  expect_error(R"({"schema": "radioslam.keyframes", "schema_version": 2,
+                   "scan_prep": {"voxel": 0.1}, "keyframes": []})",
+               "voxel");
+  expect_error(R"({"schema": "radioslam.keyframes", "schema_version": 2,
+                   "scan_prep": {"voxel_m": -1}, "keyframes": []})",
+               "voxel_m");
   std::vector<ScanPoints> scans(5);
   EXPECT_THROW(ReadKeyframesJson(dir + "/k.json", &scans), InputError);
 }
