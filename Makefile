@@ -177,38 +177,37 @@ $(L)/icp.json $(L)/keyframes.json &: $(P)/scans.json $(P)/scans.ply $(P)/odometr
 	  --odometry $(P)/odometry.json --config $(C)/lidar_odometry.yaml \
 	  --out-constraints $(L)/icp.json --out-keyframes $(L)/keyframes.json
 
-# LiDAR loop closures, pass 1 (the paper's method): candidates where the WiFi SLAM
-# trajectory says the robot came back; then the first Radio+LiDAR optimisation.
-$(L)/loops_radio_seeded.json: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json \
-    $(R)/traj_wifi.json $(P)/odometry.json $(C)/lidar_loops.yaml $(BIN)/rs-lidar-loops
+# One LiDAR loop search seeded by a trajectory: $(call LIDAR_LOOPS,output,seed trajectory).
+define LIDAR_LOOPS
+$(1): $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json $(2) $(P)/odometry.json \
+    $(C)/lidar_loops.yaml $(BIN)/rs-lidar-loops
 	$(BIN)/rs-lidar-loops --scans $(P)/scans.json --points $(P)/scans.ply \
-	  --keyframes $(L)/keyframes.json --trajectory $(R)/traj_wifi.json \
-	  --odometry $(P)/odometry.json --config $(C)/lidar_loops.yaml --out $@
-
-$(L)/traj_lidar_pass1.json: $(P)/odometry.json $(L)/icp.json $(L)/loops_radio_seeded.json \
-    $(R)/loops_wifi.json $(R)/traj_wifi.json $(C)/optimize_lidar.yaml $(BIN)/rs-optimize
-	$(BIN)/rs-optimize --section optimize_lidar --odometry $(P)/odometry.json \
-	  --constraints $(L)/icp.json --constraints $(L)/loops_radio_seeded.json \
-	  --constraints $(R)/loops_wifi.json --initial $(R)/traj_wifi.json \
-	  --config $(C)/optimize_lidar.yaml --out $@
-
-# Pass 2: the same search seeded by the pass-1 trajectory, whose metre-level radio errors
-# are gone, finds the revisits the radio trajectory placed too far apart; then the final
-# optimisation. (Radio constraints join when optimize_lidar.sources lists them.)
-$(L)/loops_lidar.json: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json \
-    $(L)/traj_lidar_pass1.json $(P)/odometry.json $(C)/lidar_loops.yaml $(BIN)/rs-lidar-loops
-	$(BIN)/rs-lidar-loops --scans $(P)/scans.json --points $(P)/scans.ply \
-	  --keyframes $(L)/keyframes.json --trajectory $(L)/traj_lidar_pass1.json \
-	  --odometry $(P)/odometry.json --config $(C)/lidar_loops.yaml --out $@
-
-$(L)/traj_lidar.json $(L)/traj_lidar.tum $(L)/graph_lidar.g2o &: $(P)/odometry.json \
-    $(L)/icp.json $(L)/loops_lidar.json $(R)/loops_wifi.json $(L)/traj_lidar_pass1.json \
+	  --keyframes $(L)/keyframes.json --trajectory $(2) \
+	  --odometry $(P)/odometry.json --config $(C)/lidar_loops.yaml --out $(1)
+endef
+# One Radio+LiDAR optimisation of the ICP chain, LiDAR loops and (when optimize_lidar.sources
+# lists them) the WiFi constraints: $(call OPTIMIZE_LIDAR,outputs,loops,initial,extra args).
+define OPTIMIZE_LIDAR
+$(1) &: $(P)/odometry.json $(L)/icp.json $(2) $(R)/loops_wifi.json $(3) \
     $(C)/optimize_lidar.yaml $(BIN)/rs-optimize
 	$(BIN)/rs-optimize --section optimize_lidar --odometry $(P)/odometry.json \
-	  --constraints $(L)/icp.json --constraints $(L)/loops_lidar.json \
-	  --constraints $(R)/loops_wifi.json --initial $(L)/traj_lidar_pass1.json \
-	  --config $(C)/optimize_lidar.yaml --out $(L)/traj_lidar.json \
-	  --out-tum $(L)/traj_lidar.tum --out-g2o $(L)/graph_lidar.g2o
+	  --constraints $(L)/icp.json --constraints $(strip $(2)) \
+	  --constraints $(R)/loops_wifi.json --initial $(strip $(3)) \
+	  --config $(C)/optimize_lidar.yaml --out $(firstword $(1)) $(strip $(4))
+endef
+
+# Pass 1 (the paper's method): loop candidates where the WiFi SLAM trajectory says the robot
+# came back; then the first Radio+LiDAR optimisation.
+$(eval $(call LIDAR_LOOPS,$(L)/loops_radio_seeded.json,$(R)/traj_wifi.json))
+$(eval $(call OPTIMIZE_LIDAR,$(L)/traj_lidar_pass1.json,$(L)/loops_radio_seeded.json,\
+  $(R)/traj_wifi.json,))
+# Pass 2: the same search seeded by the pass-1 trajectory, whose metre-level radio errors
+# are gone, finds the revisits the radio trajectory placed too far apart; then the final
+# optimisation.
+$(eval $(call LIDAR_LOOPS,$(L)/loops_lidar.json,$(L)/traj_lidar_pass1.json))
+$(eval $(call OPTIMIZE_LIDAR,$(L)/traj_lidar.json $(L)/traj_lidar.tum $(L)/graph_lidar.g2o,\
+  $(L)/loops_lidar.json,$(L)/traj_lidar_pass1.json,\
+  --out-tum $(L)/traj_lidar.tum --out-g2o $(L)/graph_lidar.g2o))
 
 $(M)/map.pgm $(M)/map.yaml &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json \
     $(L)/traj_lidar.json $(R)/traj_wifi.json $(P)/odometry.json $(C)/rasterize.yaml \
