@@ -60,6 +60,29 @@ print(f"{s['num_keyframes']} keyframes, {s['num_icp']} ICP matches, {s['num_fall
       f"fallbacks, {s['num_skip']} skip edges ({s['num_skip_rejected']} rejected)")
 PY
 }
+closure_truth() {  # closure_truth OUT -> true distance of the accepted radio closures
+  python3 - "$1" <<'PY'
+import bisect, json, math, sys
+out = sys.argv[1]
+gt = json.load(open(f"{out}/parsed/ground_truth.json"))["poses"]
+ts = [p[0] for p in gt]
+def at(t):
+    i = min(max(bisect.bisect_left(ts, t), 1), len(ts) - 1)
+    a, b = gt[i - 1], gt[i]
+    w = min(max((t - a[0]) / (b[0] - a[0]), 0.0), 1.0) if b[0] > a[0] else 0.0
+    return a[1] + w * (b[1] - a[1]), a[2] + w * (b[2] - a[2])
+parts = []
+for tech in ("wifi", "lte"):
+    cs = json.load(open(f"{out}/radio/loops_{tech}.json"))["constraints"]
+    d = sorted(math.dist(at(c["t_i_s"]), at(c["t_j_s"])) for c in cs)
+    if not d:
+        continue
+    far = sum(x > 15.0 for x in d) / len(d)
+    parts.append(f"{tech.replace('wifi', 'WiFi').replace('lte', 'LTE')} {len(d)} closures, true "
+                 f"distance median {d[len(d) // 2]:.1f} m, {100 * far:.0f} % over 15 m")
+print("; ".join(parts))
+PY
+}
 loop_stats() {  # loop_stats OUT -> accepted radio and LiDAR closures
   python3 - "$1" <<'PY'
 import json, sys
@@ -132,6 +155,7 @@ PY
     echo "- Occupancy map (Radio+LiDAR SLAM poses): occupied cells within 0.10 m of a true wall /"
     echo "  share of true wall length observed: $(map_quality "$OUTROOT/$name")."
     echo "- Loop closures: $(loop_stats "$OUTROOT/$name")."
+    echo "- Accepted radio closures against the truth: $(closure_truth "$OUTROOT/$name")."
     echo "- ICP chain: $(icp_stats "$OUTROOT/$name")."
     if [ "$name" = building ]; then
       echo
@@ -179,8 +203,14 @@ PY
     echo "along the ground truth by rs-synthesize. The corrected log has one pose per scan; it is"
     echo "resampled to 10 Hz by interpolation (synthesize.ground_truth_rate_hz, real poses kept),"
     echo "and the synthesized sensors are generated along, and scored against, that truth."
+    echo "Where LTE SLAM ends worse than odometry, the cause is in the closures line below: few,"
+    echo "distant cells make fingerprints repeat across the floor, and many accepted LTE closures"
+    echo "join places more than 15 m apart."
     echo
     cat "$OUTROOT/carmen-$log/eval/table.md"
+    echo
+    echo "- Accepted radio closures against the truth: $(closure_truth "$OUTROOT/carmen-$log")."
+    echo "- ICP chain: $(icp_stats "$OUTROOT/carmen-$log")."
     echo
     echo "Final map: occupancy grid at the Radio+LiDAR SLAM poses (0.05 m cells; black occupied,"
     echo "white free, grey unknown)."
