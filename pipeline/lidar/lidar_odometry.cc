@@ -85,6 +85,70 @@ void LidarOdometryOptions::Check() const {
   }
 }
 
+namespace {
+
+// Registers scan b against scan a from `guess` into *c (an SE2 constraint a_from_b with the
+// fit's information and attributes); false when the match fails the acceptance rules.
+bool RegisterPair(const ScanPoints& scan_a, const PreparedScan& a, const ScanPoints& scan_b,
+                  const PreparedScan& b, const Se2& guess, const LidarOdometryOptions& options,
+                  Constraint* c, double* fitness_m2) {
+  const IcpResult icp = MatchScans(a.p_in_robot, b.p_in_robot, guess, options.icp);
+  const double avg_points = 0.5 * (a.p_in_robot.size() + b.p_in_robot.size());
+  const Se2 deviation = Between(guess, icp.target_from_source);
+  c->type = Constraint::Type::kSe2;
+  c->t_i_s = scan_a.t_s;
+  c->t_j_s = scan_b.t_s;
+  c->attributes = {{"fitness", icp.fitness_m2},
+                   {"inliers", icp.num_matched},
+                   {"avg_points", avg_points},
+                   {"iterations", icp.iterations}};
+  c->i_from_j = icp.target_from_source;
+  c->information = icp.information;
+  *fitness_m2 = icp.fitness_m2;
+  return icp.fitness_m2 <= options.max_fitness_m2 &&
+         icp.num_matched >= options.min_matched_ratio * avg_points &&
+         deviation.translation().norm() <= options.max_odometry_deviation_m &&
+         std::abs(deviation.theta()) <= options.max_odometry_deviation_rad;
+}
+
+// Appends the skip edges n - h -> n (options.skip_hops), seeded by the chain composed from
+// the consecutive constraints already in result->constraints.
+void AddSkipEdges(const std::vector<ScanPoints>& scans, const std::vector<PreparedScan>& prepared,
+                  const std::vector<int>& selected, const LidarOdometryOptions& options,
+                  LidarOdometryResult* result) {
+  std::vector<Se2> chain(selected.size());  // chain[n] = keyframe 0 from keyframe n.
+  for (size_t n = 1; n < selected.size(); ++n) {
+    chain[n] = chain[n - 1] * result->constraints[n - 1].i_from_j;
+  }
+  Progress progress("rs-lidar-odometry: skip edges", selected.size());
+  for (size_t n = 1; n < selected.size(); ++n) {
+    for (double hop : options.skip_hops) {
+      const int h = static_cast<int>(hop);
+      if (static_cast<size_t>(h) > n) continue;
+      const int a = selected[n - h], b = selected[n];
+      const Se2 guess = Between(chain[n - h], chain[n]);
+      Constraint c;
+      double fitness_m2 = 0.0;
+      const bool good = RegisterPair(scans[a], prepared[a], scans[b], prepared[b], guess, options,
+                                     &c, &fitness_m2);
+      const Se2 deviation = Between(guess, c.i_from_j);
+      if (!good || deviation.translation().norm() > options.skip_max_deviation_m ||
+          std::abs(deviation.theta()) > options.skip_max_deviation_rad) {
+        ++result->num_skip_rejected;
+        continue;
+      }
+      c.source = "icp-skip";
+      c.attributes.push_back({"hop", static_cast<double>(h)});
+      result->constraints.push_back(std::move(c));
+      ++result->num_skip;
+    }
+    progress.Update(n + 1);
+  }
+  progress.Done();
+}
+
+}  // namespace
+
 LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
                                      const Trajectory& odometry,
                                      const LidarOdometryOptions& options) {
@@ -107,28 +171,6 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
     result.keyframes.push_back({scans[k].t_s, k, static_cast<int>(prepared[k].p_in_robot.size())});
   }
 
-  // Registers keyframe b against a from `guess` into *c; false when the match fails the rules.
-  auto register_pair = [&](int a, int b, const Se2& guess, Constraint* c, double* fitness_m2) {
-    const IcpResult icp =
-        MatchScans(prepared[a].p_in_robot, prepared[b].p_in_robot, guess, options.icp);
-    const double avg_points = 0.5 * (prepared[a].p_in_robot.size() + prepared[b].p_in_robot.size());
-    const Se2 deviation = Between(guess, icp.target_from_source);
-    c->type = Constraint::Type::kSe2;
-    c->t_i_s = scans[a].t_s;
-    c->t_j_s = scans[b].t_s;
-    c->attributes = {{"fitness", icp.fitness_m2},
-                     {"inliers", icp.num_matched},
-                     {"avg_points", avg_points},
-                     {"iterations", icp.iterations}};
-    c->i_from_j = icp.target_from_source;
-    c->information = icp.information;
-    *fitness_m2 = icp.fitness_m2;
-    return icp.fitness_m2 <= options.max_fitness_m2 &&
-           icp.num_matched >= options.min_matched_ratio * avg_points &&
-           deviation.translation().norm() <= options.max_odometry_deviation_m &&
-           std::abs(deviation.theta()) <= options.max_odometry_deviation_rad;
-  };
-
   Progress progress("rs-lidar-odometry: ICP", selected.size());
   double fitness_sum = 0.0;
   for (size_t n = 1; n < selected.size(); ++n) {
@@ -136,7 +178,8 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
     const Se2 guess = Between(odom[a], odom[b]);
     Constraint c;
     double fitness_m2 = 0.0;
-    if (register_pair(a, b, guess, &c, &fitness_m2)) {
+    if (RegisterPair(scans[a], prepared[a], scans[b], prepared[b], guess, options, &c,
+                     &fitness_m2)) {
       c.source = "icp";
       ++result.num_icp;
       fitness_sum += fitness_m2;
@@ -152,35 +195,7 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
   progress.Done();
   result.mean_fitness_m2 = result.num_icp > 0 ? fitness_sum / result.num_icp : 0.0;
 
-  // Skip edges, seeded by the chain composed from the consecutive constraints above.
-  std::vector<Se2> chain(selected.size());  // chain[n] = keyframe 0 from keyframe n.
-  for (size_t n = 1; n < selected.size(); ++n) {
-    chain[n] = chain[n - 1] * result.constraints[n - 1].i_from_j;
-  }
-  Progress skip_progress("rs-lidar-odometry: skip edges", selected.size());
-  for (size_t n = 1; n < selected.size(); ++n) {
-    for (double hop : options.skip_hops) {
-      const int h = static_cast<int>(hop);
-      if (static_cast<size_t>(h) > n) continue;
-      Constraint c;
-      double fitness_m2 = 0.0;
-      const size_t m = n - h;
-      const Se2 guess = Between(chain[m], chain[n]);
-      const bool good = register_pair(selected[m], selected[n], guess, &c, &fitness_m2);
-      const Se2 deviation = Between(guess, c.i_from_j);
-      if (!good || deviation.translation().norm() > options.skip_max_deviation_m ||
-          std::abs(deviation.theta()) > options.skip_max_deviation_rad) {
-        ++result.num_skip_rejected;
-        continue;
-      }
-      c.source = "icp-skip";
-      c.attributes.push_back({"hop", static_cast<double>(h)});
-      result.constraints.push_back(std::move(c));
-      ++result.num_skip;
-    }
-    skip_progress.Update(n + 1);
-  }
-  skip_progress.Done();
+  AddSkipEdges(scans, prepared, selected, options, &result);
   return result;
 }
 
