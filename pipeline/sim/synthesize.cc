@@ -95,18 +95,18 @@ Trajectory ResampleTrajectory(const Trajectory& real, double rate_hz, double max
   const double t0_s = real.front().t_s;
   for (size_t k = 0; k + 1 < real.size(); ++k) {
     out.push_back(real[k]);
-    const double ta = real[k].t_s, tb = real[k + 1].t_s;
-    const Se2& a = real[k].world_from_robot;
-    const Se2 a_from_b = Between(a, real[k + 1].world_from_robot);
-    if (tb - ta > max_gap_s || a_from_b.translation().norm() > max_step_m) continue;
-    // Grid times strictly inside (ta, tb), 1 ms away from the real poses.
-    for (long i = static_cast<long>(std::floor((ta - t0_s) * rate_hz)) + 1;; ++i) {
+    const StampedPose &a = real[k], &b = real[k + 1];
+    const double step_m =
+        (b.world_from_robot.translation() - a.world_from_robot.translation()).norm();
+    if (b.t_s - a.t_s > max_gap_s || step_m > max_step_m) continue;
+    // Grid times strictly inside (a, b), 1 ms away from the real poses; the same geodesic
+    // interpolation as InterpolateAt.
+    for (long i = static_cast<long>(std::floor((a.t_s - t0_s) * rate_hz)) + 1;; ++i) {
       const double t = t0_s + i / rate_hz;
-      if (t >= tb - 1e-3) break;
-      if (t <= ta + 1e-3) continue;
-      const double w = (t - ta) / (tb - ta);
-      const Se2 step(w * a_from_b.x(), w * a_from_b.y(), w * a_from_b.theta());
-      out.push_back({t, a * step});
+      if (t >= b.t_s - 1e-3) break;
+      if (t <= a.t_s + 1e-3) continue;
+      const double alpha = (t - a.t_s) / (b.t_s - a.t_s);
+      out.push_back({t, Interpolate(a.world_from_robot, b.world_from_robot, alpha)});
     }
   }
   out.push_back(real.back());

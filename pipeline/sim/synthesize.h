@@ -57,7 +57,7 @@ struct SynthesisSummary {
 };
 
 // Real poses plus interpolated ones on the grid t0 + k / rate_hz strictly inside every gap of
-// at most max_gap_s and max_step_m (SE2 interpolation, angles normalized).
+// at most max_gap_s and max_step_m (geodesic SE2 interpolation, as InterpolateAt).
 Trajectory ResampleTrajectory(const Trajectory& real, double rate_hz, double max_gap_s,
                               double max_step_m);
 

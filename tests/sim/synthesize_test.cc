@@ -160,8 +160,8 @@ TEST(SynthesizeTest, RadioScansAtThePeriodWithPathLoss) {
 
 TEST(SynthesizeTest, ResampleKeepsRealPosesAndInterpolatesShortGaps) {
   const Trajectory real = {{kT0, Se2(0, 0, 3.0)},
-                           {kT0 + 1.0, Se2(1, 2, -3.0)},  // Turns +0.283 rad through pi.
-                           {kT0 + 1.5, Se2(1, 3, -3.0)},
+                           {kT0 + 1.0, Se2(1, 2, 3.0)},    // Straight.
+                           {kT0 + 1.5, Se2(1, 3, -3.0)},   // Turns +0.283 rad through pi.
                            {kT0 + 10.0, Se2(5, 3, 0.0)},   // 8.5 s gap: not interpolated.
                            {kT0 + 10.5, Se2(8, 3, 0.0)}};  // 3 m step: not interpolated.
   const Trajectory out = ResampleTrajectory(real, 10.0, 5.0, 2.5);
@@ -171,13 +171,19 @@ TEST(SynthesizeTest, ResampleKeepsRealPosesAndInterpolatesShortGaps) {
   EXPECT_EQ(out[10].t_s, kT0 + 1.0);
   EXPECT_EQ(out[15].t_s, kT0 + 1.5);
   EXPECT_EQ(out[16].t_s, kT0 + 10.0);
-  const Se2& mid = out[5].world_from_robot;  // t0 + 0.5 s.
   // Times near 1e9 s carry ~1e-7 s of rounding.
+  const Se2& mid = out[5].world_from_robot;
   EXPECT_NEAR(out[5].t_s - kT0, 0.5, 1e-6);
   EXPECT_NEAR(mid.x(), 0.5, 1e-6);
   EXPECT_NEAR(mid.y(), 1.0, 1e-6);
-  EXPECT_NEAR(mid.theta(), NormalizeAngle(3.0 + 0.5 * (2 * kPi - 6.0)), 1e-6);
-  EXPECT_NEAR(out[12].world_from_robot.y(), 2.4, 1e-6);  // t0 + 1.2 s.
+  EXPECT_NEAR(out[13].world_from_robot.theta(), NormalizeAngle(3.0 + 0.6 * (2 * kPi - 6.0)),
+              1e-6);                  // t0 + 1.3 s.
+  for (const StampedPose& p : out) {  // The truth InterpolateAt gives between real poses.
+    if (p.t_s > kT0 + 1.5) break;
+    const Se2 expected = *InterpolateAt(real, p.t_s);
+    EXPECT_NEAR((p.world_from_robot.translation() - expected.translation()).norm(), 0.0, 1e-9);
+    EXPECT_NEAR(NormalizeAngle(p.world_from_robot.theta() - expected.theta()), 0.0, 1e-9);
+  }
   EXPECT_EQ(ResampleTrajectory(real, 0.0, 5.0, 2.0).size(), real.size());
   // A truth already on the grid gets nothing new.
   const Campaign square = SquareCampaign(1);
