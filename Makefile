@@ -106,8 +106,8 @@ else
 endif
 
 # One-section config files; rs-config rewrites them only when their content changes.
-SECTIONS := simulate synthesize parse train radio_loops optimize radio_map lidar_odometry lidar_loops \
-  optimize_lidar rasterize evaluate
+SECTIONS := simulate synthesize parse train radio_loops optimize radio_map lidar_odometry \
+  lidar_loops optimize_lidar rasterize evaluate
 configs: $(foreach s,$(SECTIONS),$(C)/$(s).yaml)
 .PHONY: configs
 $(C)/%.yaml: $(CONFIG) $(BIN)/rs-config
