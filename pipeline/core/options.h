@@ -13,12 +13,13 @@ namespace rs {
 // An invalid option value; `key` is the dotted path below the stage section.
 class OptionError : public std::invalid_argument {
  public:
-  OptionError(const std::string& key, const std::string& what)
-      : std::invalid_argument(key + ": " + what), key_(key) {}
+  OptionError(const std::string& key, const std::string& message)
+      : std::invalid_argument(key + ": " + message), key_(key), message_(message) {}
   const std::string& key() const { return key_; }
+  const std::string& message() const { return message_; }  // what() without the key.
 
  private:
-  std::string key_;
+  std::string key_, message_;
 };
 
 class FieldVisitor {
@@ -41,6 +42,16 @@ void VisitGroup(FieldVisitor& v, const char* key, const char* doc, Group* group)
   v.BeginGroup(key, doc);
   group->Visit(v);
   v.EndGroup();
+}
+
+// Runs a nested group's Check(), prefixing the key of its OptionError with `key`.
+template <class Group>
+void CheckGroup(const char* key, const Group& group) {
+  try {
+    group.Check();
+  } catch (const OptionError& e) {
+    throw OptionError(std::string(key) + "." + e.key(), e.message());
+  }
 }
 
 // Throws OptionError(key, what) unless `ok`.

@@ -202,9 +202,8 @@ void LoadConfigSectionFromString(const std::string& yaml_text, const std::string
 }
 
 void ThrowOptionError(const std::string& path, const std::string& section, const OptionError& e) {
-  throw InputError(
-      path.empty() ? "<defaults>" : path, 0,
-      section + "." + e.key() + ": " + std::string(e.what()).substr(e.key().size() + 2));
+  throw InputError(path.empty() ? "<defaults>" : path, 0,
+                   section + "." + e.key() + ": " + e.message());
 }
 
 std::string ExtractSectionYaml(const std::string& path, const std::string& section) {

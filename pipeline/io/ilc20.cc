@@ -101,11 +101,7 @@ void Ilc20Options::Check() const {
   Require(wifi_max_age_s >= 0.0, "wifi_max_age_s", "must be >= 0");
   Require(anchor == "chain" || anchor == "first_waypoint", "anchor",
           "must be 'chain' or 'first_waypoint'");
-  try {
-    pdr.Check();
-  } catch (const OptionError& e) {
-    throw OptionError("pdr." + e.key(), std::string(e.what()).substr(e.key().size() + 2));
-  }
+  CheckGroup("pdr", pdr);
 }
 
 long long Ilc20StartTime(const std::string& path) {

@@ -15,17 +15,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Runs a group's Check() and prefixes its key with the group name.
-template <class Group>
-void CheckGroup(const char* name, const Group& group) {
-  try {
-    group.Check();
-  } catch (const OptionError& e) {
-    const std::string what = e.what();
-    throw OptionError(std::string(name) + "." + e.key(), what.substr(e.key().size() + 2));
-  }
-}
-
 void AddCounts(const std::map<std::string, long long>& from, const std::string& prefix,
                ParseCounts* counts) {
   if (counts == nullptr) return;

@@ -41,20 +41,9 @@ void LidarLoopsOptions::Visit(FieldVisitor& v) {
           "keep a closure with at least this many consistent neighbours (0 = no check)");
 }
 
-namespace {
-template <class T>
-void CheckGroup(const T& group, const std::string& prefix) {
-  try {
-    group.Check();
-  } catch (const OptionError& e) {
-    throw OptionError(prefix + "." + e.key(), std::string(e.what()).substr(e.key().size() + 2));
-  }
-}
-}  // namespace
-
 void LidarLoopsOptions::Check() const {
-  CheckGroup(search, "search");
-  CheckGroup(icp, "icp");
+  CheckGroup("search", search);
+  CheckGroup("icp", icp);
   Require(max_candidate_distance_m > 0.0, "max_candidate_distance_m", "must be > 0");
   Require(min_route_separation_m >= 0.0, "min_route_separation_m", "must be >= 0");
   Require(max_candidates_per_keyframe >= 1, "max_candidates_per_keyframe", "must be >= 1");

@@ -56,23 +56,11 @@ void LidarOdometryOptions::Visit(FieldVisitor& v) {
           "reject a skip edge departing from the composed chain by more (rad)");
 }
 
-namespace {
-// Prefixes an option error's key with its group.
-template <class T>
-void CheckGroup(const T& group, const std::string& prefix) {
-  try {
-    group.Check();
-  } catch (const OptionError& e) {
-    throw OptionError(prefix + "." + e.key(), std::string(e.what()).substr(e.key().size() + 2));
-  }
-}
-}  // namespace
-
 void LidarOdometryOptions::Check() const {
-  CheckGroup(scan_prep, "scan_prep");
-  CheckGroup(keyframes, "keyframes");
-  CheckGroup(icp, "icp");
-  CheckGroup(odometry_noise, "odometry_noise");
+  CheckGroup("scan_prep", scan_prep);
+  CheckGroup("keyframes", keyframes);
+  CheckGroup("icp", icp);
+  CheckGroup("odometry_noise", odometry_noise);
   Require(max_fitness_m2 > 0.0, "max_fitness_m2", "must be > 0");
   Require(min_matched_ratio >= 0.0 && min_matched_ratio <= 1.0, "min_matched_ratio",
           "must be in [0, 1]");

@@ -24,11 +24,7 @@ void RasterizeOptions::Visit(FieldVisitor& v) {
 }
 
 void RasterizeOptions::Check() const {
-  try {
-    grid.Check();
-  } catch (const OptionError& e) {
-    throw OptionError("grid." + e.key(), std::string(e.what()).substr(e.key().size() + 2));
-  }
+  CheckGroup("grid", grid);
   Require(range_min_m >= 0.0, "range_min_m", "must be >= 0");
   Require(range_max_m > range_min_m, "range_max_m", "must be > range_min_m");
   Require(robot_from_sensor.empty() || robot_from_sensor.size() == 3, "robot_from_sensor",

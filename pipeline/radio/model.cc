@@ -21,11 +21,7 @@ void TrainOptions::Visit(FieldVisitor& v) {
 }
 
 void TrainOptions::Check() const {
-  try {
-    fingerprint.Check();
-  } catch (const OptionError& e) {
-    throw OptionError("fingerprint." + e.key(), std::string(e.what()).substr(e.key().size() + 2));
-  }
+  CheckGroup("fingerprint", fingerprint);
   Require(std::isfinite(max_path_separation_m) && max_path_separation_m > 0.0,
           "max_path_separation_m", "must be > 0");
   Require(bin_width >= 0.001 && bin_width <= 0.5, "bin_width", "must be in [0.001, 0.5]");
