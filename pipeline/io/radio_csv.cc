@@ -140,10 +140,15 @@ double Rss(const CsvTable& t, const std::string& column) {
   return v;
 }
 
-double Time(const CsvTable& t, const RadioCsvOptions& options, const std::string& device) {
+// The row's device (the "device" column, else `file_device`, the file's stem) and its time in
+// seconds on the campaign clock (timestamp in options.time_unit plus the device's offset).
+double DeviceTime(const CsvTable& t, const RadioCsvOptions& options, const std::string& file_device,
+                  std::string* device) {
+  *device = t.Has("device") ? t.Text("device") : file_device;
+  if (device->empty()) t.Fail("device", "empty");
   const double ts = t.Number("timestamp");
   if (ts < 0.0) t.Fail("timestamp", "must be >= 0");
-  return ts * UnitSeconds(options.time_unit) + options.ClockOffset(device);
+  return ts * UnitSeconds(options.time_unit) + options.ClockOffset(*device);
 }
 
 }  // namespace
@@ -182,13 +187,11 @@ double RadioCsvOptions::ClockOffset(const std::string& device) const {
 
 std::vector<RadioScan> ReadWifiCsv(const std::string& path, const RadioCsvOptions& options) {
   CsvTable t(path, {"timestamp", "BSSID", "SSID", "level", "frequency"});
-  const bool has_device = t.Has("device");
-  const std::string default_device = DefaultDevice(path);
+  const std::string file_device = DefaultDevice(path);
   std::vector<RadioScan> scans;
   while (t.Next()) {
-    const std::string device = has_device ? t.Text("device") : default_device;
-    if (device.empty()) t.Fail("device", "empty");
-    const double t_s = Time(t, options, device);
+    std::string device;
+    const double t_s = DeviceTime(t, options, file_device, &device);
     std::string bssid = t.Text("BSSID");
     bool ok = bssid.size() == 17;
     for (size_t i = 0; ok && i < 17; ++i) {
@@ -205,13 +208,11 @@ std::vector<RadioScan> ReadWifiCsv(const std::string& path, const RadioCsvOption
 
 std::vector<RadioScan> ReadLteCsv(const std::string& path, const RadioCsvOptions& options) {
   CsvTable t(path, {"timestamp", "ci", "pci", "earfcn", "rsrp"});
-  const bool has_device = t.Has("device");
-  const std::string default_device = DefaultDevice(path);
+  const std::string file_device = DefaultDevice(path);
   std::vector<RadioScan> scans;
   while (t.Next()) {
-    const std::string device = has_device ? t.Text("device") : default_device;
-    if (device.empty()) t.Fail("device", "empty");
-    const double t_s = Time(t, options, device);
+    std::string device;
+    const double t_s = DeviceTime(t, options, file_device, &device);
     const long long ci = t.Integer("ci", 0, 268435455);  // 28-bit E-UTRAN cell identity.
     const long long pci = t.Integer("pci", 0, 503);
     const long long earfcn = t.Integer("earfcn", 0, 262143);
