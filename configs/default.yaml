@@ -182,6 +182,10 @@ optimize:
       theta_rad_per_sqrt_rad: 0.05
       # heading sigma added to every step (rad)
       theta_floor_rad: 0.002
+    # odometry edges across a segment start (unmeasured motion): translation std (m)
+    segment_gap_sigma_xy_m: 30
+    # ... and rotation std (rad)
+    segment_gap_sigma_theta_rad: 0.5
   # per family 'source:none|huber|cauchy[:scale]' ('*' = any other source); scale in sigmas
   robust_losses: ["odometry:none", "icp:none", "*:cauchy:2"]
   # distance residual uses sqrt(|d|^2 + eps^2) (m)
@@ -414,6 +418,10 @@ optimize_lidar:
       theta_rad_per_sqrt_rad: 0.05
       # heading sigma added to every step (rad)
       theta_floor_rad: 0.002
+    # odometry edges across a segment start (unmeasured motion): translation std (m)
+    segment_gap_sigma_xy_m: 30
+    # ... and rotation std (rad)
+    segment_gap_sigma_theta_rad: 0.5
   # per family 'source:none|huber|cauchy[:scale]' ('*' = any other source); scale in sigmas
   robust_losses: ["odometry:none", "icp:none", "*:cauchy:2"]
   # distance residual uses sqrt(|d|^2 + eps^2) (m)

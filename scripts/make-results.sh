@@ -170,6 +170,9 @@ PY
     echo
     echo "106 traces concatenated in time (PDR chained from trace to trace), real WiFi,"
     echo "waypoints as ground truth; errors after an SE2 alignment (PDR has no absolute frame)."
+    echo "Each trace after the first starts an odometry segment: the step between two traces"
+    echo "was not walked, so the pose graph links them by a weak odometry-gap edge"
+    echo "(optimize.graph.segment_gap_sigma_*) and training takes no pair across them."
     echo
     cat "$OUTROOT/ilc20/eval/table.md"
     echo

@@ -47,6 +47,10 @@ void GraphOptions::Visit(FieldVisitor& v) {
   v.Field("odometry_edges", &odometry_edges,
           "all: between all consecutive nodes; gaps: only where SE2 constraints do not link them");
   VisitGroup(v, "odometry_noise", "odometry edge covariance (random walk model)", &odometry_noise);
+  v.Field("segment_gap_sigma_xy_m", &segment_gap_sigma_xy_m,
+          "odometry edges across a segment start (unmeasured motion): translation std (m)");
+  v.Field("segment_gap_sigma_theta_rad", &segment_gap_sigma_theta_rad,
+          "... and rotation std (rad)");
 }
 
 void GraphOptions::Check() const {
@@ -58,6 +62,8 @@ void GraphOptions::Check() const {
   Require(odometry_edges == "all" || odometry_edges == "gaps", "odometry_edges",
           "must be 'all' or 'gaps'");
   odometry_noise.Check();
+  Require(segment_gap_sigma_xy_m > 0.0, "segment_gap_sigma_xy_m", "must be > 0");
+  Require(segment_gap_sigma_theta_rad > 0.0, "segment_gap_sigma_theta_rad", "must be > 0");
 }
 
 namespace {
@@ -122,7 +128,8 @@ int NodeOf(const std::vector<double>& times, double t_s) {
 
 PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry_path,
                          const std::vector<ConstraintFile>& files, const Trajectory* initial,
-                         const GraphOptions& options, BuildInfo* info) {
+                         const GraphOptions& options, BuildInfo* info,
+                         const std::vector<double>& segment_starts_s) {
   if (odometry.size() < 2) throw InputError(odometry_path, 0, "poses: need at least 2");
   if (!IsTimeSorted(odometry)) throw InputError(odometry_path, 0, "poses: times not increasing");
   if (initial != nullptr && initial->empty()) {
@@ -251,11 +258,22 @@ PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry
     e.j = k + 1;
     e.family = "odometry";
     e.i_from_j = Between(OdometryAt(odometry, times[k]), OdometryAt(odometry, times[k + 1]));
-    const double d = InterpolateScalar(odometry, path_m, times[k + 1]) -
-                     InterpolateScalar(odometry, path_m, times[k]);
-    const double r = InterpolateScalar(odometry, turn_rad, times[k + 1]) -
-                     InterpolateScalar(odometry, turn_rad, times[k]);
-    e.information = options.odometry_noise.Information(d, r);
+    // A segment start s with times[k] < s <= times[k + 1]: the motion was not measured.
+    const auto start = std::upper_bound(segment_starts_s.begin(), segment_starts_s.end(), times[k]);
+    if (start != segment_starts_s.end() && *start <= times[k + 1]) {
+      e.family = "odometry-gap";
+      const double s_xy = options.segment_gap_sigma_xy_m;
+      const double s_th = options.segment_gap_sigma_theta_rad;
+      e.information =
+          Eigen::Vector3d(1 / (s_xy * s_xy), 1 / (s_xy * s_xy), 1 / (s_th * s_th)).asDiagonal();
+      ++bi.num_segment_gap_edges;
+    } else {
+      const double d = InterpolateScalar(odometry, path_m, times[k + 1]) -
+                       InterpolateScalar(odometry, path_m, times[k]);
+      const double r = InterpolateScalar(odometry, turn_rad, times[k + 1]) -
+                       InterpolateScalar(odometry, turn_rad, times[k]);
+      e.information = options.odometry_noise.Information(d, r);
+    }
     graph.edges.push_back(e);
     ++bi.num_odometry_edges;
   }

@@ -44,6 +44,12 @@ struct GraphOptions {
   // constraints do not already link the nodes (see BuildPoseGraph).
   std::string odometry_edges = "all";
   OdometryNoiseModel odometry_noise;
+  // An odometry edge across a segment start (the odometry's segment_starts_s: that motion was
+  // not measured, e.g. between two smartphone traces) keeps the odometry's relative pose as a
+  // weak prior with this standard deviation instead of the motion model: translation (m) ...
+  double segment_gap_sigma_xy_m = 30.0;
+  // ... and rotation (rad).
+  double segment_gap_sigma_theta_rad = 0.5;
 
   void Visit(FieldVisitor& v);
   void Check() const;
@@ -57,8 +63,9 @@ struct ConstraintFile {
 
 struct BuildInfo {
   int num_nodes = 0;
-  int num_constraint_nodes = 0;  // Distinct constraint endpoint times.
-  int num_odometry_edges = 0;
+  int num_constraint_nodes = 0;   // Distinct constraint endpoint times.
+  int num_odometry_edges = 0;     // Including the segment-gap edges ...
+  int num_segment_gap_edges = 0;  // ... of family "odometry-gap".
   int num_se2_edges = 0;
   int num_distance_edges = 0;
   int num_skipped_same_node = 0;  // Constraints whose two ends fall on the same node.
@@ -77,8 +84,12 @@ struct BuildInfo {
 // Throws InputError(file, 0, "constraints[k]...") when a constraint time is outside the odometry
 // time span or an information matrix is not symmetric positive semi-definite, and
 // InputError(odometry_path, ...) for an odometry with fewer than 2 poses.
+//
+// `segment_starts_s`: the odometry's segment starts (from ReadTrajectoryJson); an
+// odometry edge whose interval contains one is an "odometry-gap" edge (see GraphOptions).
 PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry_path,
                          const std::vector<ConstraintFile>& files, const Trajectory* initial,
-                         const GraphOptions& options, BuildInfo* info = nullptr);
+                         const GraphOptions& options, BuildInfo* info = nullptr,
+                         const std::vector<double>& segment_starts_s = {});
 
 }  // namespace rs

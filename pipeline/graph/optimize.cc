@@ -57,7 +57,8 @@ SolverOptions OptimizeOptions::Solver() const {
 OptimizeResult RunOptimize(const std::string& odometry_path,
                            const std::vector<std::string>& constraint_paths,
                            const std::string& initial_path, const OptimizeOptions& options) {
-  const Trajectory odometry = ReadTrajectoryJson(odometry_path);
+  std::vector<double> segment_starts_s;
+  const Trajectory odometry = ReadTrajectoryJson(odometry_path, &segment_starts_s);
   std::vector<ConstraintFile> files;
   for (const std::string& p : constraint_paths) {
     std::vector<Constraint> constraints = ReadConstraintsJson(p);
@@ -80,7 +81,7 @@ OptimizeResult RunOptimize(const std::string& odometry_path,
   OptimizeResult result;
   PoseGraph graph =
       BuildPoseGraph(odometry, odometry_path, files, initial_path.empty() ? nullptr : &initial,
-                     options.graph, &result.build);
+                     options.graph, &result.build, segment_starts_s);
   result.initial_graph = graph;
   result.summary = SolvePoseGraph(graph, options.Solver());
   for (size_t k = 0; k < graph.times_s.size(); ++k) {
@@ -95,6 +96,7 @@ std::string OptimizeSummaryJson(const OptimizeResult& r) {
   j["num_nodes"] = r.build.num_nodes;
   j["num_constraint_nodes"] = r.build.num_constraint_nodes;
   j["num_odometry_edges"] = r.build.num_odometry_edges;
+  j["num_segment_gap_edges"] = r.build.num_segment_gap_edges;
   j["num_se2_edges"] = r.build.num_se2_edges;
   j["num_distance_edges"] = r.build.num_distance_edges;
   j["num_skipped_same_node"] = r.build.num_skipped_same_node;

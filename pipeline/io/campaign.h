@@ -18,7 +18,10 @@ namespace rs {
 
 struct Campaign {
   std::string name;
-  Trajectory odometry;           // odom_from_robot, as the wheel encoders integrate it.
+  Trajectory odometry;  // odom_from_robot, as the wheel encoders integrate it.
+  // Times of odometry poses that start a new segment: the motion from the previous pose was
+  // not measured (e.g. the next smartphone trace of a floor). Empty: one continuous odometry.
+  std::vector<double> odometry_segment_starts_s;
   Trajectory ground_truth;       // world_from_robot; empty when unknown.
   std::vector<RadioScan> radio;  // WiFi and LTE scans of every device, by time.
   std::vector<LaserScan> scans;  // LiDAR scans, by time.

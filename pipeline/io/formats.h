@@ -11,9 +11,15 @@
 namespace rs {
 
 // radioslam.trajectory v1 (JSON) ------------------------------------------------------
+// `segment_starts_s` (optional, odometry only): times of poses that start a new segment,
+// i.e. the motion from the previous pose was not measured (e.g. the next smartphone trace).
 void WriteTrajectoryJson(const std::string& path, const Trajectory& trajectory,
-                         const Provenance& provenance);
-Trajectory ReadTrajectoryJson(const std::string& path);
+                         const Provenance& provenance,
+                         const std::vector<double>& segment_starts_s = {});
+// With `segment_starts_s`, also reads them (empty when the file has none); each must be the
+// time of a pose after the first, increasing.
+Trajectory ReadTrajectoryJson(const std::string& path,
+                              std::vector<double>* segment_starts_s = nullptr);
 
 // TUM text: "t x y z qx qy qz qw" per line, z = 0, yaw-only quaternion.
 void WriteTrajectoryTum(const std::string& path, const Trajectory& trajectory);

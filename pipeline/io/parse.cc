@@ -140,7 +140,8 @@ std::vector<std::string> CampaignInputFiles(const std::string& input, const Pars
 
 void WriteIntermediate(const std::string& out_dir, const Campaign& c,
                        const Provenance& provenance) {
-  WriteTrajectoryJson(out_dir + "/odometry.json", c.odometry, provenance);
+  WriteTrajectoryJson(out_dir + "/odometry.json", c.odometry, provenance,
+                      c.odometry_segment_starts_s);
   WriteTrajectoryTum(out_dir + "/odometry.tum", c.odometry);
   if (!c.ground_truth.empty()) {
     WriteTrajectoryJson(out_dir + "/ground_truth.json", c.ground_truth, provenance);
@@ -160,6 +161,7 @@ void WriteIntermediate(const std::string& out_dir, const Campaign& c,
   summary["odometry_length_m"] = PathLength(c.odometry);
   summary["ground_truth_length_m"] = PathLength(c.ground_truth);
   summary["num_odometry"] = c.odometry.size();
+  summary["num_odometry_segments"] = c.odometry_segment_starts_s.size() + 1;
   summary["num_ground_truth"] = c.ground_truth.size();
   summary["num_scans"] = c.scans.size();
   for (Technology tech : {Technology::kWifi, Technology::kLte}) {

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -14,7 +15,8 @@ namespace rs {
 constexpr char kTrajectorySchema[] = "radioslam.trajectory";
 
 void WriteTrajectoryJson(const std::string& path, const Trajectory& trajectory,
-                         const Provenance& provenance) {
+                         const Provenance& provenance,
+                         const std::vector<double>& segment_starts_s) {
   Json doc = NewDocument(kTrajectorySchema, 1, provenance);
   doc["frame"] = "world_from_robot";
   doc["columns"] = {"t_s", "x_m", "y_m", "theta_rad"};
@@ -24,10 +26,11 @@ void WriteTrajectoryJson(const std::string& path, const Trajectory& trajectory,
         {p.t_s, p.world_from_robot.x(), p.world_from_robot.y(), p.world_from_robot.theta()});
   }
   doc["poses"] = std::move(poses);
+  if (!segment_starts_s.empty()) doc["segment_starts_s"] = segment_starts_s;
   WriteJsonFile(path, doc);
 }
 
-Trajectory ReadTrajectoryJson(const std::string& path) {
+Trajectory ReadTrajectoryJson(const std::string& path, std::vector<double>* segment_starts_s) {
   const Json doc = ReadJsonFile(path);
   CheckSchema(doc, path, kTrajectorySchema, 1);
   const Json& poses = GetArray(doc, "poses", path, "");
@@ -48,6 +51,25 @@ Trajectory ReadTrajectoryJson(const std::string& path) {
       throw InputError(path, 0, where + ": time does not increase");
     }
     out.push_back(sp);
+  }
+  if (segment_starts_s != nullptr) {
+    segment_starts_s->clear();
+    if (doc.contains("segment_starts_s")) {
+      const Json& starts = GetArray(doc, "segment_starts_s", path, "");
+      for (size_t i = 0; i < starts.size(); ++i) {
+        const std::string where = "segment_starts_s[" + std::to_string(i) + "]";
+        const double t = AsNumber(starts[i], path, where);
+        if (!segment_starts_s->empty() && !(t > segment_starts_s->back())) {
+          throw InputError(path, 0, where + ": not increasing");
+        }
+        const auto it = std::lower_bound(out.begin(), out.end(), t,
+                                         [](const StampedPose& p, double v) { return p.t_s < v; });
+        if (it == out.end() || it == out.begin() || it->t_s != t) {
+          throw InputError(path, 0, where + ": not the time of a pose after the first");
+        }
+        segment_starts_s->push_back(t);
+      }
+    }
   }
   return out;
 }

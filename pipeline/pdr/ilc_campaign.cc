@@ -153,6 +153,11 @@ IlcCampaign BuildIlcCampaign(const std::vector<Ilc20Trace>& traces, const std::s
       for (const StampedPose& p : raw) {
         if (!out.campaign.odometry.empty() && !(p.t_s > out.campaign.odometry.back().t_s)) continue;
         segment.push_back({p.t_s, world_from_enu * p.world_from_robot});
+        // The step from the previous trace's last pose to this trace's first was not walked
+        // with PDR: a new odometry segment.
+        if (segment.size() == 1 && !out.campaign.odometry.empty()) {
+          out.campaign.odometry_segment_starts_s.push_back(p.t_s);
+        }
         out.campaign.odometry.push_back(segment.back());
       }
       if (!segment.empty()) chain_end = segment.back().world_from_robot.translation();

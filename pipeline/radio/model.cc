@@ -99,7 +99,13 @@ std::vector<std::optional<OdometryAtFingerprint>> LocateOnOdometry(
 }
 
 std::vector<TrainingPair> TrainingPairs(const std::vector<Fingerprint>& fingerprints,
-                                        const Trajectory& odometry, double max_path_separation_m) {
+                                        const Trajectory& odometry, double max_path_separation_m,
+                                        const std::vector<double>& segment_starts_s) {
+  // Segment index of a time: the number of segment starts at or before it.
+  auto segment = [&](double t_s) {
+    return std::upper_bound(segment_starts_s.begin(), segment_starts_s.end(), t_s) -
+           segment_starts_s.begin();
+  };
   const auto located = LocateOnOdometry(fingerprints, odometry);
   std::vector<int> inside;
   for (size_t n = 0; n < located.size(); ++n) {
@@ -112,6 +118,7 @@ std::vector<TrainingPair> TrainingPairs(const std::vector<Fingerprint>& fingerpr
     for (size_t b = a + 1; b < inside.size(); ++b) {
       const OdometryAtFingerprint& pb = *located[inside[b]];
       if (pb.travelled_m - pa.travelled_m >= max_path_separation_m) break;
+      if (segment(fingerprints[inside[b]].t_s) != segment(fingerprints[inside[a]].t_s)) break;
       TrainingPair pair;
       pair.i = inside[a];
       pair.j = inside[b];
@@ -215,7 +222,8 @@ RadioModel FitRadioModel(const std::vector<TrainingPair>& pairs, const TrainOpti
 
 RadioModel TrainRadioModel(const std::vector<RadioScan>& scans, const Trajectory& odometry,
                            Technology technology, const TrainOptions& options,
-                           const std::string& input_name) {
+                           const std::string& input_name,
+                           const std::vector<double>& segment_starts_s) {
   const FingerprintSet set = BuildFingerprints(scans, technology, options.fingerprint);
   if (set.fingerprints.empty()) {
     throw InputError(input_name, 0,
@@ -224,7 +232,7 @@ RadioModel TrainRadioModel(const std::vector<RadioScan>& scans, const Trajectory
                          std::to_string(set.num_dropped) + " dropped by min_transmitters)");
   }
   const std::vector<TrainingPair> pairs =
-      TrainingPairs(set.fingerprints, odometry, options.max_path_separation_m);
+      TrainingPairs(set.fingerprints, odometry, options.max_path_separation_m, segment_starts_s);
   RadioModel model = FitRadioModel(pairs, options, technology, input_name);
   int inside = 0;
   for (const auto& at : LocateOnOdometry(set.fingerprints, odometry)) inside += at ? 1 : 0;

@@ -87,9 +87,11 @@ struct TrainingPair {
 // Every pair (i < j) of fingerprints inside the odometry span whose travelled-distance
 // difference is below max_path_separation_m, labelled with the odometry Euclidean distance.
 // Fingerprints are time sorted, so travelled distance is non-decreasing and the pairs form a
-// band: a sliding window, not N x N.
+// band: a sliding window, not N x N. Pairs on either side of an odometry segment start
+// (`segment_starts_s`, motion not measured) are skipped: their odometry distance is no label.
 std::vector<TrainingPair> TrainingPairs(const std::vector<Fingerprint>& fingerprints,
-                                        const Trajectory& odometry, double max_path_separation_m);
+                                        const Trajectory& odometry, double max_path_separation_m,
+                                        const std::vector<double>& segment_starts_s = {});
 
 // Bins the pairs and fits the lookup. `input_name` names the input in errors (too few pairs).
 RadioModel FitRadioModel(const std::vector<TrainingPair>& pairs, const TrainOptions& options,
@@ -98,7 +100,8 @@ RadioModel FitRadioModel(const std::vector<TrainingPair>& pairs, const TrainOpti
 // The whole training: fingerprints from scans, pairs, fit.
 RadioModel TrainRadioModel(const std::vector<RadioScan>& scans, const Trajectory& odometry,
                            Technology technology, const TrainOptions& options,
-                           const std::string& input_name);
+                           const std::string& input_name,
+                           const std::vector<double>& segment_starts_s = {});
 
 // radioslam.radio_model v1 (JSON). The reader validates everything and throws InputError.
 void WriteRadioModelJson(const std::string& path, const RadioModel& model,

@@ -27,9 +27,10 @@ int main(int argc, char** argv) {
                            "'" + args.Get("technology") + "' is not wifi or lte");
     }
     const auto scans = rs::ReadRadioScansJson(args.Get("fingerprints"));
-    const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"));
-    const auto model =
-        rs::radio::TrainRadioModel(scans, odometry, tech, options, args.Get("fingerprints"));
+    std::vector<double> segment_starts_s;  // Pairs across them have no odometry label.
+    const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"), &segment_starts_s);
+    const auto model = rs::radio::TrainRadioModel(scans, odometry, tech, options,
+                                                  args.Get("fingerprints"), segment_starts_s);
     rs::radio::WriteRadioModelJson(
         args.Get("out"), model,
         rs::StageProvenance(spec, args, options, {args.Get("fingerprints"), args.Get("odometry")}));

@@ -122,6 +122,37 @@ TEST(BuildPoseGraph, ExactDistancesPullDriftingOdometryBack) {
   EXPECT_EQ(solved.front().world_from_robot.theta(), odo.front().world_from_robot.theta());
 }
 
+TEST(BuildPoseGraph, SegmentStartMakesAWeakGapEdge) {
+  const Trajectory gt = Rectangle();
+  const Trajectory odo = Drift(gt, 7);
+  GraphOptions options;
+  options.segment_gap_sigma_xy_m = 20.0;
+  options.segment_gap_sigma_theta_rad = 0.4;
+  const double start_s = odo[odo.size() / 2].t_s;
+  BuildInfo info;
+  const PoseGraph g = BuildPoseGraph(odo, "o.json", {}, nullptr, options, &info, {start_s});
+  EXPECT_EQ(info.num_segment_gap_edges, 1);
+  EXPECT_EQ(info.num_odometry_edges, info.num_nodes - 1);
+  int gaps = 0;
+  for (const GraphEdge& e : g.edges) {
+    if (e.family != "odometry-gap") {
+      EXPECT_EQ(e.family, "odometry");
+      continue;
+    }
+    ++gaps;
+    EXPECT_LT(g.times_s[e.i], start_s);
+    EXPECT_GE(g.times_s[e.j], start_s);
+    EXPECT_NEAR(e.information(0, 0), 1.0 / 400.0, 1e-12);
+    EXPECT_NEAR(e.information(1, 1), 1.0 / 400.0, 1e-12);
+    EXPECT_NEAR(e.information(2, 2), 1.0 / 0.16, 1e-9);
+    // The relative pose is still the odometry's (the prior the weak edge keeps).
+    const Se2 odo_rel =
+        Between(*InterpolateAt(odo, g.times_s[e.i]), *InterpolateAt(odo, g.times_s[e.j]));
+    EXPECT_NEAR((e.i_from_j.translation() - odo_rel.translation()).norm(), 0.0, 1e-9);
+  }
+  EXPECT_EQ(gaps, 1);
+}
+
 TEST(BuildPoseGraph, DeterministicWithTwoThreads) {
   const Trajectory gt = Rectangle();
   const Trajectory odo = Drift(gt, 3);

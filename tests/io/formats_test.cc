@@ -38,6 +38,35 @@ TEST(TrajectoryIo, JsonRoundTripIsExact) {
   EXPECT_EQ(doc["schema_version"], 1);
 }
 
+TEST(TrajectoryIo, SegmentStartsRoundTripAndAreChecked) {
+  const std::string dir = TestDir();
+  const Trajectory t = RandomTrajectory(10);
+  WriteTrajectoryJson(dir + "/t.json", t, TestProvenance(), {t[3].t_s, t[7].t_s});
+  std::vector<double> starts;
+  EXPECT_EQ(ReadTrajectoryJson(dir + "/t.json", &starts).size(), t.size());
+  EXPECT_EQ(starts, (std::vector<double>{t[3].t_s, t[7].t_s}));
+  WriteTrajectoryJson(dir + "/none.json", t, TestProvenance());
+  EXPECT_FALSE(ReadJsonFile(dir + "/none.json").contains("segment_starts_s"));
+  ReadTrajectoryJson(dir + "/none.json", &starts);
+  EXPECT_TRUE(starts.empty());
+  auto expect_error = [&](const std::string& starts_json, const std::string& needle) {
+    WriteText(dir + "/bad.json", R"({"schema":"radioslam.trajectory","schema_version":1,
+      "poses":[[0,0,0,0],[1,1,0,0],[2,2,0,0]], "segment_starts_s": )" +
+                                     starts_json + "}");
+    EXPECT_NO_THROW(ReadTrajectoryJson(dir + "/bad.json"));  // Only read when asked for.
+    try {
+      ReadTrajectoryJson(dir + "/bad.json", &starts);
+      ADD_FAILURE() << starts_json;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expect_error("[1.5]", "segment_starts_s[0]: not the time of a pose");
+  expect_error("[0]", "segment_starts_s[0]: not the time of a pose after the first");
+  expect_error("[2, 1]", "segment_starts_s[1]: not increasing");
+  expect_error("[\"x\"]", "segment_starts_s[0]");
+}
+
 TEST(TrajectoryIo, TumRoundTripKeepsYaw) {
   const std::string dir = TestDir();
   const Trajectory t = RandomTrajectory(30);

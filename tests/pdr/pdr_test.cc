@@ -99,6 +99,8 @@ TEST(IlcCampaign, ChainAndFirstWaypointAnchoring) {
       0.0, 1e-12);
   EXPECT_EQ(chained.campaign.odometry.size(), seg_a.size() + seg_b.size());
   EXPECT_TRUE(IsTimeSorted(chained.campaign.odometry));
+  // Trace b starts a new odometry segment: the step from a's end was not walked.
+  EXPECT_EQ(chained.campaign.odometry_segment_starts_s, std::vector<double>{seg_b.front().t_s});
   ASSERT_EQ(chained.campaign.radio.size(), 2u);
   EXPECT_EQ(chained.campaign.radio[1].device, "b");
   // Ground truth only inside each trace's waypoint span, heading along the segment.

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <fstream>
 
@@ -79,6 +81,26 @@ TEST(Model, TrainingPairsFollowOdometryBand) {
   for (const TrainingPair& p : pairs) {
     EXPECT_LT(p.i, p.j);
     EXPECT_LE(p.distance_m, 10.0 + 1e-9);  // Euclidean <= path length.
+  }
+  // A segment start (unmeasured motion) in the middle: no pair straddles it.
+  const double t_cut = set.fingerprints[set.fingerprints.size() / 2].t_s;
+  const Trajectory& odo = w.ground_truth;
+  const double cut =
+      std::lower_bound(odo.begin(), odo.end(), t_cut, [](const StampedPose& p, double t) {
+        return p.t_s < t;
+      })->t_s;
+  const auto split = TrainingPairs(set.fingerprints, w.ground_truth, 10.0, {cut});
+  long long straddling = 0;
+  for (const TrainingPair& p : pairs) {
+    const bool before_i = set.fingerprints[p.i].t_s < cut,
+               before_j = set.fingerprints[p.j].t_s < cut;
+    straddling += before_i != before_j ? 1 : 0;
+  }
+  EXPECT_GT(straddling, 0);
+  EXPECT_EQ(static_cast<long long>(split.size()),
+            static_cast<long long>(pairs.size()) - straddling);
+  for (const TrainingPair& p : split) {
+    EXPECT_EQ(set.fingerprints[p.i].t_s < cut, set.fingerprints[p.j].t_s < cut);
   }
 }
 

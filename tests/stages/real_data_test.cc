@@ -20,7 +20,9 @@ TEST(Ilc20, WifiSlamBeatsPedestrianDeadReckoning) {
   const double wifi = m["trajectories"]["wifi"]["ate_m"]["rmse"].get<double>();
   RecordProperty("pdr_rmse_m", std::to_string(pdr));
   RecordProperty("wifi_rmse_m", std::to_string(wifi));
-  EXPECT_LT(wifi, 0.9 * pdr);
+  // Measured 40.1 m against 60.0 m, with the 105 trace boundaries as weak odometry-gap edges
+  // (50.2 m when they were ordinary PDR steps).
+  EXPECT_LT(wifi, 0.75 * pdr);
   EXPECT_EQ(m["campaign"]["wifi"]["num_transmitters"].get<int>(), 2443);
 }
 
