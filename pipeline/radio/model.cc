@@ -101,15 +101,15 @@ std::vector<std::optional<OdometryAtFingerprint>> LocateOnOdometry(
 std::vector<TrainingPair> TrainingPairs(const std::vector<Fingerprint>& fingerprints,
                                         const Trajectory& odometry, double max_path_separation_m,
                                         const std::vector<double>& segment_starts_s) {
-  // Segment index of a time: the number of segment starts at or before it.
-  auto segment = [&](double t_s) {
-    return std::upper_bound(segment_starts_s.begin(), segment_starts_s.end(), t_s) -
-           segment_starts_s.begin();
-  };
   const auto located = LocateOnOdometry(fingerprints, odometry);
   std::vector<int> inside;
+  std::vector<long> segment;  // Per inside fingerprint: the segment starts at or before it.
   for (size_t n = 0; n < located.size(); ++n) {
-    if (located[n]) inside.push_back(static_cast<int>(n));
+    if (!located[n]) continue;
+    inside.push_back(static_cast<int>(n));
+    segment.push_back(
+        std::upper_bound(segment_starts_s.begin(), segment_starts_s.end(), fingerprints[n].t_s) -
+        segment_starts_s.begin());
   }
   std::vector<TrainingPair> pairs;
   for (size_t a = 0; a < inside.size(); ++a) {
@@ -118,7 +118,7 @@ std::vector<TrainingPair> TrainingPairs(const std::vector<Fingerprint>& fingerpr
     for (size_t b = a + 1; b < inside.size(); ++b) {
       const OdometryAtFingerprint& pb = *located[inside[b]];
       if (pb.travelled_m - pa.travelled_m >= max_path_separation_m) break;
-      if (segment(fingerprints[inside[b]].t_s) != segment(fingerprints[inside[a]].t_s)) break;
+      if (segment[b] != segment[a]) break;
       TrainingPair pair;
       pair.i = inside[a];
       pair.j = inside[b];
