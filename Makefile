@@ -15,7 +15,12 @@
 # Every stage reads only its own config section (extracted by rs-config into
 # $(OUT)/config/<section>.yaml, rewritten only when it changes), so editing one section
 # re-runs only the stages downstream of it. Outputs are written atomically and
-# .DELETE_ON_ERROR removes targets of failed recipes; `make -j` is safe.
+# .DELETE_ON_ERROR removes targets of failed recipes; `make -j` is safe. Each stage ends by
+# writing a stamp, $(OUT)/.done/<rule>.d, that lists what it read: a stage killed half-way
+# re-runs, and `make -q pipeline` is true only when every stage has finished. The identity of
+# CONFIG, WORLD, LOG, LOG_CONFIG, RADIO_WORLD and CAMPAIGN (path, and content hash for the
+# small files) is kept in $(OUT)/.identity/, so switching to another, even older, file re-runs
+# what depends on it (see scripts/identity.sh).
 
 SHELL := /bin/bash
 .DELETE_ON_ERROR:
@@ -81,7 +86,7 @@ clean:
 run: build
 	$(MAKE) --no-print-directory pipeline BUILD=$(BUILD) CONFIG=$(CONFIG) WORLD=$(WORLD) \
 	  CAMPAIGN=$(CAMPAIGN) OUT=$(OUT) LIDAR=$(LIDAR) LOG=$(LOG) LOG_CONFIG=$(LOG_CONFIG) \
-	  RADIO_WORLD=$(RADIO_WORLD)
+	  RADIO_WORLD=$(RADIO_WORLD) TECHS="$(TECHS)"
 	@scripts/summary.sh $(OUT)
 
 results: build
@@ -92,142 +97,211 @@ R := $(OUT)/radio
 L := $(OUT)/lidar
 M := $(OUT)/map
 C := $(OUT)/config
+# Stage stamps (make depfiles written by the stages after their outputs) and input identities.
+D := $(OUT)/.done
+I := $(OUT)/.identity
+# Provenance records paths below OUT relative to it: the same campaign processed into two
+# OUT folders gives byte-identical outputs.
+export RS_PROVENANCE_ROOT := $(OUT)
 # Technologies to run Radio SLAM on (TECHS=wifi for logs without LTE).
 TECHS ?= wifi lte
+
+# Removes the temporary files a killed stage may have left beside its outputs $(1).
+CLEAN_TMP = @rm -f $(addsuffix .tmp.*,$(1))
+
+# ---- while the Makefile is read: config sections and input identities -------------------
+# Goals that read no OUT; any other goal (pipeline, radio, lidar, a file) runs this block.
+NON_PIPELINE_GOALS := all deps build test bench results clean format help run
+ifneq ($(filter-out $(NON_PIPELINE_GOALS),$(MAKECMDGOALS)),)
+ifneq ($(words $(OUT)),1)
+  $(error OUT='$(OUT)': a folder name with spaces is not supported; choose another OUT)
+endif
+ifeq ($(wildcard $(BIN)/rs-config),)
+  $(error $(BIN)/rs-config does not exist: run `make build` first, or `make run`)
+endif
+COMMA := ,
+# $(call NOW,command): runs command now (its output to stderr); stops make when it fails.
+NOW = $(if $(filter 0,$(lastword $(shell $(1) >&2; echo $$?))),,$(error failed: $(1)))
+# One rs-config call writes every section of CONFIG whose content changed (all of CONFIG is
+# validated), only when CONFIG's identity changed. The section names come from the registry.
+$(call NOW,scripts/identity.sh $(I) config=$(CONFIG) world=$(WORLD) \
+  radio_world=$(RADIO_WORLD) log=$(if $(LOG),@$(LOG)$(COMMA))$(LOG_CONFIG) \
+  campaign=$(if $(CAMPAIGN),@$(CAMPAIGN)) -- $(BIN)/rs-config --in $(CONFIG) --out-dir $(C))
+endif
+# A section file that went missing.
+$(C)/%.yaml:
+	$(BIN)/rs-config --in $(CONFIG) --out-dir $(C)
+# What each stage read, from its stamp.
+-include $(wildcard $(D)/*.d)
+
+# ---- stage rules ------------------------------------------------------------------------
+# The pattern of a stage rule (follow it for a new stage):
+#   <every output> $(D)/<rule>.d &: <inputs> $(C)/<section>.yaml $(BIN)/rs-<stage>
+#   	$(call CLEAN_TMP,<every output>)
+#   	$(BIN)/rs-<stage> <flags> --config $(C)/<section>.yaml --depfile $(D)/<rule>.d
+# and add $(D)/<rule>.d to the `pipeline` prerequisites. Pattern rules (per technology)
+# use $(D)/<rule>_%.d. The stage writes the stamp last; an input the Makefile cannot name
+# (files beside a campaign) is still tracked, since the stamp lists every file the stage read.
 
 # LIDAR=0 runs Radio SLAM only (campaigns without a LiDAR, e.g. smartphone traces).
 LIDAR ?= 1
 ifeq ($(LIDAR),1)
   LIDAR_TRAJ := $(L)/traj_lidar.json
-  pipeline: configs radio lidar $(OUT)/eval/metrics.json
+  pipeline: radio lidar $(D)/evaluate.d
 else
   LIDAR_TRAJ :=
-  pipeline: configs radio $(OUT)/eval/metrics.json
+  pipeline: radio $(D)/evaluate.d
 endif
-
-# One-section config files; rs-config rewrites them only when their content changes.
-SECTIONS := simulate synthesize parse train radio_loops optimize radio_map lidar_odometry \
-  lidar_loops optimize_lidar rasterize evaluate
-configs: $(foreach s,$(SECTIONS),$(C)/$(s).yaml)
+# One rs-config call extracts every section while the Makefile is read (see above).
+configs:
 .PHONY: configs
-$(C)/%.yaml: $(CONFIG) $(BIN)/rs-config
-	@mkdir -p $(C)
-	$(BIN)/rs-config --in $(CONFIG) --section $* --out $@
 
 ifneq ($(LOG),)
 # The real log, parsed with its own config, then completed by rs-synthesize.
 REAL := $(OUT)/real
-REAL_FILES := $(addprefix $(REAL)/,ground_truth.json odometry.json fingerprints.json scans.json \
-  scans.ply campaign.json)
-$(REAL_FILES) &: $(LOG) $(LOG_CONFIG) $(BIN)/rs-parse
-	$(BIN)/rs-parse --campaign $(LOG) --config $(LOG_CONFIG) --out $(REAL)
+REAL_FILES := $(addprefix $(REAL)/,odometry.json fingerprints.json scans.json scans.ply \
+  campaign.json)
+$(REAL_FILES) $(D)/parse_real.d &: $(LOG) $(I)/log $(BIN)/rs-parse
+	$(call CLEAN_TMP,$(REAL_FILES) $(REAL)/ground_truth.json)
+	$(BIN)/rs-parse --campaign $(LOG) --config $(LOG_CONFIG) --out $(REAL) \
+	  --depfile $(D)/parse_real.d
 CAMPAIGN_FILES := $(addprefix $(CAMPAIGN_DIR)/,campaign.yaml odometry.csv wifi.csv lte.csv \
   lidar.txt ground_truth.csv synthesized.json)
-$(CAMPAIGN_FILES) &: $(REAL_FILES) $(RADIO_WORLD) $(C)/synthesize.yaml $(BIN)/rs-synthesize
+$(CAMPAIGN_FILES) $(D)/synthesize.d &: $(REAL_FILES) $(I)/radio_world $(C)/synthesize.yaml \
+    $(BIN)/rs-synthesize
+	$(call CLEAN_TMP,$(CAMPAIGN_FILES))
 	$(BIN)/rs-synthesize --parsed-in $(REAL) $(if $(RADIO_WORLD),--radio-world $(RADIO_WORLD)) \
-	  --config $(C)/synthesize.yaml --out $(CAMPAIGN_DIR)
+	  --config $(C)/synthesize.yaml --out $(CAMPAIGN_DIR) --depfile $(D)/synthesize.d
+CAMPAIGN_FILES += $(D)/synthesize.d
 else ifeq ($(CAMPAIGN),)
 CAMPAIGN_FILES := $(addprefix $(CAMPAIGN_DIR)/,campaign.yaml odometry.csv wifi.csv lte.csv \
   lidar.txt ground_truth.csv walls.csv)
-$(CAMPAIGN_FILES) &: $(WORLD) $(C)/simulate.yaml $(BIN)/rs-simulate
-	$(BIN)/rs-simulate --world $(WORLD) --config $(C)/simulate.yaml --out $(CAMPAIGN_DIR)
+$(CAMPAIGN_FILES) $(D)/simulate.d &: $(I)/world $(C)/simulate.yaml $(BIN)/rs-simulate
+	$(call CLEAN_TMP,$(CAMPAIGN_FILES))
+	$(BIN)/rs-simulate --world $(WORLD) --config $(C)/simulate.yaml --out $(CAMPAIGN_DIR) \
+	  --depfile $(D)/simulate.d
+CAMPAIGN_FILES += $(D)/simulate.d
 else
-CAMPAIGN_FILES := $(wildcard $(CAMPAIGN_DIR)/*)
+# A recorded campaign: its path is in $(I)/campaign, the files rs-parse read in its stamp.
+CAMPAIGN_FILES := $(I)/campaign
 endif
 
 PARSED := $(addprefix $(P)/,odometry.json odometry.tum fingerprints.json scans.json scans.ply \
   campaign.json)
-$(PARSED) &: $(CAMPAIGN_FILES) $(C)/parse.yaml $(BIN)/rs-parse
-	$(BIN)/rs-parse --campaign $(CAMPAIGN_DIR) --config $(C)/parse.yaml --out $(P)
+$(PARSED) $(D)/parse.d &: $(CAMPAIGN_FILES) $(C)/parse.yaml $(BIN)/rs-parse
+	$(call CLEAN_TMP,$(PARSED) $(addprefix $(P)/,ground_truth.json ground_truth.tum walls.csv))
+	$(BIN)/rs-parse --campaign $(CAMPAIGN_DIR) --config $(C)/parse.yaml --out $(P) \
+	  --depfile $(D)/parse.d
 
 # Radio SLAM, once per technology. Every output is named here so that make treats none
 # as intermediate: models, loops and config sections are kept, as the debugging surface.
-radio: $(foreach t,$(TECHS),$(R)/model_$(t).json $(R)/loops_$(t).json $(R)/traj_$(t).json \
-  $(R)/radio_map_$(t).json)
+radio: $(foreach t,$(TECHS),$(D)/train_$(t).d $(D)/radio_loops_$(t).d $(D)/optimize_$(t).d \
+  $(D)/radio_map_$(t).d)
 
-$(R)/model_%.json $(R)/model_%.png: $(P)/fingerprints.json $(P)/odometry.json $(C)/train.yaml \
-    $(BIN)/rs-train
+$(R)/model_%.json $(R)/model_%.png $(D)/train_%.d: $(P)/fingerprints.json $(P)/odometry.json \
+    $(C)/train.yaml $(BIN)/rs-train
+	$(call CLEAN_TMP,$(R)/model_$*.json $(R)/model_$*.png)
 	$(BIN)/rs-train --fingerprints $(P)/fingerprints.json --odometry $(P)/odometry.json \
-	  --technology $* --config $(C)/train.yaml --out $(R)/model_$*.json --plot $(R)/model_$*.png
+	  --technology $* --config $(C)/train.yaml --out $(R)/model_$*.json --plot $(R)/model_$*.png \
+	  --depfile $(D)/train_$*.d
 
-$(R)/loops_%.json: $(P)/fingerprints.json $(P)/odometry.json $(R)/model_%.json \
-    $(C)/radio_loops.yaml $(BIN)/rs-radio-loops
+$(R)/loops_%.json $(D)/radio_loops_%.d: $(P)/fingerprints.json $(P)/odometry.json \
+    $(R)/model_%.json $(C)/radio_loops.yaml $(BIN)/rs-radio-loops
+	$(call CLEAN_TMP,$(R)/loops_$*.json)
 	$(BIN)/rs-radio-loops --fingerprints $(P)/fingerprints.json --odometry $(P)/odometry.json \
-	  --model $(R)/model_$*.json --technology $* --config $(C)/radio_loops.yaml --out $@
+	  --model $(R)/model_$*.json --technology $* --config $(C)/radio_loops.yaml \
+	  --out $(R)/loops_$*.json --depfile $(D)/radio_loops_$*.d
 
-$(R)/traj_%.json $(R)/traj_%.tum $(R)/graph_%.g2o: $(P)/odometry.json $(R)/loops_%.json \
-    $(C)/optimize.yaml $(BIN)/rs-optimize
+$(R)/traj_%.json $(R)/traj_%.tum $(R)/graph_%.g2o $(D)/optimize_%.d: $(P)/odometry.json \
+    $(R)/loops_%.json $(C)/optimize.yaml $(BIN)/rs-optimize
+	$(call CLEAN_TMP,$(R)/traj_$*.json $(R)/traj_$*.tum $(R)/graph_$*.g2o)
 	$(BIN)/rs-optimize --odometry $(P)/odometry.json --constraints $(R)/loops_$*.json \
 	  --config $(C)/optimize.yaml --out $(R)/traj_$*.json --out-tum $(R)/traj_$*.tum \
-	  --out-g2o $(R)/graph_$*.g2o
+	  --out-g2o $(R)/graph_$*.g2o --depfile $(D)/optimize_$*.d
 
-$(R)/radio_map_%.json $(R)/radio_map_%.csv: $(P)/fingerprints.json $(R)/traj_%.json \
-    $(C)/radio_map.yaml $(BIN)/rs-radio-map
+$(R)/radio_map_%.json $(R)/radio_map_%.csv $(D)/radio_map_%.d: $(P)/fingerprints.json \
+    $(R)/traj_%.json $(C)/radio_map.yaml $(BIN)/rs-radio-map
+	$(call CLEAN_TMP,$(R)/radio_map_$*.json $(R)/radio_map_$*.csv $(R)/radio_map_$*/*)
 	$(BIN)/rs-radio-map --fingerprints $(P)/fingerprints.json --trajectory $(R)/traj_$*.json \
 	  --technology $* --config $(C)/radio_map.yaml --out-json $(R)/radio_map_$*.json \
-	  --out-csv $(R)/radio_map_$*.csv --plot-dir $(R)/radio_map_$*
+	  --out-csv $(R)/radio_map_$*.csv --plot-dir $(R)/radio_map_$* --depfile $(D)/radio_map_$*.d
 
 # Radio+LiDAR SLAM, seeded by the WiFi SLAM trajectory.
-lidar: $(L)/icp.json $(L)/loops_radio_seeded.json $(L)/traj_lidar_pass1.json \
-  $(L)/loops_lidar.json $(L)/traj_lidar.json $(M)/map.pgm
+lidar: $(D)/lidar_odometry.d $(D)/lidar_loops_radio_seeded.d $(D)/optimize_lidar_pass1.d \
+  $(D)/lidar_loops.d $(D)/optimize_lidar.d $(D)/rasterize.d
 
-$(L)/icp.json $(L)/keyframes.json &: $(P)/scans.json $(P)/scans.ply $(P)/odometry.json \
-    $(C)/lidar_odometry.yaml $(BIN)/rs-lidar-odometry
+$(L)/icp.json $(L)/keyframes.json $(D)/lidar_odometry.d &: $(P)/scans.json $(P)/scans.ply \
+    $(P)/odometry.json $(C)/lidar_odometry.yaml $(BIN)/rs-lidar-odometry
+	$(call CLEAN_TMP,$(L)/icp.json $(L)/keyframes.json)
 	$(BIN)/rs-lidar-odometry --scans $(P)/scans.json --points $(P)/scans.ply \
 	  --odometry $(P)/odometry.json --config $(C)/lidar_odometry.yaml \
-	  --out-constraints $(L)/icp.json --out-keyframes $(L)/keyframes.json
+	  --out-constraints $(L)/icp.json --out-keyframes $(L)/keyframes.json \
+	  --depfile $(D)/lidar_odometry.d
 
-# One LiDAR loop search seeded by a trajectory: $(call LIDAR_LOOPS,output,seed trajectory).
+# One LiDAR loop search seeded by a trajectory: $(call LIDAR_LOOPS,output,seed trajectory,stamp).
 define LIDAR_LOOPS
-$(1): $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json $(2) $(P)/odometry.json \
+$(1) $(3) &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json $(2) $(P)/odometry.json \
     $(C)/lidar_loops.yaml $(BIN)/rs-lidar-loops
+	$$(call CLEAN_TMP,$(1))
 	$(BIN)/rs-lidar-loops --scans $(P)/scans.json --points $(P)/scans.ply \
 	  --keyframes $(L)/keyframes.json --trajectory $(2) \
-	  --odometry $(P)/odometry.json --config $(C)/lidar_loops.yaml --out $(1)
+	  --odometry $(P)/odometry.json --config $(C)/lidar_loops.yaml --out $(1) --depfile $(3)
 endef
 # One Radio+LiDAR optimisation of the ICP chain, LiDAR loops and (when optimize_lidar.sources
-# lists them) the WiFi constraints: $(call OPTIMIZE_LIDAR,outputs,loops,initial,extra args).
+# lists them) the WiFi constraints:
+# $(call OPTIMIZE_LIDAR,outputs,loops,initial,extra args,stamp).
 define OPTIMIZE_LIDAR
-$(1) &: $(P)/odometry.json $(L)/icp.json $(2) $(R)/loops_wifi.json $(3) \
+$(1) $(5) &: $(P)/odometry.json $(L)/icp.json $(2) $(R)/loops_wifi.json $(3) \
     $(C)/optimize_lidar.yaml $(BIN)/rs-optimize
+	$$(call CLEAN_TMP,$(1))
 	$(BIN)/rs-optimize --section optimize_lidar --odometry $(P)/odometry.json \
 	  --constraints $(L)/icp.json --constraints $(strip $(2)) \
 	  --constraints $(R)/loops_wifi.json --initial $(strip $(3)) \
-	  --config $(C)/optimize_lidar.yaml --out $(firstword $(1)) $(strip $(4))
+	  --config $(C)/optimize_lidar.yaml --out $(firstword $(1)) $(strip $(4)) --depfile $(5)
 endef
 
 # Pass 1 (the paper's method): loop candidates where the WiFi SLAM trajectory says the robot
 # came back; then the first Radio+LiDAR optimisation.
-$(eval $(call LIDAR_LOOPS,$(L)/loops_radio_seeded.json,$(R)/traj_wifi.json))
+$(eval $(call LIDAR_LOOPS,$(L)/loops_radio_seeded.json,$(R)/traj_wifi.json,\
+  $(D)/lidar_loops_radio_seeded.d))
 $(eval $(call OPTIMIZE_LIDAR,$(L)/traj_lidar_pass1.json,$(L)/loops_radio_seeded.json,\
-  $(R)/traj_wifi.json,))
+  $(R)/traj_wifi.json,,$(D)/optimize_lidar_pass1.d))
 # Pass 2: the same search seeded by the pass-1 trajectory, whose metre-level radio errors
 # are gone, finds the revisits the radio trajectory placed too far apart; then the final
 # optimisation.
-$(eval $(call LIDAR_LOOPS,$(L)/loops_lidar.json,$(L)/traj_lidar_pass1.json))
+$(eval $(call LIDAR_LOOPS,$(L)/loops_lidar.json,$(L)/traj_lidar_pass1.json,$(D)/lidar_loops.d))
 $(eval $(call OPTIMIZE_LIDAR,$(L)/traj_lidar.json $(L)/traj_lidar.tum $(L)/graph_lidar.g2o,\
   $(L)/loops_lidar.json,$(L)/traj_lidar_pass1.json,\
-  --out-tum $(L)/traj_lidar.tum --out-g2o $(L)/graph_lidar.g2o))
+  --out-tum $(L)/traj_lidar.tum --out-g2o $(L)/graph_lidar.g2o,$(D)/optimize_lidar.d))
 
-$(M)/map.pgm $(M)/map.yaml &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json \
+# walls.csv, when the campaign has a floor plan (looked up when the recipe runs).
+WALLS_ARG = $$(test -f $(P)/walls.csv && echo --walls $(P)/walls.csv)
+
+MAP_FILES := $(addprefix $(M)/,map.pgm map.yaml map.png map_cloud.ply map_compare.png)
+$(MAP_FILES) $(D)/rasterize.d &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json \
     $(L)/traj_lidar.json $(R)/traj_wifi.json $(P)/odometry.json $(C)/rasterize.yaml \
     $(BIN)/rs-rasterize
+	$(call CLEAN_TMP,$(M)/*)
 	$(BIN)/rs-rasterize --scans $(P)/scans.json --points $(P)/scans.ply \
 	  --keyframes $(L)/keyframes.json --trajectory $(L)/traj_lidar.json \
-	  --compare odometry=$(P)/odometry.json --compare radio=$(R)/traj_wifi.json \
-	  $(if $(wildcard $(P)/walls.csv),--walls $(P)/walls.csv) \
-	  --config $(C)/rasterize.yaml --out-dir $(M)
+	  --compare odometry=$(P)/odometry.json --compare radio=$(R)/traj_wifi.json $(WALLS_ARG) \
+	  --config $(C)/rasterize.yaml --out-dir $(M) --depfile $(D)/rasterize.d
 
-# Evaluation against ground truth (skipped with a message when the campaign has none).
-$(OUT)/eval/metrics.json: $(P)/campaign.json $(P)/odometry.json \
+# Evaluation against ground truth. Without ground truth the stamp says so (and old results
+# are removed), so that make does not retry it on every run.
+EVAL_FILES := $(addprefix $(OUT)/eval/,metrics.json table.md overlay.png)
+$(EVAL_FILES) $(D)/evaluate.d &: $(P)/campaign.json $(P)/odometry.json \
     $(foreach t,$(TECHS),$(R)/traj_$(t).json) $(LIDAR_TRAJ) $(C)/evaluate.yaml \
     $(BIN)/rs-evaluate
+	$(call CLEAN_TMP,$(EVAL_FILES))
 	@if [ ! -f $(P)/ground_truth.json ]; then \
-	  echo "evaluate: $(CAMPAIGN_DIR) has no ground truth; skipping"; exit 0; fi; \
+	  echo "evaluate: $(CAMPAIGN_DIR) has no ground truth; skipping"; rm -f $(EVAL_FILES); \
+	  mkdir -p $(D); echo "# no ground truth: evaluation skipped" > $(D)/evaluate.d; exit 0; fi; \
+	echo $(BIN)/rs-evaluate ...; \
 	$(BIN)/rs-evaluate --ground-truth $(P)/ground_truth.json --campaign-summary $(P)/campaign.json \
 	  --trajectory odometry=$(P)/odometry.json \
 	  $(foreach t,$(TECHS),--trajectory $(t)=$(R)/traj_$(t).json) \
-	  $(if $(LIDAR_TRAJ),--trajectory lidar=$(LIDAR_TRAJ)) \
-	  $(if $(wildcard $(P)/walls.csv),--walls $(P)/walls.csv) \
-	  --config $(C)/evaluate.yaml --out-metrics $@ --out-table $(OUT)/eval/table.md \
-	  --out-plot $(OUT)/eval/overlay.png
+	  $(if $(LIDAR_TRAJ),--trajectory lidar=$(LIDAR_TRAJ)) $(WALLS_ARG) \
+	  --config $(C)/evaluate.yaml --out-metrics $(OUT)/eval/metrics.json \
+	  --out-table $(OUT)/eval/table.md --out-plot $(OUT)/eval/overlay.png \
+	  --depfile $(D)/evaluate.d

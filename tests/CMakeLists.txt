@@ -28,7 +28,8 @@ if(RADIOSLAM_WITH_LIDAR)
       COMMAND make -C ${PROJECT_SOURCE_DIR} --no-print-directory pipeline
         BUILD=${PROJECT_BINARY_DIR} WORLD=data/worlds/${world}.yaml
         OUT=${PROJECT_BINARY_DIR}/regression/${world})
-    set_tests_properties(pipeline.${world} PROPERTIES FIXTURES_SETUP sample_worlds TIMEOUT 1500
+    set_tests_properties(pipeline.${world} PROPERTIES
+      FIXTURES_SETUP "sample_worlds;world_${world}" TIMEOUT 1500
       ENVIRONMENT "MAKEFLAGS=;MAKELEVEL=;MFLAGS=")
   endforeach()
   rs_test(regression_test SOURCES stages/regression_test.cc DEPS rs_io

@@ -1,12 +1,66 @@
 #include "pipeline/app/stage.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 
 #include "pipeline/core/error.h"
+#include "pipeline/io/atomic_file.h"
 
 namespace rs {
+
+namespace {
+
+std::vector<std::string>& StageInputs() {
+  static std::vector<std::string> inputs;
+  return inputs;
+}
+
+// A path in make syntax: spaces and "#" escaped, "$" doubled.
+std::string MakeQuote(const std::string& path) {
+  std::string out;
+  for (char c : path) {
+    if (c == ' ' || c == '#') out += '\\';
+    out += c == '$' ? std::string("$$") : std::string(1, c);
+  }
+  return out;
+}
+
+void WriteDepfile(const std::string& path) {
+  std::string rule = MakeQuote(path) + ":";
+  std::string empty_rules;
+  for (const std::string& in : StageInputs()) {
+    rule += " " + MakeQuote(in);
+    empty_rules += MakeQuote(in) + ":\n";
+  }
+  WriteTextAtomically(path, "# The files the stage read (written after its outputs).\n" + rule +
+                                "\n" + empty_rules);
+}
+
+}  // namespace
+
+std::string ProvenancePath(const std::string& path) {
+  const char* root = std::getenv("RS_PROVENANCE_ROOT");
+  if (root == nullptr || *root == '\0' || path.empty()) return path;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path abs_root = fs::absolute(root, ec).lexically_normal();
+  const fs::path abs_path = fs::absolute(path, ec).lexically_normal();
+  if (ec) return path;
+  const fs::path rel = abs_path.lexically_relative(abs_root);
+  if (rel.empty() || *rel.begin() == "..") return path;
+  return rel.generic_string();
+}
+
+void NoteStageInputs(const std::vector<std::string>& inputs) {
+  for (const std::string& in : inputs) {
+    bool seen = false;
+    for (const std::string& s : StageInputs()) seen = seen || s == in;
+    if (!seen) StageInputs().push_back(in);
+  }
+}
 
 const std::string& Args::Get(const std::string& name) const {
   static const std::string kEmpty;
@@ -47,6 +101,8 @@ int RunStage(const StageSpec& spec, int argc, char** argv,
                          "' (see configs/default.yaml); defaults when absent",
                      false, false});
   }
+  flags.push_back({"depfile",
+                   "make rule listing the files read, written after the outputs", false, true});
   flags.push_back({"help", "print this help", false, false});
   Args args;
   for (int i = 1; i < argc; ++i) {
@@ -91,6 +147,7 @@ int RunStage(const StageSpec& spec, int argc, char** argv,
   }
   try {
     body(args);
+    if (args.Has("depfile")) WriteDepfile(args.Get("depfile"));
   } catch (const InputError& e) {
     std::cerr << spec.tool << ": error: " << e.what() << "\n";
     return 2;

@@ -2,6 +2,10 @@
 // declares its flags, then hands a body to RunStage, which handles --help, argument
 // errors, and maps exceptions to exit codes:
 //   0 success; 2 bad input or config (InputError, usage errors); 1 internal error.
+// Every stage also takes --depfile FILE: after its outputs, FILE is written as a make rule
+// "FILE: <every input read>" (plus an empty rule per input, so that a deleted input re-runs
+// the stage), for stages whose inputs the Makefile cannot list (rs-parse of a single-file
+// campaign reads the radio CSVs beside it).
 #pragma once
 
 #include <functional>
@@ -51,12 +55,24 @@ Options LoadStageOptions(const StageSpec& spec, const Args& args) {
   return LoadOptions<Options>(args.config(), spec.section);
 }
 
-// Provenance of an output: tool, config path, effective options and hashes of inputs.
+// A path as provenance records it: relative to the directory named by the environment
+// variable RS_PROVENANCE_ROOT (the Makefile sets it to OUT) when the path lies below it,
+// otherwise as given. A campaign reprocessed into another OUT then gives identical bytes.
+std::string ProvenancePath(const std::string& path);
+
+// Remembers the files a stage read, for --depfile (written by RunStage after the body).
+void NoteStageInputs(const std::vector<std::string>& inputs);
+
+// Provenance of an output: tool, config path, effective options and hashes of inputs
+// (paths by ProvenancePath). The inputs are also what --depfile lists.
 template <class Options>
 Provenance StageProvenance(const StageSpec& spec, const Args& args, Options& options,
                            const std::vector<std::string>& inputs) {
   const std::string json = FieldsToJson([&](FieldVisitor& v) { options.Visit(v); });
-  return MakeProvenance(spec.tool, args.config(), json, inputs);
+  NoteStageInputs(inputs);
+  Provenance p = MakeProvenance(spec.tool, ProvenancePath(args.config()), json, inputs);
+  for (InputHash& in : p.inputs) in.path = ProvenancePath(in.path);
+  return p;
 }
 
 }  // namespace rs

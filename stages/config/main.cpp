@@ -2,6 +2,8 @@
 //   --in F --section S --out O   one-section config for a stage; O is rewritten only when
 //                                its content changes, so editing one section re-runs only
 //                                the stages downstream of it. All of F is validated first.
+//   --in F --out-dir D           the same for every registered section in one call:
+//                                D/<section>.yaml, each rewritten only when it changes.
 //   --write-defaults O           configs/default.yaml regenerated from the stages' options.
 #include <fstream>
 #include <sstream>
@@ -19,6 +21,14 @@ const char kHeader[] =
     "# section, and an unknown section or key is an error (exit code 2, with file and line).\n"
     "# Copy this file, change what you need, and run `make run CONFIG=my.yaml`, or pass it\n"
     "# to a single stage as `--config my.yaml`. Units are in the comments.\n";
+// Writes `text` to `path` unless the file already holds exactly it (keeps its mtime).
+void WriteIfChanged(const std::string& path, const std::string& text) {
+  std::ifstream existing(path);
+  std::stringstream current;
+  current << existing.rdbuf();
+  if (!existing || current.str() != text) rs::WriteTextAtomically(path, text);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -30,20 +40,28 @@ int main(int argc, char** argv) {
       {{"in", "config file (YAML, one section per stage)", false},
        {"section", "section to extract, e.g. train", false},
        {"out", "one-section config file", false, true},
+       {"out-dir", "directory for one <section>.yaml per registered section", false, true},
        {"write-defaults", "write the default configuration here", false, true}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     if (args.Has("write-defaults")) {
       rs::WriteTextAtomically(args.Get("write-defaults"), kHeader + rs::DefaultConfigYaml());
       return;
     }
-    if (!args.Has("in") || !args.Has("section") || !args.Has("out")) {
-      throw rs::InputError("rs-config", 0, "give --in, --section and --out (or --write-defaults)");
+    const bool one = args.Has("section") && args.Has("out") && !args.Has("out-dir");
+    const bool all = args.Has("out-dir") && !args.Has("section") && !args.Has("out");
+    if (!args.Has("in") || (!one && !all)) {
+      throw rs::InputError("rs-config", 0,
+                           "give --in with --section and --out, or --in with --out-dir (or "
+                           "--write-defaults)");
     }
     rs::ValidateConfigFile(args.Get("in"));
-    const std::string text = rs::ExtractSectionYaml(args.Get("in"), args.Get("section"));
-    std::ifstream existing(args.Get("out"));
-    std::stringstream current;
-    current << existing.rdbuf();
-    if (!existing || current.str() != text) rs::WriteTextAtomically(args.Get("out"), text);
+    if (one) {
+      WriteIfChanged(args.Get("out"), rs::ExtractSectionYaml(args.Get("in"), args.Get("section")));
+      return;
+    }
+    for (const rs::SectionEntry& e : rs::RegisteredSections()) {
+      WriteIfChanged(args.Get("out-dir") + "/" + e.section + ".yaml",
+                     rs::ExtractSectionYaml(args.Get("in"), e.section));
+    }
   });
 }

@@ -1,5 +1,6 @@
 // rs-parse: campaign logs -> intermediate files (docs/formats.md).
 #include <cstdio>
+#include <filesystem>
 
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
@@ -24,6 +25,16 @@ rs::Campaign Load(const std::string& input, const rs::ParseOptions& options,
   return rs::LoadCampaign(input, options, counts);
 }
 
+// Removes optional outputs of an earlier parse into the same folder that this campaign does
+// not have (ground truth, floor plan), so that later stages never score against stale truth.
+void RemoveStaleOptionalOutputs(const std::string& out, const rs::Campaign& campaign) {
+  std::vector<std::string> stale;
+  if (campaign.ground_truth.empty()) stale = {"ground_truth.json", "ground_truth.tum"};
+  if (campaign.walls.empty()) stale.push_back("walls.csv");
+  std::error_code ec;
+  for (const std::string& name : stale) std::filesystem::remove(out + "/" + name, ec);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -45,6 +56,7 @@ int main(int argc, char** argv) {
     rs::WriteIntermediate(
         args.Get("out"), campaign,
         rs::StageProvenance(spec, args, options, rs::CampaignInputFiles(input, options)));
+    RemoveStaleOptionalOutputs(args.Get("out"), campaign);
     for (const auto& [key, n] : counts) std::fprintf(stderr, "rs-parse: %s %lld\n", key.c_str(), n);
     std::fprintf(stderr, "rs-parse: %zu odometry poses, %zu radio scans, %zu LiDAR scans -> %s\n",
                  campaign.odometry.size(), campaign.radio.size(), campaign.scans.size(),

@@ -1,1 +1,1 @@
-rs_stage(radio_map DEPS rs_radio)
+rs_stage(radio_map DEPS rs_radio_plots)

@@ -1,11 +1,32 @@
 // rs-radio-map: fingerprints at their optimized poses, as JSON, CSV and heatmap PNGs.
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
 #include "pipeline/io/formats.h"
 #include "pipeline/radio/model.h"
 #include "pipeline/radio/radio_map.h"
+
+namespace {
+
+// Removes the PNGs of an earlier run in `dir` that this run did not write (fewer heatmaps).
+void RemoveOldPlots(const std::string& dir, const std::vector<std::string>& written) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  std::vector<fs::path> keep;
+  for (const std::string& w : written) keep.push_back(fs::path(w).lexically_normal());
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const fs::path p = e.path().lexically_normal();
+    if (p.extension() == ".png" && std::find(keep.begin(), keep.end(), p) == keep.end()) {
+      fs::remove(p, ec);
+    }
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   const rs::StageSpec spec{
@@ -49,7 +70,9 @@ int main(int argc, char** argv) {
     rs::radio::WriteRadioMapCsv(args.Get("out-csv"), map);
     size_t plots = 0;
     if (!args.Get("plot-dir").empty()) {
-      plots = rs::radio::SaveRadioMapPlots(args.Get("plot-dir"), map, options).size();
+      const auto written = rs::radio::SaveRadioMapPlots(args.Get("plot-dir"), map, options);
+      plots = written.size();
+      RemoveOldPlots(args.Get("plot-dir"), written);
     }
     std::fprintf(stderr,
                  "rs-radio-map: %zu fingerprints placed, %d outside the trajectory, %zu plots\n",

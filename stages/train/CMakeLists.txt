@@ -1,1 +1,1 @@
-rs_stage(train DEPS rs_radio)
+rs_stage(train DEPS rs_radio_plots)
