@@ -18,16 +18,18 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Ceres REQUIRED)
-# OpenCV: only core, imgproc and imgcodecs are used. Debian ships the CMake config only in
-# the full libopencv-dev, so fall back to the per-module -dev packages' headers and libraries.
-find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs)
+# OpenCV: only core and imgproc (drawing) are used; PNGs are written with zlib
+# (pipeline/viz/png.h), not imgcodecs, whose Debian build loads ~280 shared libraries. Debian
+# ships the CMake config only in the full libopencv-dev, so fall back to the per-module -dev
+# packages' headers and libraries.
+find_package(OpenCV QUIET COMPONENTS core imgproc)
 add_library(rs_opencv INTERFACE)
 if(OpenCV_FOUND)
   target_link_libraries(rs_opencv INTERFACE ${OpenCV_LIBS})
   target_include_directories(rs_opencv INTERFACE ${OpenCV_INCLUDE_DIRS})
 else()
   find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
-  foreach(module core imgproc imgcodecs)
+  foreach(module core imgproc)
     find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
     target_link_libraries(rs_opencv INTERFACE ${OPENCV_${module}_LIBRARY})
   endforeach()

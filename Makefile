@@ -124,15 +124,18 @@ COMMA := ,
 NOW = $(if $(filter 0,$(lastword $(shell $(1) >&2; echo $$?))),,$(error failed: $(1)))
 # One rs-config call writes every section of CONFIG whose content changed (all of CONFIG is
 # validated), only when CONFIG's identity changed. The section names come from the registry.
-$(call NOW,scripts/identity.sh $(I) config=$(CONFIG) world=$(WORLD) \
+# (No $(wildcard) of $(C) or $(I) before this: make would cache their listings.)
+$(call NOW,scripts/identity.sh -c $(C) $(I) config=$(CONFIG) world=$(WORLD) \
   radio_world=$(RADIO_WORLD) log=$(if $(LOG),@$(LOG)$(COMMA))$(LOG_CONFIG) \
   campaign=$(if $(CAMPAIGN),@$(CAMPAIGN)) -- $(BIN)/rs-config --in $(CONFIG) --out-dir $(C))
 endif
-# A section file that went missing.
+# A section file that went missing (precious: not an intermediate file to delete).
+.PRECIOUS: $(C)/%.yaml
 $(C)/%.yaml:
 	$(BIN)/rs-config --in $(CONFIG) --out-dir $(C)
-# What each stage read, from its stamp.
--include $(wildcard $(D)/*.d)
+# What each stage read, from its stamp. Read with $(file) and $(eval), not `include`: make
+# would remake included files that are targets before anything else, even under `make -q`.
+$(foreach f,$(wildcard $(D)/*.d),$(eval $(file <$(f))))
 
 # ---- stage rules ------------------------------------------------------------------------
 # The pattern of a stage rule (follow it for a new stage):

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# identity.sh DIR NAME=[ITEM[,ITEM]...]... [-- COMMAND...]
+# identity.sh [-c CLEAN_DIR] DIR NAME=[ITEM[,ITEM]...]... [-- COMMAND...]
 # The identity of pipeline inputs, one stamp DIR/NAME per NAME: a line per ITEM with its
 # absolute path and SHA-256, or, for an ITEM written @PATH, its absolute path only (campaigns:
 # big, and make sees their edits through the files rs-parse lists in its stamp). A stamp is
@@ -9,9 +9,20 @@
 # The Makefile runs this while it is read and makes the stages depend on the stamps: switching
 # CONFIG, WORLD, ... to another (even older) file, or to a campaign that shares a folder
 # name, re-runs what depends on it, and nothing else. One process per call: make's fixed cost.
+# Temporary files that a killed run left in DIR (and in CLEAN_DIR, COMMAND's output) go first.
 set -euo pipefail
-dir=${1:?usage: identity.sh DIR NAME=[ITEM[,ITEM]...]... [-- COMMAND...]}
+usage="usage: identity.sh [-c CLEAN_DIR] DIR NAME=[ITEM[,ITEM]...]... [-- COMMAND...]"
+clean=()
+if [ "${1:-}" = -c ]; then
+  clean+=("${2:?$usage}")
+  shift 2
+fi
+dir=${1:?$usage}
 shift
+clean+=("$dir")
+for d in "${clean[@]}"; do
+  for f in "$d"/*.tmp.*; do if [ -e "$f" ]; then rm -f -- "$f"; fi; done
+done
 names=() specs=() files=()
 while [ $# -gt 0 ] && [ "$1" != "--" ]; do
   names+=("${1%%=*}")

@@ -7,7 +7,10 @@ echo "radioslam outputs in $out:"
 for d in parsed radio lidar map eval; do
   [ -d "$out/$d" ] && printf '  %-8s %s\n' "$d" "$(ls "$out/$d" | tr '\n' ' ')"
 done
-if [ -f "$out/eval/table.md" ]; then
+if grep -qs "no ground truth" "$out/.done/evaluate.d"; then
+  echo
+  echo "no evaluation: the campaign has no ground truth"
+elif [ -f "$out/eval/table.md" ]; then
   echo
   cat "$out/eval/table.md"
 fi

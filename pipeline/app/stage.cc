@@ -101,8 +101,8 @@ int RunStage(const StageSpec& spec, int argc, char** argv,
                          "' (see configs/default.yaml); defaults when absent",
                      false, false});
   }
-  flags.push_back({"depfile",
-                   "make rule listing the files read, written after the outputs", false, true});
+  flags.push_back(
+      {"depfile", "make rule listing the files read, written after the outputs", false, true});
   flags.push_back({"help", "print this help", false, false});
   Args args;
   for (int i = 1; i < argc; ++i) {

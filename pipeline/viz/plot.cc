@@ -3,13 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 #include <stdexcept>
 
 #include "pipeline/io/atomic_file.h"
+#include "pipeline/viz/png.h"
 
 namespace rs::viz {
 namespace {
@@ -19,16 +21,39 @@ cv::Scalar Bgr(const Color& c) { return cv::Scalar(c[2], c[1], c[0]); }
 const cv::Scalar kBlack(0, 0, 0), kGray(200, 200, 200), kWhite(255, 255, 255);
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 
+// Writes an 8-bit gray or BGR image as PNG (pipeline/viz/png.h), atomically.
 void WritePng(const std::string& path, const cv::Mat& image) {
-  std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", image, bytes)) throw std::runtime_error("PNG encoding failed: " + path);
+  if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
+    throw std::invalid_argument("PNG: only 8-bit gray or BGR images: " + path);
+  }
+  cv::Mat samples;
+  if (image.channels() == 3) {
+    cv::cvtColor(image, samples, cv::COLOR_BGR2RGB);
+  } else {
+    samples = image.isContinuous() ? image : image.clone();
+  }
+  PngImage png{samples.rows, samples.cols, samples.channels(),
+               std::vector<unsigned char>(samples.datastart, samples.dataend)};
+  const std::string bytes = EncodePng(png);
   WriteFileAtomically(
       path,
       [&](std::ostream& out) {
-        out.write(reinterpret_cast<const char*>(bytes.data()),
-                  static_cast<std::streamsize>(bytes.size()));
+        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
       },
       true);
+}
+
+// Reads a PNG as a BGR image, as cv::imread(path, IMREAD_COLOR) would.
+cv::Mat ReadPngBgr(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read image " + path);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  PngImage png = DecodePng(bytes.str(), path);
+  cv::Mat m(png.rows, png.cols, png.channels == 1 ? CV_8UC1 : CV_8UC3, png.pixels.data());
+  cv::Mat bgr;
+  cv::cvtColor(m, bgr, png.channels == 1 ? cv::COLOR_GRAY2BGR : cv::COLOR_RGB2BGR);
+  return bgr;
 }
 
 // "Nice" tick step for a range, 1/2/5 x 10^k.
@@ -298,9 +323,7 @@ void SaveSideBySide(const std::string& path, const std::vector<std::string>& png
   std::vector<cv::Mat> images;
   int height = 0, width = 0;
   for (const std::string& p : pngs) {
-    cv::Mat m = cv::imread(p, cv::IMREAD_COLOR);
-    if (m.empty()) throw std::runtime_error("cannot read image " + p);
-    images.push_back(m);
+    images.push_back(ReadPngBgr(p));
   }
   // Scale all to the same height (at most 800 px).
   for (const cv::Mat& m : images) height = std::max(height, m.rows);

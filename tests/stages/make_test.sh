@@ -5,8 +5,8 @@
 #                 a failed stage leaves make out of date; stage exit codes.
 #   determinism   the same campaign into two OUT paths gives byte-identical outputs.
 #   kill          the pipeline killed (kill -9 of make and its stages) at seeded random
-#                 points, then re-run, equals an uninterrupted run byte for byte, with no
-#                 temporary file left.
+#                 points, then re-run, equals the uninterrupted reference run byte for byte,
+#                 with no temporary file left.
 #   campaign      a recorded campaign without ground truth parsed into a used OUT: no stale
 #                 truth or scores remain, evaluate is not retried, an edit of a campaign
 #                 file re-parses.
@@ -39,9 +39,9 @@ case $test in
 incremental)
   pipe -q pipeline OUT="$ref" || fail "make -q after a complete run says out of date"
   out=$work/out
-  cp -r "$ref" "$out"
-  rm -rf "$out/.done" "$out/.identity"  # A copy: its stamps name the reference's paths.
+  cp -a "$ref" "$out"  # With its stamps and mtimes: up to date.
   pipe pipeline OUT="$out" >"$work/log0" 2>&1 || fail "run into a copy failed"
+  [ -z "$(stages_run "$work/log0")" ] || fail "a copy of a run re-ran: $(stages_run "$work/log0")"
   # A config copy with the same content: one rs-config call, no stage re-runs.
   cp configs/default.yaml "$work/copy.yaml"
   pipe pipeline OUT="$out" CONFIG="$work/copy.yaml" >"$work/log1" 2>&1 || fail "copy run"
@@ -103,21 +103,21 @@ determinism)
     fail "OUT path recorded in outputs"
   ;;
 kill)
-  # Duration of an uninterrupted run, to place the kill points in it.
-  start=$(date +%s.%N)
-  pipe pipeline OUT="$work/full" >"$work/log_full" 2>&1 || fail "uninterrupted run failed"
-  duration=$(echo "$(date +%s.%N) - $start" | bc)
-  same_outputs "$ref" "$work/full"
-  RANDOM=11  # Seeded kill points.
+  # Kill points: after the n-th stage stamp appears (n seeded at random over the 17 stages of
+  # the run), plus a seeded delay of up to 0.4 s, i.e. mostly in the middle of a stage.
+  RANDOM=11
   for k in 1 2 3; do
-    at=$(echo "scale=2; $duration * ($RANDOM % 90 + 5) / 100" | bc)
+    n=$((RANDOM % 17)) delay=$(printf '0.%02d' $((RANDOM % 40)))
     out=$work/killed_$k
     setsid make --no-print-directory BUILD="$build" pipeline OUT="$out" >"$work/log_$k" 2>&1 &
     pid=$!
-    sleep "$at"
-    kill -9 -- -"$pid" 2>/dev/null || true
+    while kill -0 "$pid" 2>/dev/null && [ "$(ls "$out/.done" 2>/dev/null | wc -l)" -lt "$n" ]; do
+      sleep 0.05
+    done
+    sleep "$delay"
+    kill -9 -- -"$pid" 2>/dev/null || fail "the run ended before kill $k"
     wait "$pid" 2>/dev/null || true
-    echo "kill $k at ${at}s of ${duration}s: $(stages_run "$work/log_$k")"
+    echo "kill $k after $n stamps + ${delay}s: ran $(stages_run "$work/log_$k")"
     pipe pipeline OUT="$out" >"$work/log_${k}_rerun" 2>&1 || fail "re-run after kill $k failed"
     pipe -q pipeline OUT="$out" || fail "make -q after the re-run of kill $k"
     same_outputs "$ref" "$out"
@@ -127,8 +127,7 @@ kill)
   ;;
 campaign)
   out=$work/out
-  cp -r "$ref" "$out"
-  rm -rf "$out/.done" "$out/.identity"
+  cp -a "$ref" "$out"
   cp -r "$ref/campaign" "$work/nogt"
   rm "$work/nogt/ground_truth.csv" "$work/nogt/walls.csv"
   args=(OUT="$out" CAMPAIGN="$work/nogt" LIDAR=0 TECHS=wifi)

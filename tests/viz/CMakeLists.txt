@@ -1,1 +1,1 @@
-rs_test(viz_test SOURCES plot_test.cc DEPS rs_viz)
+rs_test(viz_test SOURCES plot_test.cc png_test.cc DEPS rs_viz)
