@@ -103,11 +103,12 @@ determinism)
     fail "OUT path recorded in outputs"
   ;;
 kill)
-  # Kill points: after the n-th stage stamp appears (n seeded at random over the 17 stages of
-  # the run), plus a seeded delay of up to 0.4 s, i.e. mostly in the middle of a stage.
+  # Kill points: after the n-th of the 17 stage stamps appears, n seeded at random in the
+  # first, middle and last third of the run, plus a seeded delay of up to 0.4 s (mostly in the
+  # middle of a stage; n = 0: while make reads the Makefile, identities and rs-config).
   RANDOM=11
   for k in 1 2 3; do
-    n=$((RANDOM % 17)) delay=$(printf '0.%02d' $((RANDOM % 40)))
+    n=$(((k - 1) * 6 + RANDOM % 5)) delay=$(printf '0.%02d' $((RANDOM % 40)))
     out=$work/killed_$k
     setsid make --no-print-directory BUILD="$build" pipeline OUT="$out" >"$work/log_$k" 2>&1 &
     pid=$!
