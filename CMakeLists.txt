@@ -19,7 +19,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Ceres REQUIRED)
 # OpenCV: only core and imgproc (drawing) are used; PNGs are written with zlib
-# (pipeline/viz/png.h), not imgcodecs, whose Debian build loads ~280 shared libraries. Debian
+# (pipeline/viz/png.h), not imgcodecs, whose Debian build loads GDAL and its dependencies. Debian
 # ships the CMake config only in the full libopencv-dev, so fall back to the per-module -dev
 # packages' headers and libraries.
 find_package(OpenCV QUIET COMPONENTS core imgproc)

@@ -118,6 +118,41 @@ if os.path.exists(f"{root}/ilc20/eval/metrics.json"):
     print(f"| Real ILC 2.0 floor: WiFi SLAM vs PDR (rmse) | {i_w:.1f} m vs {i_o:.1f} m | |")
 PY
 }
+fixed_cost() {  # fixed_cost -> the cost of a run that does not depend on the data (small world)
+  python3 - "$BUILD" "$OUTROOT/small" <<'PY'
+import os, resource, statistics, subprocess, sys, time
+build, out = sys.argv[1:]
+env = dict(os.environ, MAKEFLAGS="", MAKELEVEL="", MFLAGS="")
+def cost(cmd):  # -> (wall s, CPU s of the process and its children), medians of 5 runs
+    walls, cpus = [], []
+    for _ in range(5):
+        r0, t = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
+        subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, env=env)
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        walls.append(time.perf_counter() - t)
+        cpus.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
+    return statistics.median(walls), statistics.median(cpus)
+up_to_date = cost(["make", "--no-print-directory", "-s", "pipeline", f"BUILD={build}",
+                   "WORLD=data/worlds/small.yaml", "CONFIG=configs/default.yaml", f"OUT={out}"])
+# Stage runs in one pipeline run (2 technologies; rs-config only when CONFIG changed).
+runs = {"config": 1, "simulate": 1, "parse": 1, "train": 2, "radio-loops": 2, "optimize": 4,
+        "radio-map": 2, "lidar-odometry": 1, "lidar-loops": 2, "rasterize": 1, "evaluate": 1}
+print("| stage | runs per pipeline | shared libraries | start-up wall / CPU (`--help`, median of 5) |")
+print("|---|---|---|---|")
+total = list(up_to_date)
+for stage, n in runs.items():
+    exe = f"{build}/bin/rs-{stage}"
+    libs = len(subprocess.run(["ldd", exe], capture_output=True, text=True).stdout.splitlines())
+    w, c = cost([exe, "--help"])
+    total[0] += n * w
+    total[1] += n * c
+    print(f"| rs-{stage} | {n} | {libs} | {1000 * w:.0f} ms / {1000 * c:.0f} ms |")
+print()
+print(f"`make pipeline` on the up-to-date small-world OUT: {1000 * up_to_date[0]:.0f} ms wall, "
+      f"{1000 * up_to_date[1]:.0f} ms CPU (median of 5). Fixed cost of a full run (that, plus "
+      f"every stage start-up): {total[0]:.2f} s wall, {total[1]:.2f} s CPU.")
+PY
+}
 
 {
   echo "# radioslam results"
@@ -220,6 +255,14 @@ PY
     echo
     echo "![CARMEN $log map, Radio+LiDAR SLAM](img/carmen-$log-map.png)"
   done
+  echo
+  echo "## Fixed cost per run"
+  echo
+  echo "What a run costs whatever the data: make reading the Makefile (input identities, stage"
+  echo "stamps) and the start-up of every stage process; one rs-config call extracts every config"
+  echo "section, and only when CONFIG changed. Measured on the machine above, under its load."
+  echo
+  fixed_cost
   echo
   echo "## Benchmarks"
   echo

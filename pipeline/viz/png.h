@@ -1,6 +1,7 @@
 // PNG files of 8-bit gray or RGB images, with zlib only: the stages that write images then
-// load OpenCV's core and imgproc (drawing), not imgcodecs, whose Debian build pulls in about
-// 280 shared libraries (GDAL and its dependencies) at every start of a stage.
+// load OpenCV's core and imgproc (drawing), not imgcodecs, whose Debian build pulls in GDAL
+// and its dependencies at every start of a stage (see "Fixed cost per run" in
+// docs/results.md for the shared libraries each stage loads).
 #pragma once
 
 #include <string>
