@@ -76,6 +76,12 @@ incremental)
   grep -q "rs-optimize: error: .*loops_wifi.json" "$work/log5" ||
     fail "no message naming loops_wifi.json: $(tail -3 "$work/log5")"
   if pipe -q pipeline OUT="$out"; then fail "make -q up to date after a failed stage"; fi
+  # Every stage's config section is registered: rs-config wrote one file per registered one.
+  for exe in "$bin"/rs-*; do
+    s=$("$exe" --help | sed -n "s/.*reads section '\([a-z_]*\)'.*/\1/p")
+    [ -z "$s" ] || [ -f "$ref/config/$s.yaml" ] || fail "$(basename "$exe") reads unregistered '$s'"
+  done
+  [ "$(ls "$ref/config" | wc -l)" -ge 12 ] || fail "fewer than 12 config sections extracted"
   # Stage exit codes: help 0, usage errors 2, bad config 2 (no output written).
   "$bin/rs-optimize" --help >/dev/null || fail "--help exit code"
   set +e
