@@ -10,8 +10,10 @@ PACKAGES=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   zlib1g-dev python3
+  # ROS 2 bags: sqlite3 storage, zstd / lz4 compressed MCAP chunks.
+  libsqlite3-dev libzstd-dev liblz4-dev
   # Optional ROS1 bag reading (RADIOSLAM_WITH_ROS, auto-enabled when these are installed).
-  librosbag-storage-dev libnav-msgs-dev libsensor-msgs-dev
+  librosbag-storage-dev libnav-msgs-dev libsensor-msgs-dev libtf2-msgs-dev
 )
 
 missing=()

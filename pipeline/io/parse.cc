@@ -24,7 +24,7 @@ void AddCounts(const std::map<std::string, long long>& from, const std::string& 
 std::string CampaignName(const std::string& input) {
   std::string name = fs::path(input).filename().string();
   if (name.empty()) name = fs::path(input).parent_path().filename().string();
-  for (const char* ext : {".gz", ".log", ".clf", ".bag"}) {
+  for (const char* ext : {".gz", ".log", ".clf", ".bag", ".db3", ".mcap"}) {
     const std::string e = ext;
     if (name.size() > e.size() && name.substr(name.size() - e.size()) == e) {
       name.resize(name.size() - e.size());
@@ -37,16 +37,30 @@ std::string CampaignName(const std::string& input) {
 
 void RosbagOptions::Visit(FieldVisitor& v) {
   v.Field("odometry_topic", &odometry_topic, "nav_msgs/Odometry topic of the odometry");
-  v.Field("scan_topic", &scan_topic, "sensor_msgs/LaserScan topic");
+  v.Field("odometry_source", &odometry_source, "odometry from: auto | topic | tf");
+  v.Field("scan_topic", &scan_topic, "LaserScan or MultiEchoLaserScan topic; '' none");
   v.Field("ground_truth_topic", &ground_truth_topic, "nav_msgs/Odometry ground truth; '' none");
-  v.Field("base_frame", &base_frame, "required odometry child_frame_id; '' any");
+  v.Field("base_frame", &base_frame, "required odometry child_frame_id; '' any (tf: base_link)");
+  v.Field("odom_frame", &odom_frame, "parent frame of the tf odometry transforms");
+  v.Field("tf_topic", &tf_topic, "tf2_msgs/TFMessage topic of moving transforms");
+  v.Field("tf_static_topic", &tf_static_topic, "tf2_msgs/TFMessage topic of static transforms");
+  v.Field("laser_mount", &laser_mount, "laser mount from: auto | tf_static | config");
   v.Field("robot_from_laser", &robot_from_laser, "laser mounting pose [x_m, y_m, theta_rad]");
+  v.Field("multi_echo", &multi_echo, "MultiEchoLaserScan echo: first | last | strongest");
   v.Field("time_source", &time_source, "message time: header | bag");
 }
 
 void RosbagOptions::Check() const {
-  Require(!odometry_topic.empty(), "odometry_topic", "must not be empty");
+  Require(!odometry_topic.empty() || odometry_source == "tf", "odometry_topic",
+          "must not be empty unless odometry_source is tf");
+  Require(odometry_source == "auto" || odometry_source == "topic" || odometry_source == "tf",
+          "odometry_source", "must be auto, topic or tf");
+  Require(!odom_frame.empty(), "odom_frame", "must not be empty");
+  Require(laser_mount == "auto" || laser_mount == "tf_static" || laser_mount == "config",
+          "laser_mount", "must be auto, tf_static or config");
   Require(robot_from_laser.size() == 3, "robot_from_laser", "must be [x_m, y_m, theta_rad]");
+  Require(multi_echo == "first" || multi_echo == "last" || multi_echo == "strongest", "multi_echo",
+          "must be first, last or strongest");
   Require(time_source == "header" || time_source == "bag", "time_source",
           "must be 'header' or 'bag'");
 }
@@ -58,7 +72,7 @@ void ParseOptions::Visit(FieldVisitor& v) {
   v.Field("lidar_stride", &lidar_stride, "keep every n-th LiDAR scan");
   VisitGroup(v, "carmen", "CARMEN logs (format carmen)", &carmen);
   VisitGroup(v, "ilc20", "ILC 2.0 smartphone traces (format ilc20)", &ilc20);
-  VisitGroup(v, "rosbag", "ROS1 bags (format rosbag)", &rosbag);
+  VisitGroup(v, "rosbag", "ROS 1 and ROS 2 bags (format rosbag)", &rosbag);
   VisitGroup(v, "radio_csv", "radio CSV logs merged into non-native formats", &radio_csv);
 }
 
@@ -129,6 +143,15 @@ std::vector<std::string> CampaignInputFiles(const std::string& input, const Pars
   if (options.format == "native") return NativeCampaignFiles(input);
   if (options.format == "ilc20") {
     files = Ilc20TraceFiles(input);
+  } else if (options.format == "rosbag" && fs::is_directory(input)) {
+    // A rosbag2 directory: metadata.yaml and its storage files.
+    for (const auto& entry : fs::directory_iterator(input)) {
+      const std::string ext = entry.path().extension().string();
+      if (entry.path().filename() == "metadata.yaml" || ext == ".db3" || ext == ".mcap") {
+        files.push_back(entry.path().string());
+      }
+    }
+    std::sort(files.begin(), files.end());
   } else {
     files.push_back(input);
   }

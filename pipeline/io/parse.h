@@ -24,14 +24,30 @@ namespace rs {
 struct RosbagOptions {
   // nav_msgs/Odometry topic of the wheel odometry.
   std::string odometry_topic = "/odom";
-  // sensor_msgs/LaserScan topic.
+  // Where odometry comes from: "topic" (odometry_topic), "tf" (odom_frame -> base frame
+  // transforms on tf_topic) or "auto" (the topic when the bag has it, else tf).
+  std::string odometry_source = "auto";
+  // sensor_msgs/LaserScan or MultiEchoLaserScan topic; "" = no LiDAR.
   std::string scan_topic = "/scan";
   // nav_msgs/Odometry topic of a ground-truth pose source; "" = none.
   std::string ground_truth_topic = "";
-  // Expected child_frame_id of the odometry messages; "" accepts any.
+  // Expected child_frame_id of the odometry messages; "" accepts any. Odometry from tf
+  // follows odom_frame -> base_frame, with "" meaning "base_link".
   std::string base_frame = "";
+  // Parent frame of the odometry transforms on tf_topic.
+  std::string odom_frame = "odom";
+  // tf2_msgs/TFMessage topics of the moving and the static transforms.
+  std::string tf_topic = "/tf";
+  std::string tf_static_topic = "/tf_static";
+  // Laser mounting pose: "config" (robot_from_laser), "tf_static" (the static transforms
+  // from the base frame to the scans' frame_id) or "auto" (tf_static when it has that
+  // chain, else robot_from_laser).
+  std::string laser_mount = "auto";
   // Mounting pose of the laser on the robot {x_m, y_m, theta_rad}.
   std::vector<double> robot_from_laser = {0.0, 0.0, 0.0};
+  // Echo kept of each MultiEchoLaserScan beam: "first", "last" or "strongest" (the highest
+  // intensity).
+  std::string multi_echo = "first";
   // Message time: "header" (header.stamp) or "bag" (the time the bag recorded it).
   std::string time_source = "header";
 

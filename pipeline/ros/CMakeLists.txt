@@ -1,4 +1,5 @@
-# ROS1 bag reading (optional). Debian 12's librosbag-storage-dev has a broken pkg-config file
+# ROS bags. ROS 2 (rosbag2: sqlite3 and MCAP storage) is always built, on libsqlite3, libzstd
+# and liblz4; ROS 1 .bag reading is optional. Debian 12's librosbag-storage-dev has a broken pkg-config file
 # and its CMake config runs ament's python, so the headers and libraries are found directly;
 # rostime, roscpp_serialization and cpp_common must be linked explicitly.
 find_path(RS_ROSBAG_INCLUDE_DIR rosbag/bag.h)
@@ -29,20 +30,29 @@ foreach(lib rosbag_storage rostime roscpp_serialization cpp_common console_bridg
     set(RS_ROS_FOUND OFF)
   endif()
 endforeach()
-option(RADIOSLAM_WITH_ROS "Build ROS1 bag reading (format rosbag)" ${RS_ROS_FOUND})
+option(RADIOSLAM_WITH_ROS "Build ROS1 bag reading (.bag files)" ${RS_ROS_FOUND})
+find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(RS_ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(RS_LZ4 REQUIRED IMPORTED_TARGET liblz4)
+set(RS_ROS_SOURCES ros_messages.cc rosbag2.cc mcap.cc rosbag_campaign.cc)
 if(RADIOSLAM_WITH_ROS)
   if(NOT RS_ROS_FOUND)
     message(FATAL_ERROR "RADIOSLAM_WITH_ROS=ON but the ROS1 packages are missing: run "
                         "scripts/install-deps.sh (librosbag-storage-dev, libnav-msgs-dev, "
                         "libsensor-msgs-dev)")
   endif()
-  rs_library(rs_ros SOURCES rosbag_campaign.cc DEPS rs_io ${RS_ROS_LIBRARIES})
-  # PUBLIC for the tests, which write bags; pipeline/ros headers include no ROS header.
+  rs_library(rs_ros SOURCES ${RS_ROS_SOURCES} rosbag1.cc
+             DEPS rs_io SQLite::SQLite3 PkgConfig::RS_ZSTD PkgConfig::RS_LZ4 ZLIB::ZLIB
+                  ${RS_ROS_LIBRARIES})
+  # PUBLIC for the tests, which write ROS 1 bags; pipeline/ros headers include no ROS header.
   target_include_directories(rs_ros SYSTEM PUBLIC ${RS_ROSBAG_INCLUDE_DIR}
                              ${RS_NAV_MSGS_INCLUDE_DIR} ${RS_SENSOR_MSGS_INCLUDE_DIR}
                              ${RS_ROS_INCLUDE_DIRS})
-  target_compile_definitions(rs_ros PUBLIC RS_HAVE_ROS=1)
-  message(STATUS "radioslam: ROS1 bag reading enabled")
+  target_compile_definitions(rs_ros PUBLIC RS_HAVE_ROS1=1)
+  message(STATUS "radioslam: ROS 1 and ROS 2 bag reading enabled")
 else()
-  message(STATUS "radioslam: ROS1 bag reading disabled (RADIOSLAM_WITH_ROS=OFF)")
+  rs_library(rs_ros SOURCES ${RS_ROS_SOURCES} rosbag1_none.cc
+             DEPS rs_io SQLite::SQLite3 PkgConfig::RS_ZSTD PkgConfig::RS_LZ4 ZLIB::ZLIB)
+  message(STATUS "radioslam: ROS 2 bag reading enabled, ROS 1 disabled (RADIOSLAM_WITH_ROS=OFF)")
 endif()

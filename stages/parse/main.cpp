@@ -5,22 +5,14 @@
 #include "pipeline/core/error.h"
 #include "pipeline/io/parse.h"
 #include "pipeline/pdr/ilc_campaign.h"
-#ifdef RS_HAVE_ROS
 #include "pipeline/ros/rosbag_campaign.h"
-#endif
 
 namespace {
 
 rs::Campaign Load(const std::string& input, const rs::ParseOptions& options,
                   rs::ParseCounts* counts) {
   if (options.format == "ilc20") return rs::LoadIlcCampaign(input, options, counts);
-  if (options.format == "rosbag") {
-#ifdef RS_HAVE_ROS
-    return rs::LoadRosbagCampaign(input, options, counts);
-#else
-    throw rs::InputError(input, 0, "format 'rosbag': rs-parse was built without ROS");
-#endif
-  }
+  if (options.format == "rosbag") return rs::LoadRosbagCampaign(input, options, counts);
   return rs::LoadCampaign(input, options, counts);
 }
 
@@ -32,7 +24,9 @@ int main(int argc, char** argv) {
       "Reads a recorded (or simulated) campaign and writes the intermediate files:\n"
       "odometry.json/.tum, ground_truth.json/.tum (when known), fingerprints.json,\n"
       "scans.json + scans.ply and campaign.json into --out. Formats (parse.format): native\n"
-      "(directory), carmen (.log / .log.gz), ilc20 (directory of traces), rosbag (.bag).\n"
+      "(directory), carmen (.log / .log.gz), ilc20 (directory of traces), rosbag (ROS 1 .bag; ROS "
+      "2\n"
+      "bag directory with metadata.yaml, .db3 or .mcap).\n"
       "Malformed input lines are reported as file:line and exit with code 2.",
       "parse",
       {{"campaign", "campaign to read (a directory for native and ilc20, a file otherwise)"},

@@ -1,3 +1,1 @@
-if(TARGET rs_ros)
-  rs_test(ros_test SOURCES rosbag_test.cc DEPS rs_ros)
-endif()
+rs_test(ros_test SOURCES rosbag_test.cc rosbag2_test.cc DEPS rs_ros)

@@ -1,9 +1,14 @@
-#include "pipeline/ros/rosbag_campaign.h"
-
+// ROS 1 bags written with Debian's librosbag_storage (only when rs_ros has ROS 1).
 #include <gtest/gtest.h>
+
+#ifdef RS_HAVE_ROS1
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/MultiEchoLaserScan.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include "pipeline/ros/rosbag_campaign.h"
 
 #include <cmath>
 
@@ -117,5 +122,88 @@ TEST(Rosbag, BadBagsAreInputErrors) {
   EXPECT_THROW(ReadRosbag(dir + "/missing.bag", RosbagOptions()), InputError);
 }
 
+geometry_msgs::TransformStamped Transform(double t_s, const std::string& parent,
+                                          const std::string& child, double x_m, double yaw_rad) {
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = ros::Time(t_s);
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  t.transform.translation.x = x_m;
+  t.transform.rotation.z = std::sin(yaw_rad / 2);
+  t.transform.rotation.w = std::cos(yaw_rad / 2);
+  return t;
+}
+
+// As a recorded robot bag: odometry only in /tf, the laser mount in /tf_static, a
+// MultiEchoLaserScan, and an IMU-like topic the campaign does not use.
+TEST(Rosbag, OdometryFromTfMountFromTfStaticMultiEcho) {
+  const std::string dir = TestDir();
+  const std::string path = dir + "/robot.bag";
+  {
+    rosbag::Bag bag;
+    bag.open(path, rosbag::bagmode::Write);
+    tf2_msgs::TFMessage statics;
+    statics.transforms.push_back(Transform(10.0, "base_link", "horizontal_laser", 0.15, 0.3));
+    bag.write("/tf_static", ros::Time(10.0), statics);
+    for (int i = 0; i < 12; ++i) {
+      const double t_s = 10.0 + 0.1 * i;
+      tf2_msgs::TFMessage tf;
+      tf.transforms.push_back(Transform(t_s, "odom", "base_link", 0.1 * i, 0.02 * i));
+      bag.write("/tf", ros::Time(t_s), tf);
+      sensor_msgs::MultiEchoLaserScan s;
+      s.header.stamp = ros::Time(t_s + 0.01);
+      s.header.frame_id = "horizontal_laser";
+      s.angle_min = -0.5f;
+      s.angle_increment = 0.5f;
+      s.range_min = 0.1f;
+      s.range_max = 10.0f;
+      s.ranges.resize(3);
+      s.intensities.resize(3);
+      s.ranges[0].echoes = {1.0f, 1.5f};
+      s.intensities[0].echoes = {5.0f, 50.0f};
+      s.ranges[2].echoes = {2.0f};
+      s.intensities[2].echoes = {1.0f};
+      bag.write("/horizontal_laser_2d", ros::Time(t_s + 0.01), s);
+      bag.write("/chatter", ros::Time(t_s), Odom(t_s, 0.0, 0.0));
+    }
+    bag.close();
+  }
+  ParseOptions o;  // Only the format and the scan topic: nothing typed in by hand.
+  o.format = "rosbag";
+  o.rosbag.scan_topic = "/horizontal_laser_2d";
+  o.Check();
+  ParseCounts counts;
+  Campaign c = LoadRosbagCampaign(path, o, &counts);
+  EXPECT_EQ(counts.at("rosbag.odometry_source:tf"), 1);
+  EXPECT_EQ(counts.at("rosbag.laser_mount:tf_static"), 1);
+  ASSERT_EQ(c.odometry.size(), 12u);
+  EXPECT_NEAR(c.odometry[5].world_from_robot.x(), 0.5, 1e-9);
+  EXPECT_NEAR(c.odometry[5].world_from_robot.theta(), 0.1, 1e-9);
+  EXPECT_NEAR(c.robot_from_lidar.x(), 0.15, 1e-9);
+  EXPECT_NEAR(c.robot_from_lidar.theta(), 0.3, 1e-9);
+  ASSERT_EQ(c.scans.size(), 12u);
+  EXPECT_FLOAT_EQ(c.scans[0].ranges_m[0], 1.0f);
+  EXPECT_TRUE(std::isnan(c.scans[0].ranges_m[1]));
+  o.rosbag.multi_echo = "strongest";
+  c = LoadRosbagCampaign(path, o);
+  EXPECT_FLOAT_EQ(c.scans[0].ranges_m[0], 1.5f);
+  EXPECT_FLOAT_EQ(c.scans[0].ranges_m[2], 2.0f);
+
+  // A mistyped topic names the bag's topics and types.
+  o.rosbag.scan_topic = "/scan";
+  try {
+    LoadRosbagCampaign(path, o);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("scan topic '/scan' is not in the bag"), std::string::npos) << what;
+    EXPECT_NE(what.find("/horizontal_laser_2d (sensor_msgs/MultiEchoLaserScan)"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("/tf (tf2_msgs/TFMessage)"), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 }  // namespace rs
+
+#endif  // RS_HAVE_ROS1
