@@ -1,7 +1,10 @@
 #include "pipeline/app/stage.h"
 
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <fstream>
 #include <iostream>
 
 #include "pipeline/core/error.h"
@@ -34,6 +37,22 @@ void PrintHelp(const StageSpec& spec, std::vector<FlagSpec> flags) {
               << (f.is_output ? " [output]" : "") << "\n";
   }
   std::cout << "\nExit codes: 0 success, 2 bad input or config, 1 internal error.\n";
+}
+
+}  // namespace
+
+namespace {
+
+// Appends "tool<TAB>seconds<TAB>first output" to $RS_TIMINGS_FILE when it is set (the
+// Makefile sets it to $(OUT)/timings.tsv for the report). Outputs themselves carry no time.
+void RecordTiming(const StageSpec& spec, const Args& args, std::chrono::duration<double> elapsed) {
+  const char* file = std::getenv("RS_TIMINGS_FILE");
+  if (file == nullptr || *file == '\0') return;
+  std::string out;
+  for (const FlagSpec& f : spec.flags) {
+    if (f.is_output && args.Has(f.name) && out.empty()) out = args.Get(f.name);
+  }
+  std::ofstream(file, std::ios::app) << spec.tool << '\t' << elapsed.count() << '\t' << out << '\n';
 }
 
 }  // namespace
@@ -90,7 +109,9 @@ int RunStage(const StageSpec& spec, int argc, char** argv,
     }
   }
   try {
+    const auto start = std::chrono::steady_clock::now();
     body(args);
+    RecordTiming(spec, args, std::chrono::steady_clock::now() - start);
   } catch (const InputError& e) {
     std::cerr << spec.tool << ": error: " << e.what() << "\n";
     return 2;

@@ -110,18 +110,22 @@ RpeResult ComputeRpe(const Trajectory& reference, const Trajectory& estimate, do
     const size_t step = std::max<size_t>(1, static_cast<size_t>(std::llround(delta)));
     for (size_t i = 0; i + step < n; i += step) pairs.push_back({i, i + step});
   } else {
-    size_t i = 0;
+    // evo's rule (evo.core.filters.filter_pairs_by_path, consecutive pairs, on the
+    // estimate): the ids are the poses where the estimate's path since the previous id
+    // reaches delta, starting from the first pose but not including it; pairs join
+    // consecutive ids. So `evo_rpe --delta 10 --delta_unit m` counts the same pairs.
+    std::vector<size_t> ids;
     double path_m = 0.0;
     for (size_t k = 1; k < n; ++k) {
       path_m += (estimate[a.estimate[k]].world_from_robot.translation() -
                  estimate[a.estimate[k - 1]].world_from_robot.translation())
                     .norm();
       if (path_m >= delta) {
-        pairs.push_back({i, k});
-        i = k;
+        ids.push_back(k);
         path_m = 0.0;
       }
     }
+    for (size_t k = 1; k < ids.size(); ++k) pairs.push_back({ids[k - 1], ids[k]});
   }
   std::vector<double> trans, rot;
   for (const auto& [i, j] : pairs) {

@@ -94,9 +94,10 @@ TEST(Rpe, RigidMotionIsFreeAndScaleErrorIsMeasured) {
   const RpeResult s = ComputeRpe(ref, scaled, 0.01, 5, "frames");
   EXPECT_NEAR(s.translation_m.rmse, 0.5, 1e-9);
   EXPECT_NEAR(s.rotation_rad.max, 0.0, 1e-12);
-  // 5 m of estimated path = every 5th pose (5.5 m) of the scaled estimate... every 5th frame.
+  // 5 m of estimated path: ids at poses 5, 10, 15, 20 (5.5 m each) of the scaled estimate;
+  // as evo, the first pose is no id, so 3 pairs (the frames rule above has 4).
   const RpeResult m = ComputeRpe(ref, scaled, 0.01, 5.0, "m");
-  EXPECT_EQ(m.num_pairs, 4);
+  EXPECT_EQ(m.num_pairs, 3);
   EXPECT_NEAR(m.translation_m.mean, 0.5, 1e-9);
   // A heading error of 0.1 rad in the estimate's relative motion.
   Trajectory turned = ref;
