@@ -8,6 +8,8 @@
 #     LOG_CONFIG=configs/carmen.yaml RADIO_WORLD=data/worlds/carmen-intel-radio.yaml
 #                                     a real log with ground truth: rs-parse (LOG_CONFIG) ->
 #                                     rs-synthesize (odometry drift + radio of RADIO_WORLD) -> run
+#   make report [WORLD=... | CAMPAIGN=... | LOG=...]   run the pipeline, then write
+#                                     $(OUT)/report.html (scripts/report.py), one page
 #   make test                         build and run every test through ctest
 #   make bench                        scan-matching and similarity benchmarks
 #   make results                      regenerate docs/results.md
@@ -43,11 +45,11 @@ else
   CAMPAIGN_DIR := $(CAMPAIGN)
 endif
 
-.PHONY: all deps build test run pipeline radio lidar bench results clean format help
+.PHONY: all deps build test run pipeline radio lidar bench results clean format help report
 all: build
 
-help:
-	@sed -n '2,15p' Makefile
+help:  # The whole header comment, however long it grows.
+	@awk 'NR > 1 && !/^#/ { exit } NR > 1 { print }' Makefile
 
 # ---- dependencies and build ----------------------------------------------------------
 DEPS_STAMP := $(BUILD)/.deps-ok
@@ -86,6 +88,12 @@ run: build
 
 results: build
 	scripts/make-results.sh $(BUILD)
+
+# ---- report: one self-contained HTML page of a run (scripts/report.py) ----------------
+# Stages append their wall time to $(OUT)/timings.tsv for it (outputs carry no time).
+export RS_TIMINGS_FILE = $(abspath $(OUT))/timings.tsv
+report: run
+	python3 scripts/report.py $(OUT)
 
 P := $(OUT)/parsed
 R := $(OUT)/radio

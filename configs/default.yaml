@@ -93,18 +93,30 @@ parse:
       weinberg_k: 0.38
       # complementary filter weight of the gyroscope [0, 1]
       gyro_weight: 0.98
-  # ROS1 bags (format rosbag)
+  # ROS 1 and ROS 2 bags (format rosbag)
   rosbag:
     # nav_msgs/Odometry topic of the odometry
     odometry_topic: /odom
-    # sensor_msgs/LaserScan topic
+    # odometry from: auto | topic | tf
+    odometry_source: auto
+    # LaserScan or MultiEchoLaserScan topic; '' none
     scan_topic: /scan
     # nav_msgs/Odometry ground truth; '' none
     ground_truth_topic: ""
-    # required odometry child_frame_id; '' any
+    # required odometry child_frame_id; '' any (tf: base_link)
     base_frame: ""
+    # parent frame of the tf odometry transforms
+    odom_frame: odom
+    # tf2_msgs/TFMessage topic of moving transforms
+    tf_topic: /tf
+    # tf2_msgs/TFMessage topic of static transforms
+    tf_static_topic: /tf_static
+    # laser mount from: auto | tf_static | config
+    laser_mount: auto
     # laser mounting pose [x_m, y_m, theta_rad]
     robot_from_laser: [0, 0, 0]
+    # MultiEchoLaserScan echo: first | last | strongest
+    multi_echo: first
     # message time: header | bag
     time_source: header
   # radio CSV logs merged into non-native formats
