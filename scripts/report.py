@@ -167,6 +167,7 @@ class Plot:
         self.x0, self.x1, self.y0, self.y1 = x0, x1, y0, y1
         self.pw, self.ph = pw, ph
         self.body, self.legend = [], []
+        self.bar_spec = None
 
     def X(self, x):
         return self.left + (x - self.x0) / (self.x1 - self.x0) * self.pw
@@ -207,17 +208,23 @@ class Plot:
         self.legend.append((label, color, kind))
 
     def colorbar(self, lo, hi, cmap, label):
-        x = self.w - self.right + 24
-        y0, y1 = self.top + 20, self.top + self.ph - 20
-        n = 40
+        self.bar_spec = (lo, hi, cmap, label)
+
+    def colorbar_svg(self):
+        lo, hi, cmap, label = self.bar_spec
+        x = self.left + self.pw + 16
+        y0 = self.top + 18 * len(self.legend) + 40
+        y1 = min(self.top + self.ph, y0 + 260)
+        out, n = [], 40
         for i in range(n):
             v = hi - (hi - lo) * i / (n - 1)
-            self.body.append(f'<rect x="{x}" y="{y0 + (y1 - y0) * i / n:.1f}" width="16" '
-                             f'height="{(y1 - y0) / n + 0.5:.1f}" fill="{cmap((v - lo) / (hi - lo) if hi > lo else 0.5)}"/>')
+            out.append(f'<rect x="{x}" y="{y0 + (y1 - y0) * i / n:.1f}" width="16" '
+                       f'height="{(y1 - y0) / n + 0.5:.1f}" fill="{cmap((v - lo) / (hi - lo) if hi > lo else 0.5)}"/>')
         for v in nice_ticks(lo, hi, 5):
             yy = y1 - (v - lo) / (hi - lo) * (y1 - y0) if hi > lo else y0
-            self.body.append(f'<text x="{x + 20}" y="{yy + 4:.1f}" font-size="11">{v:g}</text>')
-        self.body.append(f'<text x="{x}" y="{y0 - 8}" font-size="11">{esc(label)}</text>')
+            out.append(f'<text x="{x + 20}" y="{yy + 4:.1f}" font-size="11">{v:g}</text>')
+        out.append(f'<text x="{x}" y="{y0 - 8}" font-size="11">{esc(label)}</text>')
+        return "".join(out)
 
     def svg(self):
         p = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{self.w}" height="{self.h}" '
@@ -247,6 +254,8 @@ class Plot:
             else:
                 p.append(f'<rect x="{lx + 4}" y="{ly - 6}" width="12" height="12" fill="{color}"/>')
             p.append(f'<text x="{lx + 28}" y="{ly + 4}" font-size="12">{esc(label)}</text>')
+        if self.bar_spec:
+            p.append(self.colorbar_svg())
         p.append("</svg>")
         return "".join(p)
 
@@ -346,7 +355,10 @@ def summary_section(run):
     if not m:
         return section("Summary", missing("eval/metrics.json (no ground truth, or not evaluated)"), "summary")
     rows = []
-    for name, t in m.get("trajectories", {}).items():
+    order = [n for n, _ in TRAJ_FILES]
+    trajs = sorted(m.get("trajectories", {}).items(),
+                   key=lambda kv: order.index(kv[0]) if kv[0] in order else len(order))
+    for name, t in trajs:
         ate, rot, rpe = t["ate_m"], t["ate_rotation_rad"], t["rpe"]
         imp = t.get("improvement_over_odometry_pct")
         rows.append(
@@ -489,64 +501,66 @@ def radio_map_section(run, max_transmitters=2):
 
 def loops_section(run):
     gt = Lookup(run.gt) if run.gt else None
-    files = [("wifi", "radio/loops_wifi.json", "wifi"), ("lte", "radio/loops_lte.json", "lte"),
-             ("lidar", "lidar/loops_lidar.json", "lidar")]
-    p, rows, items = None, [], []
-    for label, path, traj_name in files:
+    files = [("wifi", "radio/loops_wifi.json"), ("lte", "radio/loops_lte.json"),
+             ("lidar", "lidar/loops_lidar.json")]
+    rows, plots = [], []
+    for label, path in files:
         doc = load_json(os.path.join(run.out, path))
         if not doc:
             continue
-        est = dict(run.trajs).get(traj_name) or dict(run.trajs).get("wifi") or []
-        pos = Lookup(run.aligned(traj_name, est)) if est else None
-        acc = rej = 0
+        est = dict(run.trajs).get(label) or []
+        ref = gt or (Lookup(run.aligned(label, est)) if est else None)
+        if ref is None:
+            continue
+        items = []
         for c in doc.get("constraints", []):
             a = c.get("attributes", {})
             rejected = a.get("consistent") is False or a.get("accepted") is False
-            ref = gt or pos
-            if ref is None:
-                continue
             pi, pj = ref.at(c["t_i_s"]), ref.at(c["t_j_s"])
             if pi is None or pj is None:
                 continue
             err = None
             if gt is not None:
-                true_d = math.hypot(pj[0] - pi[0], pj[1] - pi[1])
                 if c["type"] == "distance":
-                    err = abs(c["distance_m"] - true_d)
+                    err = abs(c["distance_m"] - math.hypot(pj[0] - pi[0], pj[1] - pi[1]))
                 else:
                     # i_from_j against the truth: ground-truth j expressed in frame i.
                     dx, dy = pj[0] - pi[0], pj[1] - pi[1]
                     cs, sn = math.cos(pi[2]), math.sin(pi[2])
-                    tx, ty = cs * dx + sn * dy, -sn * dx + cs * dy
-                    err = math.hypot(c["i_from_j"][0] - tx, c["i_from_j"][1] - ty)
-            items.append((label, rejected, err, pi, pj))
-            rej += rejected
-            acc += not rejected
-        errs = [e for (l, _, e, _, _) in items if l == label and e is not None]
-        rows.append(f"<tr><td>{label}</td><td>{acc}</td><td>{rej}</td>"
+                    err = math.hypot(c["i_from_j"][0] - (cs * dx + sn * dy),
+                                     c["i_from_j"][1] - (-sn * dx + cs * dy))
+            items.append((rejected, err, pi, pj))
+        errs = [e for (_, e, _, _) in items if e is not None]
+        rej = sum(1 for it in items if it[0])
+        rows.append(f"<tr><td>{label}</td><td>{len(items) - rej}</td><td>{rej}</td>"
                     f"<td>{'%.2f' % (sum(errs) / len(errs)) if errs else '-'}</td>"
                     f"<td>{'%.2f' % max(errs) if errs else '-'}</td></tr>")
-    if not items:
+        if not items:
+            continue
+        scale = 2.0 if label != "lidar" else 0.5  # Colour saturates at this error (m).
+        p = run.map_plot(f"{label} loop closures ({len(items)}), drawn between the "
+                         + ("true poses" if gt else "estimated poses"))
+        # Worst last, so the bad closures are on top.
+        for rejected, err, pi, pj in sorted(items, key=lambda it: -1 if it[1] is None else it[1]):
+            color = "#888" if err is None else error_color(err / scale)
+            p.segment(pi[0], pi[1], pj[0], pj[1], color, 1.4 if label == "lidar" else 0.8,
+                      f"{'rejected' if rejected else 'accepted'}, error "
+                      f"{'?' if err is None else round(err, 2)} m")
+            if rejected:
+                p.dot((pi[0] + pj[0]) / 2, (pi[1] + pj[1]) / 2, "#000", 2.5)
+        p.add_legend("rejected: black dot", "#000", "box")
+        if gt:
+            p.colorbar(0, scale, error_color, "error vs truth (m)")
+        plots.append(p.svg())
+    if not rows:
         return section("Loop closures", missing("loop closure files"), "loops")
-    p = run.map_plot("Loop closures (drawn between the true poses)" if gt else "Loop closures")
-    emax = max([e for (_, _, e, _, _) in items if e is not None] + [1.0])
-    scale = min(emax, 5.0)
-    for label, rejected, err, pi, pj in items:
-        color = "#888" if err is None else error_color(err / scale)
-        p.segment(pi[0], pi[1], pj[0], pj[1], color, 0.8 if label != "lidar" else 1.6,
-                  f"{label} {'rejected' if rejected else 'accepted'} error {err if err is None else round(err, 2)} m")
-        if rejected:
-            p.dot((pi[0] + pj[0]) / 2, (pi[1] + pj[1]) / 2, "#000", 2.0)
-    if gt:
-        p.colorbar(0, scale, lambda u: error_color(u), "error vs truth (m)")
-    p.add_legend("radio: thin, LiDAR: thick", "#555")
-    p.add_legend("rejected: black dot", "#000", "box")
     table = ("<table><tr><th>loops</th><th>accepted</th><th>rejected</th><th>mean error vs truth (m)</th>"
              "<th>max error (m)</th></tr>" + "".join(rows) + "</table>")
     note = ("<p>Radio loops are distance constraints (error = |distance - true distance|); LiDAR loops "
             "are relative poses (error = translation error of i_from_j against the truth). Rejected = "
-            "LiDAR loops flagged inconsistent; rejected radio candidates are not stored, only counted.</p>")
-    return section("Loop closures", table + note + p.svg(), "loops")
+            "LiDAR loops flagged inconsistent; rejected radio candidates are not stored, only counted "
+            "(radio/loops_*.json stats).</p>")
+    return section("Loop closures", table + note + "".join(plots), "loops")
 
 
 def timings_section(run):

@@ -31,7 +31,6 @@ void SaveOverlayPng(const std::string& path, const Trajectory& ground_truth,
     for (const Segment& w : walls) segments.push_back({w.a.x(), w.a.y(), w.b.x(), w.b.y()});
     figure.AddSegments(segments, {170, 170, 170}, 1.0, "walls");
   }
-  figure.Add(Line("ground truth", {0, 0, 0}, ground_truth, 2.5));
   for (const OverlayTrack& t : tracks) {
     viz::Color color = viz::Palette(4);
     std::string label = t.name;
@@ -40,8 +39,10 @@ void SaveOverlayPng(const std::string& path, const Trajectory& ground_truth,
     if (t.name == "lte") color = viz::Palette(1), label = "LTE SLAM";
     if (t.name == "lidar") color = viz::Palette(2), label = "Radio+LiDAR SLAM";
     if (t.name == "odometry") label = "odometry";
-    figure.Add(Line(label, color, t.trajectory, 1.5));
+    figure.Add(Line(label, color, t.trajectory, 2.5));
   }
+  // The truth last and thin, on top of the estimates, so a good estimate does not hide it.
+  figure.Add(Line("ground truth", {0, 0, 0}, ground_truth, 1.0));
   figure.SavePng(path);
 }
 

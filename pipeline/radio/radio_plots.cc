@@ -139,11 +139,16 @@ std::vector<std::string> SaveRadioMapPlots(const std::string& dir, const RadioMa
     Grid g = MakeGrid(map, options.cell_m, options.margin_m, kMaxCells);
     FillTransmitter(map, ranked[k], options, &g);
     const std::string path = dir + "/heatmap_" + std::to_string(k) + "_" + tech + ".png";
-    viz::SaveHeatmapPng(path, g.heatmap,
-                        tech + " RSS of " + map.transmitters.names[ranked[k]] + " (rank " +
-                            std::to_string(k + 1) + ")",
-                        "dBm", g.points);
+    const std::string name = map.transmitters.names[ranked[k]];
+    const std::string which = k == 0 ? "the most seen" : "#" + std::to_string(k + 1) + " most seen";
+    viz::SaveHeatmapPng(path, g.heatmap, tech + " RSS (dBm) of " + name + ", " + which, "dBm",
+                        g.points);
     written.push_back(path);
+    const std::string stem = dir + "/heatmap_" + std::to_string(k) + "_" + tech;
+    viz::SaveHeatmapGrid(stem + ".pgm", stem + ".yaml", g.heatmap,
+                         tech + " RSS of " + name + " (dBm), world frame as map/map.yaml");
+    written.push_back(stem + ".pgm");
+    written.push_back(stem + ".yaml");
   }
   // Coverage: number of fingerprints per cell (empty cells NaN).
   Grid g = MakeGrid(map, options.coverage_cell_m, options.margin_m, kMaxCells);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -134,7 +135,16 @@ void Figure::SavePng(const std::string& path) const {
   double x_lo = fixed_x_ ? x_lo_ : xl - mx, x_hi = fixed_x_ ? x_hi_ : xh + mx;
   double y_lo = fixed_y_ ? y_lo_ : yl - my, y_hi = fixed_y_ ? y_hi_ : yh + my;
 
-  const int left = 80, right = 20, top = 50, bottom = 60;
+  // The legend sits right of the frame, never over the data.
+  int legend_w = 0;
+  auto widen = [&](const std::string& label) {
+    if (label.empty()) return;
+    int baseline = 0;
+    legend_w = std::max(legend_w, 40 + cv::getTextSize(label, kFont, 0.45, 1, &baseline).width);
+  };
+  for (const SegmentSet& set : segment_sets_) widen(set.label);
+  for (const Series& s : series_) widen(s.label);
+  const int left = 80, right = 20 + legend_w, top = 50, bottom = 60;
   const int pw = width_px_ - left - right, ph = height_px_ - top - bottom;
   if (equal_aspect_) {
     // Expand the tighter axis so one metre is the same number of pixels on both.
@@ -228,9 +238,9 @@ void Figure::SavePng(const std::string& path) const {
   int ly = top + 16;
   auto legend = [&](const std::string& label, const Color& color) {
     if (label.empty()) return;
-    cv::line(img, cv::Point(left + pw - 150, ly - 4), cv::Point(left + pw - 125, ly - 4),
-             Bgr(color), 3, cv::LINE_AA);
-    cv::putText(img, label, cv::Point(left + pw - 118, ly), kFont, 0.45, kBlack, 1, cv::LINE_AA);
+    cv::line(img, cv::Point(left + pw + 12, ly - 4), cv::Point(left + pw + 37, ly - 4), Bgr(color),
+             3, cv::LINE_AA);
+    cv::putText(img, label, cv::Point(left + pw + 44, ly), kFont, 0.45, kBlack, 1, cv::LINE_AA);
     ly += 18;
   };
   for (const SegmentSet& set : segment_sets_) legend(set.label, set.color);
@@ -243,17 +253,13 @@ void SaveHeatmapPng(const std::string& path, const Heatmap& h, const std::string
   if (h.rows <= 0 || h.cols <= 0 || h.values.size() != static_cast<size_t>(h.rows * h.cols)) {
     throw std::invalid_argument("heatmap: values do not match rows x cols");
   }
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (double v : h.values) {
-    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-  }
-  if (!std::isfinite(lo)) lo = 0, hi = 1;
-  if (hi - lo < 1e-9) hi = lo + 1;
-  // Scale so the longer side is about 700 px.
+  const auto [lo, hi] = HeatmapRange(h);
+  // Scale so the longer side is about 700 px; axes in metres (world frame) left and below,
+  // the colour bar right with its unit above it.
   const int scale = std::max(1, 700 / std::max(h.rows, h.cols));
   const int gw = h.cols * scale, gh = h.rows * scale;
-  const int top = 40, left = 10, bar = 70;
-  cv::Mat img(gh + top + 30, gw + left + bar + 20, CV_8UC3, kWhite);
+  const int top = 50, left = 60, bottom = 50, bar = 110;
+  cv::Mat img(gh + top + bottom, gw + left + bar, CV_8UC3, kWhite);
   for (int r = 0; r < h.rows; ++r) {
     for (int c = 0; c < h.cols; ++c) {
       const double v = h.values[r * h.cols + c];
@@ -268,6 +274,25 @@ void SaveHeatmapPng(const std::string& path, const Heatmap& h, const std::string
     const double c = (p.x() - h.origin_x_m) / h.cell_m, r = (p.y() - h.origin_y_m) / h.cell_m;
     cv::circle(img, cv::Point(left + c * scale, top + (h.rows - r) * scale), 2, kWhite, cv::FILLED);
   }
+  cv::rectangle(img, cv::Rect(left, top, gw, gh), kBlack, 1);
+  const double w_m = h.cols * h.cell_m, h_m = h.rows * h.cell_m;
+  const double xs = TickStep(w_m, 8), ys = TickStep(h_m, 8);
+  for (double x = std::ceil(h.origin_x_m / xs) * xs; x <= h.origin_x_m + w_m + 1e-9; x += xs) {
+    const int px = left + static_cast<int>(std::lround((x - h.origin_x_m) / h.cell_m * scale));
+    cv::line(img, cv::Point(px, top + gh), cv::Point(px, top + gh + 4), kBlack, 1);
+    PutTextCentered(img, FormatTick(x, xs), cv::Point(px, top + gh + 14), 0.4);
+  }
+  for (double y = std::ceil(h.origin_y_m / ys) * ys; y <= h.origin_y_m + h_m + 1e-9; y += ys) {
+    const int py = top + gh - static_cast<int>(std::lround((y - h.origin_y_m) / h.cell_m * scale));
+    cv::line(img, cv::Point(left - 4, py), cv::Point(left, py), kBlack, 1);
+    const std::string t = FormatTick(y, ys);
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(t, kFont, 0.4, 1, &baseline);
+    cv::putText(img, t, cv::Point(left - 6 - size.width, py + size.height / 2), kFont, 0.4, kBlack,
+                1, cv::LINE_AA);
+  }
+  PutTextCentered(img, "x (m)", cv::Point(left + gw / 2, top + gh + 34), 0.45);
+  cv::putText(img, "y (m)", cv::Point(4, top - 8), kFont, 0.45, kBlack, 1, cv::LINE_AA);
   for (int y = 0; y < gh; ++y) {
     const cv::Vec3b color = ColorMap(1.0 - static_cast<double>(y) / std::max(1, gh - 1));
     cv::line(img, cv::Point(left + gw + 15, top + y), cv::Point(left + gw + 30, top + y),
@@ -275,13 +300,52 @@ void SaveHeatmapPng(const std::string& path, const Heatmap& h, const std::string
   }
   char buffer[64];
   std::snprintf(buffer, sizeof(buffer), "%.0f", hi);
-  cv::putText(img, buffer, cv::Point(left + gw + 33, top + 10), kFont, 0.4, kBlack, 1, cv::LINE_AA);
-  std::snprintf(buffer, sizeof(buffer), "%.0f %s", lo, unit.c_str());
-  cv::putText(img, buffer, cv::Point(left + gw + 33, top + gh), kFont, 0.4, kBlack, 1, cv::LINE_AA);
-  PutTextCentered(img, title, cv::Point(img.cols / 2, 20), 0.55);
+  cv::putText(img, buffer, cv::Point(left + gw + 35, top + 10), kFont, 0.4, kBlack, 1, cv::LINE_AA);
+  std::snprintf(buffer, sizeof(buffer), "%.0f", lo);
+  cv::putText(img, buffer, cv::Point(left + gw + 35, top + gh), kFont, 0.4, kBlack, 1, cv::LINE_AA);
+  cv::putText(img, unit, cv::Point(left + gw + 12, top - 8), kFont, 0.45, kBlack, 1, cv::LINE_AA);
+  PutTextCentered(img, title, cv::Point(img.cols / 2, 18), 0.55);
   std::snprintf(buffer, sizeof(buffer), "cell %.2f m", h.cell_m);
-  cv::putText(img, buffer, cv::Point(left, top + gh + 20), kFont, 0.4, kBlack, 1, cv::LINE_AA);
+  cv::putText(img, buffer, cv::Point(left + gw - 90, top + gh + 34), kFont, 0.4, kBlack, 1,
+              cv::LINE_AA);
   WritePng(path, img);
+}
+
+std::pair<double, double> HeatmapRange(const Heatmap& h) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double v : h.values) {
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+  if (!std::isfinite(lo)) lo = 0, hi = 1;
+  if (hi - lo < 1e-9) hi = lo + 1;
+  return {lo, hi};
+}
+
+void SaveHeatmapGrid(const std::string& pgm_path, const std::string& yaml_path, const Heatmap& h,
+                     const std::string& yaml_comment) {
+  if (h.rows <= 0 || h.cols <= 0 || h.values.size() != static_cast<size_t>(h.rows * h.cols)) {
+    throw std::invalid_argument("heatmap: values do not match rows x cols");
+  }
+  const auto [lo, hi] = HeatmapRange(h);
+  std::string pgm = "P5\n" + std::to_string(h.cols) + " " + std::to_string(h.rows) + "\n255\n";
+  for (int r = h.rows - 1; r >= 0; --r) {  // PGM row 0 is the top, heatmap row 0 the bottom.
+    for (int c = 0; c < h.cols; ++c) {
+      const double v = h.values[static_cast<size_t>(r) * h.cols + c];
+      pgm.push_back(static_cast<char>(
+          std::isfinite(v) ? 1 + static_cast<int>(std::lround(254.0 * (v - lo) / (hi - lo))) : 0));
+    }
+  }
+  WriteFileAtomically(
+      pgm_path, [&](std::ostream& out) { out << pgm; }, true);
+  char yaml[1024];
+  std::snprintf(yaml, sizeof(yaml),
+                "# %s\n# Pixel p in 1..255 is value_min + (p - 1) * (value_max - value_min) / 254;"
+                " 0 = no data.\nimage: %s\nmode: raw\nresolution: %.6f\norigin: [%.6f, %.6f, "
+                "0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nvalue_min: %.3f\n"
+                "value_max: %.3f\n",
+                yaml_comment.c_str(), std::filesystem::path(pgm_path).filename().string().c_str(),
+                h.cell_m, h.origin_x_m, h.origin_y_m, lo, hi);
+  WriteTextAtomically(yaml_path, yaml);
 }
 
 void SaveGrayPng(const std::string& path, int rows, int cols,

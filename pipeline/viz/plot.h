@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rs::viz {
@@ -67,6 +68,16 @@ struct Heatmap {
 void SaveHeatmapPng(const std::string& path, const Heatmap& heatmap, const std::string& title,
                     const std::string& unit,
                     const std::vector<Eigen::Vector2d>& overlay_points = {});
+
+// The finite value range of a heatmap (lo, hi), hi > lo; (0, 1) when it has no data.
+std::pair<double, double> HeatmapRange(const Heatmap& heatmap);
+
+// The heatmap as a grid other tools overlay on map.pgm / map.yaml: a binary PGM (row 0 = top;
+// 0 = no data, 1..255 = value_min..value_max linearly) and a ROS map_server YAML with the
+// same origin convention (lower-left corner, world frame), resolution = cell_m, mode raw and
+// the keys value_min / value_max. `yaml_comment` is the first comment line.
+void SaveHeatmapGrid(const std::string& pgm_path, const std::string& yaml_path,
+                     const Heatmap& heatmap, const std::string& yaml_comment);
 
 // Writes a grayscale image (row 0 = top) as PNG atomically.
 void SaveGrayPng(const std::string& path, int rows, int cols,

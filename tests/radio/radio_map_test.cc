@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "pipeline/io/atomic_file.h"
 #include "pipeline/io/json_util.h"
@@ -48,12 +52,30 @@ TEST(RadioMap, WritesHeatmapsAndCoverage) {
   o.num_heatmaps = 2;
   const std::string dir = TestDir() + "/plots";
   const auto files = SaveRadioMapPlots(dir, map, o);
-  ASSERT_EQ(files.size(), 3u);
+  ASSERT_EQ(files.size(), 7u);  // 2 x (heatmap PNG, PGM, YAML) + coverage.
   for (const std::string& f : files) {
     EXPECT_TRUE(std::filesystem::exists(f)) << f;
-    EXPECT_GT(std::filesystem::file_size(f), 1000u) << f;
+    EXPECT_GT(std::filesystem::file_size(f), 100u) << f;
   }
   EXPECT_EQ(files.back(), dir + "/coverage_wifi.png");
+  // The grid beside heatmap_0: a PGM whose size matches, a map_server YAML at cell_m.
+  std::ifstream pgm(dir + "/heatmap_0_wifi.pgm", std::ios::binary);
+  std::string magic;
+  int cols = 0, rows = 0, max_value = 0;
+  pgm >> magic >> cols >> rows >> max_value;
+  pgm.get();
+  const std::string pixels((std::istreambuf_iterator<char>(pgm)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(magic, "P5");
+  EXPECT_EQ(max_value, 255);
+  EXPECT_EQ(pixels.size(), static_cast<size_t>(rows) * cols);
+  EXPECT_GT(std::count_if(pixels.begin(), pixels.end(), [](char c) { return c != 0; }), 0);
+  std::ifstream yaml(dir + "/heatmap_0_wifi.yaml");
+  const std::string text((std::istreambuf_iterator<char>(yaml)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("image: heatmap_0_wifi.pgm"), std::string::npos) << text;
+  EXPECT_NE(text.find("mode: raw"), std::string::npos) << text;
+  char resolution[64];
+  std::snprintf(resolution, sizeof(resolution), "resolution: %.6f", o.cell_m);
+  EXPECT_NE(text.find(resolution), std::string::npos) << text;
 }
 
 }  // namespace

@@ -117,8 +117,9 @@ def test_page(out):
     check("<td>0.123</td>" in text, "the wifi ATE RMSE from metrics.json is in the table")
     check("<td>75.0</td>" in text, "improvement over odometry")
     check("Not in this run" not in text, "no section is missing on a complete run")
-    check(text.count('<svg xmlns') == 7, "7 plots: 2 error, trajectories, model, 2 radio maps, loops")
-    check(text.count('data:image/png;base64,') == 1 + 4, "map inlined in 4 plots + rs-train's plot")
+    check(text.count('<svg xmlns') == 8,
+          "8 plots: 2 error, trajectories, model, 2 radio maps, wifi and LiDAR loops")
+    check(text.count('data:image/png;base64,') == 5 + 1, "map inlined in 5 plots + rs-train's plot")
     check(not re.search(r'(src|href)="(http|//|file:)', text), "no external resource")
     check("<td>1</td><td>0</td>" in text and "<td>0</td><td>1</td>" in text,
           "wifi loop accepted, LiDAR loop rejected")
