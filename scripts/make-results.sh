@@ -37,6 +37,25 @@ for log in intel aces; do
     >"$d.log" 2>&1 || { echo "pipeline carmen-$log failed; see $d.log" >&2; exit 1; }
 done
 
+# The Intel campaign as ROS 2 bags (tests/ros/campaign_to_rosbag2: odometry, truth and scans of
+# the CARMEN parse, the mount on /tf_static), then the same pipeline from each bag.
+ROS2_RUNS=()
+if [ -f "$CARMEN/intel-corrected.log.gz" ] && [ -x "$BUILD/bin/campaign_to_rosbag2" ]; then
+  printf 'parse:\n  format: rosbag\n  rosbag:\n    ground_truth_topic: /ground_truth\n' \
+    >"$OUTROOT/intel-ros2.yaml"
+  for storage in sqlite3 mcap; do
+    bag="$OUTROOT/bags/intel_$storage"
+    rm -rf "$bag"
+    "$BUILD/bin/campaign_to_rosbag2" "$CARMEN/intel-corrected.log.gz" configs/carmen.yaml "$bag" \
+      "$storage" $([ "$storage" = mcap ] && echo zstd) >"$OUTROOT/ros2-$storage.log" 2>&1
+    make --no-print-directory pipeline BUILD="$BUILD" LOG="$bag" LOG_CONFIG="$OUTROOT/intel-ros2.yaml" \
+      RADIO_WORLD=data/worlds/carmen-intel-radio.yaml OUT="$OUTROOT/ros2-intel-$storage" \
+      >>"$OUTROOT/ros2-$storage.log" 2>&1 ||
+      { echo "pipeline ros2-intel-$storage failed; see $OUTROOT/ros2-$storage.log" >&2; exit 1; }
+    ROS2_RUNS+=("$storage")
+  done
+fi
+
 # Images linked from results.md: the final CARMEN maps and the building map comparison.
 mkdir -p docs/img
 for log in intel aces; do
@@ -220,6 +239,28 @@ PY
     echo
     echo "![CARMEN $log map, Radio+LiDAR SLAM](img/carmen-$log-map.png)"
   done
+  if [ ${#ROS2_RUNS[@]} -gt 0 ]; then
+    echo
+    echo "## The Intel campaign from ROS 2 bags"
+    echo
+    echo "The CARMEN run above, with rs-parse reading a ROS 2 bag (written by"
+    echo "tests/ros/campaign_to_rosbag2 from the same parse) instead of the log. ATE rmse (m):"
+    echo
+    echo "| input | odometry | wifi | lte | lidar |"
+    echo "|---|---:|---:|---:|---:|"
+    for run in "carmen-intel:CARMEN log" "ros2-intel-sqlite3:ROS 2 .db3" "ros2-intel-mcap:ROS 2 .mcap (zstd)"; do
+      python3 - "$OUTROOT/${run%%:*}/eval/metrics.json" "${run#*:}" <<'PY'
+import json, sys
+t = json.load(open(sys.argv[1]))["trajectories"]
+cells = " | ".join(f"{t[n]['ate_m']['rmse']:.3f}" if n in t else "–"
+                   for n in ("odometry", "wifi", "lte", "lidar"))
+print(f"| {sys.argv[2]} | {cells} |")
+PY
+    done
+    echo
+    echo "LaserScan stores its angles and range limits as float32, so the scans from a bag differ"
+    echo "from the log's by up to 4.4e-8 rad in angle_min; odometry, truth and ranges are the same."
+  fi
   echo
   echo "## Benchmarks"
   echo
