@@ -16,6 +16,9 @@ PACKAGES=(
   librosbag-storage-dev libnav-msgs-dev libsensor-msgs-dev libtf2-msgs-dev
 )
 
+# Not installed here: chromium, for the headless-browser check of report.html (ctest
+# report_browser skips with a message without it): apt-get install chromium.
+
 missing=()
 for p in "${PACKAGES[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -143,9 +143,11 @@ std::vector<std::string> CampaignInputFiles(const std::string& input, const Pars
   if (options.format == "native") return NativeCampaignFiles(input);
   if (options.format == "ilc20") {
     files = Ilc20TraceFiles(input);
-  } else if (options.format == "rosbag" && fs::is_directory(input)) {
-    // A rosbag2 directory: metadata.yaml and its storage files.
-    for (const auto& entry : fs::directory_iterator(input)) {
+  } else if (options.format == "rosbag" &&
+             (fs::is_directory(input) || fs::path(input).filename() == "metadata.yaml")) {
+    // A rosbag2 directory (or its metadata.yaml): metadata.yaml and its storage files.
+    const fs::path dir = fs::path(InputDirectory(input));
+    for (const auto& entry : fs::directory_iterator(dir)) {
       const std::string ext = entry.path().extension().string();
       if (entry.path().filename() == "metadata.yaml" || ext == ".db3" || ext == ".mcap") {
         files.push_back(entry.path().string());

@@ -247,6 +247,7 @@ TEST(Rosbag2, RadioCsvBesideTheBagDirectory) {
   const std::vector<std::string> files = CampaignInputFiles(dir + "/bag", o);
   ASSERT_EQ(files.size(), 3u);  // metadata.yaml, the .mcap and phone.csv.
   EXPECT_EQ(fs::path(files[1]).filename(), "metadata.yaml");
+  EXPECT_EQ(CampaignInputFiles(dir + "/bag/metadata.yaml", o), files);
 }
 
 // A bag as a robot without an Odometry topic records it: odom -> base_link on /tf, the
