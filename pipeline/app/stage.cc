@@ -1,8 +1,10 @@
 #include "pipeline/app/stage.h"
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <fstream>
 #include <filesystem>
 #include <iostream>
 
@@ -92,6 +94,22 @@ void PrintHelp(const StageSpec& spec, std::vector<FlagSpec> flags) {
 
 }  // namespace
 
+namespace {
+
+// Appends "tool<TAB>seconds<TAB>first output" to $RS_TIMINGS_FILE when it is set (the
+// Makefile sets it to $(OUT)/timings.tsv for the report). Outputs themselves carry no time.
+void RecordTiming(const StageSpec& spec, const Args& args, std::chrono::duration<double> elapsed) {
+  const char* file = std::getenv("RS_TIMINGS_FILE");
+  if (file == nullptr || *file == '\0') return;
+  std::string out;
+  for (const FlagSpec& f : spec.flags) {
+    if (f.is_output && args.Has(f.name) && out.empty()) out = args.Get(f.name);
+  }
+  std::ofstream(file, std::ios::app) << spec.tool << '\t' << elapsed.count() << '\t' << out << '\n';
+}
+
+}  // namespace
+
 int RunStage(const StageSpec& spec, int argc, char** argv,
              const std::function<void(const Args&)>& body) {
   std::vector<FlagSpec> flags = spec.flags;
@@ -146,7 +164,9 @@ int RunStage(const StageSpec& spec, int argc, char** argv,
     }
   }
   try {
+    const auto start = std::chrono::steady_clock::now();
     body(args);
+    RecordTiming(spec, args, std::chrono::steady_clock::now() - start);
     if (args.Has("depfile")) WriteDepfile(args.Get("depfile"));
   } catch (const InputError& e) {
     std::cerr << spec.tool << ": error: " << e.what() << "\n";
