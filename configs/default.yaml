@@ -200,6 +200,14 @@ optimize:
   parameter_tolerance: 1.0e-08
   # Ceres threads
   num_threads: 1
+  # initial estimate: given | spanning_tree | orientation_first | auto (lower cost of given and orientation_first)
+  initialization: auto
+  # first minimizer: levenberg_marquardt | dogleg
+  trust_region: levenberg_marquardt
+  # iterations of the other minimizer when the first hits max_iterations; 0 = none
+  fallback_iterations: 100
+  # sparse Cholesky: suite_sparse | eigen_sparse
+  sparse_backend: suite_sparse
   # constraint sources used from the files; empty = all
   sources: []
 
@@ -436,6 +444,14 @@ optimize_lidar:
   parameter_tolerance: 1.0e-08
   # Ceres threads
   num_threads: 1
+  # initial estimate: given | spanning_tree | orientation_first | auto (lower cost of given and orientation_first)
+  initialization: auto
+  # first minimizer: levenberg_marquardt | dogleg
+  trust_region: levenberg_marquardt
+  # iterations of the other minimizer when the first hits max_iterations; 0 = none
+  fallback_iterations: 100
+  # sparse Cholesky: suite_sparse | eigen_sparse
+  sparse_backend: suite_sparse
   # constraint sources used from the files; empty = all
   sources: [icp, icp-skip, odometry-fallback, lidar-loop]
 

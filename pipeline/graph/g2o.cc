@@ -1,5 +1,6 @@
 #include "pipeline/graph/g2o.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -148,27 +149,43 @@ PoseGraph ReadG2o(const std::string& path) {
   return graph;
 }
 
-void WriteG2o(const std::string& path, const PoseGraph& graph) {
-  std::string out =
-      "# radioslam pose graph. Vertex ids are node indices in time order.\n"
-      "# EDGE_SE2_DISTANCE id_i id_j distance_m information_1_per_m2 (radio distance).\n";
+void WriteG2o(const std::string& path, const PoseGraph& graph, G2oIds ids,
+              const std::string& comment) {
+  std::string out = ids == G2oIds::kNodeIndex
+                        ? "# radioslam pose graph. Vertex ids are node indices in time order.\n"
+                        : "# radioslam pose graph. Vertex ids are those of the input graph.\n";
+  out +=
+      "# EDGE_SE2_DISTANCE id_i id_j distance_m information_1_per_m2: a radio distance edge\n"
+      "# (radioslam extension; stock g2o does not know this tag and drops these edges).\n";
+  std::string line;
+  for (char c : comment) {
+    line += c;
+    if (c == '\n') {
+      out += "# " + line;
+      line.clear();
+    }
+  }
+  if (!line.empty()) out += "# " + line + "\n";
+  const auto id = [&](int k) -> long long {
+    return ids == G2oIds::kTimes ? std::llround(graph.times_s.at(k)) : k;
+  };
   char buf[512];
   for (size_t k = 0; k < graph.world_from_node.size(); ++k) {
     const Se2& p = graph.world_from_node[k];
-    std::snprintf(buf, sizeof(buf), "VERTEX_SE2 %zu %.10g %.10g %.10g\n", k, p.x(), p.y(),
+    std::snprintf(buf, sizeof(buf), "VERTEX_SE2 %lld %.10g %.10g %.10g\n", id(k), p.x(), p.y(),
                   p.theta());
     out += buf;
   }
-  for (int k : graph.fixed_nodes) out += "FIX " + std::to_string(k) + "\n";
+  for (int k : graph.fixed_nodes) out += "FIX " + std::to_string(id(k)) + "\n";
   for (const GraphEdge& e : graph.edges) {
     if (e.type == GraphEdge::Type::kSe2) {
       const Eigen::Matrix3d& m = e.information;
       std::snprintf(buf, sizeof(buf),
-                    "EDGE_SE2 %d %d %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g\n", e.i,
-                    e.j, e.i_from_j.x(), e.i_from_j.y(), e.i_from_j.theta(), m(0, 0), m(0, 1),
-                    m(0, 2), m(1, 1), m(1, 2), m(2, 2));
+                    "EDGE_SE2 %lld %lld %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g\n",
+                    id(e.i), id(e.j), e.i_from_j.x(), e.i_from_j.y(), e.i_from_j.theta(), m(0, 0),
+                    m(0, 1), m(0, 2), m(1, 1), m(1, 2), m(2, 2));
     } else {
-      std::snprintf(buf, sizeof(buf), "EDGE_SE2_DISTANCE %d %d %.10g %.10g\n", e.i, e.j,
+      std::snprintf(buf, sizeof(buf), "EDGE_SE2_DISTANCE %lld %lld %.10g %.10g\n", id(e.i), id(e.j),
                     e.distance_m, 1.0 / (e.sigma_m * e.sigma_m));
     }
     out += buf;

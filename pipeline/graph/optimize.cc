@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "pipeline/core/error.h"
+#include "pipeline/graph/g2o.h"
 #include "pipeline/io/formats.h"
 #include "pipeline/io/json_util.h"
 
@@ -20,6 +21,13 @@ void OptimizeOptions::Visit(FieldVisitor& v) {
   v.Field("gradient_tolerance", &gradient_tolerance, "stop at this gradient max-norm");
   v.Field("parameter_tolerance", &parameter_tolerance, "stop at this relative step");
   v.Field("num_threads", &num_threads, "Ceres threads");
+  v.Field("initialization", &initialization,
+          "initial estimate: given | spanning_tree | orientation_first | auto (lower cost of "
+          "given and orientation_first)");
+  v.Field("trust_region", &trust_region, "first minimizer: levenberg_marquardt | dogleg");
+  v.Field("fallback_iterations", &fallback_iterations,
+          "iterations of the other minimizer when the first hits max_iterations; 0 = none");
+  v.Field("sparse_backend", &sparse_backend, "sparse Cholesky: suite_sparse | eigen_sparse");
   v.Field("sources", &sources, "constraint sources used from the files; empty = all");
 }
 
@@ -37,6 +45,14 @@ void OptimizeOptions::Check() const {
   Require(gradient_tolerance > 0.0, "gradient_tolerance", "must be > 0");
   Require(parameter_tolerance > 0.0, "parameter_tolerance", "must be > 0");
   Require(num_threads >= 1 && num_threads <= 64, "num_threads", "must be in [1, 64]");
+  Require(initialization == "given" || initialization == "spanning_tree" ||
+              initialization == "orientation_first" || initialization == "auto",
+          "initialization", "must be given, spanning_tree, orientation_first or auto");
+  Require(trust_region == "levenberg_marquardt" || trust_region == "dogleg", "trust_region",
+          "must be levenberg_marquardt or dogleg");
+  Require(fallback_iterations >= 0, "fallback_iterations", "must be >= 0");
+  Require(sparse_backend == "suite_sparse" || sparse_backend == "eigen_sparse", "sparse_backend",
+          "must be suite_sparse or eigen_sparse");
 }
 
 SolverOptions OptimizeOptions::Solver() const {
@@ -47,6 +63,10 @@ SolverOptions OptimizeOptions::Solver() const {
   s.parameter_tolerance = parameter_tolerance;
   s.num_threads = num_threads;
   s.distance_epsilon_m = distance_epsilon_m;
+  s.initialization = initialization;
+  s.trust_region = trust_region;
+  s.fallback_iterations = fallback_iterations;
+  s.sparse_backend = sparse_backend;
   for (const std::string& text : robust_losses) {
     LossSpec spec;
     if (ParseLossSpec(text, &spec)) s.losses.push_back(spec);
@@ -87,6 +107,30 @@ OptimizeResult RunOptimize(const std::string& odometry_path,
   for (size_t k = 0; k < graph.times_s.size(); ++k) {
     result.trajectory.push_back({graph.times_s[k], graph.world_from_node[k]});
   }
+  result.solved_graph = std::move(graph);
+  return result;
+}
+
+OptimizeResult RunOptimizeG2o(const std::string& g2o_path, const OptimizeOptions& options) {
+  OptimizeResult result;
+  PoseGraph graph = ReadG2o(g2o_path);
+  result.initial_graph = graph;
+  SolverOptions solver = options.Solver();
+  std::vector<LossSpec> named;
+  for (const LossSpec& l : solver.losses) {
+    if (l.family != "*") named.push_back(l);
+  }
+  solver.losses = named;
+  result.summary = SolvePoseGraph(graph, solver);
+  result.build.num_nodes = static_cast<int>(graph.world_from_node.size());
+  for (const GraphEdge& e : graph.edges) {
+    ++(e.type == GraphEdge::Type::kSe2 ? result.build.num_se2_edges
+                                       : result.build.num_distance_edges);
+  }
+  for (size_t k = 0; k < graph.times_s.size(); ++k) {
+    result.trajectory.push_back({graph.times_s[k], graph.world_from_node[k]});
+  }
+  result.solved_graph = std::move(graph);
   return result;
 }
 
@@ -105,6 +149,9 @@ std::string OptimizeSummaryJson(const OptimizeResult& r) {
   j["iterations"] = s.iterations;
   j["successful_iterations"] = s.successful_iterations;
   j["termination"] = s.termination;
+  j["initialization"] = s.initialization;
+  j["strategy"] = s.strategy;
+  j["warnings"] = s.warnings;
   j["usable"] = s.usable;
   Json families = Json::object();
   for (const FamilyStats& f : s.families) {

@@ -23,6 +23,13 @@ struct OptimizeOptions {
   double gradient_tolerance = 1e-10;  // max norm of the projected gradient
   double parameter_tolerance = 1e-8;  // relative step size
   int num_threads = 1;                // Ceres threads (>1 may change the last bits; see docs)
+  // Initial estimate: given | spanning_tree | orientation_first | auto (orientation-first
+  // when its cost is lower than the given estimate's); see SolverOptions.
+  std::string initialization = "auto";
+  std::string trust_region = "levenberg_marquardt";  // first minimizer: or dogleg
+  // Iterations of the other minimizer when the first stops at max_iterations (0 = none).
+  int fallback_iterations = 100;
+  std::string sparse_backend = "suite_sparse";  // or eigen_sparse
   // Constraint sources taken from the constraint files ("wifi", "icp", ...); empty = all.
   std::vector<std::string> sources;
 
@@ -43,6 +50,7 @@ struct OptimizeLidarOptions : OptimizeOptions {
 
 struct OptimizeResult {
   PoseGraph initial_graph;  // As built, with initial estimates (for g2o export).
+  PoseGraph solved_graph;   // The same graph with the optimized estimates.
   Trajectory trajectory;    // Optimized poses at node times.
   BuildInfo build;
   SolveSummary summary;
@@ -53,6 +61,11 @@ struct OptimizeResult {
 OptimizeResult RunOptimize(const std::string& odometry_path,
                            const std::vector<std::string>& constraint_paths,
                            const std::string& initial_path, const OptimizeOptions& options);
+
+// Solves a standard g2o file (ReadG2o): result.trajectory holds the vertex ids as times,
+// result.initial_graph the graph as read. Robust losses apply only to entries naming the g2o
+// families ("g2o", "g2o-distance"); "*" does not, so a benchmark's chi2 stays least squares.
+OptimizeResult RunOptimizeG2o(const std::string& g2o_path, const OptimizeOptions& options);
 
 // Solver summary, build counts and per-family residual statistics as a JSON object text
 // (no wall-clock times, so outputs stay byte-identical).

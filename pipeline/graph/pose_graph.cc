@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "pipeline/core/error.h"
+#include "pipeline/graph/initialize.h"
 
 namespace rs {
 namespace {
@@ -137,7 +138,97 @@ double SquaredResidual(ceres::CostFunction* cost, const Block& a, const Block& b
   return s;
 }
 
+// Robust cost (Ceres convention, 0.5 sum rho(|r|^2)) at the current block values.
+double ProblemCost(ceres::Problem& problem) {
+  double cost = 0.0;
+  problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
+  return cost;
+}
+
+// Sets the blocks to the initial estimate of options.initialization; returns its name.
+std::string Initialize(const PoseGraph& graph, const SolverOptions& options,
+                       ceres::Problem& problem, std::vector<Block>* blocks) {
+  const std::string& mode = options.initialization;
+  if (mode == "given" || problem.NumResidualBlocks() == 0) return "given";
+  const std::vector<Se2> guess =
+      mode == "spanning_tree" ? SpanningTreeGuess(graph) : OrientationFirstGuess(graph);
+  const std::vector<Block> given = *blocks;
+  const double given_cost = mode == "auto" ? ProblemCost(problem) : 0.0;
+  for (size_t k = 0; k < guess.size(); ++k) (*blocks)[k] = ToBlock(guess[k]);
+  if (mode != "auto") return mode;
+  // Ties (e.g. an odometry chain, where both guesses are the same poses) keep the given one.
+  if (ProblemCost(problem) < given_cost * (1.0 - 1e-9)) return "orientation_first";
+  *blocks = given;
+  return "given";
+}
+
+struct MinimizerRun {
+  ceres::Solver::Summary summary;
+  std::string name;
+};
+
+MinimizerRun Minimize(ceres::Problem& problem, const SolverOptions& options, bool dogleg,
+                      int max_iterations) {
+  ceres::Solver::Options o;
+  o.minimizer_type = ceres::TRUST_REGION;
+  o.trust_region_strategy_type = dogleg ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
+  o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  o.sparse_linear_algebra_library_type =
+      options.sparse_backend == "eigen_sparse" ? ceres::EIGEN_SPARSE : ceres::SUITE_SPARSE;
+  o.max_num_iterations = max_iterations;
+  o.function_tolerance = options.function_tolerance;
+  o.gradient_tolerance = options.gradient_tolerance;
+  o.parameter_tolerance = options.parameter_tolerance;
+  o.num_threads = options.num_threads;
+  o.logging_type = ceres::SILENT;
+  o.minimizer_progress_to_stdout = false;
+  MinimizerRun run;
+  run.name = dogleg ? "dogleg" : "levenberg_marquardt";
+  ceres::Solve(o, &problem, &run.summary);
+  return run;
+}
+
+// The first minimizer, then the other from its result if it stopped at the iteration cap.
+void RunMinimizers(ceres::Problem& problem, const SolverOptions& options, SolveSummary* out) {
+  const bool dogleg = options.trust_region == "dogleg";
+  std::vector<MinimizerRun> runs = {Minimize(problem, options, dogleg, options.max_iterations)};
+  if (runs.back().summary.termination_type == ceres::NO_CONVERGENCE &&
+      options.fallback_iterations > 0) {
+    runs.push_back(Minimize(problem, options, !dogleg, options.fallback_iterations));
+  }
+  out->initial_cost = runs.front().summary.initial_cost;
+  for (const MinimizerRun& r : runs) {
+    out->strategy += (out->strategy.empty() ? "" : "+") + r.name;
+    out->successful_iterations += r.summary.num_successful_steps;
+    out->iterations += r.summary.num_successful_steps + r.summary.num_unsuccessful_steps;
+    out->solve_time_s += r.summary.total_time_in_seconds;
+  }
+  const ceres::Solver::Summary& last = runs.back().summary;
+  out->final_cost = last.final_cost;
+  out->termination = ceres::TerminationTypeToString(last.termination_type);
+  out->usable = last.IsSolutionUsable();
+  if (last.termination_type != ceres::CONVERGENCE) {
+    out->warnings.push_back(out->termination + " after " + std::to_string(out->iterations) +
+                            " iterations (" + out->strategy + "): " + last.message);
+  }
+}
+
 }  // namespace
+
+void CheckSolverOptions(const SolverOptions& o) {
+  const auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("solver option " + what);
+  };
+  require(o.initialization == "given" || o.initialization == "spanning_tree" ||
+              o.initialization == "orientation_first" || o.initialization == "auto",
+          "initialization must be given, spanning_tree, orientation_first or auto");
+  require(o.trust_region == "levenberg_marquardt" || o.trust_region == "dogleg",
+          "trust_region must be levenberg_marquardt or dogleg");
+  require(o.sparse_backend == "suite_sparse" || o.sparse_backend == "eigen_sparse",
+          "sparse_backend must be suite_sparse or eigen_sparse");
+  require(o.max_iterations >= 1, "max_iterations must be >= 1");
+  require(o.fallback_iterations >= 0, "fallback_iterations must be >= 0");
+}
 
 bool ParseLossSpec(const std::string& text, LossSpec* spec) {
   const std::vector<std::string> f = SplitFields(text, ':');
@@ -156,6 +247,7 @@ bool ParseLossSpec(const std::string& text, LossSpec* spec) {
 }
 
 SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options) {
+  CheckSolverOptions(options);
   const int n = static_cast<int>(graph.world_from_node.size());
   SolveSummary out;
   out.num_nodes = n;
@@ -192,34 +284,18 @@ SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options) {
     FamilyStats& s = stats[e.family];
     s.family = e.family;
     ++s.num_edges;
-    s.initial_cost += 0.5 * SquaredResidual(cost, blocks[e.i], blocks[e.j]);
   }
   for (int k : graph.fixed_nodes) {
     if (k >= 0 && k < n && used[k]) problem.SetParameterBlockConstant(blocks[k].data());
   }
 
+  out.initialization = Initialize(graph, options, problem, &blocks);
+  for (size_t k = 0; k < graph.edges.size(); ++k) {
+    const GraphEdge& e = graph.edges[k];
+    stats[e.family].initial_cost += 0.5 * SquaredResidual(costs[k], blocks[e.i], blocks[e.j]);
+  }
   if (problem.NumResidualBlocks() > 0) {
-    ceres::Solver::Options solver_options;
-    solver_options.minimizer_type = ceres::TRUST_REGION;
-    solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-    solver_options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-    solver_options.max_num_iterations = options.max_iterations;
-    solver_options.function_tolerance = options.function_tolerance;
-    solver_options.gradient_tolerance = options.gradient_tolerance;
-    solver_options.parameter_tolerance = options.parameter_tolerance;
-    solver_options.num_threads = options.num_threads;
-    solver_options.logging_type = ceres::SILENT;
-    solver_options.minimizer_progress_to_stdout = false;
-    ceres::Solver::Summary summary;
-    ceres::Solve(solver_options, &problem, &summary);
-    out.initial_cost = summary.initial_cost;
-    out.final_cost = summary.final_cost;
-    out.successful_iterations = summary.num_successful_steps;
-    out.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
-    out.termination = ceres::TerminationTypeToString(summary.termination_type);
-    out.usable = summary.IsSolutionUsable();
-    out.solve_time_s = summary.total_time_in_seconds;
+    RunMinimizers(problem, options, &out);
   } else {
     out.termination = "CONVERGENCE";
     out.usable = true;

@@ -54,7 +54,22 @@ struct SolverOptions {
   // DistanceResidual.
   double distance_epsilon_m = 1e-3;
   std::vector<LossSpec> losses;  // First match wins; no match = no robust loss.
+  // Initial estimate (pipeline/graph/initialize.h): "given" (graph.world_from_node),
+  // "spanning_tree", "orientation_first", or "auto": the orientation-first guess when its cost
+  // (robust losses included) is lower than the given estimate's, else the given estimate.
+  std::string initialization = "auto";
+  // First minimizer: "levenberg_marquardt" or "dogleg" (Powell's dog-leg).
+  std::string trust_region = "levenberg_marquardt";
+  // When the first minimizer stops at max_iterations, the other trust-region strategy
+  // continues from its result for up to this many iterations (0 = no fallback).
+  int fallback_iterations = 100;
+  // Sparse Cholesky back-end of the normal equations: "suite_sparse" (CHOLMOD) or
+  // "eigen_sparse" (Eigen's simplicial LDL^T).
+  std::string sparse_backend = "suite_sparse";
 };
+
+// Throws std::invalid_argument naming the field if an option is out of range.
+void CheckSolverOptions(const SolverOptions& options);
 
 // Residual statistics of one family, on whitened residuals (each residual block's
 // sqrt-information-weighted vector r; cost = 0.5 |r|^2 summed).
@@ -73,14 +88,21 @@ struct SolveSummary {
   double final_cost = 0.0;
   int iterations = 0;  // Ceres iterations (successful + unsuccessful).
   int successful_iterations = 0;
-  std::string termination;  // "CONVERGENCE", "NO_CONVERGENCE", "FAILURE", ...
+  std::string termination;     // "CONVERGENCE", "NO_CONVERGENCE", "FAILURE", ... (last run)
+  std::string initialization;  // The initial estimate used: given | spanning_tree | ...
+  std::string strategy;        // Minimizers run, e.g. "levenberg_marquardt+dogleg".
+  // Not fatal, but the result may not be a minimum (e.g. "NO_CONVERGENCE after 200
+  // iterations"). Stages print them and write them into their outputs.
+  std::vector<std::string> warnings;
   bool usable = false;
   double solve_time_s = 0.0;  // Wall clock; for reports only, never written to outputs.
   int num_nodes = 0, num_edges = 0;
   std::vector<FamilyStats> families;  // Sorted by family name.
 };
 
-// Optimizes graph.world_from_node in place (Levenberg-Marquardt, sparse normal Cholesky).
+// Optimizes graph.world_from_node in place: the initial estimate of options.initialization,
+// then the trust-region minimizer (sparse normal Cholesky), with the fallback minimizer when the
+// first stops at its iteration cap.
 // Throws std::invalid_argument for edges with out-of-range node indices.
 SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options);
 

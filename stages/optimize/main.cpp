@@ -1,4 +1,5 @@
-// rs-optimize: odometry + constraint files -> optimized pose graph trajectory.
+// rs-optimize: odometry + constraint files -> optimized pose graph trajectory; or, with --g2o,
+// a standard g2o pose graph -> the optimized g2o graph.
 #include <cstdio>
 
 #include "pipeline/app/stage.h"
@@ -7,22 +8,38 @@
 #include "pipeline/graph/optimize.h"
 #include "pipeline/io/formats.h"
 
+namespace {
+
+void Require(const rs::Args& args, const char* flag, const char* mode) {
+  if (!args.Has(flag)) {
+    throw rs::InputError(std::string("--") + flag, 0, std::string("required ") + mode);
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   const rs::StageSpec spec{
       "rs-optimize",
       "Builds a pose graph (nodes at constraint times and subsampled odometry; odometry,\n"
-      "SE2 and radio distance edges) and solves it with Ceres (Levenberg-Marquardt).\n"
-      "Writes the trajectory at node times (JSON with the solver summary, TUM) and the graph\n"
-      "with its initial estimates as g2o. --section optimize_lidar selects the Radio+LiDAR\n"
-      "options (same keys).",
+      "SE2 and radio distance edges) and solves it with Ceres (orientation-first initial guess\n"
+      "when it is better, Levenberg-Marquardt, dog-leg when LM hits its cap). Writes the\n"
+      "trajectory at node times (JSON with the solver summary, TUM), the graph with its initial\n"
+      "estimates and the optimized graph as g2o. --section optimize_lidar selects the\n"
+      "Radio+LiDAR options (same keys). With --g2o FILE it solves a standard g2o graph instead\n"
+      "and writes the optimized graph to --out-g2o (original vertex ids; robust losses only for\n"
+      "entries naming the families g2o / g2o-distance).",
       "optimize",
-      {{"odometry", "odometry trajectory JSON"},
+      {{"odometry", "odometry trajectory JSON (not with --g2o)", false},
        {"constraints", "constraints JSON (repeatable)", false},
        {"initial", "initial trajectory JSON (default: odometry)", false},
+       {"g2o", "solve this g2o pose graph instead of odometry + constraints", false},
        {"section", "config section: optimize (default) or optimize_lidar", false},
-       {"out", "optimized trajectory JSON", true, true},
+       {"out", "optimized trajectory JSON (required without --g2o)", false, true},
        {"out-tum", "optimized trajectory TUM", false, true},
-       {"out-g2o", "pose graph (initial estimates) in g2o format", false, true}}};
+       {"out-g2o", "pose graph in g2o: initial estimates; with --g2o the optimized graph", false,
+        true},
+       {"out-g2o-optimized", "pose graph with the optimized estimates in g2o", false, true}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     const std::string section = args.Has("section") ? args.Get("section") : "optimize";
     if (section != "optimize" && section != "optimize_lidar") {
@@ -31,20 +48,50 @@ int main(int argc, char** argv) {
     rs::OptimizeOptions options =
         section == "optimize" ? rs::LoadOptions<rs::OptimizeOptions>(args.config(), section)
                               : rs::LoadOptions<rs::OptimizeLidarOptions>(args.config(), section);
-    const std::vector<std::string> constraints = args.GetAll("constraints");
-    const rs::OptimizeResult result =
-        rs::RunOptimize(args.Get("odometry"), constraints, args.Get("initial"), options);
-    std::vector<std::string> inputs = {args.Get("odometry")};
-    inputs.insert(inputs.end(), constraints.begin(), constraints.end());
-    if (args.Has("initial")) inputs.push_back(args.Get("initial"));
+    const bool g2o_mode = args.Has("g2o");
+    std::vector<std::string> inputs;
+    rs::OptimizeResult result;
+    if (g2o_mode) {
+      Require(args, "out-g2o", "with --g2o");
+      for (const char* f : {"odometry", "constraints", "initial", "out-g2o-optimized"}) {
+        if (args.Has(f)) throw rs::InputError(std::string("--") + f, 0, "not allowed with --g2o");
+      }
+      inputs = {args.Get("g2o")};
+      result = rs::RunOptimizeG2o(args.Get("g2o"), options);
+    } else {
+      Require(args, "odometry", "without --g2o");
+      Require(args, "out", "without --g2o");
+      const std::vector<std::string> constraints = args.GetAll("constraints");
+      result = rs::RunOptimize(args.Get("odometry"), constraints, args.Get("initial"), options);
+      inputs = {args.Get("odometry")};
+      inputs.insert(inputs.end(), constraints.begin(), constraints.end());
+      if (args.Has("initial")) inputs.push_back(args.Get("initial"));
+    }
     rs::Provenance provenance = rs::StageProvenance(spec, args, options, inputs);
-    provenance.extra_json.emplace_back("optimization", rs::OptimizeSummaryJson(result));
-    rs::WriteTrajectoryJson(args.Get("out"), result.trajectory, provenance);
+    const std::string summary = rs::OptimizeSummaryJson(result);
+    provenance.extra_json.emplace_back("optimization", summary);
+    if (args.Has("out")) rs::WriteTrajectoryJson(args.Get("out"), result.trajectory, provenance);
     if (args.Has("out-tum")) rs::WriteTrajectoryTum(args.Get("out-tum"), result.trajectory);
-    if (args.Has("out-g2o")) rs::WriteG2o(args.Get("out-g2o"), result.initial_graph);
-    std::fprintf(
-        stderr, "rs-optimize: %d nodes, %d edges, cost %.6g -> %.6g in %d iterations (%s)\n",
-        result.summary.num_nodes, result.summary.num_edges, result.summary.initial_cost,
-        result.summary.final_cost, result.summary.iterations, result.summary.termination.c_str());
+    if (g2o_mode) {
+      rs::WriteG2o(
+          args.Get("out-g2o"), result.solved_graph, rs::G2oIds::kTimes,
+          "optimized by rs-optimize from " + args.Get("g2o") + "\noptimization " + summary);
+    } else {
+      if (args.Has("out-g2o")) rs::WriteG2o(args.Get("out-g2o"), result.initial_graph);
+      if (args.Has("out-g2o-optimized")) {
+        rs::WriteG2o(args.Get("out-g2o-optimized"), result.solved_graph, rs::G2oIds::kNodeIndex,
+                     "optimized estimates; optimization " + summary);
+      }
+    }
+    for (const std::string& w : result.summary.warnings) {
+      std::fprintf(stderr, "rs-optimize: warning: %s\n", w.c_str());
+    }
+    std::fprintf(stderr,
+                 "rs-optimize: %d nodes, %d edges, cost %.6g -> %.6g in %d iterations (%s, %s "
+                 "initial estimate, %s)\n",
+                 result.summary.num_nodes, result.summary.num_edges, result.summary.initial_cost,
+                 result.summary.final_cost, result.summary.iterations,
+                 result.summary.strategy.c_str(), result.summary.initialization.c_str(),
+                 result.summary.termination.c_str());
   });
 }

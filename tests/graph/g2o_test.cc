@@ -72,18 +72,26 @@ TEST(G2o, EdgesOnlyGraphComposesOdometryAndBadLinesAreInputErrors) {
   EXPECT_THROW(ReadG2o(dir + "/missing.g2o"), InputError);
 }
 
-// Costs measured with this solver (SolverOptions defaults, 1 thread) on 2026-12-13; the
-// intel.g2o vertices are the dataset's initial guess.
+// Costs measured with this solver (1 thread) on 2026-12-13 (given guess) and 2026-12-15
+// (default orientation-first guess); the intel.g2o vertices are the dataset's initial guess.
 TEST(G2oBenchmark, IntelConverges) {
   const std::string path = kPoseGraphs + "intel.g2o";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "dataset absent: " << path;
   PoseGraph g = ReadG2o(path);
   ASSERT_EQ(g.world_from_node.size(), 1728u);
   ASSERT_EQ(g.edges.size(), 2512u);
+  PoseGraph from_given = g;
+  SolverOptions given;
+  given.initialization = "given";
+  const SolveSummary sg = SolvePoseGraph(from_given, given);
+  EXPECT_EQ(sg.termination, "CONVERGENCE");
+  EXPECT_EQ(sg.initialization, "given");
+  EXPECT_NEAR(sg.initial_cost, 275.868, 0.01);
+  EXPECT_NEAR(sg.final_cost, 22.502, 0.05);
   const SolveSummary s = SolvePoseGraph(g, SolverOptions{});
   EXPECT_EQ(s.termination, "CONVERGENCE");
-  EXPECT_NEAR(s.initial_cost, 275.868, 0.01);
-  EXPECT_LT(s.final_cost, s.initial_cost / 10.0);
+  EXPECT_EQ(s.initialization, "orientation_first");
+  EXPECT_NEAR(s.initial_cost, 23.716, 0.01);
   EXPECT_NEAR(s.final_cost, 22.502, 0.05);
   EXPECT_NEAR(GraphCost(g), s.final_cost, 1e-6 * s.final_cost);
 }
@@ -94,9 +102,11 @@ TEST(G2oBenchmark, ManhattanFromComposedOdometry) {
   PoseGraph g = ReadG2o(path);
   ASSERT_EQ(g.world_from_node.size(), 3500u);
   ASSERT_EQ(g.edges.size(), 5453u);
+  EXPECT_GT(GraphCost(g), 1e10);  // The composed odometry.
   const SolveSummary s = SolvePoseGraph(g, SolverOptions{});
   EXPECT_EQ(s.termination, "CONVERGENCE");
-  EXPECT_GT(s.initial_cost, 1e10);
+  EXPECT_EQ(s.initialization, "orientation_first");
+  EXPECT_LT(s.initial_cost, 2000.0);
   EXPECT_NEAR(s.final_cost, 1774.52, 1.0);
 }
 
