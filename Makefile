@@ -143,7 +143,7 @@ $(PARSED) &: $(CAMPAIGN_FILES) $(C)/parse.yaml $(BIN)/rs-parse
 # Radio SLAM, once per technology. Every output is named here so that make treats none
 # as intermediate: models, loops and config sections are kept, as the debugging surface.
 radio: $(foreach t,$(TECHS),$(R)/model_$(t).json $(R)/loops_$(t).json $(R)/traj_$(t).json \
-  $(R)/radio_map_$(t).json)
+  $(R)/graph_$(t)_optimized.g2o $(R)/radio_map_$(t).json)
 
 $(R)/model_%.json $(R)/model_%.png: $(P)/fingerprints.json $(P)/odometry.json $(C)/train.yaml \
     $(BIN)/rs-train
@@ -155,11 +155,11 @@ $(R)/loops_%.json: $(P)/fingerprints.json $(P)/odometry.json $(R)/model_%.json \
 	$(BIN)/rs-radio-loops --fingerprints $(P)/fingerprints.json --odometry $(P)/odometry.json \
 	  --model $(R)/model_$*.json --technology $* --config $(C)/radio_loops.yaml --out $@
 
-$(R)/traj_%.json $(R)/traj_%.tum $(R)/graph_%.g2o: $(P)/odometry.json $(R)/loops_%.json \
-    $(C)/optimize.yaml $(BIN)/rs-optimize
+$(R)/traj_%.json $(R)/traj_%.tum $(R)/graph_%.g2o $(R)/graph_%_optimized.g2o: \
+    $(P)/odometry.json $(R)/loops_%.json $(C)/optimize.yaml $(BIN)/rs-optimize
 	$(BIN)/rs-optimize --odometry $(P)/odometry.json --constraints $(R)/loops_$*.json \
 	  --config $(C)/optimize.yaml --out $(R)/traj_$*.json --out-tum $(R)/traj_$*.tum \
-	  --out-g2o $(R)/graph_$*.g2o
+	  --out-g2o $(R)/graph_$*.g2o --out-g2o-optimized $(R)/graph_$*_optimized.g2o
 
 $(R)/radio_map_%.json $(R)/radio_map_%.csv: $(P)/fingerprints.json $(R)/traj_%.json \
     $(C)/radio_map.yaml $(BIN)/rs-radio-map
@@ -169,7 +169,7 @@ $(R)/radio_map_%.json $(R)/radio_map_%.csv: $(P)/fingerprints.json $(R)/traj_%.j
 
 # Radio+LiDAR SLAM, seeded by the WiFi SLAM trajectory.
 lidar: $(L)/icp.json $(L)/loops_radio_seeded.json $(L)/traj_lidar_pass1.json \
-  $(L)/loops_lidar.json $(L)/traj_lidar.json $(M)/map.pgm
+  $(L)/loops_lidar.json $(L)/traj_lidar.json $(L)/graph_lidar_optimized.g2o $(M)/map.pgm
 
 $(L)/icp.json $(L)/keyframes.json &: $(P)/scans.json $(P)/scans.ply $(P)/odometry.json \
     $(C)/lidar_odometry.yaml $(BIN)/rs-lidar-odometry
@@ -205,9 +205,10 @@ $(eval $(call OPTIMIZE_LIDAR,$(L)/traj_lidar_pass1.json,$(L)/loops_radio_seeded.
 # are gone, finds the revisits the radio trajectory placed too far apart; then the final
 # optimisation.
 $(eval $(call LIDAR_LOOPS,$(L)/loops_lidar.json,$(L)/traj_lidar_pass1.json))
-$(eval $(call OPTIMIZE_LIDAR,$(L)/traj_lidar.json $(L)/traj_lidar.tum $(L)/graph_lidar.g2o,\
-  $(L)/loops_lidar.json,$(L)/traj_lidar_pass1.json,\
-  --out-tum $(L)/traj_lidar.tum --out-g2o $(L)/graph_lidar.g2o))
+$(eval $(call OPTIMIZE_LIDAR,$(L)/traj_lidar.json $(L)/traj_lidar.tum $(L)/graph_lidar.g2o \
+  $(L)/graph_lidar_optimized.g2o,$(L)/loops_lidar.json,$(L)/traj_lidar_pass1.json,\
+  --out-tum $(L)/traj_lidar.tum --out-g2o $(L)/graph_lidar.g2o \
+  --out-g2o-optimized $(L)/graph_lidar_optimized.g2o))
 
 $(M)/map.pgm $(M)/map.yaml &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json \
     $(L)/traj_lidar.json $(R)/traj_wifi.json $(P)/odometry.json $(C)/rasterize.yaml \
