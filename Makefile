@@ -223,12 +223,13 @@ $(R)/loops_%.json $(D)/radio_loops_%.d: $(P)/fingerprints.json $(P)/odometry.jso
 	  --model $(R)/model_$*.json --technology $* --config $(C)/radio_loops.yaml \
 	  --out $(R)/loops_$*.json --depfile $(D)/radio_loops_$*.d
 
-$(R)/traj_%.json $(R)/traj_%.tum $(R)/graph_%.g2o $(D)/optimize_%.d: $(P)/odometry.json \
-    $(R)/loops_%.json $(C)/optimize.yaml $(BIN)/rs-optimize
-	$(call CLEAN_TMP,$(R)/traj_$*.json $(R)/traj_$*.tum $(R)/graph_$*.g2o)
+$(R)/traj_%.json $(R)/traj_%.tum $(R)/graph_%.g2o $(R)/graph_%_optimized.g2o $(D)/optimize_%.d: \
+    $(P)/odometry.json $(R)/loops_%.json $(C)/optimize.yaml $(BIN)/rs-optimize
+	$(call CLEAN_TMP,$(R)/traj_$*.json $(R)/traj_$*.tum $(R)/graph_$*.g2o $(R)/graph_$*_optimized.g2o)
 	$(BIN)/rs-optimize --odometry $(P)/odometry.json --constraints $(R)/loops_$*.json \
 	  --config $(C)/optimize.yaml --out $(R)/traj_$*.json --out-tum $(R)/traj_$*.tum \
-	  --out-g2o $(R)/graph_$*.g2o --depfile $(D)/optimize_$*.d
+	  --out-g2o $(R)/graph_$*.g2o --out-g2o-optimized $(R)/graph_$*_optimized.g2o \
+	  --depfile $(D)/optimize_$*.d
 
 $(R)/radio_map_%.json $(R)/radio_map_%.csv $(D)/radio_map_%.d: $(P)/fingerprints.json \
     $(R)/traj_%.json $(C)/radio_map.yaml $(BIN)/rs-radio-map
@@ -281,9 +282,10 @@ $(eval $(call OPTIMIZE_LIDAR,$(L)/traj_lidar_pass1.json,$(L)/loops_radio_seeded.
 # are gone, finds the revisits the radio trajectory placed too far apart; then the final
 # optimisation.
 $(eval $(call LIDAR_LOOPS,$(L)/loops_lidar.json,$(L)/traj_lidar_pass1.json,$(D)/lidar_loops.d))
-$(eval $(call OPTIMIZE_LIDAR,$(L)/traj_lidar.json $(L)/traj_lidar.tum $(L)/graph_lidar.g2o,\
-  $(L)/loops_lidar.json,$(L)/traj_lidar_pass1.json,\
-  --out-tum $(L)/traj_lidar.tum --out-g2o $(L)/graph_lidar.g2o,$(D)/optimize_lidar.d))
+$(eval $(call OPTIMIZE_LIDAR,$(L)/traj_lidar.json $(L)/traj_lidar.tum $(L)/graph_lidar.g2o \
+  $(L)/graph_lidar_optimized.g2o,$(L)/loops_lidar.json,$(L)/traj_lidar_pass1.json,\
+  --out-tum $(L)/traj_lidar.tum --out-g2o $(L)/graph_lidar.g2o \
+  --out-g2o-optimized $(L)/graph_lidar_optimized.g2o,$(D)/optimize_lidar.d))
 
 # walls.csv, when the campaign has a floor plan (looked up when the recipe runs).
 WALLS_ARG = $$(test -f $(P)/walls.csv && echo --walls $(P)/walls.csv)
