@@ -142,8 +142,10 @@ $(PARSED) &: $(CAMPAIGN_FILES) $(C)/parse.yaml $(BIN)/rs-parse
 
 # Radio SLAM, once per technology. Every output is named here so that make treats none
 # as intermediate: models, loops and config sections are kept, as the debugging surface.
+# WiFi and LTE closures in one graph (radio/traj_fused.json) when both technologies run.
+FUSED := $(if $(and $(filter wifi,$(TECHS)),$(filter lte,$(TECHS))),$(R)/traj_fused.json)
 radio: $(foreach t,$(TECHS),$(R)/model_$(t).json $(R)/loops_$(t).json $(R)/traj_$(t).json \
-  $(R)/radio_map_$(t).json)
+  $(R)/radio_map_$(t).json) $(FUSED)
 
 $(R)/model_%.json $(R)/model_%.png: $(P)/fingerprints.json $(P)/odometry.json $(C)/train.yaml \
     $(BIN)/rs-train
@@ -155,11 +157,17 @@ $(R)/loops_%.json: $(P)/fingerprints.json $(P)/odometry.json $(R)/model_%.json \
 	$(BIN)/rs-radio-loops --fingerprints $(P)/fingerprints.json --odometry $(P)/odometry.json \
 	  --model $(R)/model_$*.json --technology $* --config $(C)/radio_loops.yaml --out $@
 
-$(R)/traj_%.json $(R)/traj_%.tum $(R)/graph_%.g2o: $(P)/odometry.json $(R)/loops_%.json \
-    $(C)/optimize.yaml $(BIN)/rs-optimize
+$(R)/traj_%.json $(R)/traj_%.tum $(R)/graph_%.g2o $(R)/closures_%.json: $(P)/odometry.json \
+    $(R)/loops_%.json $(C)/optimize.yaml $(BIN)/rs-optimize
 	$(BIN)/rs-optimize --odometry $(P)/odometry.json --constraints $(R)/loops_$*.json \
 	  --config $(C)/optimize.yaml --out $(R)/traj_$*.json --out-tum $(R)/traj_$*.tum \
-	  --out-g2o $(R)/graph_$*.g2o
+	  --out-g2o $(R)/graph_$*.g2o --out-closures $(R)/closures_$*.json
+
+$(R)/traj_fused.json $(R)/traj_fused.tum &: $(P)/odometry.json $(R)/loops_wifi.json \
+    $(R)/loops_lte.json $(C)/optimize.yaml $(BIN)/rs-optimize
+	$(BIN)/rs-optimize --odometry $(P)/odometry.json --constraints $(R)/loops_wifi.json \
+	  --constraints $(R)/loops_lte.json --config $(C)/optimize.yaml --out $(R)/traj_fused.json \
+	  --out-tum $(R)/traj_fused.tum
 
 $(R)/radio_map_%.json $(R)/radio_map_%.csv: $(P)/fingerprints.json $(R)/traj_%.json \
     $(C)/radio_map.yaml $(BIN)/rs-radio-map
@@ -220,14 +228,14 @@ $(M)/map.pgm $(M)/map.yaml &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json
 
 # Evaluation against ground truth (skipped with a message when the campaign has none).
 $(OUT)/eval/metrics.json: $(P)/campaign.json $(P)/odometry.json \
-    $(foreach t,$(TECHS),$(R)/traj_$(t).json) $(LIDAR_TRAJ) $(C)/evaluate.yaml \
+    $(foreach t,$(TECHS),$(R)/traj_$(t).json) $(FUSED) $(LIDAR_TRAJ) $(C)/evaluate.yaml \
     $(BIN)/rs-evaluate
 	@if [ ! -f $(P)/ground_truth.json ]; then \
 	  echo "evaluate: $(CAMPAIGN_DIR) has no ground truth; skipping"; exit 0; fi; \
 	$(BIN)/rs-evaluate --ground-truth $(P)/ground_truth.json --campaign-summary $(P)/campaign.json \
 	  --trajectory odometry=$(P)/odometry.json \
 	  $(foreach t,$(TECHS),--trajectory $(t)=$(R)/traj_$(t).json) \
-	  $(if $(LIDAR_TRAJ),--trajectory lidar=$(LIDAR_TRAJ)) \
+	  $(if $(FUSED),--trajectory fused=$(FUSED)) $(if $(LIDAR_TRAJ),--trajectory lidar=$(LIDAR_TRAJ)) \
 	  $(if $(wildcard $(P)/walls.csv),--walls $(P)/walls.csv) \
 	  --config $(C)/evaluate.yaml --out-metrics $@ --out-table $(OUT)/eval/table.md \
 	  --out-plot $(OUT)/eval/overlay.png

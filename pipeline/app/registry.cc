@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include "pipeline/eval/evaluate.h"
+#include "pipeline/eval/outliers.h"
 #include "pipeline/graph/optimize.h"
 #include "pipeline/io/parse.h"
 #include "pipeline/radio/loops.h"
@@ -126,7 +127,7 @@ SectionEntry Make(const char* summary) {
 constexpr char kSimulate[] = "simulate", kSynthesize[] = "synthesize", kParse[] = "parse",
                kTrain[] = "train", kRadioLoops[] = "radio_loops", kOptimize[] = "optimize",
                kRadioMap[] = "radio_map", kOptimizeLidar[] = "optimize_lidar",
-               kEvaluate[] = "evaluate";
+               kEvaluate[] = "evaluate", kInjectOutliers[] = "inject_outliers";
 #ifdef RS_WITH_LIDAR
 constexpr char kLidarOdometry[] = "lidar_odometry", kLidarLoops[] = "lidar_loops",
                kRasterize[] = "rasterize";
@@ -156,6 +157,8 @@ const std::vector<SectionEntry>& RegisteredSections() {
       Make<RasterizeOptions, kRasterize>("rs-rasterize: occupancy grid and point cloud"),
 #endif
       Make<EvaluateOptions, kEvaluate>("rs-evaluate: trajectory errors against ground truth"),
+      Make<InjectOutliersOptions, kInjectOutliers>(
+          "rs-inject-outliers: labelled false closures for robustness experiments (evaluation)"),
   };
   return kEntries;
 }

@@ -1,1 +1,1 @@
-rs_library(rs_eval SOURCES trajectory_error.cc evaluate.cc overlay.cc DEPS rs_io rs_viz)
+rs_library(rs_eval SOURCES trajectory_error.cc evaluate.cc overlay.cc outliers.cc DEPS rs_io rs_viz)

@@ -1,6 +1,8 @@
 #include "pipeline/eval/evaluate.h"
 
 #include <algorithm>
+#include <stdexcept>
+#include <cmath>
 #include <cstdio>
 #include <map>
 
@@ -39,7 +41,8 @@ void EvaluateOptions::Check() const {
 }
 
 const std::vector<std::string>& TrajectoryNames() {
-  static const std::vector<std::string> names = {"odometry", "wifi", "lte", "lidar"};
+  static const std::vector<std::string> names = {"odometry", "wifi", "lte", "fused",
+                                                      "lidar"};
   return names;
 }
 
@@ -50,7 +53,7 @@ std::pair<std::string, std::string> ParseNamedPath(const std::string& text) {
   if (eq == std::string::npos || eq + 1 == text.size() ||
       std::find(names.begin(), names.end(), name) == names.end()) {
     throw InputError("--trajectory", 0,
-                     "'" + text + "': expected NAME=PATH with NAME odometry, wifi, lte or lidar");
+                     "'" + text + "': expected NAME=PATH with NAME odometry, wifi, lte, fused or lidar");
   }
   return {name, text.substr(eq + 1)};
 }
@@ -109,9 +112,10 @@ std::string TableMarkdown(const Summary& c, const std::vector<Evaluated>& result
   std::map<std::string, const Evaluated*> by_name;
   for (const Evaluated& e : results) by_name[e.name] = &e;
   const Evaluated* odo = by_name.count("odometry") ? by_name["odometry"] : nullptr;
-  const std::pair<const char*, const char*> columns[4] = {{"odometry", "Odometry error (m)"},
+  const std::pair<const char*, const char*> columns[5] = {{"odometry", "Odometry error (m)"},
                                                           {"wifi", "WiFi SLAM error (m)"},
                                                           {"lte", "LTE SLAM error (m)"},
+                                                          {"fused", "WiFi+LTE SLAM error (m)"},
                                                           {"lidar", "Radio+LiDAR SLAM error (m)"}};
   std::string header =
       "| Campaign | Length (m) | Duration (s) | WiFi APs per scan / total | "
@@ -156,6 +160,18 @@ std::string TableMarkdown(const Summary& c, const std::vector<Evaluated>& result
   return md;
 }
 
+// A metric that is not finite would be written as null: an error, never a result.
+void RequireFinite(const Evaluated& e, const std::string& path) {
+  auto finite = [](const ErrorStats& s) {
+    return s.n == 0 || (std::isfinite(s.rmse) && std::isfinite(s.mean) &&
+                        std::isfinite(s.median) && std::isfinite(s.max));
+  };
+  if (!finite(e.ate.translation_m) || !finite(e.ate.rotation_rad) ||
+      !finite(e.rpe.translation_m) || !finite(e.rpe.rotation_rad)) {
+    throw std::runtime_error(path + ": trajectory error is not finite");
+  }
+}
+
 }  // namespace
 
 void RunEvaluate(const EvaluateInputs& inputs, const EvaluateOptions& options,
@@ -184,6 +200,7 @@ void RunEvaluate(const EvaluateInputs& inputs, const EvaluateOptions& options,
       }
       e.rpe = ComputeRpe(gt, aligned, options.max_time_difference_s, options.rpe_delta,
                          options.rpe_delta_unit);
+      RequireFinite(e, path);
       tracks.push_back({name, std::move(aligned)});
       results.push_back(std::move(e));
     }

@@ -26,7 +26,7 @@ struct EvaluateOptions {
   void Check() const;
 };
 
-// Trajectory names the table knows, in column order: odometry, wifi, lte, lidar.
+// Trajectory names the table knows, in column order: odometry, wifi, lte, fused (WiFi+LTE), lidar.
 const std::vector<std::string>& TrajectoryNames();
 
 struct EvaluateInputs {

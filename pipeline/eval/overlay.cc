@@ -38,6 +38,7 @@ void SaveOverlayPng(const std::string& path, const Trajectory& ground_truth,
     if (t.name == "odometry") color = viz::Palette(3);
     if (t.name == "wifi") color = viz::Palette(0), label = "WiFi SLAM";
     if (t.name == "lte") color = viz::Palette(1), label = "LTE SLAM";
+    if (t.name == "fused") color = viz::Palette(5), label = "WiFi+LTE SLAM";
     if (t.name == "lidar") color = viz::Palette(2), label = "Radio+LiDAR SLAM";
     if (t.name == "odometry") label = "odometry";
     figure.Add(Line(label, color, t.trajectory, 1.5));

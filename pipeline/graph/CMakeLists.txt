@@ -1,3 +1,3 @@
 rs_library(rs_graph
-  SOURCES pose_graph.cc graph_builder.cc g2o.cc optimize.cc
+  SOURCES pose_graph.cc graph_builder.cc g2o.cc optimize.cc robust.cc
   DEPS rs_io Ceres::ceres)

@@ -210,9 +210,11 @@ PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry
   // Constraint edges.
   std::set<std::pair<int, int>> linked;  // SE2-linked node pairs (lower, higher).
   std::set<int> se2_nodes;
+  int constraint_index = 0;
   for (const ConstraintFile& f : files) {
     for (const Constraint& c : f.constraints) {
       GraphEdge e;
+      e.constraint_index = constraint_index++;
       e.i = NodeOf(times, std::clamp(c.t_i_s, t_first, t_last));
       e.j = NodeOf(times, std::clamp(c.t_j_s, t_first, t_last));
       if (e.i == e.j) {

@@ -1,6 +1,9 @@
 #include "pipeline/graph/optimize.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
 
 #include "pipeline/core/error.h"
 #include "pipeline/io/formats.h"
@@ -13,6 +16,10 @@ void OptimizeOptions::Visit(FieldVisitor& v) {
   v.Field(
       "robust_losses", &robust_losses,
       "per family 'source:none|huber|cauchy[:scale]' ('*' = any other source); scale in sigmas");
+  VisitGroup(v, "gnc", "graduated non-convexity of the 'gnc' families", &gnc);
+  v.Field("warn_sigma", &warn_sigma,
+          "warn when more than warn_share of a family's kept edges end beyond this many sigmas");
+  v.Field("warn_share", &warn_share, "share of a family's kept edges (see warn_sigma)");
   v.Field("distance_epsilon_m", &distance_epsilon_m,
           "distance residual uses sqrt(|d|^2 + eps^2) (m)");
   v.Field("max_iterations", &max_iterations, "Levenberg-Marquardt iterations");
@@ -28,8 +35,11 @@ void OptimizeOptions::Check() const {
   for (const std::string& s : robust_losses) {
     LossSpec spec;
     Require(ParseLossSpec(s, &spec), "robust_losses",
-            "entries are 'family:none', 'family:huber:scale' or 'family:cauchy:scale'");
+            "entries are 'family:none' or 'family:huber|cauchy|gnc:scale'");
   }
+  CheckGroup("gnc", gnc);
+  Require(std::isfinite(warn_sigma) && warn_sigma > 0.0, "warn_sigma", "must be > 0");
+  Require(warn_share >= 0.0 && warn_share <= 1.0, "warn_share", "must be in [0, 1]");
   Require(distance_epsilon_m > 0.0 && distance_epsilon_m < 1.0, "distance_epsilon_m",
           "must be in (0, 1) m");
   Require(max_iterations >= 1, "max_iterations", "must be >= 1");
@@ -54,9 +64,39 @@ SolverOptions OptimizeOptions::Solver() const {
   return s;
 }
 
+namespace {
+
+// Counts, per constraint family, the kept edges beyond warn_sigma and words a warning for
+// each family over warn_share.
+void CheckResiduals(const PoseGraph& solved, double epsilon_m, const OptimizeOptions& options,
+                    OptimizeResult* result) {
+  std::map<std::string, std::pair<int, int>> counts;  // family -> (kept, over)
+  for (size_t k = 0; k < solved.edges.size(); ++k) {
+    const GraphEdge& e = solved.edges[k];
+    if (e.constraint_index < 0 || e.weight <= 0.0) continue;
+    auto& c = counts[e.family];
+    ++c.first;
+    if (EdgeWhitenedNorm(solved, e, epsilon_m) > options.warn_sigma) ++c.second;
+  }
+  for (const auto& [family, c] : counts) {
+    result->num_over_warn_sigma.emplace_back(family, c.second);
+    if (c.second > options.warn_share * c.first) {
+      char msg[256];
+      std::snprintf(msg, sizeof(msg),
+                    "%s: %d of %d kept constraints end more than %.1f sigma from the solution "
+                    "(false closures?)",
+                    family.c_str(), c.second, c.first, options.warn_sigma);
+      result->warnings.push_back(msg);
+    }
+  }
+}
+
+}  // namespace
+
 OptimizeResult RunOptimize(const std::string& odometry_path,
                            const std::vector<std::string>& constraint_paths,
-                           const std::string& initial_path, const OptimizeOptions& options) {
+                           const std::string& initial_path, const OptimizeOptions& options,
+                           std::vector<Constraint>* used) {
   std::vector<double> segment_starts_s;
   const Trajectory odometry = ReadTrajectoryJson(odometry_path, &segment_starts_s);
   std::vector<ConstraintFile> files;
@@ -72,6 +112,7 @@ OptimizeResult RunOptimize(const std::string& odometry_path,
       }
       constraints = std::move(kept);
     }
+    if (used != nullptr) used->insert(used->end(), constraints.begin(), constraints.end());
     files.push_back({p, std::move(constraints)});
   }
   Trajectory initial;
@@ -83,11 +124,55 @@ OptimizeResult RunOptimize(const std::string& odometry_path,
       BuildPoseGraph(odometry, odometry_path, files, initial_path.empty() ? nullptr : &initial,
                      options.graph, &result.build, segment_starts_s);
   result.initial_graph = graph;
-  result.summary = SolvePoseGraph(graph, options.Solver());
+  const SolverOptions solver = options.Solver();
+  result.summary = SolveRobust(graph, solver, options.gnc, &result.robust);
   for (size_t k = 0; k < graph.times_s.size(); ++k) {
     result.trajectory.push_back({graph.times_s[k], graph.world_from_node[k]});
   }
+  CheckResiduals(graph, solver.distance_epsilon_m, options, &result);
   return result;
+}
+
+std::string OptimizeFailure(const OptimizeResult& r) {
+  const SolveSummary& s = r.summary;
+  if (!s.usable || s.termination == "FAILURE") {
+    return "Ceres returned no usable solution (termination " + s.termination + ")";
+  }
+  if (!std::isfinite(s.initial_cost) || !std::isfinite(s.final_cost)) {
+    return "cost is not finite (initial " + std::to_string(s.initial_cost) + ", final " +
+           std::to_string(s.final_cost) + ")";
+  }
+  for (const StampedPose& p : r.trajectory) {
+    const Se2& x = p.world_from_robot;
+    if (!std::isfinite(x.x()) || !std::isfinite(x.y()) || !std::isfinite(x.theta())) {
+      return "pose at t = " + std::to_string(p.t_s) + " s is not finite";
+    }
+  }
+  return "";
+}
+
+std::vector<Constraint> ClosureDecisions(const OptimizeResult& r,
+                                         const std::vector<Constraint>& constraints,
+                                         double distance_epsilon_m) {
+  // The solved graph: the initial graph's edges at the optimized poses.
+  PoseGraph solved = r.initial_graph;
+  for (size_t k = 0; k < solved.world_from_node.size(); ++k) {
+    solved.world_from_node[k] = r.trajectory[k].world_from_robot;
+  }
+  std::vector<Constraint> out;
+  for (size_t k = 0; k < solved.edges.size(); ++k) {
+    const GraphEdge& e = solved.edges[k];
+    if (e.constraint_index < 0 || e.constraint_index >= static_cast<int>(constraints.size())) {
+      continue;
+    }
+    Constraint c = constraints[e.constraint_index];
+    const double w = k < r.robust.weights.size() ? r.robust.weights[k] : 1.0;
+    c.attributes.emplace_back("robust_weight", w);
+    c.attributes.emplace_back("whitened_residual",
+                              EdgeWhitenedNorm(solved, e, distance_epsilon_m));
+    out.push_back(std::move(c));
+  }
+  return out;
 }
 
 std::string OptimizeSummaryJson(const OptimizeResult& r) {
@@ -114,6 +199,16 @@ std::string OptimizeSummaryJson(const OptimizeResult& r) {
         {"max_whitened", f.max_whitened}, {"rms_distance_error_m", f.rms_distance_error_m}};
   }
   j["families"] = std::move(families);
+  Json robust = Json::object();
+  for (const RobustFamilyReport& f : r.robust.families) {
+    robust[f.family] = {{"num_kept", f.num_kept}, {"num_rejected", f.num_rejected}};
+  }
+  j["gnc_outer_iterations"] = r.robust.outer_iterations;
+  j["gnc"] = std::move(robust);
+  Json over = Json::object();
+  for (const auto& [family, n] : r.num_over_warn_sigma) over[family] = n;
+  j["num_kept_over_warn_sigma"] = std::move(over);
+  j["warnings"] = r.warnings;
   return j.dump();
 }
 

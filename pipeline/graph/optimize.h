@@ -8,15 +8,24 @@
 #include "pipeline/core/options.h"
 #include "pipeline/graph/graph_builder.h"
 #include "pipeline/graph/pose_graph.h"
+#include "pipeline/graph/robust.h"
 
 namespace rs {
 
 struct OptimizeOptions {
   GraphOptions graph;
   // Robust losses, "family:type[:scale]" with family = a constraint source ("odometry",
-  // "wifi", "lte", "icp", "lidar-loop", ...) or "*" for any other; type none | huber | cauchy;
-  // scale in standard deviations of the whitened residual. First match wins.
-  std::vector<std::string> robust_losses = {"odometry:none", "icp:none", "*:cauchy:2"};
+  // "wifi", "lte", "icp", "lidar-loop", ...) or "*" for any other; type none | huber | cauchy
+  // | gnc (truncated least squares by graduated non-convexity, robust.h); scale in standard
+  // deviations of the whitened residual (gnc: the truncation threshold). First match wins.
+  // Default: GNC-TLS at 3 sigma on the radio closures (docs/results.md, false-closure study).
+  std::vector<std::string> robust_losses = {"odometry:none", "icp:none", "wifi:gnc:3",
+                                            "lte:gnc:3", "*:cauchy:2"};
+  GncOptions gnc;  // outer loop of the "gnc" families
+  // A warning is printed when more than warn_share of a constraint family's kept edges end
+  // more than warn_sigma standard deviations (whitened residual) from the solution.
+  double warn_sigma = 5.0;
+  double warn_share = 0.1;
   double distance_epsilon_m = 1e-3;  // smoothing of ||p_i - p_j|| at 0 (m)
   int max_iterations = 100;
   double function_tolerance = 1e-6;   // relative cost change
@@ -46,13 +55,31 @@ struct OptimizeResult {
   Trajectory trajectory;    // Optimized poses at node times.
   BuildInfo build;
   SolveSummary summary;
+  RobustReport robust;  // GNC weights per edge of initial_graph and kept / rejected counts.
+  // Per constraint family: kept edges ending more than warn_sigma from the solution.
+  std::vector<std::pair<std::string, int>> num_over_warn_sigma;
+  std::vector<std::string> warnings;  // Families over warn_share, as messages.
 };
+
+// Why the result must not be written as a success ("" = usable): Ceres reported an unusable
+// solution or FAILURE, or a cost or pose is not finite.
+std::string OptimizeFailure(const OptimizeResult& result);
+
+// The input constraints of kept / rejected edges: every constraint that became a graph edge,
+// in input order, with attributes "robust_weight" (final GNC weight, 1 without GNC) and
+// "whitened_residual" appended. `constraints` are all files' constraints concatenated (the
+// indices of GraphEdge::constraint_index).
+std::vector<Constraint> ClosureDecisions(const OptimizeResult& result,
+                                         const std::vector<Constraint>& constraints,
+                                         double distance_epsilon_m);
 
 // Reads the odometry, every constraints file and the optional initial trajectory (empty path
 // = none), builds and solves the graph.
+// `used` (may be null) receives the constraints given to the graph, concatenated.
 OptimizeResult RunOptimize(const std::string& odometry_path,
                            const std::vector<std::string>& constraint_paths,
-                           const std::string& initial_path, const OptimizeOptions& options);
+                           const std::string& initial_path, const OptimizeOptions& options,
+                           std::vector<Constraint>* used = nullptr);
 
 // Solver summary, build counts and per-family residual statistics as a JSON object text
 // (no wall-clock times, so outputs stay byte-identical).

@@ -105,18 +105,8 @@ ceres::CostFunction* MakeCost(const GraphEdge& e, double epsilon_m) {
       new DistanceCost(e.distance_m, e.sigma_m, epsilon_m));
 }
 
-const LossSpec* FindLoss(const std::vector<LossSpec>& losses, const std::string& family) {
-  for (const LossSpec& l : losses) {
-    if (l.family == family) return &l;
-  }
-  for (const LossSpec& l : losses) {
-    if (l.family == "*") return &l;
-  }
-  return nullptr;
-}
-
 std::unique_ptr<ceres::LossFunction> MakeLoss(const LossSpec* spec) {
-  if (spec == nullptr || spec->type == "none") return nullptr;
+  if (spec == nullptr || spec->type == "none" || spec->type == "gnc") return nullptr;
   if (spec->type == "huber") return std::make_unique<ceres::HuberLoss>(spec->scale);
   if (spec->type == "cauchy") return std::make_unique<ceres::CauchyLoss>(spec->scale);
   throw std::invalid_argument("unknown robust loss '" + spec->type + "'");
@@ -139,13 +129,23 @@ double SquaredResidual(ceres::CostFunction* cost, const Block& a, const Block& b
 
 }  // namespace
 
+const LossSpec* FindLoss(const std::vector<LossSpec>& losses, const std::string& family) {
+  for (const LossSpec& l : losses) {
+    if (l.family == family) return &l;
+  }
+  for (const LossSpec& l : losses) {
+    if (l.family == "*") return &l;
+  }
+  return nullptr;
+}
+
 bool ParseLossSpec(const std::string& text, LossSpec* spec) {
   const std::vector<std::string> f = SplitFields(text, ':');
   if (f.size() < 2 || f.size() > 3 || f[0].empty()) return false;
   LossSpec s;
   s.family = f[0];
   s.type = f[1];
-  if (s.type != "none" && s.type != "huber" && s.type != "cauchy") return false;
+  if (s.type != "none" && s.type != "huber" && s.type != "cauchy" && s.type != "gnc") return false;
   if (f.size() == 3) {
     if (!ParseDouble(f[2], &s.scale) || !(s.scale > 0.0)) return false;
   } else if (s.type != "none") {
@@ -177,6 +177,8 @@ SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options) {
 
   std::map<std::string, std::unique_ptr<ceres::LossFunction>> losses;
   std::map<std::string, FamilyStats> stats;
+  std::vector<std::unique_ptr<ceres::LossFunction>> scaled;  // Per weighted edge.
+  std::vector<std::unique_ptr<ceres::CostFunction>> owned_costs;  // Of weight-0 edges.
   std::vector<ceres::CostFunction*> costs;
   costs.reserve(graph.edges.size());
   std::vector<bool> used(n, false);
@@ -188,7 +190,16 @@ SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options) {
       if (!used[k]) problem.AddParameterBlock(blocks[k].data(), 3, &manifold);
       used[k] = true;
     }
-    problem.AddResidualBlock(cost, losses[e.family].get(), blocks[e.i].data(), blocks[e.j].data());
+    ceres::LossFunction* loss = losses[e.family].get();
+    if (e.weight != 1.0) {
+      scaled.push_back(std::make_unique<ceres::ScaledLoss>(loss, e.weight, ceres::DO_NOT_TAKE_OWNERSHIP));
+      loss = scaled.back().get();
+    }
+    if (e.weight > 0.0) {
+      problem.AddResidualBlock(cost, loss, blocks[e.i].data(), blocks[e.j].data());
+    } else {
+      owned_costs.emplace_back(cost);  // Not in the problem: freed here.
+    }
     FamilyStats& s = stats[e.family];
     s.family = e.family;
     ++s.num_edges;

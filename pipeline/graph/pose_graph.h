@@ -24,6 +24,12 @@ struct GraphEdge {
   // Constraint family (the constraint's source: "odometry", "wifi", "icp", ...); selects the
   // robust loss and groups residual statistics.
   std::string family;
+  // Multiplies the edge's (robust) cost; 0 leaves the edge out of the solve (kept in the
+  // statistics). Set by the GNC outer loop (robust.h).
+  double weight = 1.0;
+  // Index of the constraint this edge came from, over all constraint files in order
+  // (BuildPoseGraph); -1 for odometry edges.
+  int constraint_index = -1;
 };
 
 struct PoseGraph {
@@ -33,8 +39,10 @@ struct PoseGraph {
   std::vector<int> fixed_nodes = {0};  // Held constant (gauge freedom).
 };
 
-// Robust loss for one family. type: "none", "huber", "cauchy"; scale in whitened units
-// (standard deviations) at which the loss turns from quadratic to robust.
+// Robust loss for one family. type: "none", "huber", "cauchy", or "gnc" (truncated least
+// squares by graduated non-convexity, solved by SolveRobust in robust.h; SolvePoseGraph alone
+// treats it as "none" with the edge weights); scale in whitened units (standard deviations)
+// at which the loss turns from quadratic to robust (gnc: the truncation threshold).
 struct LossSpec {
   std::string family;  // "*" matches any family without its own entry.
   std::string type = "none";
@@ -43,6 +51,9 @@ struct LossSpec {
 
 // Parses "family:type[:scale]" (e.g. "wifi:cauchy:2", "odometry:none"); false if malformed.
 bool ParseLossSpec(const std::string& text, LossSpec* spec);
+
+// The loss spec of a family: its own entry, else "*", else null (first match wins).
+const LossSpec* FindLoss(const std::vector<LossSpec>& losses, const std::string& family);
 
 struct SolverOptions {
   int max_iterations = 100;

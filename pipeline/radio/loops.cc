@@ -19,6 +19,7 @@ void RadioLoopOptions::Visit(FieldVisitor& v) {
           "keep the best partner per cluster of partners closer than this along the path (m); "
           "0 = off");
   v.Field("max_per_node", &max_per_node, "at most this many closures per fingerprint; 0 = off");
+  VisitGroup(v, "consistency", "consistency pass over the accepted closures", &consistency);
 }
 
 void RadioLoopOptions::Check() const {
@@ -26,6 +27,7 @@ void RadioLoopOptions::Check() const {
   Require(min_similarity >= 0.0 && min_similarity < 1.0, "min_similarity", "must be in [0, 1)");
   Require(std::isfinite(thin_cluster_m) && thin_cluster_m >= 0.0, "thin_cluster_m", "must be >= 0");
   Require(max_per_node >= 0, "max_per_node", "must be >= 0");
+  CheckGroup("consistency", consistency);
 }
 
 Constraint MakeRadioClosure(double t_i_s, double t_j_s, double similarity, int num_common,

@@ -7,6 +7,7 @@
 
 #include "pipeline/core/options.h"
 #include "pipeline/core/types.h"
+#include "pipeline/radio/consistency.h"
 #include "pipeline/radio/model.h"
 
 namespace rs::radio {
@@ -28,6 +29,8 @@ struct RadioLoopOptions {
   double thin_cluster_m = 5.0;
   // Thinning 2 (0 = off): at most this many closures per fingerprint i (the most similar).
   int max_per_node = 3;
+  // Consistency pass over the accepted closures (consistency.h), run by rs-radio-loops.
+  ConsistencyOptions consistency;
 
   void Visit(FieldVisitor& v);
   void Check() const;
@@ -38,7 +41,7 @@ struct RadioLoopStats {
   int num_outside_odometry = 0;       // Of those, outside the odometry time span (unused).
   long long candidates_examined = 0;  // Pairs beyond min_travel_m sharing a transmitter.
   long long above_similarity = 0;     // Of those, with similarity > min_similarity.
-  long long accepted = 0;             // Closures written (after thinning).
+  long long accepted = 0;             // Closures after thinning (before consistency).
 };
 
 // Finds closures with the inverted index (never an N x N matrix).

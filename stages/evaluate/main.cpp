@@ -8,13 +8,13 @@ int main(int argc, char** argv) {
   const rs::StageSpec spec{
       "rs-evaluate",
       "Computes ATE (evo-style nearest-timestamp association, optional SE2 alignment) and RPE\n"
-      "of each --trajectory NAME=PATH (NAME: odometry, wifi, lte, lidar) against the ground\n"
-      "truth; writes metrics.json (radioslam.metrics v1), a markdown table like the paper's\n"
+      "of each --trajectory NAME=PATH (NAME: odometry, wifi, lte, fused, lidar) against the\n"
+      "ground truth; writes metrics.json (radioslam.metrics v1), a markdown table like the paper's\n"
       "Table I (with the campaign.json summary of rs-parse) and a trajectory overlay PNG.",
       "evaluate",
       {{"ground-truth", "ground-truth trajectory JSON"},
        {"campaign-summary", "campaign.json written by rs-parse"},
-       {"trajectory", "NAME=PATH, repeatable (odometry, wifi, lte, lidar)"},
+       {"trajectory", "NAME=PATH, repeatable (odometry, wifi, lte, fused, lidar)"},
        {"walls", "walls.csv floor plan drawn under the overlay", false},
        {"out-metrics", "metrics JSON", true, true},
        {"out-table", "markdown table", true, true},

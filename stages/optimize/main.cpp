@@ -1,5 +1,6 @@
 // rs-optimize: odometry + constraint files -> optimized pose graph trajectory.
 #include <cstdio>
+#include <stdexcept>
 
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
@@ -14,7 +15,10 @@ int main(int argc, char** argv) {
       "SE2 and radio distance edges) and solves it with Ceres (Levenberg-Marquardt).\n"
       "Writes the trajectory at node times (JSON with the solver summary, TUM) and the graph\n"
       "with its initial estimates as g2o. --section optimize_lidar selects the Radio+LiDAR\n"
-      "options (same keys).",
+      "options (same keys). Families with a 'gnc' loss are re-weighted by graduated\n"
+      "non-convexity (truncated least squares); --out-closures lists every input constraint\n"
+      "with its final weight and residual. Exits 1 and writes nothing when Ceres fails or a\n"
+      "cost or pose is not finite.",
       "optimize",
       {{"odometry", "odometry trajectory JSON"},
        {"constraints", "constraints JSON (repeatable)", false},
@@ -22,7 +26,10 @@ int main(int argc, char** argv) {
        {"section", "config section: optimize (default) or optimize_lidar", false},
        {"out", "optimized trajectory JSON", true, true},
        {"out-tum", "optimized trajectory TUM", false, true},
-       {"out-g2o", "pose graph (initial estimates) in g2o format", false, true}}};
+       {"out-g2o", "pose graph (initial estimates) in g2o format", false, true},
+       {"out-closures",
+        "constraints JSON: the input constraints with robust_weight and whitened_residual",
+        false, true}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     const std::string section = args.Has("section") ? args.Get("section") : "optimize";
     if (section != "optimize" && section != "optimize_lidar") {
@@ -32,8 +39,14 @@ int main(int argc, char** argv) {
         section == "optimize" ? rs::LoadOptions<rs::OptimizeOptions>(args.config(), section)
                               : rs::LoadOptions<rs::OptimizeLidarOptions>(args.config(), section);
     const std::vector<std::string> constraints = args.GetAll("constraints");
+    std::vector<rs::Constraint> used;
     const rs::OptimizeResult result =
-        rs::RunOptimize(args.Get("odometry"), constraints, args.Get("initial"), options);
+        rs::RunOptimize(args.Get("odometry"), constraints, args.Get("initial"), options, &used);
+    const std::string failure = rs::OptimizeFailure(result);
+    if (!failure.empty()) throw std::runtime_error("optimization failed: " + failure);
+    for (const std::string& w : result.warnings) {
+      std::fprintf(stderr, "rs-optimize: warning: %s\n", w.c_str());
+    }
     std::vector<std::string> inputs = {args.Get("odometry")};
     inputs.insert(inputs.end(), constraints.begin(), constraints.end());
     if (args.Has("initial")) inputs.push_back(args.Get("initial"));
@@ -42,6 +55,11 @@ int main(int argc, char** argv) {
     rs::WriteTrajectoryJson(args.Get("out"), result.trajectory, provenance);
     if (args.Has("out-tum")) rs::WriteTrajectoryTum(args.Get("out-tum"), result.trajectory);
     if (args.Has("out-g2o")) rs::WriteG2o(args.Get("out-g2o"), result.initial_graph);
+    if (args.Has("out-closures")) {
+      rs::WriteConstraintsJson(args.Get("out-closures"),
+                               rs::ClosureDecisions(result, used, options.distance_epsilon_m),
+                               provenance);
+    }
     std::fprintf(
         stderr, "rs-optimize: %d nodes, %d edges, cost %.6g -> %.6g in %d iterations (%s)\n",
         result.summary.num_nodes, result.summary.num_edges, result.summary.initial_cost,

@@ -4,6 +4,7 @@
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
 #include "pipeline/io/formats.h"
+#include "pipeline/io/json_util.h"
 #include "pipeline/radio/loops.h"
 
 int main(int argc, char** argv) {
@@ -37,14 +38,21 @@ int main(int argc, char** argv) {
                                                   tech, model.fingerprint);
     const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"));
     rs::radio::RadioLoopStats stats;
-    const auto loops = rs::radio::DetectRadioLoops(set, odometry, model, options, &stats);
+    const auto candidates = rs::radio::DetectRadioLoops(set, odometry, model, options, &stats);
+    rs::radio::ConsistencyStats consistency;
+    const auto loops =
+        rs::radio::FilterConsistent(candidates, odometry, options.consistency, &consistency);
+    rs::Json extra = rs::Json::parse(rs::radio::RadioLoopStatsJson(stats));
+    extra["consistency"] = rs::Json::parse(rs::radio::ConsistencyStatsJson(consistency));
     rs::WriteConstraintsJson(
         args.Get("out"), loops,
         rs::StageProvenance(spec, args, options,
                             {args.Get("fingerprints"), args.Get("odometry"), args.Get("model")}),
-        rs::radio::RadioLoopStatsJson(stats));
-    std::fprintf(stderr, "rs-radio-loops: %d fingerprints, %lld examined, %lld accepted -> %s\n",
+        extra.dump());
+    std::fprintf(stderr,
+                 "rs-radio-loops: %d fingerprints, %lld examined, %lld accepted, %lld "
+                 "inconsistent -> %s\n",
                  stats.num_fingerprints, stats.candidates_examined, stats.accepted,
-                 args.Get("out").c_str());
+                 consistency.num_rejected, args.Get("out").c_str());
   });
 }

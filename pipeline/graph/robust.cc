@@ -1,0 +1,158 @@
+#include "pipeline/graph/robust.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace rs {
+namespace {
+
+// Adds the iteration counts of a later solve to the running summary.
+void Accumulate(SolveSummary* total, const SolveSummary& s) {
+  const double initial = total->initial_cost;
+  const int iterations = total->iterations + s.iterations;
+  const int successful = total->successful_iterations + s.successful_iterations;
+  const double time_s = total->solve_time_s + s.solve_time_s;
+  *total = s;
+  total->initial_cost = initial;
+  total->iterations = iterations;
+  total->successful_iterations = successful;
+  total->solve_time_s = time_s;
+}
+
+}  // namespace
+
+void GncOptions::Visit(FieldVisitor& v) {
+  v.Field("mu_step", &mu_step, "GNC control parameter growth per outer iteration (> 1)");
+  v.Field("max_outer_iterations", &max_outer_iterations, "bound on GNC re-weighting steps");
+  v.Field("binary_tolerance", &binary_tolerance,
+          "stop when sum w (1 - w) over the GNC edges is below this");
+  v.Field("final_cauchy_scale", &final_cauchy_scale,
+          "Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none");
+}
+
+void GncOptions::Check() const {
+  Require(std::isfinite(mu_step) && mu_step > 1.0 && mu_step <= 100.0, "mu_step",
+          "must be in (1, 100]");
+  Require(max_outer_iterations >= 1 && max_outer_iterations <= 1000, "max_outer_iterations",
+          "must be in [1, 1000]");
+  Require(std::isfinite(final_cauchy_scale) && final_cauchy_scale >= 0.0, "final_cauchy_scale",
+          "must be >= 0");
+  Require(std::isfinite(binary_tolerance) && binary_tolerance > 0.0, "binary_tolerance",
+          "must be > 0");
+}
+
+double EdgeWhitenedNorm(const PoseGraph& graph, const GraphEdge& e, double epsilon_m) {
+  const Se2& a = graph.world_from_node[e.i];
+  const Se2& b = graph.world_from_node[e.j];
+  if (e.type == GraphEdge::Type::kSe2) return Se2Residual(a, b, e.i_from_j, e.information).norm();
+  return std::abs(DistanceResidual(a, b, e.distance_m, e.sigma_m, epsilon_m));
+}
+
+double TlsWeight(double r, double c, double mu) {
+  const double r2 = r * r, c2 = c * c;
+  if (r2 <= mu / (mu + 1.0) * c2) return 1.0;
+  if (r2 >= (mu + 1.0) / mu * c2) return 0.0;
+  return c * std::sqrt(mu * (mu + 1.0)) / std::abs(r) - mu;
+}
+
+double TlsInitialMu(double r_max, double c) {
+  const double denominator = 2.0 * r_max * r_max - c * c;
+  // r_max^2 <= c^2 / 2: every residual already lies in the quadratic part at any mu >= 1.
+  if (denominator <= 0.0) return 1e6;
+  return std::max(c * c / denominator, 1e-6);
+}
+
+SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const GncOptions& gnc,
+                         RobustReport* report) {
+  // Threshold per edge (sigmas); 0 = not a GNC edge.
+  std::vector<double> threshold(graph.edges.size(), 0.0);
+  bool any = false;
+  for (size_t k = 0; k < graph.edges.size(); ++k) {
+    const LossSpec* spec = FindLoss(options.losses, graph.edges[k].family);
+    if (spec != nullptr && spec->type == "gnc") {
+      threshold[k] = spec->scale;
+      any = true;
+    }
+    graph.edges[k].weight = 1.0;
+  }
+  RobustReport local;
+  const std::vector<Se2> initial = graph.world_from_node;
+  SolveSummary total = SolvePoseGraph(graph, options);  // Least squares on every edge.
+  if (any && total.usable) {
+    // mu_0 from the largest GNC residual of the least-squares solution.
+    double mu = 1e6;
+    for (size_t k = 0; k < graph.edges.size(); ++k) {
+      if (threshold[k] <= 0.0) continue;
+      const double r = EdgeWhitenedNorm(graph, graph.edges[k], options.distance_epsilon_m);
+      mu = std::min(mu, TlsInitialMu(r, threshold[k]));
+    }
+    for (int it = 0; it < gnc.max_outer_iterations; ++it) {
+      double non_binary = 0.0;
+      for (size_t k = 0; k < graph.edges.size(); ++k) {
+        if (threshold[k] <= 0.0) continue;
+        const double r = EdgeWhitenedNorm(graph, graph.edges[k], options.distance_epsilon_m);
+        const double w = TlsWeight(r, threshold[k], mu);
+        graph.edges[k].weight = w;
+        non_binary += w * (1.0 - w);
+      }
+      Accumulate(&total, SolvePoseGraph(graph, options));
+      ++local.outer_iterations;
+      if (!total.usable) break;
+      if (non_binary < gnc.binary_tolerance) break;
+      mu *= gnc.mu_step;
+    }
+    // Final solve on binarised weights (kept edges count fully, rejected ones not at all),
+    // with the kept GNC edges under final_cauchy_scale, from both the GNC estimate and the
+    // initial values: both minimise the same inlier problem, the lower cost wins.
+    for (size_t k = 0; k < graph.edges.size(); ++k) {
+      if (threshold[k] > 0.0) graph.edges[k].weight = graph.edges[k].weight >= 0.5 ? 1.0 : 0.0;
+    }
+    if (total.usable) {
+      SolverOptions final_options = options;
+      if (gnc.final_cauchy_scale > 0.0) {
+        std::vector<LossSpec> losses;
+        for (size_t k = 0; k < graph.edges.size(); ++k) {
+          const std::string& f = graph.edges[k].family;
+          const bool listed = std::any_of(losses.begin(), losses.end(),
+                                          [&](const LossSpec& l) { return l.family == f; });
+          if (threshold[k] > 0.0 && !listed) losses.push_back({f, "cauchy", gnc.final_cauchy_scale});
+        }
+        losses.insert(losses.end(), options.losses.begin(), options.losses.end());
+        final_options.losses = losses;
+      }
+      PoseGraph cold = graph;
+      cold.world_from_node = initial;
+      const SolveSummary warm_summary = SolvePoseGraph(graph, final_options);
+      const SolveSummary cold_summary = SolvePoseGraph(cold, final_options);
+      local.outer_iterations += 2;
+      const bool take_cold = cold_summary.usable && cold_summary.final_cost < warm_summary.final_cost;
+      Accumulate(&total, warm_summary);
+      Accumulate(&total, cold_summary);
+      if (take_cold) {
+        graph.world_from_node = cold.world_from_node;
+        total.final_cost = cold_summary.final_cost;
+        total.families = cold_summary.families;
+      } else {
+        total.usable = warm_summary.usable;
+        total.termination = warm_summary.termination;
+        total.final_cost = warm_summary.final_cost;
+        total.families = warm_summary.families;
+      }
+    }
+  }
+  std::map<std::string, RobustFamilyReport> families;
+  for (size_t k = 0; k < graph.edges.size(); ++k) {
+    const GraphEdge& e = graph.edges[k];
+    local.weights.push_back(e.weight);
+    if (threshold[k] <= 0.0) continue;
+    RobustFamilyReport& f = families[e.family];
+    f.family = e.family;
+    (e.weight >= 0.5 ? f.num_kept : f.num_rejected) += 1;
+  }
+  for (auto& kv : families) local.families.push_back(kv.second);
+  if (report != nullptr) *report = std::move(local);
+  return total;
+}
+
+}  // namespace rs

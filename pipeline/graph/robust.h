@@ -1,0 +1,64 @@
+// Robust back-end for false loop closures: graduated non-convexity with a truncated
+// least-squares cost (GNC-TLS, Yang, Antonante, Tzoumas and Carlone, "Graduated
+// Non-Convexity for Robust Spatial Perception", RA-L 2020). An outer loop around
+// SolvePoseGraph re-weights the edges of the families whose loss is "gnc"; the other
+// families keep their fixed loss (none / huber / cauchy) and weight 1.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pipeline/core/options.h"
+#include "pipeline/graph/pose_graph.h"
+
+namespace rs {
+
+struct GncOptions {
+  double mu_step = 1.4;          // mu <- mu * mu_step per outer iteration (Yang et al.: 1.4)
+  int max_outer_iterations = 60;  // bound on the re-weighting steps
+  // Stop when sum w (1 - w) over the GNC edges falls below this (weights are binary).
+  double binary_tolerance = 1e-3;
+  // The final solve keeps the kept GNC edges under a Cauchy kernel of this scale (sigmas;
+  // 0 = plain least squares): TLS rejects the gross outliers, the kernel tempers the
+  // remaining heavy tail of the radio model's errors.
+  double final_cauchy_scale = 2.0;
+
+  void Visit(FieldVisitor& v);
+  void Check() const;
+};
+
+// One family's outcome: closures with final weight >= 0.5 are kept, the others rejected.
+struct RobustFamilyReport {
+  std::string family;
+  int num_kept = 0;
+  int num_rejected = 0;
+};
+
+struct RobustReport {
+  std::vector<double> weights;  // Per graph edge (1 for families without "gnc").
+  int outer_iterations = 0;     // Solves after the first (0: no GNC family in the graph).
+  std::vector<RobustFamilyReport> families;  // GNC families only, sorted by name.
+};
+
+// TLS weight of a whitened residual r for threshold c (sigmas) at control parameter mu
+// (Yang et al. 2020, Eq. 14): 1 inside mu/(mu+1) c^2, 0 beyond (mu+1)/mu c^2, in between
+// c sqrt(mu (mu + 1)) / |r| - mu.
+double TlsWeight(double r, double c, double mu);
+
+// Initial control parameter mu_0 = c^2 / (2 r_max^2 - c^2) (Yang et al. 2020, Remark 5);
+// 1e6 (the TLS cost itself) when 2 r_max^2 <= c^2.
+double TlsInitialMu(double r_max, double c);
+
+// Whitened residual norm |r| of one edge at the graph's current estimates.
+double EdgeWhitenedNorm(const PoseGraph& graph, const GraphEdge& e, double epsilon_m);
+
+// Solves the graph in place. Families whose LossSpec type is "gnc" (scale = TLS threshold c
+// in sigmas) are re-weighted by GNC-TLS; the first solve is plain least squares on them.
+// The final solve uses binarised weights (rejected edges weigh 0, kept ones 1 under
+// final_cauchy_scale), from the GNC estimate and from the initial values; the lower cost
+// wins. Without a GNC family this is one SolvePoseGraph. Iteration counts of the returned
+// summary add up over all solves.
+SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const GncOptions& gnc,
+                         RobustReport* report);
+
+}  // namespace rs

@@ -1,0 +1,154 @@
+#include "pipeline/radio/consistency.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "pipeline/core/error.h"
+#include "pipeline/core/trajectory.h"
+
+namespace rs::radio {
+
+void ConsistencyOptions::Visit(FieldVisitor& v) {
+  v.Field("method", &method,
+          "none | sequence: keep only closures corroborated by nearby consistent closures");
+  v.Field("window_m", &window_m, "supporters' ends lie within this path distance (m)");
+  v.Field("min_support", &min_support, "supporters needed to keep a closure");
+  v.Field("tolerance_sigma", &tolerance_sigma,
+          "closure standard deviations allowed in the pairwise test");
+  v.Field("drift_per_m", &drift_per_m, "odometry displacement error per m of path (m/m)");
+}
+
+void ConsistencyOptions::Check() const {
+  Require(method == "none" || method == "sequence", "method", "must be none or sequence");
+  Require(std::isfinite(window_m) && window_m > 0.0, "window_m", "must be > 0");
+  Require(min_support >= 1, "min_support", "must be >= 1");
+  Require(std::isfinite(tolerance_sigma) && tolerance_sigma >= 0.0, "tolerance_sigma",
+          "must be >= 0");
+  Require(std::isfinite(drift_per_m) && drift_per_m >= 0.0 && drift_per_m <= 1.0, "drift_per_m",
+          "must be in [0, 1]");
+}
+
+namespace {
+
+// A closure's ends on the odometry: travelled distance and position of each end.
+struct Ends {
+  bool valid = false;
+  double s_i = 0, s_j = 0;
+  Eigen::Vector2d p_i, p_j;
+};
+
+double TravelAt(const Trajectory& odo, const std::vector<double>& path_m, double t) {
+  auto it = std::upper_bound(odo.begin(), odo.end(), t,
+                             [](double v, const StampedPose& p) { return v < p.t_s; });
+  if (it == odo.begin()) return path_m.front();
+  if (it == odo.end()) return path_m.back();
+  const size_t k = static_cast<size_t>(it - odo.begin());
+  const double t0 = odo[k - 1].t_s, t1 = odo[k].t_s;
+  const double w = t1 > t0 ? (t - t0) / (t1 - t0) : 0.0;
+  return path_m[k - 1] + w * (path_m[k] - path_m[k - 1]);
+}
+
+std::vector<Ends> Locate(const std::vector<Constraint>& closures, const Trajectory& odometry) {
+  const std::vector<double> path_m = CumulativeDistance(odometry);
+  std::vector<Ends> out(closures.size());
+  for (size_t k = 0; k < closures.size(); ++k) {
+    const Constraint& c = closures[k];
+    if (c.type != Constraint::Type::kDistance) continue;
+    const auto a = InterpolateAt(odometry, std::min(c.t_i_s, c.t_j_s));
+    const auto b = InterpolateAt(odometry, std::max(c.t_i_s, c.t_j_s));
+    if (!a || !b) continue;
+    Ends& e = out[k];
+    e.valid = true;
+    e.s_i = TravelAt(odometry, path_m, std::min(c.t_i_s, c.t_j_s));
+    e.s_j = TravelAt(odometry, path_m, std::max(c.t_i_s, c.t_j_s));
+    e.p_i = a->translation();
+    e.p_j = b->translation();
+  }
+  return out;
+}
+
+// The pairwise test of the header for closures c and d with located ends.
+bool PairConsistent(const Constraint& c, const Ends& ec, const Constraint& d, const Ends& ed,
+                    const ConsistencyOptions& o) {
+  const double ds_i = std::abs(ed.s_i - ec.s_i), ds_j = std::abs(ed.s_j - ec.s_j);
+  const double a = (ed.p_i - ec.p_i).norm(), b = (ed.p_j - ec.p_j).norm();
+  const double bound = c.distance_m + d.distance_m +
+                       o.tolerance_sigma * std::hypot(c.sigma_m, d.sigma_m) +
+                       o.drift_per_m * (ds_i + ds_j);
+  return std::abs(a - b) <= bound;
+}
+
+}  // namespace
+
+std::vector<int> CountSupport(const std::vector<Constraint>& closures, const Trajectory& odometry,
+                              const ConsistencyOptions& options, ConsistencyStats* stats) {
+  ConsistencyStats local;
+  local.num_input = static_cast<long long>(closures.size());
+  const std::vector<Ends> ends = Locate(closures, odometry);
+  // Located closures sorted by the first end's travel.
+  std::vector<int> order;
+  for (size_t k = 0; k < ends.size(); ++k) {
+    if (ends[k].valid) order.push_back(static_cast<int>(k));
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int x, int y) { return ends[x].s_i < ends[y].s_i; });
+  std::vector<double> s_sorted;
+  for (int k : order) s_sorted.push_back(ends[k].s_i);
+  std::vector<int> support(closures.size(), -1);
+  for (int k : order) {
+    const Ends& e = ends[k];
+    const Constraint& c = closures[k];
+    int n = 0;
+    const auto lo = std::lower_bound(s_sorted.begin(), s_sorted.end(), e.s_i - options.window_m);
+    const auto hi = std::upper_bound(s_sorted.begin(), s_sorted.end(), e.s_i + options.window_m);
+    for (auto it = lo; it != hi; ++it) {
+      const int m = order[it - s_sorted.begin()];
+      const Ends& f = ends[m];
+      if (m == k || std::abs(f.s_j - e.s_j) > options.window_m) continue;
+      const Constraint& d = closures[m];
+      const double ti = std::min(c.t_i_s, c.t_j_s), tj = std::max(c.t_i_s, c.t_j_s);
+      const double ui = std::min(d.t_i_s, d.t_j_s), uj = std::max(d.t_i_s, d.t_j_s);
+      if (ti == ui || tj == uj) continue;  // Shares a fingerprint: not an independent match.
+      ++local.pairs_tested;
+      if (PairConsistent(c, e, d, f, options)) ++n;
+    }
+    support[k] = n;
+  }
+  if (stats != nullptr) *stats = local;
+  return support;
+}
+
+std::vector<Constraint> FilterConsistent(const std::vector<Constraint>& closures,
+                                         const Trajectory& odometry,
+                                         const ConsistencyOptions& options,
+                                         ConsistencyStats* stats) {
+  ConsistencyStats local;
+  local.num_input = static_cast<long long>(closures.size());
+  if (options.method == "none") {
+    if (stats != nullptr) *stats = local;
+    return closures;
+  }
+  const std::vector<int> support = CountSupport(closures, odometry, options, &local);
+  std::vector<Constraint> out;
+  for (size_t k = 0; k < closures.size(); ++k) {
+    // Constraints the test cannot locate (support -1) are kept.
+    if (support[k] < 0 || support[k] >= options.min_support) {
+      out.push_back(closures[k]);
+    } else {
+      ++local.num_rejected;
+    }
+  }
+  if (stats != nullptr) *stats = local;
+  return out;
+}
+
+std::string ConsistencyStatsJson(const ConsistencyStats& s) {
+  std::ostringstream o;
+  o << "{\"num_input\":" << s.num_input << ",\"num_rejected\":" << s.num_rejected
+    << ",\"pairs_tested\":" << s.pairs_tested << "}";
+  return o.str();
+}
+
+}  // namespace rs::radio

@@ -1,0 +1,57 @@
+// Front-end consistency of radio loop closures (issue 9): a pass after candidate generation
+// that drops closures which no other closure corroborates.
+//
+// Sequence consistency: a true revisit gives a run of matches along both passes, while a false
+// closure (a similarity alias, a random pair) stands alone. Closure c' = (i', j') supports
+// c = (i, j) when
+//   * both ends are near along the odometry path: |s_i' - s_i| <= window_m and
+//     |s_j' - s_j| <= window_m (s = travelled distance), with i' != i and j' != j;
+//   * the pair is pairwise consistent (the consistency test of pairwise consistency
+//     maximisation, Mangelson et al. 2018, for distance closures): with a = p_i' - p_i and
+//     b = p_j' - p_j the odometry displacements along each pass (their relative rotation is
+//     unknown), the triangle inequality gives | |a| - |b| | <= |p_i - p_j| + |p_i' - p_j'|, so
+//     | |a| - |b| | <= d + d' + k sqrt(sigma^2 + sigma'^2) + drift (|s_i' - s_i| + |s_j' - s_j|).
+// A closure is kept with at least min_support supporters.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pipeline/core/options.h"
+#include "pipeline/core/types.h"
+
+namespace rs::radio {
+
+struct ConsistencyOptions {
+  std::string method = "none";  // "none" (keep every closure) or "sequence"
+  double window_m = 10.0;       // path distance within which a supporter's ends lie (m)
+  int min_support = 2;          // supporters needed to keep a closure
+  double tolerance_sigma = 2.0;  // k: closures' standard deviations allowed in the test
+  double drift_per_m = 0.05;     // odometry displacement error per m of path (m/m)
+
+  void Visit(FieldVisitor& v);
+  void Check() const;
+};
+
+struct ConsistencyStats {
+  long long num_input = 0;
+  long long num_rejected = 0;
+  long long pairs_tested = 0;  // Pairwise tests evaluated.
+};
+
+// Supporters of each closure; -1 for constraints the test cannot place (not a distance
+// constraint, or an end outside the odometry span), which the filter keeps.
+std::vector<int> CountSupport(const std::vector<Constraint>& closures, const Trajectory& odometry,
+                              const ConsistencyOptions& options, ConsistencyStats* stats);
+
+// Keeps the closures with at least min_support supporters (all of them for method "none"),
+// in their input order.
+std::vector<Constraint> FilterConsistent(const std::vector<Constraint>& closures,
+                                         const Trajectory& odometry,
+                                         const ConsistencyOptions& options,
+                                         ConsistencyStats* stats);
+
+// Statistics as a JSON object text.
+std::string ConsistencyStatsJson(const ConsistencyStats& stats);
+
+}  // namespace rs::radio

@@ -1,0 +1,1 @@
+rs_stage(inject_outliers DEPS rs_eval)

@@ -1,0 +1,216 @@
+#include "pipeline/graph/robust.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "pipeline/graph/optimize.h"
+
+namespace rs {
+namespace {
+
+TEST(TlsWeight, OneInsideZeroOutsideGraduatedBetween) {
+  const double c = 3.0, mu = 1.0;
+  // Inner bound mu/(mu+1) c^2 = 4.5, outer (mu+1)/mu c^2 = 18.
+  EXPECT_EQ(TlsWeight(2.0, c, mu), 1.0);
+  EXPECT_EQ(TlsWeight(4.5, c, mu), 0.0);
+  const double r = 3.0;  // r^2 = 9: w = c sqrt(2) / 3 - 1.
+  EXPECT_NEAR(TlsWeight(r, c, mu), std::sqrt(2.0) - 1.0, 1e-12);
+  // Continuous at both bounds.
+  EXPECT_NEAR(TlsWeight(std::sqrt(4.5) + 1e-9, c, mu), 1.0, 1e-6);
+  EXPECT_NEAR(TlsWeight(std::sqrt(18.0) - 1e-9, c, mu), 0.0, 1e-6);
+  // mu -> infinity: the TLS cost itself (1 below c, 0 above).
+  EXPECT_NEAR(TlsWeight(2.99, c, 1e8), 1.0, 1e-9);
+  EXPECT_NEAR(TlsWeight(3.01, c, 1e8), 0.0, 1e-9);
+}
+
+TEST(TlsInitialMu, FromLargestResidual) {
+  EXPECT_NEAR(TlsInitialMu(10.0, 2.0), 4.0 / (200.0 - 4.0), 1e-12);
+  EXPECT_EQ(TlsInitialMu(1.0, 2.0), 1e6);  // 2 r^2 <= c^2: nothing to graduate.
+}
+
+// Two laps of a 20 m x 10 m rectangle at 1 m steps. Odometry steps carry a heading bias, so
+// the dead-reckoned second lap drifts; true closures join each second-lap node to the same
+// place of the first lap; false ones join random places more than 10 m apart.
+struct Scenario {
+  PoseGraph graph;
+  std::vector<Se2> truth;
+  std::vector<bool> is_false;  // Per edge.
+};
+
+Scenario TwoLaps(double false_share, unsigned seed) {
+  Scenario s;
+  std::vector<Se2> lap;
+  for (int x = 0; x < 20; ++x) lap.emplace_back(x, 0, 0);
+  for (int y = 0; y < 10; ++y) lap.emplace_back(20, y, kPi / 2);
+  for (int x = 20; x > 0; --x) lap.emplace_back(x, 10, kPi);
+  for (int y = 10; y > 0; --y) lap.emplace_back(0, y, -kPi / 2);
+  const int n_lap = static_cast<int>(lap.size());
+  s.truth = lap;
+  s.truth.insert(s.truth.end(), lap.begin(), lap.end());
+  const int n = static_cast<int>(s.truth.size());
+  Se2 odo = s.truth[0];
+  for (int k = 0; k < n; ++k) {
+    s.graph.times_s.push_back(k);
+    if (k > 0) {
+      const Se2 step = Between(s.truth[k - 1], s.truth[k]);
+      odo = odo * Se2(step.x(), step.y(), step.theta() + 0.01);  // Heading bias.
+      GraphEdge e;
+      e.i = k - 1;
+      e.j = k;
+      e.family = "odometry";
+      e.i_from_j = Se2(step.x(), step.y(), step.theta() + 0.01);
+      e.information = Eigen::Vector3d(400.0, 400.0, 2500.0).asDiagonal();
+      s.graph.edges.push_back(e);
+      s.is_false.push_back(false);
+    }
+    s.graph.world_from_node.push_back(odo);
+  }
+  int n_true = 0;
+  for (int k = n_lap; k < n; k += 2) {
+    GraphEdge e;
+    e.type = GraphEdge::Type::kDistance;
+    e.i = k - n_lap;
+    e.j = k;
+    e.distance_m = 0.5;
+    e.sigma_m = 1.0;
+    e.family = "wifi";
+    s.graph.edges.push_back(e);
+    s.is_false.push_back(false);
+    ++n_true;
+  }
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> node(0, n - 1);
+  const int n_false = static_cast<int>(std::lround(false_share / (1 - false_share) * n_true));
+  for (int f = 0; f < n_false;) {
+    GraphEdge e;
+    e.type = GraphEdge::Type::kDistance;
+    e.i = node(rng);
+    e.j = node(rng);
+    if (e.i == e.j || (s.truth[e.i].translation() - s.truth[e.j].translation()).norm() < 10) {
+      continue;
+    }
+    e.distance_m = 0.5;
+    e.sigma_m = 1.0;
+    e.family = "wifi";
+    s.graph.edges.push_back(e);
+    s.is_false.push_back(true);
+    ++f;
+  }
+  return s;
+}
+
+double MeanError(const PoseGraph& g, const std::vector<Se2>& truth) {
+  double sum = 0.0;
+  for (size_t k = 0; k < truth.size(); ++k) {
+    sum += (g.world_from_node[k].translation() - truth[k].translation()).norm();
+  }
+  return sum / truth.size();
+}
+
+SolverOptions Losses(const std::string& wifi) {
+  SolverOptions o;
+  LossSpec odo{"odometry", "none", 1.0}, radio;
+  EXPECT_TRUE(ParseLossSpec(wifi, &radio));
+  o.losses = {odo, radio};
+  return o;
+}
+
+TEST(SolveRobust, GncRejectsFalseClosuresThatLeastSquaresAndCauchyFollow) {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    Scenario base = TwoLaps(0.3, seed);
+    const double odometry_error = MeanError(base.graph, base.truth);
+    PoseGraph ls = base.graph, cauchy = base.graph, gnc = base.graph;
+    RobustReport report;
+    SolveRobust(ls, Losses("wifi:none"), GncOptions{}, &report);
+    EXPECT_EQ(report.outer_iterations, 0);
+    SolveRobust(cauchy, Losses("wifi:cauchy:2"), GncOptions{}, &report);
+    const SolveSummary s = SolveRobust(gnc, Losses("wifi:gnc:3"), GncOptions{}, &report);
+    EXPECT_TRUE(s.usable);
+    EXPECT_GT(report.outer_iterations, 1);
+    const double e_ls = MeanError(ls, base.truth), e_cauchy = MeanError(cauchy, base.truth);
+    const double e_gnc = MeanError(gnc, base.truth);
+    EXPECT_GT(odometry_error, 2.0) << "seed " << seed;
+    EXPECT_LT(e_gnc, 0.5) << "seed " << seed;
+    EXPECT_LT(e_gnc, 0.5 * e_ls) << "seed " << seed;
+    EXPECT_LT(e_gnc, e_cauchy) << "seed " << seed;
+    int false_kept = 0, true_rejected = 0, n_false = 0, n_true = 0;
+    for (size_t k = 0; k < gnc.edges.size(); ++k) {
+      if (gnc.edges[k].family != "wifi") {
+        EXPECT_EQ(report.weights[k], 1.0);
+        continue;
+      }
+      EXPECT_TRUE(report.weights[k] == 0.0 || report.weights[k] == 1.0);
+      (base.is_false[k] ? n_false : n_true) += 1;
+      if (base.is_false[k] && report.weights[k] > 0.5) ++false_kept;
+      if (!base.is_false[k] && report.weights[k] < 0.5) ++true_rejected;
+    }
+    EXPECT_EQ(false_kept, 0) << "seed " << seed;
+    EXPECT_LE(true_rejected, n_true / 10) << "seed " << seed;
+    ASSERT_EQ(report.families.size(), 1u);
+    EXPECT_EQ(report.families[0].num_kept + report.families[0].num_rejected, n_true + n_false);
+  }
+}
+
+TEST(SolveRobust, WithoutGncFamilyIsOneSolve) {
+  Scenario base = TwoLaps(0.0, 1);
+  PoseGraph a = base.graph, b = base.graph;
+  RobustReport report;
+  const SolveSummary sa = SolveRobust(a, Losses("wifi:cauchy:2"), GncOptions{}, &report);
+  const SolveSummary sb = SolvePoseGraph(b, Losses("wifi:cauchy:2"));
+  EXPECT_EQ(report.outer_iterations, 0);
+  EXPECT_TRUE(report.families.empty());
+  EXPECT_EQ(sa.iterations, sb.iterations);
+  for (size_t k = 0; k < a.world_from_node.size(); ++k) {
+    EXPECT_NEAR((a.world_from_node[k].translation() - b.world_from_node[k].translation()).norm(),
+                0.0, 1e-9);
+  }
+}
+
+TEST(SolvePoseGraph, ZeroWeightEdgeIsLeftOut) {
+  Scenario s = TwoLaps(0.0, 1);
+  PoseGraph with_false = s.graph;
+  GraphEdge e;
+  e.type = GraphEdge::Type::kDistance;
+  e.i = 5;
+  e.j = 15;
+  e.distance_m = 0.0;
+  e.sigma_m = 0.1;
+  e.family = "wifi";
+  e.weight = 0.0;
+  with_false.edges.push_back(e);
+  PoseGraph clean = s.graph;
+  SolvePoseGraph(with_false, Losses("wifi:none"));
+  SolvePoseGraph(clean, Losses("wifi:none"));
+  EXPECT_LT(MeanError(with_false, s.truth), 0.5);
+  EXPECT_NEAR(MeanError(with_false, s.truth), MeanError(clean, s.truth), 1e-6);
+  // Weight 1 for the same edge pulls nodes 5 and 15 (10 m apart) together.
+  with_false.edges.back().weight = 1.0;
+  with_false.world_from_node = s.graph.world_from_node;
+  SolvePoseGraph(with_false, Losses("wifi:none"));
+  EXPECT_GT(MeanError(with_false, s.truth), MeanError(clean, s.truth) + 0.5);
+}
+
+TEST(OptimizeFailure, UnusableOrNonFiniteIsAFailure) {
+  OptimizeResult r;
+  r.summary.usable = true;
+  r.summary.termination = "CONVERGENCE";
+  r.summary.initial_cost = 10.0;
+  r.summary.final_cost = 1.0;
+  r.trajectory = {{0.0, Se2(0, 0, 0)}, {1.0, Se2(1, 0, 0)}};
+  EXPECT_EQ(OptimizeFailure(r), "");
+  OptimizeResult bad = r;
+  bad.summary.usable = false;
+  bad.summary.termination = "FAILURE";
+  EXPECT_NE(OptimizeFailure(bad).find("FAILURE"), std::string::npos);
+  bad = r;
+  bad.summary.final_cost = std::nan("");
+  EXPECT_NE(OptimizeFailure(bad).find("not finite"), std::string::npos);
+  bad = r;
+  bad.trajectory[1].world_from_robot = Se2(std::nan(""), 0, 0);
+  EXPECT_NE(OptimizeFailure(bad).find("t = 1"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rs

@@ -1,0 +1,95 @@
+#include "pipeline/radio/consistency.h"
+
+#include <gtest/gtest.h>
+
+namespace rs::radio {
+namespace {
+
+// Odometry: two laps of a 40 m x 20 m rectangle at 1 m/s, one pose per second.
+Trajectory TwoLapOdometry() {
+  Trajectory t;
+  double time = 0.0;
+  for (int lap = 0; lap < 2; ++lap) {
+    for (int x = 0; x < 40; ++x) t.push_back({time++, Se2(x, 0, 0)});
+    for (int y = 0; y < 20; ++y) t.push_back({time++, Se2(40, y, kPi / 2)});
+    for (int x = 40; x > 0; --x) t.push_back({time++, Se2(x, 20, kPi)});
+    for (int y = 20; y > 0; --y) t.push_back({time++, Se2(0, y, -kPi / 2)});
+  }
+  return t;
+}
+
+Constraint Closure(double ti, double tj, double d = 0.5, double sigma = 1.0) {
+  Constraint c;
+  c.type = Constraint::Type::kDistance;
+  c.t_i_s = ti;
+  c.t_j_s = tj;
+  c.distance_m = d;
+  c.sigma_m = sigma;
+  c.source = "wifi";
+  return c;
+}
+
+ConsistencyOptions Sequence() {
+  ConsistencyOptions o;
+  o.method = "sequence";
+  return o;
+}
+
+TEST(Consistency, RunsOfRevisitsKeptIsolatedClosuresDropped) {
+  const Trajectory odo = TwoLapOdometry();  // Lap length 120 s.
+  std::vector<Constraint> closures;
+  for (int k = 10; k < 30; k += 2) closures.push_back(Closure(k, k + 120.0));  // A true run.
+  closures.push_back(Closure(50, 150));   // Alone: (40, 10) vs (30, 0) in truth.
+  closures.push_back(Closure(100, 200));  // Alone.
+  ConsistencyStats stats;
+  const std::vector<int> support = CountSupport(closures, odo, Sequence(), &stats);
+  EXPECT_GE(support[0], 2);  // Run neighbours within 10 m: up to 5 on each side.
+  EXPECT_EQ(support[10], 0);
+  EXPECT_EQ(support[11], 0);
+  const auto kept = FilterConsistent(closures, odo, Sequence(), &stats);
+  EXPECT_EQ(kept.size(), 10u);
+  EXPECT_EQ(stats.num_rejected, 2);
+  EXPECT_EQ(stats.num_input, 12);
+  for (const Constraint& c : kept) EXPECT_LT(c.t_i_s, 30.0);
+}
+
+TEST(Consistency, PairwiseTriangleTestRejectsIncompatibleNeighbours) {
+  const Trajectory odo = TwoLapOdometry();
+  // Both claim ~0.5 m; their first ends are 8 m apart along pass 1 but their second ends 1 m
+  // apart along pass 2: | |a| - |b| | = 7 m > 0.5 + 0.5 + 2 sqrt(0.5) + 0.05 * 9 = 2.9 m.
+  std::vector<Constraint> pair = {Closure(10, 130, 0.5, 0.5), Closure(18, 131, 0.5, 0.5)};
+  EXPECT_EQ(CountSupport(pair, odo, Sequence(), nullptr), (std::vector<int>{0, 0}));
+  // Compatible when both move 8 m.
+  pair[1] = Closure(18, 138, 0.5, 0.5);
+  EXPECT_EQ(CountSupport(pair, odo, Sequence(), nullptr), (std::vector<int>{1, 1}));
+  // A looser tolerance (large sigma) accepts the first pair again.
+  pair[1] = Closure(18, 131, 0.5, 5.0);
+  EXPECT_EQ(CountSupport(pair, odo, Sequence(), nullptr), (std::vector<int>{1, 1}));
+}
+
+TEST(Consistency, SharedFingerprintIsNoSupportAndNoneKeepsAll) {
+  const Trajectory odo = TwoLapOdometry();
+  std::vector<Constraint> c = {Closure(10, 130), Closure(10, 132), Closure(10, 134)};
+  EXPECT_EQ(CountSupport(c, odo, Sequence(), nullptr), (std::vector<int>{0, 0, 0}));
+  EXPECT_EQ(FilterConsistent(c, odo, ConsistencyOptions{}, nullptr).size(), 3u);
+  // Outside the odometry: kept, counted -1.
+  c.push_back(Closure(10, 1000));
+  EXPECT_EQ(CountSupport(c, odo, Sequence(), nullptr).back(), -1);
+  EXPECT_EQ(FilterConsistent(c, odo, Sequence(), nullptr).size(), 1u);
+}
+
+TEST(ConsistencyOptions, CheckRejectsBadValues) {
+  ConsistencyOptions o;
+  o.method = "pcm";
+  EXPECT_THROW(o.Check(), OptionError);
+  o = Sequence();
+  o.min_support = 0;
+  EXPECT_THROW(o.Check(), OptionError);
+  o = Sequence();
+  o.window_m = 0.0;
+  EXPECT_THROW(o.Check(), OptionError);
+  EXPECT_NO_THROW(Sequence().Check());
+}
+
+}  // namespace
+}  // namespace rs::radio
