@@ -155,6 +155,18 @@ radio_loops:
   thin_cluster_m: 5
   # at most this many closures per fingerprint; 0 = off
   max_per_node: 3
+  # consistency pass over the accepted closures
+  consistency:
+    # none | sequence: keep only closures corroborated by nearby consistent closures
+    method: none
+    # supporters' ends lie within this path distance (m)
+    window_m: 10
+    # supporters needed to keep a closure
+    min_support: 2
+    # closure standard deviations allowed in the pairwise test
+    tolerance_sigma: 2
+    # odometry displacement error per m of path (m/m)
+    drift_per_m: 0.05
 
 # rs-optimize: Radio SLAM pose graph
 optimize:
@@ -187,7 +199,21 @@ optimize:
     # ... and rotation std (rad)
     segment_gap_sigma_theta_rad: 0.5
   # per family 'source:none|huber|cauchy[:scale]' ('*' = any other source); scale in sigmas
-  robust_losses: ["odometry:none", "icp:none", "*:cauchy:2"]
+  robust_losses: ["odometry:none", "icp:none", "wifi:gnc:3", "lte:gnc:3", "*:cauchy:2"]
+  # graduated non-convexity of the 'gnc' families
+  gnc:
+    # GNC control parameter growth per outer iteration (> 1)
+    mu_step: 1.4
+    # bound on GNC re-weighting steps
+    max_outer_iterations: 60
+    # stop when sum w (1 - w) over the GNC edges is below this
+    binary_tolerance: 0.001
+    # Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none
+    final_cauchy_scale: 1
+  # warn when more than warn_share of a family's kept edges end beyond this many sigmas
+  warn_sigma: 5
+  # share of a family's kept edges (see warn_sigma)
+  warn_share: 0.1
   # distance residual uses sqrt(|d|^2 + eps^2) (m)
   distance_epsilon_m: 0.001
   # Levenberg-Marquardt iterations
@@ -423,7 +449,21 @@ optimize_lidar:
     # ... and rotation std (rad)
     segment_gap_sigma_theta_rad: 0.5
   # per family 'source:none|huber|cauchy[:scale]' ('*' = any other source); scale in sigmas
-  robust_losses: ["odometry:none", "icp:none", "*:cauchy:2"]
+  robust_losses: ["odometry:none", "icp:none", "wifi:gnc:3", "lte:gnc:3", "*:cauchy:2"]
+  # graduated non-convexity of the 'gnc' families
+  gnc:
+    # GNC control parameter growth per outer iteration (> 1)
+    mu_step: 1.4
+    # bound on GNC re-weighting steps
+    max_outer_iterations: 60
+    # stop when sum w (1 - w) over the GNC edges is below this
+    binary_tolerance: 0.001
+    # Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none
+    final_cauchy_scale: 1
+  # warn when more than warn_share of a family's kept edges end beyond this many sigmas
+  warn_sigma: 5
+  # share of a family's kept edges (see warn_sigma)
+  warn_share: 0.1
   # distance residual uses sqrt(|d|^2 + eps^2) (m)
   distance_epsilon_m: 0.001
   # Levenberg-Marquardt iterations
@@ -490,3 +530,16 @@ evaluate:
   plot_width_px: 1000
   # overlay PNG height (px)
   plot_height_px: 800
+
+# rs-inject-outliers: labelled false closures for robustness experiments (evaluation)
+inject_outliers:
+  # share of false closures in the output, in [0, 0.9]
+  rate: 0.2
+  # RNG seed (>= 0)
+  seed: 1
+  # false closures join places more than this far apart in truth (m)
+  min_true_distance_m: 10
+  # copied closures' similarity at least this
+  min_similarity: 0.9
+  # copied closures' similarity at most this
+  max_similarity: 0.99

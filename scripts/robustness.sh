@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # False-closure robustness study (issue 9): injects labelled false WiFi closures into a
 # finished pipeline run (rs-inject-outliers), re-optimises with plain least squares, the fixed
-# Cauchy kernel and GNC-TLS, and prints a markdown table of ATE (mean, m) and GNC's rejection
+# Cauchy kernel and the default back-end (GNC-TLS; GNC_CONFIG=file.yaml overrides its
+# optimize section), and prints a markdown table of ATE (mean, m) and GNC's rejection
 # precision / recall against the labels and against the true distance.
 # Usage: scripts/robustness.sh BUILD_DIR RUN_DIR...   (RUN_DIR: an OUT of `make pipeline`)
 set -euo pipefail
@@ -13,16 +14,17 @@ SEEDS=${SEEDS:-"1 2 3"}
 declare -A LOSSES=(
   [ls]='["odometry:none", "icp:none", "*:none"]'
   [cauchy]='["odometry:none", "icp:none", "*:cauchy:2"]'
-  [gnc]='["odometry:none", "icp:none", "wifi:gnc:3", "lte:gnc:3", "*:cauchy:2"]'
 )
 METHODS="ls cauchy gnc"
 
 for run in "$@"; do
   w=$run/robustness
   mkdir -p "$w"
-  for m in $METHODS; do
+  for m in ls cauchy; do
     printf 'optimize:\n  robust_losses: %s\n' "${LOSSES[$m]}" >"$w/optimize_$m.yaml"
   done
+  if [ -n "${GNC_CONFIG:-}" ]; then cp "$GNC_CONFIG" "$w/optimize_gnc.yaml"; else
+    printf 'optimize:\n  max_iterations: 100\n' >"$w/optimize_gnc.yaml"; fi
   for rate in $RATES; do
     for seed in $SEEDS; do
       tag="r${rate}_s${seed}"
@@ -52,7 +54,7 @@ done
 python3 - "$RATES" "$SEEDS" "$@" <<'PY'
 import json, sys
 rates, seeds, runs = sys.argv[1].split(), sys.argv[2].split(), sys.argv[3:]
-print("| world | false share | odometry | least squares | Cauchy (2 sigma) | GNC-TLS (3 sigma) "
+print("| world | false share | odometry | least squares | Cauchy (2 sigma) | defaults (GNC-TLS) "
       "| GNC vs clean | GNC precision / recall (labels) | GNC precision / recall (truth) |")
 print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
 for run in runs:

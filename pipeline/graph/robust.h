@@ -21,7 +21,7 @@ struct GncOptions {
   // The final solve keeps the kept GNC edges under a Cauchy kernel of this scale (sigmas;
   // 0 = plain least squares): TLS rejects the gross outliers, the kernel tempers the
   // remaining heavy tail of the radio model's errors.
-  double final_cauchy_scale = 2.0;
+  double final_cauchy_scale = 1.0;
 
   void Visit(FieldVisitor& v);
   void Check() const;

@@ -279,7 +279,12 @@ TEST(OptimizeOptions, ChecksLossSpecs) {
   o.graph.odometry_edges = "some";
   EXPECT_THROW(o.Check(), OptionError);
   const OptimizeOptions defaults;
-  EXPECT_EQ(defaults.Solver().losses.size(), 3u);
+  EXPECT_EQ(defaults.Solver().losses.size(), 5u);
+  o = OptimizeOptions();
+  o.robust_losses = {"wifi:gnc:3"};
+  EXPECT_NO_THROW(o.Check());
+  o.robust_losses = {"wifi:gnc"};  // gnc needs its threshold.
+  EXPECT_THROW(o.Check(), OptionError);
 }
 
 TEST(RunOptimize, FilesInByteIdenticalTrajectoryOut) {
