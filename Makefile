@@ -142,7 +142,8 @@ $(PARSED) &: $(CAMPAIGN_FILES) $(C)/parse.yaml $(BIN)/rs-parse
 
 # Radio SLAM, once per technology. Every output is named here so that make treats none
 # as intermediate: models, loops and config sections are kept, as the debugging surface.
-# WiFi and LTE closures in one graph (radio/traj_fused.json) when both technologies run.
+# WiFi and LTE closures in one graph (radio/traj_fused.json) when both technologies run,
+# started from the WiFi SLAM trajectory.
 FUSED := $(if $(and $(filter wifi,$(TECHS)),$(filter lte,$(TECHS))),$(R)/traj_fused.json)
 radio: $(foreach t,$(TECHS),$(R)/model_$(t).json $(R)/loops_$(t).json $(R)/traj_$(t).json \
   $(R)/radio_map_$(t).json) $(FUSED)
@@ -164,10 +165,10 @@ $(R)/traj_%.json $(R)/traj_%.tum $(R)/graph_%.g2o $(R)/closures_%.json: $(P)/odo
 	  --out-g2o $(R)/graph_$*.g2o --out-closures $(R)/closures_$*.json
 
 $(R)/traj_fused.json $(R)/traj_fused.tum &: $(P)/odometry.json $(R)/loops_wifi.json \
-    $(R)/loops_lte.json $(C)/optimize.yaml $(BIN)/rs-optimize
+    $(R)/loops_lte.json $(R)/traj_wifi.json $(C)/optimize.yaml $(BIN)/rs-optimize
 	$(BIN)/rs-optimize --odometry $(P)/odometry.json --constraints $(R)/loops_wifi.json \
-	  --constraints $(R)/loops_lte.json --config $(C)/optimize.yaml --out $(R)/traj_fused.json \
-	  --out-tum $(R)/traj_fused.tum
+	  --constraints $(R)/loops_lte.json --initial $(R)/traj_wifi.json --config $(C)/optimize.yaml \
+	  --out $(R)/traj_fused.json --out-tum $(R)/traj_fused.tum
 
 $(R)/radio_map_%.json $(R)/radio_map_%.csv: $(P)/fingerprints.json $(R)/traj_%.json \
     $(C)/radio_map.yaml $(BIN)/rs-radio-map
