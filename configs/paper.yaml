@@ -2,6 +2,13 @@
 # above similarity 0.7 and more than 100 m of travel apart, no thinning. On the simulated
 # sample worlds these admit many wrong closures (see docs/results.md); the defaults in
 # default.yaml are tuned instead. Use: make run CONFIG=configs/paper.yaml
+# Departures from the paper that remain here (defaults of every section not listed): the
+# back-end rejects closures by GNC-TLS (optimize.robust_losses "wifi:gnc:3"; the paper uses
+# plain Levenberg-Marquardt), the distance model is trained on pairs less than
+# max_path_separation_m apart along the odometry, and the pose graph has nodes at closure
+# times plus odometry subsampled every optimize.graph.node_spacing_m. GNC does not rescue
+# these settings on the building world: the false closures come in runs along both passes
+# (similarity aliases), so they are as consistent with each other as the true ones.
 train:
   max_path_separation_m: 15
   fingerprint:

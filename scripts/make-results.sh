@@ -37,6 +37,11 @@ for log in intel aces; do
     >"$d.log" 2>&1 || { echo "pipeline carmen-$log failed; see $d.log" >&2; exit 1; }
 done
 
+# False-closure study (issue 9): labelled false WiFi closures injected into the two sample
+# runs, re-optimised with least squares, the fixed Cauchy kernel and the defaults (GNC-TLS).
+scripts/robustness.sh "$BUILD" "$OUTROOT/small" "$OUTROOT/building" >"$OUTROOT/robustness.md" \
+  2>"$OUTROOT/robustness.log" || { echo "robustness study failed; see $OUTROOT/robustness.log" >&2; exit 1; }
+
 # Images linked from results.md: the final CARMEN maps and the building map comparison.
 mkdir -p docs/img
 for log in intel aces; do
@@ -110,6 +115,7 @@ print(f"| WiFi SLAM mean error | {w:.2f} m, {100 * (1 - w / o):.0f} % better tha
       "| 3.69–8.82 m, 63–91 % better |")
 print(f"| LTE SLAM mean error | {l:.2f} m ({100 * (1 - l / o):.0f} % better than odometry) "
       "| 5.18–18.38 m |")
+print(f"| WiFi+LTE SLAM (one graph) mean error | {ate(b, 'fused'):.2f} m | |")
 print(f"| Radio+LiDAR SLAM mean error | {x:.3f} m | 0.84 m (GMapping 4.31 m) |")
 pw, po = ate(b + "-paper", "wifi"), ate(b + "-paper", "odometry")
 print(f"| WiFi SLAM with the paper's settings | {pw:.2f} m (odometry {po:.2f} m) | |")
@@ -220,6 +226,19 @@ PY
     echo
     echo "![CARMEN $log map, Radio+LiDAR SLAM](img/carmen-$log-map.png)"
   done
+  echo
+  echo "## False radio closures: least squares, fixed kernel, GNC-TLS"
+  echo
+  echo "scripts/robustness.sh on the two sample runs above: rs-inject-outliers adds false WiFi"
+  echo "closures (share of the output; endpoints more than 10 m apart in truth, measurement"
+  echo "copied from a real closure of similarity 0.9-0.99, labelled), then rs-optimize with"
+  echo "plain least squares, a Cauchy kernel at 2 sigma (the former default) and the defaults"
+  echo "(GNC-TLS at 3 sigma, Yang et al. 2020). WiFi SLAM ATE mean (m) for seeds 1 / 2 / 3;"
+  echo "\"GNC vs clean\": worst relative change over the seeds against the 0 % run; precision /"
+  echo "recall of GNC's rejections (weight < 0.5) against the labels and against the truth"
+  echo "(endpoints more than 10 m apart)."
+  echo
+  cat "$OUTROOT/robustness.md"
   echo
   echo "## Benchmarks"
   echo
