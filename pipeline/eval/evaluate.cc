@@ -1,10 +1,10 @@
 #include "pipeline/eval/evaluate.h"
 
 #include <algorithm>
-#include <stdexcept>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <stdexcept>
 
 #include "pipeline/core/error.h"
 #include "pipeline/eval/overlay.h"
@@ -41,8 +41,7 @@ void EvaluateOptions::Check() const {
 }
 
 const std::vector<std::string>& TrajectoryNames() {
-  static const std::vector<std::string> names = {"odometry", "wifi", "lte", "fused",
-                                                      "lidar"};
+  static const std::vector<std::string> names = {"odometry", "wifi", "lte", "fused", "lidar"};
   return names;
 }
 
@@ -52,8 +51,9 @@ std::pair<std::string, std::string> ParseNamedPath(const std::string& text) {
   const auto& names = TrajectoryNames();
   if (eq == std::string::npos || eq + 1 == text.size() ||
       std::find(names.begin(), names.end(), name) == names.end()) {
-    throw InputError("--trajectory", 0,
-                     "'" + text + "': expected NAME=PATH with NAME odometry, wifi, lte, fused or lidar");
+    throw InputError(
+        "--trajectory", 0,
+        "'" + text + "': expected NAME=PATH with NAME odometry, wifi, lte, fused or lidar");
   }
   return {name, text.substr(eq + 1)};
 }
@@ -163,11 +163,11 @@ std::string TableMarkdown(const Summary& c, const std::vector<Evaluated>& result
 // A metric that is not finite would be written as null: an error, never a result.
 void RequireFinite(const Evaluated& e, const std::string& path) {
   auto finite = [](const ErrorStats& s) {
-    return s.n == 0 || (std::isfinite(s.rmse) && std::isfinite(s.mean) &&
-                        std::isfinite(s.median) && std::isfinite(s.max));
+    return s.n == 0 || (std::isfinite(s.rmse) && std::isfinite(s.mean) && std::isfinite(s.median) &&
+                        std::isfinite(s.max));
   };
-  if (!finite(e.ate.translation_m) || !finite(e.ate.rotation_rad) ||
-      !finite(e.rpe.translation_m) || !finite(e.rpe.rotation_rad)) {
+  if (!finite(e.ate.translation_m) || !finite(e.ate.rotation_rad) || !finite(e.rpe.translation_m) ||
+      !finite(e.rpe.rotation_rad)) {
     throw std::runtime_error(path + ": trajectory error is not finite");
   }
 }

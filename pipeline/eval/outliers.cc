@@ -23,8 +23,8 @@ void InjectOutliersOptions::Visit(FieldVisitor& v) {
 void InjectOutliersOptions::Check() const {
   Require(seed >= 0, "seed", "must be >= 0");
   Require(rate >= 0.0 && rate <= 0.9, "rate", "must be in [0, 0.9]");
-  Require(std::isfinite(min_true_distance_m) && min_true_distance_m >= 0.0,
-          "min_true_distance_m", "must be >= 0");
+  Require(std::isfinite(min_true_distance_m) && min_true_distance_m >= 0.0, "min_true_distance_m",
+          "must be >= 0");
   Require(min_similarity >= 0.0 && min_similarity <= max_similarity && max_similarity <= 1.0,
           "min_similarity", "need 0 <= min_similarity <= max_similarity <= 1");
 }

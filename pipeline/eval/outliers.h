@@ -46,9 +46,9 @@ std::vector<Constraint> InjectOutliers(const std::vector<Constraint>& closures,
 // false_distance_m apart.
 struct RejectionScore {
   int num_closures = 0, num_rejected = 0;
-  int num_injected = 0, injected_rejected = 0;  // Against the labels.
+  int num_injected = 0, injected_rejected = 0;        // Against the labels.
   int num_false_truth = 0, false_truth_rejected = 0;  // Against the true distance.
-  double precision_labels = 0, recall_labels = 0;  // 1 when undefined (0 / 0).
+  double precision_labels = 0, recall_labels = 0;     // 1 when undefined (0 / 0).
   double precision_truth = 0, recall_truth = 0;
 };
 RejectionScore ScoreRejection(const std::vector<Constraint>& decisions,

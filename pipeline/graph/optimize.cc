@@ -168,8 +168,7 @@ std::vector<Constraint> ClosureDecisions(const OptimizeResult& r,
     Constraint c = constraints[e.constraint_index];
     const double w = k < r.robust.weights.size() ? r.robust.weights[k] : 1.0;
     c.attributes.emplace_back("robust_weight", w);
-    c.attributes.emplace_back("whitened_residual",
-                              EdgeWhitenedNorm(solved, e, distance_epsilon_m));
+    c.attributes.emplace_back("whitened_residual", EdgeWhitenedNorm(solved, e, distance_epsilon_m));
     out.push_back(std::move(c));
   }
   return out;

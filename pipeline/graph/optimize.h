@@ -19,8 +19,8 @@ struct OptimizeOptions {
   // | gnc (truncated least squares by graduated non-convexity, robust.h); scale in standard
   // deviations of the whitened residual (gnc: the truncation threshold). First match wins.
   // Default: GNC-TLS at 3 sigma on the radio closures (docs/results.md, false-closure study).
-  std::vector<std::string> robust_losses = {"odometry:none", "icp:none", "wifi:gnc:3",
-                                            "lte:gnc:3", "*:cauchy:2"};
+  std::vector<std::string> robust_losses = {"odometry:none", "icp:none", "wifi:gnc:3", "lte:gnc:3",
+                                            "*:cauchy:2"};
   GncOptions gnc;  // outer loop of the "gnc" families
   // A warning is printed when more than warn_share of a constraint family's kept edges end
   // more than warn_sigma standard deviations (whitened residual) from the solution.

@@ -177,7 +177,7 @@ SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options) {
 
   std::map<std::string, std::unique_ptr<ceres::LossFunction>> losses;
   std::map<std::string, FamilyStats> stats;
-  std::vector<std::unique_ptr<ceres::LossFunction>> scaled;  // Per weighted edge.
+  std::vector<std::unique_ptr<ceres::LossFunction>> scaled;       // Per weighted edge.
   std::vector<std::unique_ptr<ceres::CostFunction>> owned_costs;  // Of weight-0 edges.
   std::vector<ceres::CostFunction*> costs;
   costs.reserve(graph.edges.size());
@@ -192,7 +192,8 @@ SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options) {
     }
     ceres::LossFunction* loss = losses[e.family].get();
     if (e.weight != 1.0) {
-      scaled.push_back(std::make_unique<ceres::ScaledLoss>(loss, e.weight, ceres::DO_NOT_TAKE_OWNERSHIP));
+      scaled.push_back(
+          std::make_unique<ceres::ScaledLoss>(loss, e.weight, ceres::DO_NOT_TAKE_OWNERSHIP));
       loss = scaled.back().get();
     }
     if (e.weight > 0.0) {

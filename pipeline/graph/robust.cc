@@ -116,7 +116,8 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
           const std::string& f = graph.edges[k].family;
           const bool listed = std::any_of(losses.begin(), losses.end(),
                                           [&](const LossSpec& l) { return l.family == f; });
-          if (threshold[k] > 0.0 && !listed) losses.push_back({f, "cauchy", gnc.final_cauchy_scale});
+          if (threshold[k] > 0.0 && !listed)
+            losses.push_back({f, "cauchy", gnc.final_cauchy_scale});
         }
         losses.insert(losses.end(), options.losses.begin(), options.losses.end());
         final_options.losses = losses;
@@ -126,7 +127,8 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
       const SolveSummary warm_summary = SolvePoseGraph(graph, final_options);
       const SolveSummary cold_summary = SolvePoseGraph(cold, final_options);
       local.outer_iterations += 2;
-      const bool take_cold = cold_summary.usable && cold_summary.final_cost < warm_summary.final_cost;
+      const bool take_cold =
+          cold_summary.usable && cold_summary.final_cost < warm_summary.final_cost;
       Accumulate(&total, warm_summary);
       Accumulate(&total, cold_summary);
       if (take_cold) {

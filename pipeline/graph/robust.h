@@ -14,7 +14,7 @@
 namespace rs {
 
 struct GncOptions {
-  double mu_step = 1.4;          // mu <- mu * mu_step per outer iteration (Yang et al.: 1.4)
+  double mu_step = 1.4;           // mu <- mu * mu_step per outer iteration (Yang et al.: 1.4)
   int max_outer_iterations = 60;  // bound on the re-weighting steps
   // Stop when sum w (1 - w) over the GNC edges falls below this (weights are binary).
   double binary_tolerance = 1e-3;

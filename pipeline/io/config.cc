@@ -172,9 +172,9 @@ void ApplyDocument(const YAML::Node& root, const std::string& origin, const std:
 
 const std::vector<std::string>& KnownConfigSections() {
   static const std::vector<std::string> kSections = {
-      "simulate",  "synthesize",     "parse",       "train",          "radio_loops", "optimize",
-      "radio_map", "lidar_odometry", "lidar_loops", "optimize_lidar", "rasterize",   "evaluate",
-      "inject_outliers"};
+      "simulate",  "synthesize", "parse",          "train",       "radio_loops",
+      "optimize",  "radio_map",  "lidar_odometry", "lidar_loops", "optimize_lidar",
+      "rasterize", "evaluate",   "inject_outliers"};
   return kSections;
 }
 

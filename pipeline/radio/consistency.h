@@ -23,9 +23,9 @@
 namespace rs::radio {
 
 struct ConsistencyOptions {
-  std::string method = "none";  // "none" (keep every closure) or "sequence"
-  double window_m = 10.0;       // path distance within which a supporter's ends lie (m)
-  int min_support = 2;          // supporters needed to keep a closure
+  std::string method = "none";   // "none" (keep every closure) or "sequence"
+  double window_m = 10.0;        // path distance within which a supporter's ends lie (m)
+  int min_support = 2;           // supporters needed to keep a closure
   double tolerance_sigma = 2.0;  // k: closures' standard deviations allowed in the test
   double drift_per_m = 0.05;     // odometry displacement error per m of path (m/m)
 

@@ -9,7 +9,8 @@ int main(int argc, char** argv) {
       "rs-evaluate",
       "Computes ATE (evo-style nearest-timestamp association, optional SE2 alignment) and RPE\n"
       "of each --trajectory NAME=PATH (NAME: odometry, wifi, lte, fused, lidar) against the\n"
-      "ground truth; writes metrics.json (radioslam.metrics v1), a markdown table like the paper's\n"
+      "ground truth; writes metrics.json (radioslam.metrics v1), a markdown table like the "
+      "paper's\n"
       "Table I (with the campaign.json summary of rs-parse) and a trajectory overlay PNG.",
       "evaluate",
       {{"ground-truth", "ground-truth trajectory JSON"},

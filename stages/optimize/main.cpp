@@ -28,8 +28,8 @@ int main(int argc, char** argv) {
        {"out-tum", "optimized trajectory TUM", false, true},
        {"out-g2o", "pose graph (initial estimates) in g2o format", false, true},
        {"out-closures",
-        "constraints JSON: the input constraints with robust_weight and whitened_residual",
-        false, true}}};
+        "constraints JSON: the input constraints with robust_weight and whitened_residual", false,
+        true}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     const std::string section = args.Has("section") ? args.Get("section") : "optimize";
     if (section != "optimize" && section != "optimize_lidar") {
