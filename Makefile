@@ -206,8 +206,11 @@ $(PARSED) $(D)/parse.d &: $(CAMPAIGN_FILES) $(C)/parse.yaml $(BIN)/rs-parse
 
 # Radio SLAM, once per technology. Every output is named here so that make treats none
 # as intermediate: models, loops and config sections are kept, as the debugging surface.
+# WiFi and LTE closures in one graph (radio/traj_fused.json) when both technologies run,
+# started from the WiFi SLAM trajectory.
+FUSED := $(if $(and $(filter wifi,$(TECHS)),$(filter lte,$(TECHS))),$(R)/traj_fused.json)
 radio: $(foreach t,$(TECHS),$(D)/train_$(t).d $(D)/radio_loops_$(t).d $(D)/optimize_$(t).d \
-  $(D)/radio_map_$(t).d)
+  $(D)/radio_map_$(t).d) $(if $(FUSED),$(D)/optimize_fused.d)
 
 $(R)/model_%.json $(R)/model_%.png $(D)/train_%.d: $(P)/fingerprints.json $(P)/odometry.json \
     $(C)/train.yaml $(BIN)/rs-train
@@ -223,13 +226,26 @@ $(R)/loops_%.json $(D)/radio_loops_%.d: $(P)/fingerprints.json $(P)/odometry.jso
 	  --model $(R)/model_$*.json --technology $* --config $(C)/radio_loops.yaml \
 	  --out $(R)/loops_$*.json --depfile $(D)/radio_loops_$*.d
 
-$(R)/traj_%.json $(R)/traj_%.tum $(R)/graph_%.g2o $(R)/graph_%_optimized.g2o $(D)/optimize_%.d: \
-    $(P)/odometry.json $(R)/loops_%.json $(C)/optimize.yaml $(BIN)/rs-optimize
-	$(call CLEAN_TMP,$(R)/traj_$*.json $(R)/traj_$*.tum $(R)/graph_$*.g2o $(R)/graph_$*_optimized.g2o)
+OPTIMIZE_FILES = $(addprefix $(R)/,traj_$(1).json traj_$(1).tum graph_$(1).g2o \
+  graph_$(1)_optimized.g2o closures_$(1).json)
+$(R)/traj_%.json $(R)/traj_%.tum $(R)/graph_%.g2o $(R)/graph_%_optimized.g2o \
+    $(R)/closures_%.json $(D)/optimize_%.d: $(P)/odometry.json $(R)/loops_%.json \
+    $(C)/optimize.yaml $(BIN)/rs-optimize
+	$(call CLEAN_TMP,$(call OPTIMIZE_FILES,$*))
 	$(BIN)/rs-optimize --odometry $(P)/odometry.json --constraints $(R)/loops_$*.json \
 	  --config $(C)/optimize.yaml --out $(R)/traj_$*.json --out-tum $(R)/traj_$*.tum \
 	  --out-g2o $(R)/graph_$*.g2o --out-g2o-optimized $(R)/graph_$*_optimized.g2o \
-	  --depfile $(D)/optimize_$*.d
+	  --out-closures $(R)/closures_$*.json --depfile $(D)/optimize_$*.d
+
+# The fused WiFi+LTE graph (an explicit rule: it wins over the per-technology pattern).
+$(call OPTIMIZE_FILES,fused) $(D)/optimize_fused.d &: $(P)/odometry.json $(R)/loops_wifi.json \
+    $(R)/loops_lte.json $(R)/traj_wifi.json $(C)/optimize.yaml $(BIN)/rs-optimize
+	$(call CLEAN_TMP,$(call OPTIMIZE_FILES,fused))
+	$(BIN)/rs-optimize --odometry $(P)/odometry.json --constraints $(R)/loops_wifi.json \
+	  --constraints $(R)/loops_lte.json --initial $(R)/traj_wifi.json --config $(C)/optimize.yaml \
+	  --out $(R)/traj_fused.json --out-tum $(R)/traj_fused.tum --out-g2o $(R)/graph_fused.g2o \
+	  --out-g2o-optimized $(R)/graph_fused_optimized.g2o \
+	  --out-closures $(R)/closures_fused.json --depfile $(D)/optimize_fused.d
 
 $(R)/radio_map_%.json $(R)/radio_map_%.csv $(D)/radio_map_%.d: $(P)/fingerprints.json \
     $(R)/traj_%.json $(C)/radio_map.yaml $(BIN)/rs-radio-map
@@ -304,7 +320,7 @@ $(MAP_FILES) $(D)/rasterize.d &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.j
 # are removed), so that make does not retry it on every run.
 EVAL_FILES := $(addprefix $(OUT)/eval/,metrics.json table.md overlay.png)
 $(EVAL_FILES) $(D)/evaluate.d &: $(P)/campaign.json $(P)/odometry.json \
-    $(foreach t,$(TECHS),$(R)/traj_$(t).json) $(LIDAR_TRAJ) $(C)/evaluate.yaml \
+    $(foreach t,$(TECHS),$(R)/traj_$(t).json) $(FUSED) $(LIDAR_TRAJ) $(C)/evaluate.yaml \
     $(BIN)/rs-evaluate
 	$(call CLEAN_TMP,$(EVAL_FILES))
 	@if [ ! -f $(P)/ground_truth.json ]; then \
@@ -314,6 +330,7 @@ $(EVAL_FILES) $(D)/evaluate.d &: $(P)/campaign.json $(P)/odometry.json \
 	$(BIN)/rs-evaluate --ground-truth $(P)/ground_truth.json --campaign-summary $(P)/campaign.json \
 	  --trajectory odometry=$(P)/odometry.json \
 	  $(foreach t,$(TECHS),--trajectory $(t)=$(R)/traj_$(t).json) \
+	  $(if $(FUSED),--trajectory fused=$(FUSED)) \
 	  $(if $(LIDAR_TRAJ),--trajectory lidar=$(LIDAR_TRAJ)) $(WALLS_ARG) \
 	  --config $(C)/evaluate.yaml --out-metrics $(OUT)/eval/metrics.json \
 	  --out-table $(OUT)/eval/table.md --out-plot $(OUT)/eval/overlay.png \

@@ -1,6 +1,7 @@
 // rs-optimize: odometry + constraint files -> optimized pose graph trajectory; or, with --g2o,
 // a standard g2o pose graph -> the optimized g2o graph.
 #include <cstdio>
+#include <stdexcept>
 
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
@@ -26,7 +27,10 @@ int main(int argc, char** argv) {
       "when it is better, Levenberg-Marquardt, dog-leg when LM hits its cap). Writes the\n"
       "trajectory at node times (JSON with the solver summary, TUM), the graph with its initial\n"
       "estimates and the optimized graph as g2o. --section optimize_lidar selects the\n"
-      "Radio+LiDAR options (same keys). With --g2o FILE it solves a standard g2o graph instead\n"
+      "Radio+LiDAR options (same keys). Families with a 'gnc' loss are re-weighted by graduated\n"
+      "non-convexity (truncated least squares); --out-closures lists every input constraint\n"
+      "with its final weight and residual. Exits 1 and writes nothing when Ceres fails or a\n"
+      "cost or pose is not finite. With --g2o FILE it solves a standard g2o graph instead\n"
       "and writes the optimized graph to --out-g2o (original vertex ids; robust losses only for\n"
       "entries naming the families g2o / g2o-distance).",
       "optimize",
@@ -39,7 +43,10 @@ int main(int argc, char** argv) {
        {"out-tum", "optimized trajectory TUM", false, true},
        {"out-g2o", "pose graph in g2o: initial estimates; with --g2o the optimized graph", false,
         true},
-       {"out-g2o-optimized", "pose graph with the optimized estimates in g2o", false, true}}};
+       {"out-g2o-optimized", "pose graph with the optimized estimates in g2o", false, true},
+       {"out-closures",
+        "constraints JSON: the input constraints with robust_weight and whitened_residual", false,
+        true}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     const std::string section = args.Has("section") ? args.Get("section") : "optimize";
     if (section != "optimize" && section != "optimize_lidar") {
@@ -50,10 +57,12 @@ int main(int argc, char** argv) {
                               : rs::LoadOptions<rs::OptimizeLidarOptions>(args.config(), section);
     const bool g2o_mode = args.Has("g2o");
     std::vector<std::string> inputs;
+    std::vector<rs::Constraint> used;
     rs::OptimizeResult result;
     if (g2o_mode) {
       Require(args, "out-g2o", "with --g2o");
-      for (const char* f : {"odometry", "constraints", "initial", "out-g2o-optimized"}) {
+      for (const char* f : {"odometry", "constraints", "initial", "out-g2o-optimized",
+                            "out-closures"}) {
         if (args.Has(f)) throw rs::InputError(std::string("--") + f, 0, "not allowed with --g2o");
       }
       inputs = {args.Get("g2o")};
@@ -62,10 +71,16 @@ int main(int argc, char** argv) {
       Require(args, "odometry", "without --g2o");
       Require(args, "out", "without --g2o");
       const std::vector<std::string> constraints = args.GetAll("constraints");
-      result = rs::RunOptimize(args.Get("odometry"), constraints, args.Get("initial"), options);
+      result =
+          rs::RunOptimize(args.Get("odometry"), constraints, args.Get("initial"), options, &used);
       inputs = {args.Get("odometry")};
       inputs.insert(inputs.end(), constraints.begin(), constraints.end());
       if (args.Has("initial")) inputs.push_back(args.Get("initial"));
+    }
+    const std::string failure = rs::OptimizeFailure(result);
+    if (!failure.empty()) throw std::runtime_error("optimization failed: " + failure);
+    for (const std::string& w : result.warnings) {
+      std::fprintf(stderr, "rs-optimize: warning: %s\n", w.c_str());
     }
     rs::Provenance provenance = rs::StageProvenance(spec, args, options, inputs);
     const std::string summary = rs::OptimizeSummaryJson(result);
@@ -81,6 +96,11 @@ int main(int argc, char** argv) {
       if (args.Has("out-g2o-optimized")) {
         rs::WriteG2o(args.Get("out-g2o-optimized"), result.solved_graph, rs::G2oIds::kNodeIndex,
                      "optimized estimates; optimization " + summary);
+      }
+      if (args.Has("out-closures")) {
+        rs::WriteConstraintsJson(args.Get("out-closures"),
+                                 rs::ClosureDecisions(result, used, options.distance_epsilon_m),
+                                 provenance);
       }
     }
     for (const std::string& w : result.summary.warnings) {
