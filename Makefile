@@ -4,6 +4,7 @@
 #   make run WORLD=data/worlds/building.yaml
 #   make run CAMPAIGN=/path/to/campaign OUT=out/mine   a recorded campaign (format per CONFIG)
 #   make run CAMPAIGN=... LIDAR=0 TECHS=wifi           Radio SLAM only, WiFi only
+#   make run CAMPAIGN=... RADIO=0     odometry + LiDAR SLAM only (no radio; also with LOG=)
 #   make run LOG=../shared/datasets/carmen-corrected/intel-corrected.log.gz \
 #     LOG_CONFIG=configs/carmen.yaml RADIO_WORLD=data/worlds/carmen-intel-radio.yaml
 #                                     a real log with ground truth: rs-parse (LOG_CONFIG) ->
@@ -80,7 +81,8 @@ clean:
 # `run` builds first, then runs the pipeline in a sub-make so the stage binaries exist.
 run: build
 	$(MAKE) --no-print-directory pipeline BUILD=$(BUILD) CONFIG=$(CONFIG) WORLD=$(WORLD) \
-	  CAMPAIGN=$(CAMPAIGN) OUT=$(OUT) LIDAR=$(LIDAR) LOG=$(LOG) LOG_CONFIG=$(LOG_CONFIG) \
+	  CAMPAIGN=$(CAMPAIGN) OUT=$(OUT) LIDAR=$(LIDAR) RADIO=$(RADIO) LOG=$(LOG) \
+	  LOG_CONFIG=$(LOG_CONFIG) \
 	  RADIO_WORLD=$(RADIO_WORLD)
 	@scripts/summary.sh $(OUT)
 
@@ -96,14 +98,32 @@ C := $(OUT)/config
 TECHS ?= wifi lte
 
 # LIDAR=0 runs Radio SLAM only (campaigns without a LiDAR, e.g. smartphone traces).
+# RADIO=0 runs odometry + LiDAR SLAM only (scans and odometry, no radio; with LOG= the
+# synthesized radio is ignored): the LiDAR loop search is seeded by the ICP chain
+# ($(L)/traj_icp.json) instead of the WiFi SLAM trajectory.
 LIDAR ?= 1
+RADIO ?= 1
+ifeq ($(RADIO),0)
+  override TECHS :=
+  SEED_TRAJ := $(L)/traj_icp.json
+  RADIO_LOOPS :=
+  ifneq ($(LIDAR),1)
+    $(error RADIO=0 needs LIDAR=1: nothing would run)
+  endif
+else
+  SEED_TRAJ := $(R)/traj_wifi.json
+  RADIO_LOOPS := $(R)/loops_wifi.json
+endif
 ifeq ($(LIDAR),1)
   LIDAR_TRAJ := $(L)/traj_lidar.json
-  pipeline: configs radio lidar $(OUT)/eval/metrics.json
+  pipeline: configs $(if $(TECHS),radio) lidar $(OUT)/eval/metrics.json
 else
   LIDAR_TRAJ :=
   pipeline: configs radio $(OUT)/eval/metrics.json
 endif
+pipeline:
+	@if [ "$(RADIO)" = 0 ]; then echo "pipeline: RADIO=0: no Radio SLAM ran; odometry + LiDAR" \
+	  "SLAM (loops seeded by the ICP chain), final trajectory $(L)/traj_lidar.json"; fi
 
 # One-section config files; rs-config rewrites them only when their content changes.
 SECTIONS := simulate synthesize parse train radio_loops optimize radio_map lidar_odometry \
@@ -167,9 +187,12 @@ $(R)/radio_map_%.json $(R)/radio_map_%.csv: $(P)/fingerprints.json $(R)/traj_%.j
 	  --technology $* --config $(C)/radio_map.yaml --out-json $(R)/radio_map_$*.json \
 	  --out-csv $(R)/radio_map_$*.csv --plot-dir $(R)/radio_map_$*
 
-# Radio+LiDAR SLAM, seeded by the WiFi SLAM trajectory.
+# Radio+LiDAR SLAM, seeded by the WiFi SLAM trajectory (RADIO=0: by the ICP chain). The
+# radio maps are placed again with the final trajectory (map/radio_map_<tech>.*); the
+# WiFi-only maps stay the Radio SLAM output (radio/).
 lidar: $(L)/icp.json $(L)/loops_radio_seeded.json $(L)/traj_lidar_pass1.json \
-  $(L)/loops_lidar.json $(L)/traj_lidar.json $(M)/map.pgm
+  $(L)/loops_lidar.json $(L)/traj_lidar.json $(M)/map.pgm \
+  $(foreach t,$(TECHS),$(M)/radio_map_$(t).json)
 
 $(L)/icp.json $(L)/keyframes.json &: $(P)/scans.json $(P)/scans.ply $(P)/odometry.json \
     $(C)/lidar_odometry.yaml $(BIN)/rs-lidar-odometry
@@ -188,19 +211,24 @@ endef
 # One Radio+LiDAR optimisation of the ICP chain, LiDAR loops and (when optimize_lidar.sources
 # lists them) the WiFi constraints: $(call OPTIMIZE_LIDAR,outputs,loops,initial,extra args).
 define OPTIMIZE_LIDAR
-$(1) &: $(P)/odometry.json $(L)/icp.json $(2) $(R)/loops_wifi.json $(3) \
+$(1) &: $(P)/odometry.json $(L)/icp.json $(2) $(RADIO_LOOPS) $(3) \
     $(C)/optimize_lidar.yaml $(BIN)/rs-optimize
 	$(BIN)/rs-optimize --section optimize_lidar --odometry $(P)/odometry.json \
 	  --constraints $(L)/icp.json --constraints $(strip $(2)) \
-	  --constraints $(R)/loops_wifi.json --initial $(strip $(3)) \
+	  $(addprefix --constraints ,$(RADIO_LOOPS)) --initial $(strip $(3)) \
 	  --config $(C)/optimize_lidar.yaml --out $(firstword $(1)) $(strip $(4))
 endef
+# RADIO=0: the ICP chain alone (optimize_lidar options), the current estimate that seeds the
+# first LiDAR loop search.
+$(L)/traj_icp.json: $(P)/odometry.json $(L)/icp.json $(C)/optimize_lidar.yaml $(BIN)/rs-optimize
+	$(BIN)/rs-optimize --section optimize_lidar --odometry $(P)/odometry.json \
+	  --constraints $(L)/icp.json --config $(C)/optimize_lidar.yaml --out $@
 
-# Pass 1 (the paper's method): loop candidates where the WiFi SLAM trajectory says the robot
-# came back; then the first Radio+LiDAR optimisation.
-$(eval $(call LIDAR_LOOPS,$(L)/loops_radio_seeded.json,$(R)/traj_wifi.json))
+# Pass 1 (the paper's method): loop candidates where the WiFi SLAM trajectory (RADIO=0: the
+# ICP chain) says the robot came back; then the first Radio+LiDAR optimisation.
+$(eval $(call LIDAR_LOOPS,$(L)/loops_radio_seeded.json,$(SEED_TRAJ)))
 $(eval $(call OPTIMIZE_LIDAR,$(L)/traj_lidar_pass1.json,$(L)/loops_radio_seeded.json,\
-  $(R)/traj_wifi.json,))
+  $(SEED_TRAJ),))
 # Pass 2: the same search seeded by the pass-1 trajectory, whose metre-level radio errors
 # are gone, finds the revisits the radio trajectory placed too far apart; then the final
 # optimisation.
@@ -210,13 +238,21 @@ $(eval $(call OPTIMIZE_LIDAR,$(L)/traj_lidar.json $(L)/traj_lidar.tum $(L)/graph
   --out-tum $(L)/traj_lidar.tum --out-g2o $(L)/graph_lidar.g2o))
 
 $(M)/map.pgm $(M)/map.yaml &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json \
-    $(L)/traj_lidar.json $(R)/traj_wifi.json $(P)/odometry.json $(C)/rasterize.yaml \
-    $(BIN)/rs-rasterize
+    $(L)/traj_lidar.json $(if $(RADIO_LOOPS),$(R)/traj_wifi.json) $(P)/odometry.json \
+    $(C)/rasterize.yaml $(BIN)/rs-rasterize
 	$(BIN)/rs-rasterize --scans $(P)/scans.json --points $(P)/scans.ply \
 	  --keyframes $(L)/keyframes.json --trajectory $(L)/traj_lidar.json \
-	  --compare odometry=$(P)/odometry.json --compare radio=$(R)/traj_wifi.json \
+	  --compare odometry=$(P)/odometry.json \
+	  $(if $(RADIO_LOOPS),--compare radio=$(R)/traj_wifi.json) \
 	  $(if $(wildcard $(P)/walls.csv),--walls $(P)/walls.csv) \
 	  --config $(C)/rasterize.yaml --out-dir $(M)
+
+# The radio maps placed with the Radio+LiDAR trajectory (when LiDAR ran).
+$(M)/radio_map_%.json $(M)/radio_map_%.csv: $(P)/fingerprints.json $(L)/traj_lidar.json \
+    $(C)/radio_map.yaml $(BIN)/rs-radio-map
+	$(BIN)/rs-radio-map --fingerprints $(P)/fingerprints.json --trajectory $(L)/traj_lidar.json \
+	  --technology $* --config $(C)/radio_map.yaml --out-json $(M)/radio_map_$*.json \
+	  --out-csv $(M)/radio_map_$*.csv --plot-dir $(M)/radio_map_$*
 
 # Evaluation against ground truth (skipped with a message when the campaign has none).
 $(OUT)/eval/metrics.json: $(P)/campaign.json $(P)/odometry.json \

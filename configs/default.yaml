@@ -256,14 +256,14 @@ lidar_odometry:
     max_iterations: 40
     # correspondence distance while the fit is coarse (m)
     coarse_correspondence_m: 1
-    # correspondence distance of the fine fit, the fitness score and the matched count (m)
+    # correspondence distance of the fine fit and of the matched count (m)
     max_correspondence_m: 0.3
+    # source points within this of the target enter the fitness (m); 0 = all (PCL default)
+    fitness_range_m: 1
     # Huber kernel width on point-to-line residuals (m)
     huber_m: 0.05
     # neighbours for a target point's normal
     normal_neighbours: 6
-    # normals from scan-order neighbours (k-NN when too few); false = always k-NN
-    scan_order_normals: true
     # normals from scan-order neighbours (k-NN when too few); false = always k-NN
     scan_order_normals: true
     # neighbours farther are ignored for normals (m)
@@ -282,14 +282,36 @@ lidar_odometry:
     min_sigma_xy_m: 0.02
     # rotation std floor added to the covariance (rad)
     min_sigma_theta_rad: 0.005
-  # poor match (odometry fallback) above this (m^2)
-  max_fitness_m2: 0.02
+  # accept: fitness below this (m^2) (paper: 0.1); else submap, then odometry fallback
+  max_fitness_m2: 0.1
   # poor match below this share of the average point count matched
   min_matched_ratio: 0.5
   # poor match if it departs from odometry by more (m)
   max_odometry_deviation_m: 0.5
   # poor match if it departs from odometry by more (rad)
   max_odometry_deviation_rad: 0.3
+  # a failed pair is retried against a submap of this many recent keyframes (0 = off)
+  submap_keyframes: 5
+  # correlative search against the submap, around odometry
+  fallback_search:
+    # translation search half-width around the guess (m)
+    linear_window_m: 0.5
+    # rotation search half-width around the guess (rad)
+    angular_window_rad: 0.2
+    # rotation step (rad)
+    angular_step_rad: 0.01
+    # likelihood grid cell and fine translation step (m)
+    resolution_m: 0.05
+    # coarse translation step, in fine cells
+    coarse_factor: 4
+    # likelihood standard deviation around target points (m)
+    sigma_m: 0.1
+    # source points used (uniform stride)
+    max_source_points: 200
+    # coarse cells refined at the fine step
+    num_coarse_kept: 24
+    # distinct best poses handed to ICP
+    num_results: 3
   # odometry motion model of fallback constraints
   odometry_noise:
     # translation std at zero motion (m)
@@ -319,6 +341,10 @@ lidar_loops:
   max_candidates_per_keyframe: 1
   # try every n-th keyframe as the later end
   keyframe_stride: 1
+  # candidate distance and search window grow by this per metre of route separation
+  window_growth_per_m: 0.01
+  # ... by at most this (m)
+  max_window_growth_m: 3
   # correlative coarse search around the radio guess
   search:
     # translation search half-width around the guess (m)
@@ -345,14 +371,14 @@ lidar_loops:
     max_iterations: 40
     # correspondence distance while the fit is coarse (m)
     coarse_correspondence_m: 1
-    # correspondence distance of the fine fit, the fitness score and the matched count (m)
+    # correspondence distance of the fine fit and of the matched count (m)
     max_correspondence_m: 0.3
+    # source points within this of the target enter the fitness (m); 0 = all (PCL default)
+    fitness_range_m: 1
     # Huber kernel width on point-to-line residuals (m)
     huber_m: 0.05
     # neighbours for a target point's normal
     normal_neighbours: 6
-    # normals from scan-order neighbours (k-NN when too few); false = always k-NN
-    scan_order_normals: true
     # normals from scan-order neighbours (k-NN when too few); false = always k-NN
     scan_order_normals: true
     # neighbours farther are ignored for normals (m)

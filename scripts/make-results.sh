@@ -35,6 +35,11 @@ for log in intel aces; do
   make --no-print-directory pipeline BUILD="$BUILD" LOG="$CARMEN/$log-corrected.log.gz" \
     LOG_CONFIG=configs/carmen.yaml RADIO_WORLD="data/worlds/carmen-$log-radio.yaml" OUT="$d" \
     >"$d.log" 2>&1 || { echo "pipeline carmen-$log failed; see $d.log" >&2; exit 1; }
+  # LiDAR-only baseline (GMapping-class input): the same scans and odometry, radio ignored.
+  make --no-print-directory pipeline BUILD="$BUILD" LOG="$CARMEN/$log-corrected.log.gz" \
+    LOG_CONFIG=configs/carmen.yaml RADIO_WORLD="data/worlds/carmen-$log-radio.yaml" RADIO=0 \
+    OUT="$d-lidar-only" >"$d-lidar-only.log" 2>&1 ||
+    { echo "pipeline carmen-$log-lidar-only failed; see $d-lidar-only.log" >&2; exit 1; }
 done
 
 # Images linked from results.md: the final CARMEN maps and the building map comparison.
@@ -50,6 +55,12 @@ map_quality() {  # map_quality OUT -> "near-wall share / observed share" of the 
 import json, sys
 m = json.load(open(sys.argv[1]))["maps"][0]
 print(f"{100 * m['occupied_near_wall_share']:.1f} % / {100 * m['observed_wall_share']:.1f} %")
+PY
+}
+lidar_rmse() {  # lidar_rmse OUT -> ATE rmse of the final LiDAR trajectory
+  python3 - "$1/eval/metrics.json" <<'PY'
+import json, sys
+print(f"{json.load(open(sys.argv[1]))['trajectories']['lidar']['ate_m']['rmse']:.3f} m")
 PY
 }
 icp_stats() {  # icp_stats OUT -> chain and skip edges of rs-lidar-odometry
@@ -214,6 +225,12 @@ PY
     echo
     echo "- Accepted radio closures against the truth: $(closure_truth "$OUTROOT/carmen-$log")."
     echo "- ICP chain: $(icp_stats "$OUTROOT/carmen-$log")."
+    if [ -f "$OUTROOT/carmen-$log-lidar-only/eval/metrics.json" ]; then
+      echo "- LiDAR-only baseline (\`RADIO=0\`: the same scans and odometry, radio ignored; LiDAR"
+      echo "  loops seeded by the ICP chain with a window growing along the route): ATE rmse"
+      echo "  $(lidar_rmse "$OUTROOT/carmen-$log-lidar-only"), beside Radio+LiDAR"
+      echo "  $(lidar_rmse "$OUTROOT/carmen-$log")."
+    fi
     echo
     echo "Final map: occupancy grid at the Radio+LiDAR SLAM poses (0.05 m cells; black occupied,"
     echo "white free, grey unknown)."

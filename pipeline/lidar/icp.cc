@@ -1,6 +1,7 @@
 #include "pipeline/lidar/icp.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -11,11 +12,11 @@ void IcpOptions::Visit(FieldVisitor& v) {
   v.Field("coarse_correspondence_m", &coarse_correspondence_m,
           "correspondence distance while the fit is coarse (m)");
   v.Field("max_correspondence_m", &max_correspondence_m,
-          "correspondence distance of the fine fit, the fitness score and the matched count (m)");
+          "correspondence distance of the fine fit and of the matched count (m)");
+  v.Field("fitness_range_m", &fitness_range_m,
+          "source points within this of the target enter the fitness (m); 0 = all (PCL default)");
   v.Field("huber_m", &huber_m, "Huber kernel width on point-to-line residuals (m)");
   v.Field("normal_neighbours", &normal_neighbours, "neighbours for a target point's normal");
-  v.Field("scan_order_normals", &scan_order_normals,
-          "normals from scan-order neighbours (k-NN when too few); false = always k-NN");
   v.Field("scan_order_normals", &scan_order_normals,
           "normals from scan-order neighbours (k-NN when too few); false = always k-NN");
   v.Field("normal_radius_m", &normal_radius_m, "neighbours farther are ignored for normals (m)");
@@ -37,6 +38,8 @@ void IcpOptions::Check() const {
   Require(max_correspondence_m > 0.0, "max_correspondence_m", "must be > 0");
   Require(coarse_correspondence_m >= max_correspondence_m, "coarse_correspondence_m",
           "must be >= max_correspondence_m");
+  Require(fitness_range_m == 0.0 || fitness_range_m >= max_correspondence_m, "fitness_range_m",
+          "must be 0 or >= max_correspondence_m");
   Require(huber_m > 0.0, "huber_m", "must be > 0");
   Require(normal_neighbours >= 3, "normal_neighbours", "must be >= 3");
   Require(normal_radius_m > 0.0, "normal_radius_m", "must be > 0");
@@ -94,19 +97,29 @@ IcpTarget::IcpTarget(std::vector<Eigen::Vector2d> points, const IcpOptions& opti
 }
 
 double IcpTarget::Fitness(const std::vector<Eigen::Vector2d>& source, const Se2& target_from_source,
-                          double max_distance_m, int* num_matched) const {
-  const double max_sq = max_distance_m * max_distance_m;
+                          double match_distance_m, int* num_matched) const {
+  const double match_sq = match_distance_m * match_distance_m;
+  const double inf = std::numeric_limits<double>::infinity();
+  const double range_sq =
+      options_.fitness_range_m > 0.0 ? options_.fitness_range_m * options_.fitness_range_m : inf;
   double sum = 0.0;
-  int matched = 0;
+  int matched = 0, found = 0;
   for (const Eigen::Vector2d& p : source) {
     double d_sq = 0.0;
-    if (tree_.Nearest(target_from_source * p, max_sq, &d_sq) >= 0) {
-      sum += d_sq;
-      ++matched;
-    }
+    if (tree_.Nearest(target_from_source * p, std::max(range_sq, match_sq), &d_sq) < 0) continue;
+    if (d_sq <= match_sq) ++matched;
+    if (d_sq > range_sq) continue;
+    sum += d_sq;
+    ++found;
   }
   if (num_matched != nullptr) *num_matched = matched;
-  return matched > 0 ? sum / matched : std::numeric_limits<double>::infinity();
+  return found > 0 ? sum / found : inf;
+}
+
+bool AcceptMatch(const IcpResult& match, size_t num_points_target, size_t num_points_source,
+                 double max_fitness_m2, double min_matched_ratio) {
+  const double avg_points = 0.5 * static_cast<double>(num_points_target + num_points_source);
+  return match.fitness_m2 < max_fitness_m2 && match.num_matched > min_matched_ratio * avg_points;
 }
 
 IcpResult IcpTarget::Align(const std::vector<Eigen::Vector2d>& source, const Se2& guess) const {
@@ -117,8 +130,14 @@ IcpResult IcpTarget::Align(const std::vector<Eigen::Vector2d>& source, const Se2
   Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
   double weighted_sq = 0.0, weight_sum = 0.0;
   int used = 0;
-  double nn_sq_sum = 0.0;  // Point-to-point terms of the last iteration, for the fitness.
-  int nn_count = 0;
+  // Uncapped point-to-point terms of the last iteration and its count within
+  // max_correspondence_m, for the fitness and the matched count.
+  double nn_sq_sum = 0.0;
+  int nn_count = 0, nn_matched = 0;
+  const double inf = std::numeric_limits<double>::infinity();
+  const double match_sq = options_.max_correspondence_m * options_.max_correspondence_m;
+  const double range_sq =
+      options_.fitness_range_m > 0.0 ? options_.fitness_range_m * options_.fitness_range_m : inf;
   for (int iter = 0; iter < options_.max_iterations; ++iter) {
     const double dist_m = fine ? options_.max_correspondence_m : options_.coarse_correspondence_m;
     const double max_sq = dist_m * dist_m;
@@ -126,14 +145,18 @@ IcpResult IcpTarget::Align(const std::vector<Eigen::Vector2d>& source, const Se2
     hessian.setZero();
     Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
     weighted_sq = weight_sum = nn_sq_sum = 0.0;
-    used = nn_count = 0;
+    used = nn_count = nn_matched = 0;
     for (const Eigen::Vector2d& p : source) {
       const Eigen::Vector2d q(c * p.x() - s * p.y() + x, s * p.x() + c * p.y() + y);
       double d_sq = 0.0;
-      const int k = tree_.Nearest(q, max_sq, &d_sq);
+      const int k = tree_.Nearest(q, std::max(range_sq, max_sq), &d_sq);
       if (k < 0) continue;
-      nn_sq_sum += d_sq;
-      ++nn_count;
+      if (d_sq <= match_sq) ++nn_matched;
+      if (d_sq <= range_sq) {
+        nn_sq_sum += d_sq;
+        ++nn_count;
+      }
+      if (d_sq > max_sq) continue;
       const Eigen::Vector2d& n = normals_[k];
       if (n.x() == 0.0 && n.y() == 0.0) continue;
       // Point-to-line residual r = n . (T p - q_k), Jacobian over (x, y, theta).
@@ -171,9 +194,9 @@ IcpResult IcpTarget::Align(const std::vector<Eigen::Vector2d>& source, const Se2
   }
   result.target_from_source = Se2(x, y, theta);
   if (result.converged) {
-    // The last step moved less than the convergence thresholds: its correspondences (at
-    // max_correspondence_m) give the fitness at the final pose.
-    result.num_matched = nn_count;
+    // The last step moved less than the convergence thresholds: its nearest neighbours give
+    // the fitness and matched count at the final pose.
+    result.num_matched = nn_matched;
     result.fitness_m2 =
         nn_count > 0 ? nn_sq_sum / nn_count : std::numeric_limits<double>::infinity();
   } else {

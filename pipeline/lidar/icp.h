@@ -1,6 +1,7 @@
 // Fast 2D scan matcher: point-to-line ICP ("point-to-plane" in 2D) over a KD-tree, with a
 // Huber kernel, a correspondence distance that shrinks once the fit settles, fitness and
-// inlier counts as PCL reports them, and a covariance from the fit.
+// inlier counts as PCL reports them, a covariance from the fit, and the paper's acceptance
+// rule (AcceptMatch) that every LiDAR stage judges a match by.
 #pragma once
 
 #include <Eigen/Core>
@@ -18,8 +19,15 @@ struct IcpOptions {
   // Correspondence distance while the fit is coarse (m).
   double coarse_correspondence_m = 1.0;
   // Correspondence distance once the coarse fit has settled; also the distance within which
-  // points count as matched and enter the fitness score (m).
+  // source points count as matched (IcpResult::num_matched) (m).
   double max_correspondence_m = 0.3;
+  // Source points whose nearest target point lies within this distance enter the fitness
+  // (IcpResult::fitness_m2) in full (m); 0 = every source point (PCL's getFitnessScore()
+  // default). It is the coarse correspondence distance by default, so a fitness can reach
+  // 1 m^2 and the paper's fitness < 0.1 rejects a match whose points sit between the matched
+  // distance and it; wholly unseen areas (through doors, behind clutter) stay out: uncapped
+  // over every point, a correct revisit of a cluttered room 0.6 m away scores 0.12 m^2.
+  double fitness_range_m = 1.0;
   // Huber kernel width on point-to-line residuals (m).
   double huber_m = 0.05;
   // Neighbours used for a target point's line normal.
@@ -51,8 +59,11 @@ struct IcpOptions {
 
 struct IcpResult {
   Se2 target_from_source;
-  // Mean squared point-to-point distance of source points whose nearest target point lies
-  // within max_correspondence_m (as pcl::Registration::getFitnessScore(max_range)) (m^2).
+  // Mean squared distance from the source points to their nearest target points at the final
+  // pose, over every source point whose nearest target point lies within fitness_range_m
+  // (pcl::Registration::getFitnessScore(fitness_range_m)), not only the matched ones: the
+  // score the paper's rule "fitness < 0.1" is applied to (m^2). A perfect match of scans with
+  // 1 cm noise and 0.1 m voxels scores about 1e-3; a misaligned one up to fitness_range_m^2.
   double fitness_m2 = 0.0;
   int num_matched = 0;  // Source points within max_correspondence_m after the fit.
   int num_source = 0;
@@ -74,9 +85,10 @@ class IcpTarget {
   // Aligns source points (in their own frame) starting at `guess` = target_from_source.
   IcpResult Align(const std::vector<Eigen::Vector2d>& source, const Se2& guess) const;
 
-  // Fitness (m^2) and matched count of the source at a pose, within max_distance_m.
+  // Fitness (m^2, see IcpResult::fitness_m2) of the source at a pose, and the
+  // count of source points whose nearest target point lies within match_distance_m.
   double Fitness(const std::vector<Eigen::Vector2d>& source, const Se2& target_from_source,
-                 double max_distance_m, int* num_matched) const;
+                 double match_distance_m, int* num_matched) const;
 
   size_t size() const { return tree_.size(); }
 
@@ -90,5 +102,12 @@ class IcpTarget {
 IcpResult MatchScans(const std::vector<Eigen::Vector2d>& target,
                      const std::vector<Eigen::Vector2d>& source, const Se2& guess,
                      const IcpOptions& options);
+
+// The paper's acceptance rule for a scan match (Liu et al., Sec. Radio+LiDAR SLAM): fitness
+// (IcpResult::fitness_m2) below max_fitness_m2 and more matched source points than
+// min_matched_ratio times the two scans' average point count, both strict. The one rule
+// rs-lidar-odometry and rs-lidar-loops accept matches by (paper: 0.1 m^2 and 0.5).
+bool AcceptMatch(const IcpResult& match, size_t num_points_target, size_t num_points_source,
+                 double max_fitness_m2, double min_matched_ratio);
 
 }  // namespace rs

@@ -19,6 +19,9 @@ void LidarLoopsOptions::Visit(FieldVisitor& v) {
   v.Field("max_candidates_per_keyframe", &max_candidates_per_keyframe,
           "nearest earlier keyframes tried per keyframe");
   v.Field("keyframe_stride", &keyframe_stride, "try every n-th keyframe as the later end");
+  v.Field("window_growth_per_m", &window_growth_per_m,
+          "candidate distance and search window grow by this per metre of route separation");
+  v.Field("max_window_growth_m", &max_window_growth_m, "... by at most this (m)");
   VisitGroup(v, "search", "correlative coarse search around the radio guess", &search);
   VisitGroup(v, "icp", "fine ICP from each coarse result", &icp);
   v.Field("max_fitness_m2", &max_fitness_m2, "accept: fitness below this (m^2) (paper: 0.1)");
@@ -48,6 +51,8 @@ void LidarLoopsOptions::Check() const {
   Require(min_route_separation_m >= 0.0, "min_route_separation_m", "must be >= 0");
   Require(max_candidates_per_keyframe >= 1, "max_candidates_per_keyframe", "must be >= 1");
   Require(keyframe_stride >= 1, "keyframe_stride", "must be >= 1");
+  Require(window_growth_per_m >= 0.0, "window_growth_per_m", "must be >= 0");
+  Require(max_window_growth_m >= 0.0, "max_window_growth_m", "must be >= 0");
   Require(max_fitness_m2 > 0.0, "max_fitness_m2", "must be > 0");
   Require(min_matched_ratio >= 0.0 && min_matched_ratio <= 1.0, "min_matched_ratio",
           "must be in [0, 1]");
@@ -62,11 +67,9 @@ void LidarLoopsOptions::Check() const {
           "must be in [0, 1]");
 }
 
-bool PassesLoopRule(double fitness_m2, int num_matched, size_t num_points_i, size_t num_points_j,
-                    const LidarLoopsOptions& options) {
-  const double avg_points = 0.5 * static_cast<double>(num_points_i + num_points_j);
-  return fitness_m2 < options.max_fitness_m2 &&
-         num_matched > options.min_matched_ratio * avg_points;
+double WindowGrowth(double route_separation_m, const LidarLoopsOptions& options) {
+  return std::min(options.max_window_growth_m,
+                  options.window_growth_per_m * std::max(0.0, route_separation_m));
 }
 
 std::vector<std::pair<int, int>> FindLoopCandidates(const std::vector<std::optional<Se2>>& radio,
@@ -74,7 +77,6 @@ std::vector<std::pair<int, int>> FindLoopCandidates(const std::vector<std::optio
                                                     const LidarLoopsOptions& options) {
   std::vector<std::pair<int, int>> out;
   const int n = static_cast<int>(radio.size());
-  const double max_sq = options.max_candidate_distance_m * options.max_candidate_distance_m;
   std::vector<std::pair<double, int>> near;
   for (int j = 0; j < n; j += options.keyframe_stride) {
     if (!radio[j]) continue;
@@ -82,7 +84,9 @@ std::vector<std::pair<int, int>> FindLoopCandidates(const std::vector<std::optio
     for (int i = 0; i < j; ++i) {
       if (!radio[i] || route_m[j] - route_m[i] < options.min_route_separation_m) continue;
       const double d_sq = (radio[i]->translation() - radio[j]->translation()).squaredNorm();
-      if (d_sq <= max_sq) near.emplace_back(d_sq, i);
+      const double max_m =
+          options.max_candidate_distance_m + WindowGrowth(route_m[j] - route_m[i], options);
+      if (d_sq <= max_m * max_m) near.emplace_back(d_sq, i);
     }
     std::sort(near.begin(), near.end());
     std::vector<int> picked;
@@ -112,8 +116,8 @@ LoopClosure MatchLoop(const std::vector<Eigen::Vector2d>& scan_i,
   bool have = false;
   for (const CorrelativeMatch& seed : CorrelativeSearch(scan_i, scan_j, guess, options.search)) {
     const IcpResult icp = target.Align(scan_j, seed.target_from_source);
-    const bool passes =
-        PassesLoopRule(icp.fitness_m2, icp.num_matched, scan_i.size(), scan_j.size(), options);
+    const bool passes = AcceptMatch(icp, scan_i.size(), scan_j.size(), options.max_fitness_m2,
+                                    options.min_matched_ratio);
     const bool better = !have || (passes && !best.passes_rule) ||
                         (passes == best.passes_rule && icp.fitness_m2 < best.icp.fitness_m2);
     if (better) {
@@ -226,13 +230,16 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
   result.num_candidates = static_cast<int>(candidates.size());
   Progress progress("rs-lidar-loops: matching", candidates.size());
   for (const auto& [i, j] : candidates) {
+    LidarLoopsOptions pair_options = options;
+    pair_options.search.linear_window_m += WindowGrowth(route_m[j] - route_m[i], options);
     LoopClosure l = MatchLoop(prepared[i].p_in_robot, prepared[j].p_in_robot,
-                              Between(*radio[i], *radio[j]), options);
+                              Between(*radio[i], *radio[j]), pair_options);
     l.i = i;
     l.j = j;
     l.radio_distance_m = (radio[i]->translation() - radio[j]->translation()).norm();
     l.route_separation_m = route_m[j] - route_m[i];
     result.num_pass_rule += l.passes_rule ? 1 : 0;
+    result.num_fail_fitness += l.icp.fitness_m2 < options.max_fitness_m2 ? 0 : 1;
     result.num_degenerate += l.passes_rule && !l.well_constrained ? 1 : 0;
     result.tried.push_back(std::move(l));
     progress.Update(result.tried.size());
@@ -267,7 +274,7 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
 std::string LidarLoopsStatsJson(const LidarLoopsResult& r) {
   std::ostringstream out;
   out << "{\"statistics\": {\"num_candidates\": " << r.num_candidates
-      << ", \"num_pass_rule\": " << r.num_pass_rule << ", \"num_degenerate\": " << r.num_degenerate
+      << ", \"num_pass_rule\": " << r.num_pass_rule << ", \"num_fail_fitness\": " << r.num_fail_fitness << ", \"num_degenerate\": " << r.num_degenerate
       << ", \"num_accepted\": " << r.num_accepted << ", \"num_rejected_by_consistency\": "
       << (r.num_pass_rule - r.num_degenerate - r.num_accepted) << "}}";
   return out.str();

@@ -28,6 +28,12 @@ struct LidarLoopsOptions {
   int max_candidates_per_keyframe = 1;
   // Only every n-th keyframe is tried as the later end j of a loop.
   int keyframe_stride = 1;
+  // Growing window: a seed trajectory without radio (the ICP chain of RADIO=0) drifts with
+  // the route between the two ends, so the candidate distance and the correlative search's
+  // translation window each grow by this per metre of route separation (m/m) ...
+  double window_growth_per_m = 0.01;
+  // ... by at most this (m).
+  double max_window_growth_m = 3.0;
   CorrelativeOptions search;  // Group "search": coarse search around the radio guess.
   IcpOptions icp;             // Group "icp": fine alignment from each coarse result.
   // Paper's acceptance rule: fitness below this (m^2) ...
@@ -59,10 +65,6 @@ struct LidarLoopsOptions {
   void Check() const;
 };
 
-// The paper's acceptance rule.
-bool PassesLoopRule(double fitness_m2, int num_matched, size_t num_points_i, size_t num_points_j,
-                    const LidarLoopsOptions& options);
-
 struct LoopClosure {
   int i = 0, j = 0;  // Keyframe indices, i < j.
   Se2 i_from_j;
@@ -78,6 +80,9 @@ struct LoopClosure {
   int consistent = 0, inconsistent = 0;
   bool accepted = false;
 };
+
+// Growth of the candidate distance and search window for ends route_separation_m apart (m).
+double WindowGrowth(double route_separation_m, const LidarLoopsOptions& options);
 
 // Candidate keyframe pairs (i < j). `radio` holds the radio pose at each keyframe (nullopt
 // when unknown); `route_m` the travelled distance at each keyframe.
@@ -101,6 +106,7 @@ struct LidarLoopsResult {
   std::vector<LoopClosure> tried;       // Every candidate, in candidate order.
   std::vector<Constraint> constraints;  // Accepted closures (source "lidar-loop").
   int num_candidates = 0, num_pass_rule = 0, num_degenerate = 0, num_accepted = 0;
+  int num_fail_fitness = 0;  // Candidates whose best match fails fitness < max_fitness_m2.
 };
 
 // `scan_prep` is the preparation the keyframes were selected with (from keyframes.json).

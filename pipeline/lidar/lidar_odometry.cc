@@ -40,13 +40,18 @@ void LidarOdometryOptions::Visit(FieldVisitor& v) {
              &scan_prep);
   VisitGroup(v, "keyframes", "keyframe selection", &keyframes);
   VisitGroup(v, "icp", "point-to-line ICP between consecutive keyframes", &icp);
-  v.Field("max_fitness_m2", &max_fitness_m2, "poor match (odometry fallback) above this (m^2)");
+  v.Field("max_fitness_m2", &max_fitness_m2,
+          "accept: fitness below this (m^2) (paper: 0.1); else submap, then odometry fallback");
   v.Field("min_matched_ratio", &min_matched_ratio,
           "poor match below this share of the average point count matched");
   v.Field("max_odometry_deviation_m", &max_odometry_deviation_m,
           "poor match if it departs from odometry by more (m)");
   v.Field("max_odometry_deviation_rad", &max_odometry_deviation_rad,
           "poor match if it departs from odometry by more (rad)");
+  v.Field("submap_keyframes", &submap_keyframes,
+          "a failed pair is retried against a submap of this many recent keyframes (0 = off)");
+  VisitGroup(v, "fallback_search", "correlative search against the submap, around odometry",
+             &fallback_search);
   VisitGroup(v, "odometry_noise", "odometry motion model of fallback constraints", &odometry_noise);
   v.Field("skip_hops", &skip_hops,
           "also register keyframe n against n - h for each h (>= 2; source icp-skip)");
@@ -61,6 +66,8 @@ void LidarOdometryOptions::Check() const {
   CheckGroup("keyframes", keyframes);
   CheckGroup("icp", icp);
   CheckGroup("odometry_noise", odometry_noise);
+  CheckGroup("fallback_search", fallback_search);
+  Require(submap_keyframes >= 0, "submap_keyframes", "must be >= 0");
   Require(max_fitness_m2 > 0.0, "max_fitness_m2", "must be > 0");
   Require(min_matched_ratio >= 0.0 && min_matched_ratio <= 1.0, "min_matched_ratio",
           "must be in [0, 1]");
@@ -75,28 +82,76 @@ void LidarOdometryOptions::Check() const {
 
 namespace {
 
-// Registers scan b against scan a from `guess` into *c (an SE2 constraint a_from_b with the
-// fit's information and attributes); false when the match fails the acceptance rules.
+// The paper's rule (AcceptMatch) plus the bound on the departure from the guess.
+bool Accept(const IcpResult& icp, size_t num_target, size_t num_source, const Se2& guess,
+            const LidarOdometryOptions& options) {
+  const Se2 deviation = Between(guess, icp.target_from_source);
+  return AcceptMatch(icp, num_target, num_source, options.max_fitness_m2,
+                     options.min_matched_ratio) &&
+         deviation.translation().norm() <= options.max_odometry_deviation_m &&
+         std::abs(deviation.theta()) <= options.max_odometry_deviation_rad;
+}
+
+// An SE2 constraint a_from_b from a fit, with its information and attributes.
+Constraint FitConstraint(const ScanPoints& scan_a, const ScanPoints& scan_b,
+                         const IcpResult& icp, double avg_points) {
+  Constraint c;
+  c.type = Constraint::Type::kSe2;
+  c.t_i_s = scan_a.t_s;
+  c.t_j_s = scan_b.t_s;
+  c.attributes = {{"fitness", icp.fitness_m2},
+                  {"inliers", icp.num_matched},
+                  {"avg_points", avg_points},
+                  {"iterations", icp.iterations}};
+  c.i_from_j = icp.target_from_source;
+  c.information = icp.information;
+  return c;
+}
+
+// Registers scan b against scan a from `guess` into *c; false when the match fails the
+// acceptance rules.
 bool RegisterPair(const ScanPoints& scan_a, const PreparedScan& a, const ScanPoints& scan_b,
                   const PreparedScan& b, const Se2& guess, const LidarOdometryOptions& options,
                   Constraint* c, double* fitness_m2) {
   const IcpResult icp = MatchScans(a.p_in_robot, b.p_in_robot, guess, options.icp);
-  const double avg_points = 0.5 * (a.p_in_robot.size() + b.p_in_robot.size());
-  const Se2 deviation = Between(guess, icp.target_from_source);
-  c->type = Constraint::Type::kSe2;
-  c->t_i_s = scan_a.t_s;
-  c->t_j_s = scan_b.t_s;
-  c->attributes = {{"fitness", icp.fitness_m2},
-                   {"inliers", icp.num_matched},
-                   {"avg_points", avg_points},
-                   {"iterations", icp.iterations}};
-  c->i_from_j = icp.target_from_source;
-  c->information = icp.information;
+  *c = FitConstraint(scan_a, scan_b, icp, 0.5 * (a.p_in_robot.size() + b.p_in_robot.size()));
   *fitness_m2 = icp.fitness_m2;
-  return icp.fitness_m2 <= options.max_fitness_m2 &&
-         icp.num_matched >= options.min_matched_ratio * avg_points &&
-         deviation.translation().norm() <= options.max_odometry_deviation_m &&
-         std::abs(deviation.theta()) <= options.max_odometry_deviation_rad;
+  return Accept(icp, a.p_in_robot.size(), b.p_in_robot.size(), guess, options);
+}
+
+// Fallback of a failed consecutive pair (keyframes n - 1, n): keyframe n registered against
+// the submap of keyframes first .. n - 1 in the frame of n - 1, placed by the chain so far (chain[m] = keyframe 0 from keyframe m), by ICP from `guess`, then from each
+// correlative seed. The rule counts the source twice (the submap is larger by design).
+// Returns 0 (failed), 1 (ICP) or 2 (correlative seed).
+int RegisterSubmap(const std::vector<ScanPoints>& scans, const std::vector<PreparedScan>& prepared,
+                   const std::vector<int>& selected, const std::vector<Se2>& chain, size_t first,
+                   size_t n, const Se2& guess, const LidarOdometryOptions& options,
+                   Constraint* c) {
+  std::vector<Eigen::Vector2d> submap;
+  for (size_t m = first; m < n; ++m) {
+    const Se2 last_from_m = Between(chain[n - 1], chain[m]);
+    for (const Eigen::Vector2d& p : prepared[selected[m]].p_in_robot) {
+      submap.push_back(last_from_m * p);
+    }
+  }
+  IcpOptions icp_options = options.icp;
+  icp_options.scan_order_normals = false;  // Several scans: k-NN normals.
+  const IcpTarget target(submap, icp_options);
+  const std::vector<Eigen::Vector2d>& source = prepared[selected[n]].p_in_robot;
+  const ScanPoints& scan_a = scans[selected[n - 1]];
+  const ScanPoints& scan_b = scans[selected[n]];
+  auto attempt = [&](const Se2& seed) {
+    const IcpResult icp = target.Align(source, seed);
+    if (!Accept(icp, source.size(), source.size(), guess, options)) return false;
+    *c = FitConstraint(scan_a, scan_b, icp, static_cast<double>(source.size()));
+    return true;
+  };
+  if (attempt(guess)) return 1;
+  for (const CorrelativeMatch& seed :
+       CorrelativeSearch(submap, source, guess, options.fallback_search)) {
+    if (attempt(seed.target_from_source)) return 2;
+  }
+  return 0;
 }
 
 // Appends the skip edges n - h -> n (options.skip_hops), seeded by the chain composed from
@@ -161,13 +216,32 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
 
   Progress progress("rs-lidar-odometry: ICP", selected.size());
   double fitness_sum = 0.0;
+  std::vector<Se2> chain(selected.size());  // chain[n] = keyframe 0 from keyframe n.
   for (size_t n = 1; n < selected.size(); ++n) {
     const int a = selected[n - 1], b = selected[n];
     const Se2 guess = Between(odom[a], odom[b]);
     Constraint c;
     double fitness_m2 = 0.0;
-    if (RegisterPair(scans[a], prepared[a], scans[b], prepared[b], guess, options, &c,
-                     &fitness_m2)) {
+    const bool pair_ok = RegisterPair(scans[a], prepared[a], scans[b], prepared[b], guess,
+                                      options, &c, &fitness_m2);
+    if (!(fitness_m2 < options.max_fitness_m2)) ++result.num_rejected_fitness;
+    int submap = 0;
+    // The submap is only as good as the chain that placed it: the keyframes joined to n - 1
+    // by ICP, at most submap_keyframes of them, and at least two.
+    size_t first = n - 1;
+    while (first > 0 && n - first < static_cast<size_t>(options.submap_keyframes) &&
+           result.constraints[first - 1].source == "icp") {
+      --first;
+    }
+    if (!pair_ok && first + 1 < n) {
+      submap = RegisterSubmap(scans, prepared, selected, chain, first, n, guess, options, &c);
+      if (submap > 0) {
+        c.attributes.push_back({"submap", static_cast<double>(submap)});
+        fitness_m2 = c.attributes[0].second;
+        (submap == 1 ? result.num_submap : result.num_correlative) += 1;
+      }
+    }
+    if (pair_ok || submap > 0) {
       c.source = "icp";
       ++result.num_icp;
       fitness_sum += fitness_m2;
@@ -177,6 +251,7 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
       c.information = OdometryInformation(guess, options.odometry_noise);
       ++result.num_fallback;
     }
+    chain[n] = chain[n - 1] * c.i_from_j;
     result.constraints.push_back(std::move(c));
     progress.Update(n + 1);
   }
@@ -192,6 +267,8 @@ std::string LidarOdometryStatsJson(const LidarOdometryResult& r) {
   out.precision(17);
   out << "{\"statistics\": {\"num_keyframes\": " << r.keyframes.size()
       << ", \"num_icp\": " << r.num_icp << ", \"num_fallback\": " << r.num_fallback
+      << ", \"num_submap\": " << r.num_submap << ", \"num_correlative\": " << r.num_correlative
+      << ", \"num_rejected_fitness\": " << r.num_rejected_fitness
       << ", \"num_skip\": " << r.num_skip << ", \"num_skip_rejected\": " << r.num_skip_rejected
       << ", \"num_scans_unused\": " << r.num_scans_unused
       << ", \"mean_fitness_m2\": " << r.mean_fitness_m2 << "}}";

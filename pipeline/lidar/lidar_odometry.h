@@ -10,6 +10,7 @@
 
 #include "pipeline/core/options.h"
 #include "pipeline/core/types.h"
+#include "pipeline/lidar/correlative.h"
 #include "pipeline/lidar/icp.h"
 #include "pipeline/lidar/keyframes_io.h"
 #include "pipeline/lidar/scan_prep.h"
@@ -31,19 +32,38 @@ struct OdometryNoiseOptions {
 // Diagonal information of an odometry relative pose i_from_j under the motion model.
 Eigen::Matrix3d OdometryInformation(const Se2& i_from_j, const OdometryNoiseOptions& noise);
 
+// Fallback search window: odometry over one keyframe step is good to decimetres.
+inline CorrelativeOptions FallbackSearchDefaults() {
+  CorrelativeOptions o;
+  o.linear_window_m = 0.5;
+  o.angular_window_rad = 0.2;
+  o.angular_step_rad = 0.01;
+  o.resolution_m = 0.05;
+  return o;
+}
+
 struct LidarOdometryOptions {
   ScanPrepOptions scan_prep;  // Group "scan_prep".
   KeyframeOptions keyframes;  // Group "keyframes".
   IcpOptions icp;             // Group "icp".
-  // A consecutive match is poor (odometry fallback) if its fitness exceeds this (m^2) ...
-  double max_fitness_m2 = 0.02;
-  // ... or fewer than this share of the average prepared point count matched ...
+  // A consecutive match is poor (odometry fallback) unless AcceptMatch passes: fitness
+  // below this (m^2; the paper's 0.1, as rs-lidar-loops; on the simulated chain of
+  // tests/lidar/odometry_test.cc correct matches score at most 0.04) ...
+  double max_fitness_m2 = 0.1;
+  // ... and more than this share of the average prepared point count matched ...
   double min_matched_ratio = 0.5;
-  // ... or it departs from the odometry guess by more than this (m) ...
+  // ... and it departs from the odometry guess by at most this (m) ...
   double max_odometry_deviation_m = 0.5;
   // ... or by more than this rotation (rad).
   double max_odometry_deviation_rad = 0.3;
-  OdometryNoiseOptions odometry_noise;  // Group "odometry_noise".
+  // Fallback before raw odometry (as Cartographer / KISS-ICP register against a local map):
+  // a pair failing the rules is registered again against a local submap, the last
+  // submap_keyframes keyframes placed by the chain, first by ICP from the odometry guess, then
+  // from the seeds of a correlative search around it (fallback_search). A success becomes an
+  // "icp" constraint with attribute submap (1 = ICP, 2 = correlative seed); 0 disables.
+  int submap_keyframes = 5;
+  CorrelativeOptions fallback_search = FallbackSearchDefaults();  // Group "fallback_search".
+  OdometryNoiseOptions odometry_noise;                 // Group "odometry_noise".
   // Skip edges: keyframe n is also registered against keyframe n - h for every h listed
   // (h >= 2), starting from the composed chain. They bound the heading random walk of the
   // chain (one match over a long baseline replaces h short ones). Accepted by the same
@@ -65,6 +85,9 @@ struct LidarOdometryResult {
   std::vector<Constraint> constraints;  // One per consecutive pair, then the skip edges.
   int num_icp = 0;
   int num_fallback = 0;
+  int num_submap = 0;            // Consecutive pairs rescued by the submap ICP ...
+  int num_correlative = 0;       // ... or by a correlative seed against the submap.
+  int num_rejected_fitness = 0;  // Consecutive matches failing the paper's fitness < max.
   int num_skip = 0;              // Accepted skip edges.
   int num_skip_rejected = 0;     // Skip edges that failed the acceptance rules.
   int num_scans_unused = 0;      // Outside the odometry time range or too few points.

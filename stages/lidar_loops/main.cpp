@@ -36,9 +36,10 @@ int main(int argc, char** argv) {
                              args.Get("trajectory"), args.Get("odometry")}),
         rs::LidarLoopsStatsJson(result));
     std::fprintf(stderr,
-                 "rs-lidar-loops: %d candidates, %d pass fitness/inlier rule, %d of them "
-                 "degenerate, %d accepted after the consistency check\n",
-                 result.num_candidates, result.num_pass_rule, result.num_degenerate,
-                 result.num_accepted);
+                 "rs-lidar-loops: %d candidates, %d pass fitness/inlier rule (%d fail "
+                 "fitness < %g), %d of them degenerate, %d accepted after the consistency "
+                 "check\n",
+                 result.num_candidates, result.num_pass_rule, result.num_fail_fitness,
+                 options.max_fitness_m2, result.num_degenerate, result.num_accepted);
   });
 }

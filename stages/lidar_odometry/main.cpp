@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
       "Prepares the LiDAR scans, selects keyframes by travelled distance / rotation / time,\n"
       "and registers consecutive keyframes with point-to-line ICP seeded by odometry. Writes\n"
       "one SE2 constraint per keyframe pair (source 'icp', or 'odometry-fallback' when the\n"
-      "match is poor), skip edges to keyframe n - h for each h in skip_hops ('icp-skip'), and\n"
+      "match is poor even against a submap of recent keyframes), skip edges to keyframe n - h for each h in skip_hops ('icp-skip'), and\n"
       "the keyframe list (radioslam.keyframes) for the later LiDAR stages.",
       "lidar_odometry",
       {{"scans", "scans.json from rs-parse"},
@@ -31,9 +31,13 @@ int main(int argc, char** argv) {
     rs::WriteKeyframesJson(args.Get("out-keyframes"), result.keyframes, options.scan_prep,
                            provenance);
     std::fprintf(stderr,
-                 "rs-lidar-odometry: %zu scans, %zu keyframes, %d ICP, %d odometry fallbacks, "
-                 "mean fitness %.4f m^2; %d skip edges (%d rejected)\n",
-                 scans.size(), result.keyframes.size(), result.num_icp, result.num_fallback,
-                 result.mean_fitness_m2, result.num_skip, result.num_skip_rejected);
+                 "rs-lidar-odometry: %zu scans, %zu keyframes, %d ICP (%d rescued by the "
+                 "submap, %d by its correlative search), %d odometry fallbacks, %d pair "
+                 "matches failing fitness < %g, mean fitness %.4f m^2; %d skip edges (%d "
+                 "rejected)\n",
+                 scans.size(), result.keyframes.size(), result.num_icp, result.num_submap,
+                 result.num_correlative, result.num_fallback, result.num_rejected_fitness,
+                 options.max_fitness_m2, result.mean_fitness_m2, result.num_skip,
+                 result.num_skip_rejected);
   });
 }

@@ -83,6 +83,34 @@ TEST(IcpTest, RejectsMatchAgainstAnotherPlace) {
       << "fitness " << r.fitness_m2 << " matched " << r.num_matched << " of " << avg;
 }
 
+TEST(IcpTest, FitnessCountsUnmatchedPointsWithinItsRange) {
+  // Target: a 4 m wall. Source: the same wall (80 points), 20 points on a wall 0.8 m behind
+  // it (beyond the 0.3 m matched distance, within the 1 m fitness range) and 10 points 3 m
+  // away. At the true pose: fitness = 20 * 0.64 / 100 = 0.128 m^2 (the 3 m points are out of
+  // range), which fails the paper's fitness < 0.1; a score over the matched points only would
+  // be 0. With fitness_range_m = 0 (PCL's default, every point): (12.8 + 10 * 9) / 110.
+  std::vector<Eigen::Vector2d> target, source;
+  for (int k = 0; k < 80; ++k) target.emplace_back(0.05 * k, 1.0);
+  source = target;
+  for (int k = 0; k < 20; ++k) source.emplace_back(0.2 * k, 1.8);
+  for (int k = 0; k < 10; ++k) source.emplace_back(0.4 * k, 4.0);
+  IcpOptions options;
+  const IcpTarget t(target, options);
+  int matched = 0;
+  EXPECT_NEAR(t.Fitness(source, Se2(), 0.3, &matched), 0.128, 1e-9);
+  EXPECT_EQ(matched, 80);
+  IcpResult r;
+  r.fitness_m2 = 0.128;
+  r.num_matched = matched;
+  EXPECT_FALSE(AcceptMatch(r, target.size(), source.size(), 0.1, 0.5));
+  r.fitness_m2 = t.Fitness(target, Se2(), 0.3, &r.num_matched);
+  EXPECT_NEAR(r.fitness_m2, 0.0, 1e-12);
+  EXPECT_TRUE(AcceptMatch(r, target.size(), target.size(), 0.1, 0.5));
+  options.fitness_range_m = 0.0;
+  EXPECT_NEAR(IcpTarget(target, options).Fitness(source, Se2(), 0.3, &matched), 102.8 / 110, 1e-9);
+  EXPECT_EQ(matched, 80);
+}
+
 TEST(CorrelativeTest, FindsPoseMetresFromGuess) {
   std::mt19937 rng(11);
   const auto walls = test::Room();

@@ -9,11 +9,17 @@ namespace {
 
 TEST(LoopRuleTest, FitnessAndMatchedThresholdsOfThePaper) {
   const LidarLoopsOptions o;
-  EXPECT_TRUE(PassesLoopRule(0.099, 301, 600, 600, o));
-  EXPECT_FALSE(PassesLoopRule(0.1, 301, 600, 600, o));   // fitness must be < 0.1
-  EXPECT_FALSE(PassesLoopRule(0.05, 300, 600, 600, o));  // matched must be > half of 600
-  EXPECT_TRUE(PassesLoopRule(0.05, 251, 400, 600, o));   // average of 400 and 600 is 500
-  EXPECT_FALSE(PassesLoopRule(0.05, 250, 400, 600, o));
+  auto accept = [&](double fitness_m2, int matched, size_t n_i, size_t n_j) {
+    IcpResult r;
+    r.fitness_m2 = fitness_m2;
+    r.num_matched = matched;
+    return AcceptMatch(r, n_i, n_j, o.max_fitness_m2, o.min_matched_ratio);
+  };
+  EXPECT_TRUE(accept(0.099, 301, 600, 600));
+  EXPECT_FALSE(accept(0.1, 301, 600, 600));   // fitness must be < 0.1
+  EXPECT_FALSE(accept(0.05, 300, 600, 600));  // matched must be > half of 600
+  EXPECT_TRUE(accept(0.05, 251, 400, 600));   // average of 400 and 600 is 500
+  EXPECT_FALSE(accept(0.05, 250, 400, 600));
 }
 
 // A straight out-and-back route along x: keyframe k at route distance k (m). Odometry is
@@ -89,6 +95,7 @@ TEST(LoopCandidatesTest, NearOnRadioFarAlongRoute) {
   LidarLoopsOptions o;
   o.max_candidate_distance_m = 1.5;
   o.min_route_separation_m = 10.0;
+  o.window_growth_per_m = 0.0;
   const auto cand = FindLoopCandidates(radio, r.route_m, o);
   // Every j >= 21 finds its mirror i = 40 - j when far enough along the route.
   for (const auto& [i, j] : cand) {
@@ -107,21 +114,60 @@ TEST(LoopCandidatesTest, NearOnRadioFarAlongRoute) {
   }
 }
 
+TEST(LoopCandidatesTest, WindowGrowsWithRouteSeparation) {
+  // A drifting seed (dead reckoning, no radio): the way back is 3 m off to the side.
+  const Revisit r;
+  std::vector<std::optional<Se2>> seed;
+  for (size_t k = 0; k < r.odom.size(); ++k) {
+    seed.emplace_back(r.odom[k] * Se2(0.0, k > 20 ? -3.0 : 0.0, 0.0));
+  }
+  LidarLoopsOptions o;
+  o.max_candidate_distance_m = 1.5;
+  o.min_route_separation_m = 10.0;
+  o.window_growth_per_m = 0.0;
+  EXPECT_TRUE(FindLoopCandidates(seed, r.route_m, o).empty());  // Fixed window: none.
+  o.window_growth_per_m = 0.1;
+  o.max_window_growth_m = 2.0;
+  EXPECT_DOUBLE_EQ(WindowGrowth(10.0, o), 1.0);
+  EXPECT_DOUBLE_EQ(WindowGrowth(40.0, o), 2.0);  // Capped.
+  const auto cand = FindLoopCandidates(seed, r.route_m, o);
+  ASSERT_FALSE(cand.empty());
+  for (const auto& [i, j] : cand) {
+    // 3 m apart on the seed needs a growth >= 1.5 m: route separation >= 15 m.
+    EXPECT_GE(r.route_m[j] - r.route_m[i], 15.0);
+  }
+}
+
 TEST(MatchLoopTest, RecoversClosureFromRadioGuessMetresOff) {
   std::mt19937 rng(5);
   const auto walls = test::Room();
   ScanPrepOptions prep;
-  const Se2 world_from_i(2.0, 2.0, 0.2), world_from_j(2.6, 2.4, 2.9);
+  const Se2 world_from_i(2.0, 2.0, 0.2), world_from_j(2.6, 2.4, 0.8);
   const auto a = PrepareScan(test::CastScan(walls, world_from_i, Se2(), 0.01, &rng), prep);
   const auto b = PrepareScan(test::CastScan(walls, world_from_j, Se2(), 0.01, &rng), prep);
   const Se2 truth = Between(world_from_i, world_from_j);
   const Se2 guess = truth * Se2(1.8, -1.2, 0.25);
   const LoopClosure l = MatchLoop(a.p_in_robot, b.p_in_robot, guess, LidarLoopsOptions());
-  EXPECT_TRUE(l.passes_rule);
+  EXPECT_TRUE(l.passes_rule) << "fitness " << l.icp.fitness_m2 << " matched " << l.icp.num_matched
+                             << " of " << l.avg_points;
   const Se2 err = Between(truth, l.i_from_j);
   EXPECT_LT(err.translation().norm(), 0.03);
   EXPECT_LT(std::abs(err.theta()), 0.01);
   EXPECT_GT(l.guess_correction_m, 1.5);
+  // Coming back the other way (2.9 rad) the closure passes too; the same scan left 0.4 m
+  // off the found pose fails the paper's fitness < 0.1 (points between the 0.3 m matched
+  // distance and the 1 m fitness range count).
+  const Se2 world_from_back(2.6, 2.4, 2.9);
+  const auto c = PrepareScan(test::CastScan(walls, world_from_back, Se2(), 0.01, &rng), prep);
+  const Se2 truth_back = Between(world_from_i, world_from_back);
+  const LoopClosure back =
+      MatchLoop(a.p_in_robot, c.p_in_robot, truth_back * Se2(1.8, -1.2, 0.25), LidarLoopsOptions());
+  EXPECT_LT(Between(truth_back, back.i_from_j).translation().norm(), 0.05);
+  EXPECT_TRUE(back.passes_rule);
+  int matched = 0;
+  const double off_m2 = IcpTarget(a.p_in_robot, IcpOptions())
+                            .Fitness(c.p_in_robot, back.i_from_j * Se2(0.4, 0.0, 0.0), 0.3, &matched);
+  EXPECT_GT(off_m2, 0.1);
 }
 
 TEST(MatchLoopTest, CorridorMatchIsDegenerate) {
