@@ -13,6 +13,7 @@ add_compile_options(-Wall -Wextra)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(RADIOSLAM_WITH_LIDAR "Build the PCL-based LiDAR library and stages" ON)
+option(RADIOSLAM_FUZZ "Build the libFuzzer targets of the readers (clang; make fuzz)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

@@ -231,3 +231,30 @@ $(OUT)/eval/metrics.json: $(P)/campaign.json $(P)/odometry.json \
 	  $(if $(wildcard $(P)/walls.csv),--walls $(P)/walls.csv) \
 	  --config $(C)/evaluate.yaml --out-metrics $@ --out-table $(OUT)/eval/table.md \
 	  --out-plot $(OUT)/eval/overlay.png
+
+# ---- fuzzing (libFuzzer) -------------------------------------------------------------
+# make fuzz [FUZZ_SECONDS=60]: builds the reader fuzz targets (tests/fuzz) with clang, ASan
+# and UBSan in $(FUZZ_BUILD) (installing clang and libclang-rt-14-dev first), runs each for
+# FUZZ_SECONDS from its committed seeds (tests/fuzz/corpus/<target>) and fails on the first
+# crash; crashers land in $(FUZZ_BUILD)/crashes/ (commit them to the corpus as regression
+# cases: fuzz_regression_test replays the corpus in every `make test`).
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS := fuzz_json fuzz_ply fuzz_carmen fuzz_ilc20 fuzz_radio_csv fuzz_yaml
+FUZZ_FLAGS := -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined \
+  -fno-sanitize-recover=undefined
+.PHONY: fuzz
+fuzz:
+	scripts/install-deps.sh --fuzz
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_COMPILER=clang \
+	  -DCMAKE_CXX_COMPILER=clang++ -DRADIOSLAM_FUZZ=ON -DCMAKE_CXX_FLAGS="$(FUZZ_FLAGS)"
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target $(FUZZ_TARGETS)
+	@mkdir -p $(FUZZ_BUILD)/crashes
+	@set -eo pipefail; for t in $(FUZZ_TARGETS); do \
+	  mkdir -p $(FUZZ_BUILD)/corpus/$$t; \
+	  echo "fuzz: $$t for $(FUZZ_SECONDS) s"; \
+	  $(FUZZ_BUILD)/bin/$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
+	    -max_len=65536 -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/crashes/$$t- \
+	    $(FUZZ_BUILD)/corpus/$$t tests/fuzz/corpus/$$t 2>&1 | tee $(FUZZ_BUILD)/$$t.log \
+	    | { grep -E '^(stat::number_of_executed_units|==[0-9]+==|SUMMARY)' || true; }; \
+	done

@@ -14,6 +14,11 @@ PACKAGES=(
   librosbag-storage-dev libnav-msgs-dev libsensor-msgs-dev
 )
 
+# `make fuzz` only (scripts/install-deps.sh --fuzz): clang with libFuzzer and the sanitizers.
+if [ "${1:-}" = "--fuzz" ]; then
+  PACKAGES=(clang libclang-rt-14-dev)
+fi
+
 missing=()
 for p in "${PACKAGES[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

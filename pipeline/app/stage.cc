@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "pipeline/core/error.h"
+#include "pipeline/io/atomic_file.h"
 
 namespace rs {
 
@@ -81,6 +82,10 @@ int RunStage(const StageSpec& spec, int argc, char** argv,
       }
       value = argv[++i];
     }
+    if (!spec_flag->repeatable && args.Has(name)) {
+      std::cerr << spec.tool << ": error: --" << name << " given twice (it takes one value)\n";
+      return 2;
+    }
     args.values_.emplace(name, value);
   }
   for (const FlagSpec& f : flags) {
@@ -90,7 +95,10 @@ int RunStage(const StageSpec& spec, int argc, char** argv,
     }
   }
   try {
+    // All outputs or none: a stage failing on a later file leaves the earlier ones untouched.
+    OutputTransaction outputs;
     body(args);
+    outputs.Commit();
   } catch (const InputError& e) {
     std::cerr << spec.tool << ": error: " << e.what() << "\n";
     return 2;

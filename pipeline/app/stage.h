@@ -19,6 +19,7 @@ struct FlagSpec {
   std::string help;      // One line.
   bool required = true;  // Optional flags default to "".
   bool is_output = false;
+  bool repeatable = false;  // May be given several times (Args::GetAll); else once at most.
 };
 
 struct StageSpec {

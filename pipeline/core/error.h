@@ -27,6 +27,12 @@ class InputError : public std::runtime_error {
 bool ParseDouble(const std::string& token, double* value);
 bool ParseInt(const std::string& token, long long* value);
 
+// Text readers take UTF-8 only (strings flow into JSON, which must be UTF-8). Returns the
+// byte offset of the first invalid sequence, or std::string::npos when `text` is valid.
+size_t FindInvalidUtf8(const std::string& text);
+// Throws InputError(path, line_no, "not UTF-8 text ...") unless `line` is valid UTF-8.
+void CheckUtf8(const std::string& line, const std::string& path, int line_no);
+
 // Splits on a single delimiter character, keeping empty fields.
 std::vector<std::string> SplitFields(const std::string& line, char delimiter);
 // Splits on runs of spaces/tabs, dropping empty fields.

@@ -11,6 +11,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/io/atomic_file.h"
+#include "pipeline/io/strict_yaml.h"
 
 namespace rs {
 namespace {
@@ -32,6 +33,7 @@ void ReadCsv(const std::string& path, const std::string& header, RowFn row) {
   const size_t expected = SplitFields(header, ',').size();
   while (std::getline(in, line)) {
     ++line_no;
+    CheckUtf8(line, path, line_no);
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line_no == 1) {
       if (line != header) throw InputError(path, 1, "expected header '" + header + "'");
@@ -193,25 +195,23 @@ Campaign ReadNativeCampaign(const std::string& dir) {
   Campaign c;
   const std::string meta_path = dir + "/campaign.yaml";
   if (!fs::exists(meta_path)) throw InputError(meta_path, 0, "missing (not a campaign directory)");
-  try {
-    const YAML::Node meta = YAML::LoadFile(meta_path);
-    if (!meta.IsMap() || meta["format"].as<std::string>("") != "radioslam.campaign") {
-      throw InputError(meta_path, 1, "format: expected 'radioslam.campaign'");
-    }
-    if (meta["format_version"].as<int>(0) != 1) {
-      throw InputError(meta_path, 0, "format_version: only version 1 is supported");
-    }
-    c.name = meta["name"].as<std::string>("");
-    if (meta["lidar"] && meta["lidar"]["robot_from_sensor"]) {
-      const auto m = meta["lidar"]["robot_from_sensor"].as<std::vector<double>>();
-      if (m.size() != 3) throw InputError(meta_path, 0, "lidar.robot_from_sensor: expected 3");
-      c.robot_from_lidar = Se2(m[0], m[1], m[2]);
-    }
-  } catch (const YAML::Exception& e) {
-    throw InputError(meta_path, e.mark.line + 1, e.msg);
+  StrictMap meta(LoadStrictYamlFile(meta_path), meta_path, "");
+  if (meta.String("format", "") != "radioslam.campaign") {
+    meta.Fail("format", "expected 'radioslam.campaign'");
   }
+  if (meta.Int("format_version", 0) != 1) meta.Fail("format_version", "only version 1 is supported");
+  c.name = meta.String("name", "");
+  StrictMap lidar = meta.Map("lidar");
+  if (lidar.Has("robot_from_sensor")) {
+    const std::vector<double> m =
+        ToNumbers(lidar.Child("robot_from_sensor"), meta_path, "lidar.robot_from_sensor", 3);
+    c.robot_from_lidar = Se2(m[0], m[1], m[2]);
+  }
+  lidar.Finish();
+  meta.Finish();
 
   c.odometry = ReadPoseCsv(dir + "/odometry.csv");
+  if (c.odometry.empty()) throw InputError(dir + "/odometry.csv", 0, "no poses (only a header?)");
   if (fs::exists(dir + "/ground_truth.csv"))
     c.ground_truth = ReadPoseCsv(dir + "/ground_truth.csv");
   if (fs::exists(dir + "/walls.csv")) c.walls = ReadWallsCsv(dir + "/walls.csv");
@@ -258,6 +258,7 @@ Campaign ReadNativeCampaign(const std::string& dir) {
     int line_no = 0;
     while (std::getline(in, line)) {
       ++line_no;
+      CheckUtf8(line, path, line_no);
       if (line.empty() || line[0] == '#') continue;
       const std::vector<std::string> f = SplitWhitespace(line);
       if (f.size() < 6) throw InputError(path, line_no, "expected at least 6 fields");

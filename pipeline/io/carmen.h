@@ -6,6 +6,13 @@
 //               tv rv forward_safety side_safety turn_axis ts host logger_ts
 // FLASER carries no beam angles: they come from CarmenOptions (180 deg, -90..+90 by default).
 // In "corrected" logs the poses are scan-matched, so they serve as ground truth.
+//
+// Clocks. Public logs often carry useless times: printed to 6 significant digits (a few
+// distinct values), all zero, or garbage (subnormal numbers). timestamps: sequence then times
+// the records by their order in the file, as GMapping processes such logs: laser message k
+// (from 0) at (k + 1) / sequence_rate_hz, the ODOM records between two laser messages evenly
+// between them. timestamps: auto (the default) detects a useless clock and does so with a
+// warning.
 #pragma once
 
 #include <map>
@@ -19,8 +26,29 @@
 namespace rs {
 
 struct CarmenOptions {
-  // Field of view of FLASER scans (deg); beam k is at -fov/2 + k * fov / n.
+  // Field of view of FLASER scans (deg), centred ahead.
   double flaser_fov_deg = 180.0;
+  // Beam k of n: "exclusive" puts it at -fov/2 + k fov/n (the last beam short of +fov/2),
+  // "inclusive" at -fov/2 + k fov/(n-1) (both ends), "auto" inclusive for odd n (181, 361
+  // beams over 180 deg) and exclusive for even n (180 beams of 1 deg).
+  std::string flaser_beam_spacing = "auto";
+  // Record times: "log" (the log's ts fields), "sequence" (line order, see the file comment)
+  // or "auto" (sequence when the log's clock is useless, with a warning).
+  std::string timestamps = "auto";
+  // Laser message rate of sequence timing (Hz).
+  double sequence_rate_hz = 10.0;
+  // auto: a clock is useless when fewer than this share of its laser (or ODOM) times are
+  // distinct, when more than this share is zero or does not increase, or when any is
+  // subnormal garbage.
+  double min_distinct_time_share = 0.5;
+  // Dropping more than this share of a message type (times not after the previous record)
+  // fails the parse with a message, instead of keeping a few records. intel-corrected drops
+  // 33% of its ODOM records (duplicated times), a 6-digit clock 99.5% of its laser messages.
+  double max_dropped_share = 0.5;
+  // A range value repeating exactly on at least this share of all beams, and the largest
+  // value of the log's returns, is a laser's "no return" code (e.g. 32.76 m): such beams
+  // become no return (counted as no_return_code_beams). 0 disables.
+  double no_return_code_share = 0.01;
   // Returns outside [range_min_m, range_max_m] are no return (m). ROBOTLASER1's own
   // maximum range is used when it is smaller. The default drops the "no return" values of
   // the shared logs: 50 m in aces-corrected, 81.83 m in intel-corrected.
@@ -48,8 +76,13 @@ struct CarmenLog {
   std::vector<LaserScan> scans;  // One per laser message, same order as laser_robot.
   Se2 robot_from_laser;          // From options, PARAM or the first ROBOTLASER1.
   // Counters: "ODOM", "FLASER", "ROBOTLASER1" (kept records), "PARAM", "skipped:<TYPE>"
-  // (unknown message types), "out_of_order:<TYPE>" (time not after the previous record).
+  // (unknown message types), "out_of_order:<TYPE>" (time not after the previous record),
+  // "no_return_code_beams".
   std::map<std::string, long long> counts;
+  // Clock the records were timed by: "log" or "sequence".
+  std::string clock = "log";
+  // Notes for the user, e.g. why the clock fell back to sequence.
+  std::vector<std::string> warnings;
 };
 
 // Reads a CARMEN log; malformed lines throw InputError(path, line, ...).

@@ -10,11 +10,11 @@
 #include <sstream>
 
 #include "pipeline/core/error.h"
+#include "pipeline/io/atomic_file.h"
+#include "pipeline/io/strict_yaml.h"
 
 namespace rs {
 namespace {
-
-int LineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
 
 // Applies YAML values to fields, remembering which keys were used.
 class YamlReader : public FieldVisitor {
@@ -25,39 +25,38 @@ class YamlReader : public FieldVisitor {
   }
 
   void Field(const char* key, double* value, const char* /*doc*/) override {
-    Read(
-        key, [&](const YAML::Node& n) { *value = n.as<double>(); }, "a number");
+    Read(key, [&](const YAML::Node& n, const std::string& k) { *value = ToNumber(n, origin_, k); });
   }
   void Field(const char* key, int* value, const char* /*doc*/) override {
-    Read(
-        key, [&](const YAML::Node& n) { *value = n.as<int>(); }, "an integer");
+    Read(key, [&](const YAML::Node& n, const std::string& k) { *value = ToInt(n, origin_, k); });
   }
   void Field(const char* key, bool* value, const char* /*doc*/) override {
-    Read(
-        key, [&](const YAML::Node& n) { *value = n.as<bool>(); }, "true or false");
+    Read(key, [&](const YAML::Node& n, const std::string& k) { *value = ToBool(n, origin_, k); });
   }
   void Field(const char* key, std::string* value, const char* /*doc*/) override {
-    Read(
-        key,
-        [&](const YAML::Node& n) {
-          if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
-          *value = n.as<std::string>();
-        },
-        "a string");
+    Read(key, [&](const YAML::Node& n, const std::string& k) { *value = ToString(n, origin_, k); });
   }
   void Field(const char* key, std::vector<double>* value, const char* /*doc*/) override {
-    Read(
-        key, [&](const YAML::Node& n) { *value = n.as<std::vector<double>>(); },
-        "a list of numbers");
+    Read(key, [&](const YAML::Node& n, const std::string& k) {
+      RequireSequence(n, origin_, k);
+      value->clear();
+      for (size_t i = 0; i < n.size(); ++i) {
+        value->push_back(ToNumber(n[i], origin_, k + "[" + std::to_string(i) + "]"));
+      }
+    });
   }
   void Field(const char* key, std::vector<std::string>* value, const char* /*doc*/) override {
-    Read(
-        key, [&](const YAML::Node& n) { *value = n.as<std::vector<std::string>>(); },
-        "a list of strings");
+    Read(key, [&](const YAML::Node& n, const std::string& k) {
+      RequireSequence(n, origin_, k);
+      value->clear();
+      for (size_t i = 0; i < n.size(); ++i) {
+        value->push_back(ToString(n[i], origin_, k + "[" + std::to_string(i) + "]"));
+      }
+    });
   }
   void BeginGroup(const char* key, const char* /*doc*/) override {
     Frame& top = stack_.back();
-    top.used.insert(key);
+    Use(&top, key);
     YAML::Node child;
     const YAML::Node& parent = top.node;
     if (parent && parent.IsMap() && parent[key]) {
@@ -83,25 +82,28 @@ class YamlReader : public FieldVisitor {
 
   std::string Path(const std::string& key) const { return stack_.back().path + "." + key; }
 
+  // An options struct that lists a key twice is a programming error, caught by any load.
+  void Use(Frame* frame, const char* key) const {
+    if (!frame->used.insert(key).second) {
+      throw std::logic_error("option '" + frame->path + "." + key + "' is registered twice");
+    }
+  }
+
   template <class Fn>
-  void Read(const char* key, Fn fn, const char* expected) {
+  void Read(const char* key, Fn fn) {
     Frame& top = stack_.back();
-    top.used.insert(key);
+    Use(&top, key);
     const YAML::Node& parent = top.node;
     if (!parent || !parent.IsMap()) return;
     const YAML::Node n = parent[key];
     if (!n) return;
-    try {
-      fn(n);
-    } catch (const YAML::Exception&) {
-      throw InputError(origin_, LineOf(n), Path(key) + ": expected " + expected);
-    }
+    fn(n, Path(key));
   }
 
   void CheckUnused(const Frame& frame) const {
     if (!frame.node || !frame.node.IsMap()) return;
     for (const auto& kv : frame.node) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = kv.first.Scalar();
       if (!frame.used.count(k)) {
         throw InputError(origin_, LineOf(kv.first), "unknown key '" + frame.path + "." + k + "'");
       }
@@ -152,7 +154,7 @@ void ApplyDocument(const YAML::Node& root, const std::string& origin, const std:
   if (root && root.IsMap()) {
     const auto& known = KnownConfigSections();
     for (const auto& kv : root) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = kv.first.Scalar();
       if (std::find(known.begin(), known.end(), k) == known.end()) {
         throw InputError(origin, LineOf(kv.first), "unknown section '" + k + "'");
       }
@@ -183,22 +185,12 @@ void LoadConfigSection(const std::string& path, const std::string& section, cons
     visit(reader);
     return;
   }
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open config file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  LoadConfigSectionFromString(buffer.str(), path, section, visit);
+  LoadConfigSectionFromString(ReadFileToString(path), path, section, visit);
 }
 
 void LoadConfigSectionFromString(const std::string& yaml_text, const std::string& origin,
                                  const std::string& section, const VisitFn& visit) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(origin, e.mark.line >= 0 ? e.mark.line + 1 : 0, "YAML syntax: " + e.msg);
-  }
-  ApplyDocument(root, origin, section, visit);
+  ApplyDocument(LoadStrictYaml(yaml_text, origin), origin, section, visit);
 }
 
 void ThrowOptionError(const std::string& path, const std::string& section, const OptionError& e) {
@@ -211,11 +203,9 @@ std::string ExtractSectionYaml(const std::string& path, const std::string& secti
   if (std::find(known.begin(), known.end(), section) == known.end()) {
     throw InputError(path, 0, "'" + section + "' is not a stage section");
   }
-  LoadConfigSection(path, "", [](FieldVisitor&) {});  // Syntax and section names.
-  std::ifstream in(path);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const YAML::Node root = YAML::Load(buffer.str());
+  const std::string text = ReadFileToString(path);
+  LoadConfigSectionFromString(text, path, "", [](FieldVisitor&) {});  // Syntax, sections.
+  const YAML::Node root = LoadStrictYaml(text, path);
   YAML::Emitter out;
   out << YAML::BeginMap << YAML::Key << section << YAML::Value
       << (root.IsMap() && root[section] ? root[section] : YAML::Node(YAML::NodeType::Map))

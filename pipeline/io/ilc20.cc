@@ -128,6 +128,7 @@ Ilc20Trace ReadIlc20Trace(const std::string& path, long long origin_ms,
   bool has_start = false;
   while (std::getline(in, line)) {
     ++line_no;
+    CheckUtf8(line, path, line_no);
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     if (line[0] == '#') {

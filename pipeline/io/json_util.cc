@@ -1,6 +1,7 @@
 #include "pipeline/io/json_util.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "pipeline/core/error.h"
 #include "pipeline/io/atomic_file.h"
@@ -16,6 +17,9 @@ Json ReadJsonFile(const std::string& path) {
     const size_t offset = std::min(static_cast<size_t>(e.byte), text.size());
     const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + offset, '\n'));
     throw InputError(path, line, std::string("invalid JSON: ") + e.what());
+  } catch (const Json::exception& e) {
+    // Number overflow (1e999) and similar: no position is known.
+    throw InputError(path, 0, std::string("invalid JSON: ") + e.what());
   }
 }
 
@@ -64,6 +68,37 @@ double GetNumber(const Json& j, const char* key, const std::string& path,
 double AsNumber(const Json& j, const std::string& path, const std::string& where) {
   if (!j.is_number()) throw InputError(path, 0, where + ": expected a number");
   return j.get<double>();
+}
+
+long long GetInteger(const Json& j, const char* key, const std::string& path,
+                     const std::string& where, long long min, long long max) {
+  if (!j.is_object() || !j.contains(key)) {
+    throw InputError(path, 0, Where(where, key) + ": missing");
+  }
+  return AsInteger(j.at(key), path, Where(where, key), min, max);
+}
+
+long long AsInteger(const Json& j, const std::string& path, const std::string& where,
+                    long long min, long long max) {
+  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  if (j.is_number_integer()) {
+    // Unsigned values above 2^63 do not fit a long long: compare as unsigned first.
+    if (j.is_number_unsigned() && j.get<unsigned long long>() > static_cast<unsigned long long>(max)) {
+      throw InputError(path, 0, where + ": " + j.dump() + " is outside " + range);
+    }
+    const long long v = j.get<long long>();
+    if (v < min || v > max) throw InputError(path, 0, where + ": " + j.dump() + " is outside " + range);
+    return v;
+  }
+  if (j.is_number_float()) {
+    const double v = j.get<double>();
+    if (v != std::floor(v)) throw InputError(path, 0, where + ": " + j.dump() + " is not an integer");
+    if (!(v >= static_cast<double>(min) && v <= static_cast<double>(max))) {
+      throw InputError(path, 0, where + ": " + j.dump() + " is outside " + range);
+    }
+    return static_cast<long long>(v);
+  }
+  throw InputError(path, 0, where + ": expected an integer");
 }
 
 std::string GetString(const Json& j, const char* key, const std::string& path,

@@ -31,5 +31,10 @@ std::string GetString(const Json& j, const char* key, const std::string& path,
 const Json& GetArray(const Json& j, const char* key, const std::string& path,
                      const std::string& where);
 double AsNumber(const Json& j, const std::string& path, const std::string& where);
+// An integer in [min, max] (a JSON number with no fraction: -1, 2.5 and 1e30 are rejected).
+long long GetInteger(const Json& j, const char* key, const std::string& path,
+                     const std::string& where, long long min, long long max);
+long long AsInteger(const Json& j, const std::string& path, const std::string& where,
+                    long long min, long long max);
 
 }  // namespace rs

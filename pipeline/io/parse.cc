@@ -5,6 +5,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "pipeline/core/error.h"
 #include "pipeline/core/trajectory.h"
 #include "pipeline/io/formats.h"
 #include "pipeline/io/json_util.h"
@@ -89,6 +90,10 @@ Campaign LoadCampaign(const std::string& input, const ParseOptions& options, Par
   } else if (options.format == "carmen") {
     const CarmenLog log = ReadCarmenLog(input, options.carmen);
     AddCounts(log.counts, "carmen.", counts);
+    if (counts != nullptr) {
+      if (log.clock == "sequence") (*counts)["carmen.clock_sequence"] = 1;
+      for (const std::string& w : log.warnings) (*counts)[kWarningPrefix + w] = 1;
+    }
     c = CarmenCampaign(log, CampaignName(input), options.carmen);
   } else {
     throw std::invalid_argument("LoadCampaign: format '" + options.format +
@@ -100,6 +105,11 @@ Campaign LoadCampaign(const std::string& input, const ParseOptions& options, Par
 
 void FinishCampaign(const std::string& input, const ParseOptions& options, Campaign* c,
                     ParseCounts* counts) {
+  if (c->odometry.empty()) {
+    throw InputError(input, 0,
+                     "no odometry poses (an empty or binary file, or not a '" + options.format +
+                         "' campaign?)");
+  }
   if (options.format != "native") {
     std::vector<RadioScan> extra = ReadRadioCsvFiles(InputDirectory(input), options.radio_csv);
     if (counts != nullptr && !extra.empty()) (*counts)["radio_csv.scans"] += extra.size();

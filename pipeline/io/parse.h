@@ -57,8 +57,10 @@ struct ParseOptions {
   void Check() const;
 };
 
-// Counters a reader reports (records kept, skipped, out of order), by name.
+// Counters a reader reports (records kept, skipped, out of order), by name. A key starting
+// with kWarningPrefix is a warning for the user (its count is 1).
 using ParseCounts = std::map<std::string, long long>;
+constexpr char kWarningPrefix[] = "warning: ";
 
 // Reads a campaign in the formats the io layer reads itself (native, carmen), then applies
 // FinishCampaign. Other formats throw std::invalid_argument: see the file comment.

@@ -58,6 +58,7 @@ class CsvTable {
     std::string line;
     if (!std::getline(in_, line)) throw InputError(path, 0, "empty file (expected a header)");
     line_no_ = 1;
+    CheckUtf8(line, path, 1);
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::vector<std::string> names;
     if (!SplitCsv(line, &names)) throw InputError(path, 1, "unterminated quote in header");
@@ -79,6 +80,7 @@ class CsvTable {
     std::string line;
     while (std::getline(in_, line)) {
       ++line_no_;
+      CheckUtf8(line, path_, line_no_);
       if (!line.empty() && line.back() == '\r') line.pop_back();
       if (line.empty() || line[0] == '#') continue;
       if (!SplitCsv(line, &fields_)) throw InputError(path_, line_no_, "unterminated quote");

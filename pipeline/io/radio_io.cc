@@ -5,6 +5,10 @@
 namespace rs {
 
 constexpr char kFingerprintSchema[] = "radioslam.fingerprints";
+// RSS (WiFi) and RSRP (LTE) readings outside this range are not radio measurements (dBm);
+// the CSV readers check the same range.
+constexpr double kMinRssDbm = -160.0;
+constexpr double kMaxRssDbm = 0.0;
 
 void WriteRadioScansJson(const std::string& path, const std::vector<RadioScan>& scans,
                          const Provenance& provenance) {
@@ -42,8 +46,12 @@ std::vector<RadioScan> ReadRadioScansJson(const std::string& path) {
       throw InputError(path, 0, where + ".rss_dbm: expected an object of transmitter: dBm");
     }
     for (const auto& kv : s.at("rss_dbm").items()) {
-      scan.readings.push_back(
-          {kv.key(), AsNumber(kv.value(), path, where + ".rss_dbm." + kv.key())});
+      const std::string field = where + ".rss_dbm." + kv.key();
+      const double rss_dbm = AsNumber(kv.value(), path, field);
+      if (rss_dbm < kMinRssDbm || rss_dbm > kMaxRssDbm) {
+        throw InputError(path, 0, field + ": " + kv.value().dump() + " dBm is outside [-160, 0]");
+      }
+      scan.readings.push_back({kv.key(), rss_dbm});
     }
     out.push_back(std::move(scan));
   }

@@ -14,6 +14,10 @@ constexpr char kScanSchema[] = "radioslam.scans";
 
 // Vertex record of the scans PLY: float x, float y, float z, uint scan, ushort beam.
 constexpr size_t kRecordBytes = 4 * 3 + 4 + 2;
+// Bounds of the counts a scans file may announce: beams per scan (ushort beam index) and
+// points in all (2^40 records, far beyond any log, so sums and byte sizes cannot overflow).
+constexpr long long kMaxBeams = 65536;
+constexpr long long kMaxPoints = 1LL << 40;
 
 template <class T>
 void Put(std::string* buffer, T value) {
@@ -94,13 +98,13 @@ std::vector<ScanPoints> ReadScans(const std::string& json_path, const std::strin
     s.angle_increment_rad = GetNumber(j, "angle_increment_rad", json_path, where);
     s.range_min_m = GetNumber(j, "range_min_m", json_path, where);
     s.range_max_m = GetNumber(j, "range_max_m", json_path, where);
-    s.num_beams = static_cast<int>(GetNumber(j, "num_beams", json_path, where));
+    s.num_beams = static_cast<int>(GetInteger(j, "num_beams", json_path, where, 0, kMaxBeams));
     const Json& m = GetArray(j, "robot_from_sensor", json_path, where);
     if (m.size() != 3) throw InputError(json_path, 0, where + ".robot_from_sensor: expected 3");
     s.robot_from_sensor = Se2(AsNumber(m[0], json_path, where), AsNumber(m[1], json_path, where),
                               AsNumber(m[2], json_path, where));
-    first[i] = static_cast<size_t>(GetNumber(j, "first_point", json_path, where));
-    count[i] = static_cast<size_t>(GetNumber(j, "num_points", json_path, where));
+    first[i] = static_cast<size_t>(GetInteger(j, "first_point", json_path, where, 0, kMaxPoints));
+    count[i] = static_cast<size_t>(GetInteger(j, "num_points", json_path, where, 0, kMaxPoints));
   }
 
   const std::string data = ReadFileToString(ply_path);
@@ -119,7 +123,15 @@ std::vector<ScanPoints> ReadScans(const std::string& json_path, const std::strin
     if (line.rfind("format", 0) == 0 && line != "format binary_little_endian 1.0") {
       throw InputError(ply_path, line_no, "expected 'format binary_little_endian 1.0'");
     }
-    if (line.rfind("element vertex ", 0) == 0) num_vertices = std::stoul(line.substr(15));
+    if (line.rfind("element vertex ", 0) == 0) {
+      long long n = 0;
+      if (!ParseInt(line.substr(15), &n) || n < 0 || n > kMaxPoints) {
+        throw InputError(ply_path, line_no,
+                         "element vertex: '" + line.substr(15) + "' is not a count in [0, " +
+                             std::to_string(kMaxPoints) + "]");
+      }
+      num_vertices = static_cast<size_t>(n);
+    }
     if (line.rfind("property ", 0) == 0) properties += line.substr(9) + ";";
   }
   if (properties != "float x;float y;float z;uint scan;ushort beam;") {

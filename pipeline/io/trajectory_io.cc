@@ -34,6 +34,7 @@ Trajectory ReadTrajectoryJson(const std::string& path, std::vector<double>* segm
   const Json doc = ReadJsonFile(path);
   CheckSchema(doc, path, kTrajectorySchema, 1);
   const Json& poses = GetArray(doc, "poses", path, "");
+  if (poses.empty()) throw InputError(path, 0, "poses: empty list (a trajectory has >= 1 pose)");
   Trajectory out;
   out.reserve(poses.size());
   for (size_t i = 0; i < poses.size(); ++i) {
@@ -93,6 +94,7 @@ Trajectory ReadTrajectoryTum(const std::string& path) {
   int line_no = 0;
   while (std::getline(in, line)) {
     ++line_no;
+    CheckUtf8(line, path, line_no);
     const std::vector<std::string> f = SplitWhitespace(line);
     if (f.empty() || f[0][0] == '#') continue;
     if (f.size() != 8) throw InputError(path, line_no, "expected 8 fields 't x y z qx qy qz qw'");

@@ -16,8 +16,6 @@ void IcpOptions::Visit(FieldVisitor& v) {
   v.Field("normal_neighbours", &normal_neighbours, "neighbours for a target point's normal");
   v.Field("scan_order_normals", &scan_order_normals,
           "normals from scan-order neighbours (k-NN when too few); false = always k-NN");
-  v.Field("scan_order_normals", &scan_order_normals,
-          "normals from scan-order neighbours (k-NN when too few); false = always k-NN");
   v.Field("normal_radius_m", &normal_radius_m, "neighbours farther are ignored for normals (m)");
   v.Field("max_line_eigen_ratio", &max_line_eigen_ratio,
           "use a target point only if its neighbourhood is line-like (eigenvalue ratio below)");

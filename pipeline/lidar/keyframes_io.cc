@@ -1,6 +1,7 @@
 #include "pipeline/lidar/keyframes_io.h"
 
 #include <cmath>
+#include <limits>
 
 #include "pipeline/core/error.h"
 #include "pipeline/io/config.h"
@@ -51,18 +52,17 @@ std::vector<Keyframe> ReadKeyframesJson(const std::string& path,
     *scan_prep = prep;
   }
   const Json& list = GetArray(doc, "keyframes", path, "");
+  if (list.empty()) throw InputError(path, 0, "keyframes: empty list");
   std::vector<Keyframe> out;
   for (size_t i = 0; i < list.size(); ++i) {
     const std::string where = "keyframes[" + std::to_string(i) + "]";
     Keyframe k;
     k.t_s = GetNumber(list[i], "t_s", path, where);
-    const double index = GetNumber(list[i], "scan_index", path, where);
-    if (index < 0 || index != std::floor(index)) {
-      throw InputError(path, 0, where + ".scan_index: must be a non-negative integer");
-    }
-    k.scan_index = static_cast<int>(index);
+    k.scan_index = static_cast<int>(
+        GetInteger(list[i], "scan_index", path, where, 0, std::numeric_limits<int>::max()));
     if (list[i].contains("num_points")) {
-      k.num_points = static_cast<int>(GetNumber(list[i], "num_points", path, where));
+      k.num_points = static_cast<int>(
+          GetInteger(list[i], "num_points", path, where, 0, std::numeric_limits<int>::max()));
     }
     if (!out.empty() && !(k.t_s > out.back().t_s)) {
       throw InputError(path, 0, where + ".t_s: times must strictly increase");

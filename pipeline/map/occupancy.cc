@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 
 #include "pipeline/io/atomic_file.h"
 
@@ -17,6 +18,7 @@ void OccupancyOptions::Visit(FieldVisitor& v) {
   v.Field("occupied_thresh", &occupied_thresh, "occupied above this probability (map.yaml)");
   v.Field("free_thresh", &free_thresh, "free below this probability (map.yaml)");
   v.Field("margin_m", &margin_m, "border around all rays (m)");
+  v.Field("max_cells", &max_cells, "largest grid (cells); a larger map is an error");
 }
 
 void OccupancyOptions::Check() const {
@@ -28,6 +30,7 @@ void OccupancyOptions::Check() const {
   Require(occupied_thresh > 0.5 && occupied_thresh < 1.0, "occupied_thresh", "must be in (0.5, 1)");
   Require(free_thresh > 0.0 && free_thresh < 0.5, "free_thresh", "must be in (0, 0.5)");
   Require(margin_m >= 0.0, "margin_m", "must be >= 0");
+  Require(max_cells >= 1, "max_cells", "must be >= 1");
 }
 
 double OccupancyGrid::Probability(int col, int row) const {
@@ -44,15 +47,40 @@ bool OccupancyGrid::CellOf(const Eigen::Vector2d& p, int* col, int* row) const {
   return true;
 }
 
+namespace {
+
+// Origin on a multiple of the resolution so maps of the same area line up, and the size in
+// cells (doubles, >= 1; infinite or NaN for non-finite bounds).
+Eigen::Vector2d GridOrigin(const Eigen::Vector2d& lo_m, const OccupancyOptions& o) {
+  return ((lo_m.array() - o.margin_m) / o.resolution_m).floor() * o.resolution_m;
+}
+Eigen::Vector2d GridSize(const Eigen::Vector2d& lo_m, const Eigen::Vector2d& hi_m,
+                         const OccupancyOptions& o) {
+  const Eigen::Vector2d extent =
+      hi_m + Eigen::Vector2d::Constant(o.margin_m) - GridOrigin(lo_m, o);
+  return (extent / o.resolution_m).array().ceil().max(1.0);
+}
+
+}  // namespace
+
+double GridCells(const Eigen::Vector2d& lo_m, const Eigen::Vector2d& hi_m,
+                 const OccupancyOptions& o) {
+  const Eigen::Vector2d size = GridSize(lo_m, hi_m, o);
+  const double cells = size.x() * size.y();
+  return std::isfinite(cells) ? cells : HUGE_VAL;
+}
+
 OccupancyGrid MakeGrid(const Eigen::Vector2d& lo_m, const Eigen::Vector2d& hi_m,
                        const OccupancyOptions& o) {
+  if (!(GridCells(lo_m, hi_m, o) <= o.max_cells)) {
+    throw std::invalid_argument("MakeGrid: more than max_cells cells");
+  }
   OccupancyGrid g;
   g.resolution_m = o.resolution_m;
-  // Origin on a multiple of the resolution so maps of the same area line up.
-  g.origin_m = ((lo_m.array() - o.margin_m) / o.resolution_m).floor() * o.resolution_m;
-  const Eigen::Vector2d extent = hi_m + Eigen::Vector2d::Constant(o.margin_m) - g.origin_m;
-  g.cols = std::max(1, static_cast<int>(std::ceil(extent.x() / o.resolution_m)));
-  g.rows = std::max(1, static_cast<int>(std::ceil(extent.y() / o.resolution_m)));
+  g.origin_m = GridOrigin(lo_m, o);
+  const Eigen::Vector2d size = GridSize(lo_m, hi_m, o);
+  g.cols = static_cast<int>(size.x());
+  g.rows = static_cast<int>(size.y());
   g.log_odds.assign(static_cast<size_t>(g.cols) * g.rows, 0.0f);
   g.observed.assign(g.log_odds.size(), 0);
   return g;

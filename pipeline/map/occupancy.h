@@ -27,6 +27,9 @@ struct OccupancyOptions {
   double free_thresh = 0.196;
   // Border around all rays (m).
   double margin_m = 1.0;
+  // Largest grid (cells, about 13 bytes each while integrating). A map this size at 0.05 m
+  // spans 200 m x 200 m; a larger one comes from a pose or point far off and is an error.
+  int max_cells = 16000000;
 
   void Visit(FieldVisitor& v);
   void Check() const;
@@ -53,7 +56,11 @@ struct OccupancyGrid {
   bool CellOf(const Eigen::Vector2d& p_in_world, int* col, int* row) const;
 };
 
-// An empty grid covering [lo, hi] plus the margin.
+// Cells of the grid MakeGrid would build for [lo, hi] (a double: it may not fit an int).
+double GridCells(const Eigen::Vector2d& lo_m, const Eigen::Vector2d& hi_m,
+                 const OccupancyOptions& options);
+// An empty grid covering [lo, hi] plus the margin. Throws std::invalid_argument when it would
+// exceed options.max_cells (callers check GridCells first, to name the input at fault).
 OccupancyGrid MakeGrid(const Eigen::Vector2d& lo_m, const Eigen::Vector2d& hi_m,
                        const OccupancyOptions& options);
 // Bounding box of every sensor origin and end point.

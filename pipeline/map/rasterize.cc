@@ -1,7 +1,9 @@
 #include "pipeline/map/rasterize.h"
 
+#include <cstdio>
 #include <filesystem>
 
+#include "pipeline/core/error.h"
 #include "pipeline/core/trajectory.h"
 #include "pipeline/io/formats.h"
 #include "pipeline/io/json_util.h"
@@ -84,6 +86,19 @@ Json QualityJson(const RasterizeSummary::Map& m) {
           {"observed_wall_share", m.quality.observed_wall_share}};
 }
 
+// Rejects a map larger than grid.max_cells; `input` names the trajectory it comes from.
+void CheckMapSize(const Eigen::Vector2d& lo_m, const Eigen::Vector2d& hi_m,
+                  const OccupancyOptions& grid, const std::string& input) {
+  const double cells = GridCells(lo_m, hi_m, grid);
+  if (cells <= grid.max_cells) return;
+  char what[256];
+  std::snprintf(what, sizeof(what),
+                "the scans span x %.4g..%.4g m, y %.4g..%.4g m: %.3g cells, more than "
+                "rasterize.grid.max_cells %d (a pose or point far off?)",
+                lo_m.x(), hi_m.x(), lo_m.y(), hi_m.y(), cells, grid.max_cells);
+  throw InputError(input, 0, what);
+}
+
 }  // namespace
 
 RasterizeSummary RunRasterize(const std::vector<ScanPoints>& scans,
@@ -104,6 +119,7 @@ RasterizeSummary RunRasterize(const std::vector<ScanPoints>& scans,
     entry.scans_used = static_cast<int>(posed[m].size());
     Eigen::Vector2d l, h;
     ScanBounds(posed[m], &l, &h);
+    CheckMapSize(l, h, options.grid, m == 0 ? "--trajectory" : "--compare " + all[m].name);
     if (!posed[m].empty()) {
       lo = lo.cwiseMin(l);
       hi = hi.cwiseMax(h);
@@ -111,6 +127,7 @@ RasterizeSummary RunRasterize(const std::vector<ScanPoints>& scans,
     summary.maps.push_back(entry);
   }
   if (!(lo.x() <= hi.x())) lo = hi = Eigen::Vector2d::Zero();
+  if (!compare.empty()) CheckMapSize(lo, hi, options.grid, "--trajectory and --compare");
 
   // Main map on its own bounds (map_server files), comparison maps on common bounds.
   const OccupancyGrid main_grid = BuildOccupancyGrid(posed[0], options.grid);

@@ -1,4 +1,4 @@
 rs_library(rs_sim
-  SOURCES strict_yaml.cc floor_plan.cc world.cc geometry.cc route.cc odometry.cc radio_model.cc lidar_sim.cc
+  SOURCES floor_plan.cc world.cc geometry.cc route.cc odometry.cc radio_model.cc lidar_sim.cc
           simulate.cc synthesize.cc
   DEPS rs_io)

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "pipeline/sim/strict_yaml.h"
+#include "pipeline/io/strict_yaml.h"
 #include "pipeline/sim/world.h"
 
 namespace rs {

@@ -11,12 +11,12 @@
 #include "pipeline/core/error.h"
 #include "pipeline/sim/floor_plan.h"
 #include "pipeline/sim/geometry.h"
-#include "pipeline/sim/strict_yaml.h"
+#include "pipeline/io/atomic_file.h"
+#include "pipeline/io/strict_yaml.h"
 
 namespace rs {
 namespace {
 
-using sim::StrictMap;
 
 std::map<std::string, Eigen::Vector2d> ReadPlaces(StrictMap m, const YAML::Node& node) {
   std::map<std::string, Eigen::Vector2d> places;
@@ -37,9 +37,11 @@ void ReadRoute(StrictMap m, const std::map<std::string, Eigen::Vector2d>& places
   route->turn_rate_rad_s = m.Positive("turn_rate_rad_s", route->turn_rate_rad_s);
   route->max_arc_turn_rad = m.Positive("max_arc_turn_rad", route->max_arc_turn_rad);
   route->rate_hz = m.Positive("rate_hz", route->rate_hz);
+  // Bounds keep the sample count of a route (and the memory of a simulation) reasonable.
+  if (route->rate_hz > 1000.0) m.Fail("rate_hz", "must be <= 1000 (Hz)");
   route->clearance_m = m.NonNegative("clearance_m", route->clearance_m);
   const YAML::Node list = m.Child("waypoints");
-  sim::RequireSequence(list, m.origin(), m.Path("waypoints"));
+  RequireSequence(list, m.origin(), m.Path("waypoints"));
   if (list.size() < 2) m.Fail("waypoints", "expected at least 2 waypoints");
   for (size_t k = 0; k < list.size(); ++k) {
     const std::string key = m.Path("waypoints") + "[" + std::to_string(k) + "]";
@@ -47,18 +49,18 @@ void ReadRoute(StrictMap m, const std::map<std::string, Eigen::Vector2d>& places
     if (list[k].IsScalar()) {
       const auto it = places.find(list[k].Scalar());
       if (it == places.end()) {
-        throw InputError(m.origin(), sim::LineOf(list[k]),
+        throw InputError(m.origin(), LineOf(list[k]),
                          key + ": unknown place '" + list[k].Scalar() + "'");
       }
       p = it->second;
     } else {
-      p = sim::ToVec2(list[k], m.origin(), key);
+      p = ToVec2(list[k], m.origin(), key);
     }
     if (!route->waypoints.empty() && (p - route->waypoints.back()).norm() < 1e-6) {
-      throw InputError(m.origin(), sim::LineOf(list[k]), key + ": repeats the previous waypoint");
+      throw InputError(m.origin(), LineOf(list[k]), key + ": repeats the previous waypoint");
     }
     route->waypoints.push_back(p);
-    route->waypoint_lines.push_back(sim::LineOf(list[k]));
+    route->waypoint_lines.push_back(LineOf(list[k]));
   }
   m.Finish();
 }
@@ -79,7 +81,7 @@ void ReadOdometry(StrictMap m, OdometryParams* o) {
 
 void ReadDevices(StrictMap* m, bool lte, RadioParams* radio) {
   const YAML::Node list = m->Child("devices");
-  sim::RequireSequence(list, m->origin(), m->Path("devices"));
+  RequireSequence(list, m->origin(), m->Path("devices"));
   std::set<std::string> names;
   for (size_t k = 0; k < list.size(); ++k) {
     StrictMap d(list[k], m->origin(), m->Path("devices") + "[" + std::to_string(k) + "]");
@@ -90,6 +92,7 @@ void ReadDevices(StrictMap* m, bool lte, RadioParams* radio) {
     }
     if (!names.insert(dev.name).second) d.Fail("name", "duplicate device name");
     dev.period_s = d.Positive("period_s", dev.period_s);
+    if (dev.period_s < 0.01) d.Fail("period_s", "must be >= 0.01 (s)");
     dev.jitter_s = d.NonNegative("jitter_s", dev.jitter_s);
     if (dev.jitter_s >= dev.period_s / 2) d.Fail("jitter_s", "must be < period_s / 2");
     dev.offset_s = d.NonNegative("offset_s", dev.offset_s);
@@ -123,7 +126,7 @@ void ReadWifi(StrictMap m, World* world) {
   ReadRadioCommon(&m, &r);
   ReadDevices(&m, false, &r);
   const YAML::Node list = m.Child("aps");
-  sim::RequireSequence(list, m.origin(), m.Path("aps"));
+  RequireSequence(list, m.origin(), m.Path("aps"));
   std::set<int> ids;
   for (size_t k = 0; k < list.size(); ++k) {
     StrictMap a(list[k], m.origin(), m.Path("aps") + "[" + std::to_string(k) + "]");
@@ -146,7 +149,7 @@ void ReadLte(StrictMap m, World* world) {
   ReadRadioCommon(&m, &r);
   ReadDevices(&m, true, &r);
   const YAML::Node list = m.Child("cells");
-  sim::RequireSequence(list, m.origin(), m.Path("cells"));
+  RequireSequence(list, m.origin(), m.Path("cells"));
   std::set<std::pair<int, int>> ids;
   for (size_t k = 0; k < list.size(); ++k) {
     StrictMap c(list[k], m.origin(), m.Path("cells") + "[" + std::to_string(k) + "]");
@@ -158,11 +161,11 @@ void ReadLte(StrictMap m, World* world) {
     cell.path_loss_exponent = c.Positive("path_loss_exponent", r.path_loss_exponent);
     cell.shadowing_sigma_db = c.NonNegative("shadowing_sigma_db", r.shadowing_sigma_db);
     const YAML::Node bands = c.Child("earfcns");
-    sim::RequireSequence(bands, m.origin(), c.Path("earfcns"));
+    RequireSequence(bands, m.origin(), c.Path("earfcns"));
     if (bands.size() == 0) c.Fail("earfcns", "expected at least one EARFCN");
     for (size_t b = 0; b < bands.size(); ++b) {
       cell.earfcn =
-          sim::ToInt(bands[b], m.origin(), c.Path("earfcns") + "[" + std::to_string(b) + "]");
+          ToInt(bands[b], m.origin(), c.Path("earfcns") + "[" + std::to_string(b) + "]");
       if (cell.earfcn < 0) c.Fail("earfcns", "EARFCNs must be >= 0");
       if (!ids.insert({cell.earfcn, cell.pci}).second) c.Fail("pci", "duplicate (earfcn, pci)");
       world->cells.push_back(cell);
@@ -181,6 +184,7 @@ void ReadLte(StrictMap m, World* world) {
 
 void ReadLidar(StrictMap m, LidarParams* l) {
   l->rate_hz = m.Positive("rate_hz", l->rate_hz);
+  if (l->rate_hz > 100.0) m.Fail("rate_hz", "must be <= 100 (Hz)");
   l->fov_deg = m.Positive("fov_deg", l->fov_deg);
   if (l->fov_deg > 360.0) m.Fail("fov_deg", "must be <= 360");
   l->beams = m.Int("beams", l->beams);
@@ -192,7 +196,7 @@ void ReadLidar(StrictMap m, LidarParams* l) {
   l->dropout_probability = m.Probability("dropout_probability", l->dropout_probability);
   if (m.Has("robot_from_sensor")) {
     const auto v =
-        sim::ToNumbers(m.Child("robot_from_sensor"), m.origin(), m.Path("robot_from_sensor"), 3);
+        ToNumbers(m.Child("robot_from_sensor"), m.origin(), m.Path("robot_from_sensor"), 3);
     l->robot_from_sensor = Se2(v[0], v[1], v[2]);
   } else {
     m.Child("robot_from_sensor");
@@ -229,13 +233,8 @@ std::string WifiBssid(int id) {
 }
 
 World LoadWorldFromString(const std::string& yaml_text, const std::string& origin) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(origin, e.mark.line >= 0 ? e.mark.line + 1 : 0, "YAML syntax: " + e.msg);
-  }
-  if (!root.IsMap()) throw InputError(origin, sim::LineOf(root), "expected a world mapping");
+  const YAML::Node root = LoadStrictYaml(yaml_text, origin);
+  if (!root.IsMap()) throw InputError(origin, LineOf(root), "expected a world mapping");
   World world;
   world.source = origin;
   StrictMap m(root, origin, "");
@@ -268,11 +267,7 @@ World LoadWorldFromString(const std::string& yaml_text, const std::string& origi
 }
 
 World LoadWorld(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open world file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return LoadWorldFromString(buffer.str(), path);
+  return LoadWorldFromString(ReadFileToString(path), path);
 }
 
 }  // namespace rs

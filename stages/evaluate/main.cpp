@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
       "evaluate",
       {{"ground-truth", "ground-truth trajectory JSON"},
        {"campaign-summary", "campaign.json written by rs-parse"},
-       {"trajectory", "NAME=PATH, repeatable (odometry, wifi, lte, lidar)"},
+       {"trajectory", "NAME=PATH, repeatable (odometry, wifi, lte, lidar)", true, false, true},
        {"walls", "walls.csv floor plan drawn under the overlay", false},
        {"out-metrics", "metrics JSON", true, true},
        {"out-table", "markdown table", true, true},

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "pipeline/app/stage.h"
+#include "pipeline/core/error.h"
 #include "pipeline/io/formats.h"
 #include "pipeline/lidar/lidar_odometry.h"
 
@@ -22,6 +23,10 @@ int main(int argc, char** argv) {
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     auto options = rs::LoadStageOptions<rs::LidarOdometryOptions>(spec, args);
     const auto scans = rs::ReadScans(args.Get("scans"), args.Get("points"));
+    if (scans.empty()) {
+      throw rs::InputError(args.Get("scans"), 0,
+                           "scans: empty list (a campaign without LiDAR runs with LIDAR=0)");
+    }
     const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"));
     const rs::LidarOdometryResult result = rs::RunLidarOdometry(scans, odometry, options);
     const rs::Provenance provenance = rs::StageProvenance(

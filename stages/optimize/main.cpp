@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
       "options (same keys).",
       "optimize",
       {{"odometry", "odometry trajectory JSON"},
-       {"constraints", "constraints JSON (repeatable)", false},
+       {"constraints", "constraints JSON (repeatable)", false, false, true},
        {"initial", "initial trajectory JSON (default: odometry)", false},
        {"section", "config section: optimize (default) or optimize_lidar", false},
        {"out", "optimized trajectory JSON", true, true},

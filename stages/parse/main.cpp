@@ -45,7 +45,13 @@ int main(int argc, char** argv) {
     rs::WriteIntermediate(
         args.Get("out"), campaign,
         rs::StageProvenance(spec, args, options, rs::CampaignInputFiles(input, options)));
-    for (const auto& [key, n] : counts) std::fprintf(stderr, "rs-parse: %s %lld\n", key.c_str(), n);
+    for (const auto& [key, n] : counts) {
+      if (key.rfind(rs::kWarningPrefix, 0) == 0) {
+        std::fprintf(stderr, "rs-parse: %s\n", key.c_str());
+      } else {
+        std::fprintf(stderr, "rs-parse: %s %lld\n", key.c_str(), n);
+      }
+    }
     std::fprintf(stderr, "rs-parse: %zu odometry poses, %zu radio scans, %zu LiDAR scans -> %s\n",
                  campaign.odometry.size(), campaign.radio.size(), campaign.scans.size(),
                  args.Get("out").c_str());

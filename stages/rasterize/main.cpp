@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
        {"trajectory", "trajectory JSON of the map (e.g. the Radio+LiDAR SLAM result)"},
        {"out-dir", "output directory", true, true},
        {"walls", "true floor plan walls.csv (simulated worlds)", false},
-       {"compare", "NAME=trajectory.json to compare with (repeatable)", false}}};
+       {"compare", "NAME=trajectory.json to compare with (repeatable)", false, false, true}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     auto options = rs::LoadStageOptions<rs::RasterizeOptions>(spec, args);
     std::vector<std::string> inputs = {args.Get("scans"), args.Get("points"), args.Get("keyframes"),

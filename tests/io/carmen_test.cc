@@ -150,3 +150,119 @@ TEST(Carmen, SharedCorrectedLogs) {
 
 }  // namespace
 }  // namespace rs
+
+namespace rs {
+namespace {
+
+// A log of `n` FLASER messages (4 beams) with the given times, each after one ODOM record.
+std::string ClockLog(const std::vector<std::string>& times) {
+  std::string log;
+  for (size_t i = 0; i < times.size(); ++i) {
+    const std::string x = std::to_string(0.1 * i);
+    log += "ODOM " + x + " 0 0 0 0 0 " + times[i] + " host 0\n";
+    log += "FLASER 4 1.0 2.0 3.0 4.0 " + x + " 0 0 " + x + " 0 0 " + times[i] + " host 0\n";
+  }
+  return log;
+}
+
+TEST(CarmenClock, SequenceTimesByLineOrder) {
+  const std::string path = TestDir() + "/seq.log";
+  WriteText(path, ClockLog({"5", "5", "5", "5"}));
+  CarmenOptions options;
+  options.timestamps = "sequence";
+  options.sequence_rate_hz = 2.0;
+  const CarmenLog log = ReadCarmenLog(path, options);
+  EXPECT_EQ(log.clock, "sequence");
+  ASSERT_EQ(log.scans.size(), 4u);
+  ASSERT_EQ(log.odom.size(), 4u);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_DOUBLE_EQ(log.scans[k].t_s, (k + 1) / 2.0);
+    EXPECT_DOUBLE_EQ(log.odom[k].t_s, (k + 0.5) / 2.0);  // Halfway before its laser message.
+  }
+}
+
+TEST(CarmenClock, AutoFallsBackOnUselessClocksWithAWarning) {
+  const std::string dir = TestDir();
+  const std::vector<std::pair<std::string, std::vector<std::string>>> useless = {
+      {"six_digits", {"1.23457e+09", "1.23457e+09", "1.23457e+09", "1.23457e+09", "1.23458e+09"}},
+      {"zeros", {"0", "0", "0", "0"}},
+      {"subnormal", {"4.9e-324", "1e-310", "2.2e-320", "3e-315"}},
+      {"backwards", {"9", "8", "7", "6"}},
+  };
+  for (const auto& [name, times] : useless) {
+    SCOPED_TRACE(name);
+    WriteText(dir + "/" + name + ".log", ClockLog(times));
+    const CarmenLog log = ReadCarmenLog(dir + "/" + name + ".log", CarmenOptions());
+    EXPECT_EQ(log.clock, "sequence");
+    EXPECT_EQ(log.scans.size(), times.size());
+    ASSERT_EQ(log.warnings.size(), 1u);
+    EXPECT_NE(log.warnings[0].find("useless clock"), std::string::npos) << log.warnings[0];
+  }
+  // A good clock is kept, and `log` keeps even a useless one (then drops what does not
+  // increase, and fails past max_dropped_share).
+  WriteText(dir + "/good.log", ClockLog({"1.5", "2.0", "2.5", "3.0"}));
+  const CarmenLog good = ReadCarmenLog(dir + "/good.log", CarmenOptions());
+  EXPECT_EQ(good.clock, "log");
+  EXPECT_TRUE(good.warnings.empty());
+  EXPECT_DOUBLE_EQ(good.scans[2].t_s, 2.5);
+  CarmenOptions log_clock;
+  log_clock.timestamps = "log";
+  try {
+    ReadCarmenLog(dir + "/six_digits.log", log_clock);
+    ADD_FAILURE() << "3 of 5 laser messages dropped must fail";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("max_dropped_share"), std::string::npos) << e.what();
+  }
+  log_clock.max_dropped_share = 0.9;
+  EXPECT_EQ(ReadCarmenLog(dir + "/six_digits.log", log_clock).scans.size(), 2u);
+  try {
+    ReadCarmenLog(dir + "/subnormal.log", log_clock);
+    ADD_FAILURE() << "subnormal times under the log clock must fail";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 1) << e.what();
+    EXPECT_NE(std::string(e.what()).find("subnormal"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CarmenClock, NoReturnCodeBecomesNoReturn) {
+  const std::string path = TestDir() + "/code.log";
+  std::string log;
+  for (int i = 0; i < 10; ++i) {
+    const std::string t = std::to_string(1.0 + i);
+    // Beam 3 of each scan reads the code 32.76; real returns are shorter.
+    log += "FLASER 4 1." + std::to_string(i) + " 2.5 3.0 32.76 0 0 0 0 0 0 " + t + " host 0\n";
+  }
+  WriteText(path, log);
+  CarmenOptions options;
+  const CarmenLog with = ReadCarmenLog(path, options);
+  EXPECT_EQ(with.counts.at("no_return_code_beams"), 10);
+  EXPECT_EQ(ToPoints(with.scans[0]).p_in_sensor.size(), 3u);
+  options.no_return_code_share = 0.3;  // The code is on 25% of the beams: kept.
+  const CarmenLog without = ReadCarmenLog(path, options);
+  EXPECT_EQ(without.counts.count("no_return_code_beams"), 0u);
+  EXPECT_EQ(ToPoints(without.scans[0]).p_in_sensor.size(), 4u);
+}
+
+TEST(CarmenClock, BeamSpacingCoversTheFieldOfView) {
+  const std::string dir = TestDir();
+  for (int n : {180, 181, 361}) {
+    std::string line = "FLASER " + std::to_string(n);
+    for (int k = 0; k < n; ++k) line += " 2." + std::to_string(k % 10);
+    WriteText(dir + "/b.log", line + " 0 0 0 0 0 0 1.0 host 0\n");
+    CarmenOptions options;
+    const LaserScan s = ReadCarmenLog(dir + "/b.log", options).scans[0];
+    const double last_deg = (s.angle_min_rad + (n - 1) * s.angle_increment_rad) * 180.0 / kPi;
+    EXPECT_NEAR(last_deg, n == 180 ? 89.0 : 90.0, 1e-9) << n;  // auto: odd n is inclusive.
+    options.flaser_beam_spacing = "exclusive";
+    const LaserScan e = ReadCarmenLog(dir + "/b.log", options).scans[0];
+    EXPECT_NEAR(e.angle_increment_rad, kPi / n, 1e-12);
+    options.flaser_beam_spacing = "inclusive";
+    options.flaser_fov_deg = 270.0;
+    const LaserScan w = ReadCarmenLog(dir + "/b.log", options).scans[0];
+    EXPECT_NEAR(w.angle_min_rad, -0.75 * kPi, 1e-12);
+    EXPECT_NEAR(w.angle_increment_rad, 1.5 * kPi / (n - 1), 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace rs

@@ -1,11 +1,58 @@
-#include "pipeline/sim/strict_yaml.h"
+#include "pipeline/io/strict_yaml.h"
 
 #include <cmath>
+#include <set>
 
 #include "pipeline/core/error.h"
+#include "pipeline/io/atomic_file.h"
 
 namespace rs {
-namespace sim {
+
+namespace {
+
+// Throws on the first mapping that repeats a key (yaml-cpp keeps both, lookups the first).
+void CheckNoDuplicateKeys(const YAML::Node& node, const std::string& origin) {
+  if (node.IsSequence()) {
+    for (const YAML::Node& child : node) CheckNoDuplicateKeys(child, origin);
+  } else if (node.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "";
+      if (!kv.first.IsScalar()) {
+        throw InputError(origin, LineOf(kv.first), "a mapping key must be a plain value");
+      }
+      if (!seen.insert(key).second) {
+        throw InputError(origin, LineOf(kv.first), "key '" + key + "' appears twice");
+      }
+      CheckNoDuplicateKeys(kv.second, origin);
+    }
+  }
+}
+
+}  // namespace
+
+YAML::Node LoadStrictYaml(const std::string& text, const std::string& origin) {
+  int line_no = 1;
+  for (size_t start = 0; start <= text.size(); ++line_no) {
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    CheckUtf8(text.substr(start, end - start), origin, line_no);
+    start = end + 1;
+  }
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(origin, e.mark.line >= 0 ? e.mark.line + 1 : 0, "YAML syntax: " + e.msg);
+  }
+  CheckNoDuplicateKeys(root, origin);
+  return root;
+}
+
+YAML::Node LoadStrictYamlFile(const std::string& path) {
+  return LoadStrictYaml(ReadFileToString(path), path);
+}
+
 
 int LineOf(const YAML::Node& node) {
   return node.IsDefined() && node.Mark().line >= 0 ? node.Mark().line + 1 : 0;
@@ -25,6 +72,15 @@ int ToInt(const YAML::Node& node, const std::string& origin, const std::string& 
     throw InputError(origin, LineOf(node), key + ": expected an integer");
   }
   return static_cast<int>(v);
+}
+
+bool ToBool(const YAML::Node& node, const std::string& origin, const std::string& key) {
+  if (node.IsScalar()) {
+    const std::string& v = node.Scalar();
+    if (v == "true" || v == "True" || v == "TRUE") return true;
+    if (v == "false" || v == "False" || v == "FALSE") return false;
+  }
+  throw InputError(origin, LineOf(node), key + ": expected true or false");
 }
 
 std::string ToString(const YAML::Node& node, const std::string& origin, const std::string& key) {
@@ -144,5 +200,4 @@ void StrictMap::Finish() const {
   }
 }
 
-}  // namespace sim
 }  // namespace rs

@@ -1,6 +1,7 @@
-// Strict reading of hand-written YAML (world files): every key of a mapping must be consumed,
-// every value must have the expected type; violations are InputError(file, line, "key: problem").
-// Internal to rs_sim (includes yaml-cpp).
+// The one strict YAML reader (configs, world files, campaign.yaml): the text must be UTF-8,
+// a mapping must not repeat a key, every key of a mapping must be consumed and every value must
+// have the expected type; violations are InputError(file, line, "key: problem").
+// Include only from .cc files (yaml-cpp).
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -11,13 +12,20 @@
 #include <vector>
 
 namespace rs {
-namespace sim {
+
+// Parses YAML text; syntax errors, non-UTF-8 text and duplicate keys (anywhere in the
+// document) are InputError(origin, line, ...).
+YAML::Node LoadStrictYaml(const std::string& text, const std::string& origin);
+// Reads and parses a file (InputError when it cannot be read or is a directory).
+YAML::Node LoadStrictYamlFile(const std::string& path);
+
 
 int LineOf(const YAML::Node& node);
 
 // Converters for a single node; `key` is the dotted path used in messages.
 double ToNumber(const YAML::Node& node, const std::string& origin, const std::string& key);
 int ToInt(const YAML::Node& node, const std::string& origin, const std::string& key);
+bool ToBool(const YAML::Node& node, const std::string& origin, const std::string& key);
 std::string ToString(const YAML::Node& node, const std::string& origin, const std::string& key);
 // A list of exactly `n` numbers (n = 0: any length >= 1).
 std::vector<double> ToNumbers(const YAML::Node& node, const std::string& origin,
@@ -61,5 +69,4 @@ class StrictMap {
   std::set<std::string> used_;
 };
 
-}  // namespace sim
 }  // namespace rs

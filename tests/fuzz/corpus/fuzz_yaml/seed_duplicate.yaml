@@ -1,0 +1,5 @@
+parse:
+  format: carmen
+  carmen:
+    timestamps: auto
+    timestamps: log
