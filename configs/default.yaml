@@ -63,6 +63,18 @@ parse:
   carmen:
     # FLASER field of view, centred ahead (deg)
     flaser_fov_deg: 180
+    # FLASER beam k of n at -fov/2 + k fov/n (exclusive), k fov/(n-1) (inclusive), or inclusive for odd n (auto)
+    flaser_beam_spacing: auto
+    # record times: log | sequence (line order) | auto
+    timestamps: auto
+    # laser message rate of sequence times (Hz)
+    sequence_rate_hz: 10
+    # auto: a clock with fewer distinct (more zero / non-increasing) times is useless
+    min_distinct_time_share: 0.5
+    # fail when a larger share of a message type has a non-increasing time
+    max_dropped_share: 0.5
+    # the largest range repeating on this share of beams is a no-return code; 0 off
+    no_return_code_share: 0.01
     # shorter returns are no return (m)
     range_min_m: 0.05
     # longer returns are no return (m)
@@ -264,8 +276,6 @@ lidar_odometry:
     normal_neighbours: 6
     # normals from scan-order neighbours (k-NN when too few); false = always k-NN
     scan_order_normals: true
-    # normals from scan-order neighbours (k-NN when too few); false = always k-NN
-    scan_order_normals: true
     # neighbours farther are ignored for normals (m)
     normal_radius_m: 0.5
     # use a target point only if its neighbourhood is line-like (eigenvalue ratio below)
@@ -351,8 +361,6 @@ lidar_loops:
     huber_m: 0.05
     # neighbours for a target point's normal
     normal_neighbours: 6
-    # normals from scan-order neighbours (k-NN when too few); false = always k-NN
-    scan_order_normals: true
     # normals from scan-order neighbours (k-NN when too few); false = always k-NN
     scan_order_normals: true
     # neighbours farther are ignored for normals (m)
@@ -459,6 +467,8 @@ rasterize:
     free_thresh: 0.196
     # border around all rays (m)
     margin_m: 1
+    # largest grid (cells); a larger map is an error
+    max_cells: 16000000
   # integrate only keyframe scans (false: every scan the trajectory covers)
   keyframes_only: true
   # returns closer are not integrated (m)

@@ -82,6 +82,10 @@ int RunStage(const StageSpec& spec, int argc, char** argv,
       }
       value = argv[++i];
     }
+    if (FindInvalidUtf8(value) != std::string::npos) {
+      std::cerr << spec.tool << ": error: --" << name << ": the value is not UTF-8 text\n";
+      return 2;
+    }
     if (!spec_flag->repeatable && args.Has(name)) {
       std::cerr << spec.tool << ": error: --" << name << " given twice (it takes one value)\n";
       return 2;

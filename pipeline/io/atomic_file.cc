@@ -84,10 +84,10 @@ void EnsureParentDir(const std::string& path) {
 
 void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write,
                          bool binary) {
-  if (fs::is_directory(path)) throw InputError(path, 0, "output path is a directory");
   if (fs::path(path).filename().string().size() > kNameMax) {
     throw InputError(path, 0, "file name is longer than 255 bytes");
   }
+  if (fs::is_directory(path)) throw InputError(path, 0, "output path is a directory");
   EnsureParentDir(path);
   std::ostringstream buffer(binary ? std::ios::out | std::ios::binary : std::ios::out);
   write(buffer);
@@ -136,10 +136,20 @@ void OutputTransaction::Commit() {
   }
 }
 
-std::string ReadFileToString(const std::string& path) {
-  if (fs::is_directory(path)) throw InputError(path, 0, "is a directory, expected a file");
+std::string CurrentPath(const std::string& path) {
+  if (g_transaction != nullptr) {
+    for (const auto& [tmp, target] : g_transaction->pending_) {
+      if (target == path) return tmp;
+    }
+  }
+  return path;
+}
+
+std::string ReadFileToString(const std::string& requested) {
+  const std::string path = CurrentPath(requested);
+  if (fs::is_directory(path)) throw InputError(requested, 0, "is a directory, expected a file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "cannot open file");
+  if (!in) throw InputError(requested, 0, "cannot open file");
   std::stringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();

@@ -43,8 +43,14 @@ class OutputTransaction {
  private:
   friend void WriteFileAtomically(const std::string&, const std::function<void(std::ostream&)>&,
                                   bool);
+  friend std::string CurrentPath(const std::string&);
   std::vector<std::pair<std::string, std::string>> pending_;  // (temp, target).
 };
+
+// The file holding the newest content written to `path`: its temp file while an open
+// transaction holds it, else `path` itself. A stage that reads back one of its own outputs
+// (e.g. images composed into another) reads this.
+std::string CurrentPath(const std::string& path);
 
 // Creates the parent directories of `path`.
 void EnsureParentDir(const std::string& path);

@@ -38,7 +38,7 @@ class YamlReader : public FieldVisitor {
   }
   void Field(const char* key, std::vector<double>* value, const char* /*doc*/) override {
     Read(key, [&](const YAML::Node& n, const std::string& k) {
-      RequireSequence(n, origin_, k);
+      if (!n.IsSequence()) throw InputError(origin_, LineOf(n), k + ": expected a list of numbers");
       value->clear();
       for (size_t i = 0; i < n.size(); ++i) {
         value->push_back(ToNumber(n[i], origin_, k + "[" + std::to_string(i) + "]"));
@@ -47,7 +47,7 @@ class YamlReader : public FieldVisitor {
   }
   void Field(const char* key, std::vector<std::string>* value, const char* /*doc*/) override {
     Read(key, [&](const YAML::Node& n, const std::string& k) {
-      RequireSequence(n, origin_, k);
+      if (!n.IsSequence()) throw InputError(origin_, LineOf(n), k + ": expected a list of strings");
       value->clear();
       for (size_t i = 0; i < n.size(); ++i) {
         value->push_back(ToString(n[i], origin_, k + "[" + std::to_string(i) + "]"));

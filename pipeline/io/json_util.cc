@@ -48,7 +48,9 @@ Json NewDocument(const std::string& schema, int version, const Provenance& prove
 }
 
 void WriteJsonFile(const std::string& path, const Json& doc, bool pretty) {
-  WriteFileAtomically(path, [&](std::ostream& out) { out << doc.dump(pretty ? 2 : -1) << "\n"; });
+  // Readers reject non-UTF-8 text; anything else that slips in is replaced, not a crash.
+  const std::string text = doc.dump(pretty ? 2 : -1, ' ', false, Json::error_handler_t::replace);
+  WriteFileAtomically(path, [&](std::ostream& out) { out << text << "\n"; });
 }
 
 namespace {

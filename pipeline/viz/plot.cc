@@ -298,7 +298,7 @@ void SaveSideBySide(const std::string& path, const std::vector<std::string>& png
   std::vector<cv::Mat> images;
   int height = 0, width = 0;
   for (const std::string& p : pngs) {
-    cv::Mat m = cv::imread(p, cv::IMREAD_COLOR);
+    cv::Mat m = cv::imread(CurrentPath(p), cv::IMREAD_COLOR);  // Maybe written by this stage.
     if (m.empty()) throw std::runtime_error("cannot read image " + p);
     images.push_back(m);
   }

@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 #include "pipeline/core/error.h"
@@ -30,7 +32,10 @@ TEST(AtomicFile, TransactionRenamesAllAtCommitAndNothingOnFailure) {
   try {
     OutputTransaction outputs;
     WriteTextAtomically(dir + "/a.txt", "new a");
-    EXPECT_EQ(ReadFileToString(dir + "/a.txt"), "old a");  // Not before Commit.
+    std::ifstream on_disk(dir + "/a.txt");
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(on_disk), {}), "old a");  // Not yet.
+    EXPECT_EQ(ReadFileToString(dir + "/a.txt"), "new a");  // The stage reads its own output.
+    EXPECT_NE(CurrentPath(dir + "/a.txt"), dir + "/a.txt");
     throw InputError(dir + "/input", 3, "a later input is bad");
   } catch (const InputError&) {
   }

@@ -192,7 +192,9 @@ TEST(CarmenClock, AutoFallsBackOnUselessClocksWithAWarning) {
   for (const auto& [name, times] : useless) {
     SCOPED_TRACE(name);
     WriteText(dir + "/" + name + ".log", ClockLog(times));
-    const CarmenLog log = ReadCarmenLog(dir + "/" + name + ".log", CarmenOptions());
+    CarmenOptions options;
+    options.no_return_code_share = 0.0;  // 4.0 m, the largest range, repeats on 1/4 of beams.
+    const CarmenLog log = ReadCarmenLog(dir + "/" + name + ".log", options);
     EXPECT_EQ(log.clock, "sequence");
     EXPECT_EQ(log.scans.size(), times.size());
     ASSERT_EQ(log.warnings.size(), 1u);
@@ -201,7 +203,9 @@ TEST(CarmenClock, AutoFallsBackOnUselessClocksWithAWarning) {
   // A good clock is kept, and `log` keeps even a useless one (then drops what does not
   // increase, and fails past max_dropped_share).
   WriteText(dir + "/good.log", ClockLog({"1.5", "2.0", "2.5", "3.0"}));
-  const CarmenLog good = ReadCarmenLog(dir + "/good.log", CarmenOptions());
+  CarmenOptions options;
+  options.no_return_code_share = 0.0;
+  const CarmenLog good = ReadCarmenLog(dir + "/good.log", options);
   EXPECT_EQ(good.clock, "log");
   EXPECT_TRUE(good.warnings.empty());
   EXPECT_DOUBLE_EQ(good.scans[2].t_s, 2.5);

@@ -39,15 +39,15 @@ void Write(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-struct Run {
+struct RunResult {
   int code = -1;
   std::string err;
 };
 
 // Runs a shell command line with stderr captured.
-Run Shell(const std::string& command, const std::string& err_path) {
+RunResult Shell(const std::string& command, const std::string& err_path) {
   const int status = std::system((command + " >/dev/null 2>'" + err_path + "'").c_str());
-  Run r;
+  RunResult r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.err = Read(err_path);
   return r;
@@ -58,7 +58,7 @@ const char kWorld[] = R"(name: tiny
 walls:
   items:
     - rect: [0, 0, 12, 8]
-    - segment: [6, 0, 6, 4]
+    - segment: [6, 0, 6, 1]
     - pillar: [3, 5, 0.4]
 places: {A: [2, 2], B: [10, 2], C: [10, 6], D: [2, 6]}
 route:
@@ -126,7 +126,7 @@ class Malformed : public ::testing::Test {
             "/carmen_csv.yaml --out " + b + "/carmen_parsed",
     };
     for (const std::string& step : steps) {
-      const Run r = Shell(step, kBase + "/setup.err");
+      const RunResult r = Shell(step, kBase + "/setup.err");
       if (r.code != 0) {
         setup_error_ = step + " exited " + std::to_string(r.code) + ": " + r.err;
         return;
@@ -169,8 +169,23 @@ std::function<void(const std::string&)> Replace(const std::string& file, const s
     const std::string text = Read(d + "/" + file);
     const std::string out = std::regex_replace(text, std::regex(re), with,
                                                std::regex_constants::format_first_only);
-    ASSERT_NE(out, text) << "pattern " << re << " not found in " << file;
+    ASSERT_TRUE(out != text) << "pattern " << re << " not found in " << file;
     Write(d + "/" + file, out);
+  };
+}
+// Empties the JSON list of `key` (bracket matching: std::regex recurses per character).
+std::function<void(const std::string&)> EmptyList(const std::string& file, const std::string& key) {
+  return [=](const std::string& d) {
+    std::string text = Read(d + "/" + file);
+    const std::string open = "\"" + key + "\":";
+    const size_t begin = text.find(open);
+    ASSERT_NE(begin, std::string::npos) << key << " not in " << file;
+    size_t end = text.find('[', begin) + 1;
+    for (int depth = 1; depth > 0 && end < text.size(); ++end) {
+      depth += text[end] == '[' ? 1 : text[end] == ']' ? -1 : 0;
+    }
+    text.replace(begin, end - begin, open + "[]");
+    Write(d + "/" + file, text);
   };
 }
 std::function<void(const std::string&)> Set(const std::string& file, const std::string& text) {
@@ -290,6 +305,8 @@ std::vector<Case> Cases() {
        Set("c.yaml", "parse:\n  min_rss_dbm: -1e999\n"), {"c.yaml:2", "parse.min_rss_dbm"}},
       {"flag_repeated", "rs-parse", "--campaign {d}/campaign --out {o} --out {d}/elsewhere",
        kParseOut, Nothing(), {"--out given twice"}},
+      {"flag_not_utf8", "rs-parse", "--campaign {d}/campaign --out {o}/n\xe9w", kParseOut,
+       Nothing(), {"--out", "not UTF-8"}},
       {"flag_unknown", "rs-parse", "--campaign {d}/campaign --out {o} --outt x", kParseOut,
        Nothing(), {"unknown argument '--outt'"}},
       // ---- rs-parse, CARMEN logs and radio CSV
@@ -370,7 +387,7 @@ std::vector<Case> Cases() {
        Replace("parsed/fingerprints.json", "\"technology\":\"wifi\"", "\"technology\":\"bt\""),
        {"fingerprints.json", "scans[0].technology"}},
       {"odometry_json_empty_poses", "rs-train", kTrain, {"model.json"},
-       Replace("parsed/odometry.json", "\"poses\":\\[[^\"]*\\]", "\"poses\":[]"),
+       EmptyList("parsed/odometry.json", "poses"),
        {"odometry.json", "poses: empty"}},
       {"odometry_json_short_pose", "rs-train", kTrain, {"model.json"},
        Replace("parsed/odometry.json", "\"poses\":\\[\\[([^,\\]]+),[^,\\]]+,", "\"poses\":[[$1,"),
@@ -386,10 +403,10 @@ std::vector<Case> Cases() {
        Set("c.yaml", "train:\n  technology: wifi\ntrain:\n  technology: lte\n"),
        {"c.yaml:3", "'train' appears twice"}},
       {"model_number_overflow", "rs-radio-loops", kRadioLoops, {"loops.json"},
-       Replace("model.json", "\"bin_width\":[0-9.e+-]+", "\"bin_width\":1e999"),
+       Replace("model.json", "\"bin_width\": [0-9.e+-]+", "\"bin_width\": 1e999"),
        {"model.json", "invalid JSON"}},
       {"model_empty_lookup", "rs-radio-loops", kRadioLoops, {"loops.json"},
-       Replace("model.json", "\"lookup\":\\[[^\\]]*\\]", "\"lookup\":[]"),
+       EmptyList("model.json", "lookup"),
        {"model.json", "lookup"}},
       {"model_wrong_technology", "rs-radio-loops",
        "--fingerprints {d}/parsed/fingerprints.json --odometry {d}/parsed/odometry.json "
@@ -417,13 +434,13 @@ std::vector<Case> Cases() {
        Replace("parsed/scans.json", "\"first_point\":[0-9]+", "\"first_point\":1e30"),
        {"scans.json", "first_point", "outside"}},
       {"scans_num_points_fraction", "rs-lidar-odometry", kLidarOdometry, kLidarOut,
-       Replace("parsed/scans.json", "(\"num_beams\":[0-9]+,\"num_points\":)[0-9]+", "${1}2.5"),
+       Replace("parsed/scans.json", "\"num_points\":[0-9]+,\"range_max_m\"", "\"num_points\":2.5,\"range_max_m\""),
        {"scans.json", "scans[0].num_points", "not an integer"}},
       {"scans_num_beams_huge", "rs-lidar-odometry", kLidarOdometry, kLidarOut,
        Replace("parsed/scans.json", "\"num_beams\":[0-9]+", "\"num_beams\":2000000000"),
        {"scans.json", "num_beams", "outside"}},
       {"scans_empty_list", "rs-lidar-odometry", kLidarOdometry, kLidarOut,
-       Replace("parsed/scans.json", "\"scans\":\\[\\{.*?\\}\\]", "\"scans\":[]"),
+       EmptyList("parsed/scans.json", "scans"),
        {"scans.json", "empty"}},
       {"scans_number_overflow", "rs-lidar-odometry", kLidarOdometry, kLidarOut,
        Replace("parsed/scans.json", "\"range_max_m\":[0-9.e+-]+", "\"range_max_m\":1e999"),
@@ -459,10 +476,10 @@ std::vector<Case> Cases() {
        Replace("keyframes.json", "\"scan_index\":[0-9]+", "\"scan_index\":100000"),
        {"keyframes.json", "scan_index", "beyond"}},
       {"keyframes_empty", "rs-lidar-loops", kLidarLoops, {"loops.json"},
-       Replace("keyframes.json", "\"keyframes\":\\[[^\\]]*\\]", "\"keyframes\":[]"),
+       EmptyList("keyframes.json", "keyframes"),
        {"keyframes.json", "keyframes: empty"}},
       {"keyframes_scan_prep_unknown_key", "rs-lidar-loops", kLidarLoops, {"loops.json"},
-       Replace("keyframes.json", "\"scan_prep\":\\{", "\"scan_prep\":{\"bogus\":1,"),
+       Replace("keyframes.json", "\"scan_prep\":\\{(?=[^{}]*\\},\"schema\")", "\"scan_prep\":{\"bogus\":1,"),
        {"keyframes.json", "bogus"}},
       {"rasterize_pose_3km", "rs-rasterize", kRasterize, {"map.pgm", "map.yaml", "map.png"},
        Replace("parsed/ground_truth.json", "\"poses\":\\[\\[([^,\\]]+),[^,\\]]+,[^,\\]]+,",
@@ -481,7 +498,7 @@ std::vector<Case> Cases() {
        Replace("parsed/campaign.json", "\"duration_s\"", "\"duration\""),
        {"campaign.json", "duration_s: missing"}},
       {"evaluate_ground_truth_empty", "rs-evaluate", kEvaluate, kEvalOut,
-       Replace("parsed/ground_truth.json", "\"poses\":\\[[^\"]*\\]", "\"poses\":[]"),
+       EmptyList("parsed/ground_truth.json", "poses"),
        {"ground_truth.json", "poses: empty"}},
       {"evaluate_repeated_output_flag", "rs-evaluate",
        kEvaluate + " --out-plot {o}/second.png", kEvalOut, Nothing(), {"--out-plot given twice"}},
@@ -537,7 +554,7 @@ TEST_F(Malformed, EveryCaseExitsTwoWithOneClearMessageAndTouchesNoOutput) {
     k.mutate(d);
     for (const std::string& o : k.outputs) Write(d + "/out/" + o, "sentinel " + o + "\n");
     const auto before = Snapshot(d + "/out");
-    const Run r = Shell(kBin + k.stage + " " + Expand(k.args, d), d + "/stderr.txt");
+    const RunResult r = Shell(kBin + k.stage + " " + Expand(k.args, d), d + "/stderr.txt");
     EXPECT_EQ(r.code, 2) << r.err;
     std::istringstream lines(r.err);
     std::string line, error_line;
@@ -552,7 +569,7 @@ TEST_F(Malformed, EveryCaseExitsTwoWithOneClearMessageAndTouchesNoOutput) {
     for (const std::string& e : k.expect) {
       EXPECT_NE(error_line.find(e), std::string::npos) << "'" << e << "' not in: " << r.err;
     }
-    EXPECT_EQ(Snapshot(d + "/out"), before) << "outputs touched";
+    EXPECT_TRUE(Snapshot(d + "/out") == before) << "outputs touched";
   }
 }
 
