@@ -41,7 +41,8 @@ bool WriteAll(int fd, const std::string& data) {
 std::string WriteTempFile(const std::string& path, const std::string& content) {
   std::string name = TempFileTemplate(path);
   const int fd = ::mkstemp(name.data());
-  if (fd < 0) throw std::runtime_error("cannot create a temp file for " + path + ": " + ErrnoText());
+  if (fd < 0)
+    throw std::runtime_error("cannot create a temp file for " + path + ": " + ErrnoText());
   // mkstemp creates mode 0600; outputs get the usual 0666 & ~umask.
   const mode_t mask = ::umask(0);
   ::umask(mask);

@@ -199,7 +199,8 @@ Campaign ReadNativeCampaign(const std::string& dir) {
   if (meta.String("format", "") != "radioslam.campaign") {
     meta.Fail("format", "expected 'radioslam.campaign'");
   }
-  if (meta.Int("format_version", 0) != 1) meta.Fail("format_version", "only version 1 is supported");
+  if (meta.Int("format_version", 0) != 1)
+    meta.Fail("format_version", "only version 1 is supported");
   c.name = meta.String("name", "");
   StrictMap lidar = meta.Map("lidar");
   if (lidar.Has("robot_from_sensor")) {

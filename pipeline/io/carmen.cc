@@ -122,7 +122,6 @@ bool AppendPose(Trajectory* trajectory, double t_s, const Se2& pose) {
   return true;
 }
 
-
 std::string FormatNumber(double v) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%g", v);
@@ -166,7 +165,8 @@ std::string ClockProblem(const std::vector<Record>& records, bool laser,
   if (n < 2) return "";
   if (garbage > 0) return std::to_string(garbage) + of + " are subnormal garbage";
   if (zero > share * n) return std::to_string(zero) + of + " are zero";
-  if (distinct.size() < share * n) return "only " + std::to_string(distinct.size()) + of + " differ";
+  if (distinct.size() < share * n)
+    return "only " + std::to_string(distinct.size()) + of + " differ";
   if (not_increasing > share * n) return std::to_string(not_increasing) + of + " do not increase";
   return "";
 }
@@ -197,10 +197,9 @@ void ChooseClock(const std::string& path, const CarmenOptions& options,
     if (problem.empty()) problem = ClockProblem(*records, false, options);
     if (!problem.empty()) {
       sequence = true;
-      log->warnings.push_back(path + ": useless clock (" + problem +
-                              "): records timed by line order at " +
-                              FormatNumber(options.sequence_rate_hz) +
-                              " Hz (parse.carmen.timestamps: auto)");
+      log->warnings.push_back(
+          path + ": useless clock (" + problem + "): records timed by line order at " +
+          FormatNumber(options.sequence_rate_hz) + " Hz (parse.carmen.timestamps: auto)");
     }
   }
   log->clock = sequence ? "sequence" : "log";
@@ -211,8 +210,9 @@ void ChooseClock(const std::string& path, const CarmenOptions& options,
   for (Record& r : *records) {
     if (r.garbage_time) {
       throw InputError(path, r.line,
-                       r.type + " field 'ts': subnormal garbage (parse.carmen.timestamps: "
-                                "sequence times records by line order)");
+                       r.type +
+                           " field 'ts': subnormal garbage (parse.carmen.timestamps: "
+                           "sequence times records by line order)");
     }
     r.t_s = r.log_t_s;
   }

@@ -80,21 +80,24 @@ long long GetInteger(const Json& j, const char* key, const std::string& path,
   return AsInteger(j.at(key), path, Where(where, key), min, max);
 }
 
-long long AsInteger(const Json& j, const std::string& path, const std::string& where,
-                    long long min, long long max) {
+long long AsInteger(const Json& j, const std::string& path, const std::string& where, long long min,
+                    long long max) {
   const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
   if (j.is_number_integer()) {
     // Unsigned values above 2^63 do not fit a long long: compare as unsigned first.
-    if (j.is_number_unsigned() && j.get<unsigned long long>() > static_cast<unsigned long long>(max)) {
+    if (j.is_number_unsigned() &&
+        j.get<unsigned long long>() > static_cast<unsigned long long>(max)) {
       throw InputError(path, 0, where + ": " + j.dump() + " is outside " + range);
     }
     const long long v = j.get<long long>();
-    if (v < min || v > max) throw InputError(path, 0, where + ": " + j.dump() + " is outside " + range);
+    if (v < min || v > max)
+      throw InputError(path, 0, where + ": " + j.dump() + " is outside " + range);
     return v;
   }
   if (j.is_number_float()) {
     const double v = j.get<double>();
-    if (v != std::floor(v)) throw InputError(path, 0, where + ": " + j.dump() + " is not an integer");
+    if (v != std::floor(v))
+      throw InputError(path, 0, where + ": " + j.dump() + " is not an integer");
     if (!(v >= static_cast<double>(min) && v <= static_cast<double>(max))) {
       throw InputError(path, 0, where + ": " + j.dump() + " is outside " + range);
     }

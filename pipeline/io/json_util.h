@@ -34,7 +34,7 @@ double AsNumber(const Json& j, const std::string& path, const std::string& where
 // An integer in [min, max] (a JSON number with no fraction: -1, 2.5 and 1e30 are rejected).
 long long GetInteger(const Json& j, const char* key, const std::string& path,
                      const std::string& where, long long min, long long max);
-long long AsInteger(const Json& j, const std::string& path, const std::string& where,
-                    long long min, long long max);
+long long AsInteger(const Json& j, const std::string& path, const std::string& where, long long min,
+                    long long max);
 
 }  // namespace rs

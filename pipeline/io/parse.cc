@@ -106,9 +106,9 @@ Campaign LoadCampaign(const std::string& input, const ParseOptions& options, Par
 void FinishCampaign(const std::string& input, const ParseOptions& options, Campaign* c,
                     ParseCounts* counts) {
   if (c->odometry.empty()) {
-    throw InputError(input, 0,
-                     "no odometry poses (an empty or binary file, or not a '" + options.format +
-                         "' campaign?)");
+    throw InputError(
+        input, 0,
+        "no odometry poses (an empty or binary file, or not a '" + options.format + "' campaign?)");
   }
   if (options.format != "native") {
     std::vector<RadioScan> extra = ReadRadioCsvFiles(InputDirectory(input), options.radio_csv);

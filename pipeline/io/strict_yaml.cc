@@ -53,7 +53,6 @@ YAML::Node LoadStrictYamlFile(const std::string& path) {
   return LoadStrictYaml(ReadFileToString(path), path);
 }
 
-
 int LineOf(const YAML::Node& node) {
   return node.IsDefined() && node.Mark().line >= 0 ? node.Mark().line + 1 : 0;
 }

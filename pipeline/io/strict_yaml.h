@@ -19,7 +19,6 @@ YAML::Node LoadStrictYaml(const std::string& text, const std::string& origin);
 // Reads and parses a file (InputError when it cannot be read or is a directory).
 YAML::Node LoadStrictYamlFile(const std::string& path);
 
-
 int LineOf(const YAML::Node& node);
 
 // Converters for a single node; `key` is the dotted path used in messages.

@@ -56,8 +56,7 @@ Eigen::Vector2d GridOrigin(const Eigen::Vector2d& lo_m, const OccupancyOptions& 
 }
 Eigen::Vector2d GridSize(const Eigen::Vector2d& lo_m, const Eigen::Vector2d& hi_m,
                          const OccupancyOptions& o) {
-  const Eigen::Vector2d extent =
-      hi_m + Eigen::Vector2d::Constant(o.margin_m) - GridOrigin(lo_m, o);
+  const Eigen::Vector2d extent = hi_m + Eigen::Vector2d::Constant(o.margin_m) - GridOrigin(lo_m, o);
   return (extent / o.resolution_m).array().ceil().max(1.0);
 }
 

@@ -9,14 +9,13 @@
 #include <sstream>
 
 #include "pipeline/core/error.h"
-#include "pipeline/sim/floor_plan.h"
-#include "pipeline/sim/geometry.h"
 #include "pipeline/io/atomic_file.h"
 #include "pipeline/io/strict_yaml.h"
+#include "pipeline/sim/floor_plan.h"
+#include "pipeline/sim/geometry.h"
 
 namespace rs {
 namespace {
-
 
 std::map<std::string, Eigen::Vector2d> ReadPlaces(StrictMap m, const YAML::Node& node) {
   std::map<std::string, Eigen::Vector2d> places;
@@ -164,8 +163,7 @@ void ReadLte(StrictMap m, World* world) {
     RequireSequence(bands, m.origin(), c.Path("earfcns"));
     if (bands.size() == 0) c.Fail("earfcns", "expected at least one EARFCN");
     for (size_t b = 0; b < bands.size(); ++b) {
-      cell.earfcn =
-          ToInt(bands[b], m.origin(), c.Path("earfcns") + "[" + std::to_string(b) + "]");
+      cell.earfcn = ToInt(bands[b], m.origin(), c.Path("earfcns") + "[" + std::to_string(b) + "]");
       if (cell.earfcn < 0) c.Fail("earfcns", "EARFCNs must be >= 0");
       if (!ids.insert({cell.earfcn, cell.pci}).second) c.Fail("pci", "duplicate (earfcn, pci)");
       world->cells.push_back(cell);

@@ -15,8 +15,8 @@ namespace {
 
 TEST(FuzzRegression, EveryCommittedInputIsReadOrRejectedAsBadInput) {
   const std::map<std::string, std::function<void(const std::string&)>> targets = {
-      {"fuzz_json", fuzz::Json},   {"fuzz_ply", fuzz::Ply},
-      {"fuzz_carmen", fuzz::Carmen}, {"fuzz_ilc20", fuzz::Ilc20},
+      {"fuzz_json", fuzz::Json},          {"fuzz_ply", fuzz::Ply},
+      {"fuzz_carmen", fuzz::Carmen},      {"fuzz_ilc20", fuzz::Ilc20},
       {"fuzz_radio_csv", fuzz::RadioCsv}, {"fuzz_yaml", fuzz::Yaml}};
   const std::string root = std::string(RS_SOURCE_DIR) + "/tests/fuzz/corpus";
   for (const auto& [name, fn] : targets) {

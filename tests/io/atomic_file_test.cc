@@ -61,7 +61,9 @@ TEST(AtomicFile, NeverFollowsAPlantedSymlink) {
   WriteText(dir + "/victim", "precious");
   const std::string target = dir + "/out.json";
   // Plant links at the old predictable name and at every name the template could give.
-  ASSERT_EQ(::symlink((dir + "/victim").c_str(), (target + ".tmp." + std::to_string(::getpid())).c_str()), 0);
+  ASSERT_EQ(
+      ::symlink((dir + "/victim").c_str(), (target + ".tmp." + std::to_string(::getpid())).c_str()),
+      0);
   WriteTextAtomically(target, "output");
   EXPECT_EQ(ReadFileToString(dir + "/victim"), "precious");
   EXPECT_EQ(ReadFileToString(target), "output");
@@ -73,8 +75,9 @@ TEST(AtomicFile, LongNamesFitTheTempSuffix) {
   const std::string name(250, 'n');
   WriteTextAtomically(dir + "/" + name, "long");
   EXPECT_EQ(ReadFileToString(dir + "/" + name), "long");
-  EXPECT_LE(fs::path(TempFileTemplate(dir + "/" + std::string(255, 'm'))).filename().string().size(),
-            255u);
+  EXPECT_LE(
+      fs::path(TempFileTemplate(dir + "/" + std::string(255, 'm'))).filename().string().size(),
+      255u);
   EXPECT_THROW(WriteTextAtomically(dir + "/" + std::string(256, 'x'), "x"), InputError);
   EXPECT_THROW(WriteTextAtomically(dir, "x"), InputError);  // A directory.
   EXPECT_THROW(ReadFileToString(dir), InputError);
