@@ -18,6 +18,10 @@ PACKAGES=(
 
 # Not installed here: chromium, for the headless-browser check of report.html (ctest
 # report_browser skips with a message without it): apt-get install chromium.
+# `make fuzz` only (scripts/install-deps.sh --fuzz): clang with libFuzzer and the sanitizers.
+if [ "${1:-}" = "--fuzz" ]; then
+  PACKAGES=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -155,6 +155,14 @@ int RunStage(const StageSpec& spec, int argc, char** argv,
       }
       value = argv[++i];
     }
+    if (FindInvalidUtf8(value) != std::string::npos) {
+      std::cerr << spec.tool << ": error: --" << name << ": the value is not UTF-8 text\n";
+      return 2;
+    }
+    if (!spec_flag->repeatable && args.Has(name)) {
+      std::cerr << spec.tool << ": error: --" << name << " given twice (it takes one value)\n";
+      return 2;
+    }
     args.values_.emplace(name, value);
   }
   for (const FlagSpec& f : flags) {
@@ -165,8 +173,12 @@ int RunStage(const StageSpec& spec, int argc, char** argv,
   }
   try {
     const auto start = std::chrono::steady_clock::now();
+    // All outputs or none: a stage failing on a later file leaves the earlier ones untouched.
+    OutputTransaction outputs;
     body(args);
+    outputs.Commit();
     RecordTiming(spec, args, std::chrono::steady_clock::now() - start);
+    // The stamp last, once every output is in place.
     if (args.Has("depfile")) WriteDepfile(args.Get("depfile"));
   } catch (const InputError& e) {
     std::cerr << spec.tool << ": error: " << e.what() << "\n";

@@ -387,7 +387,7 @@ void SaveSideBySide(const std::string& path, const std::vector<std::string>& png
   std::vector<cv::Mat> images;
   int height = 0, width = 0;
   for (const std::string& p : pngs) {
-    images.push_back(ReadPngBgr(p));
+    images.push_back(ReadPngBgr(CurrentPath(p)));  // Maybe written by this stage.
   }
   // Scale all to the same height (at most 800 px).
   for (const cv::Mat& m : images) height = std::max(height, m.rows);

@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
       "entries naming the families g2o / g2o-distance).",
       "optimize",
       {{"odometry", "odometry trajectory JSON (not with --g2o)", false},
-       {"constraints", "constraints JSON (repeatable)", false},
+       {"constraints", "constraints JSON (repeatable)", false, false, true},
        {"initial", "initial trajectory JSON (default: odometry)", false},
        {"g2o", "solve this g2o pose graph instead of odometry + constraints", false},
        {"section", "config section: optimize (default) or optimize_lidar", false},

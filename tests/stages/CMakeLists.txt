@@ -15,3 +15,8 @@ if(RADIOSLAM_WITH_LIDAR)
       ENVIRONMENT "MAKEFLAGS=;MAKELEVEL=;MFLAGS=")
   endforeach()
 endif()
+
+# The malformed-input corpus runs the stage executables (all built by `make test`).
+if(RADIOSLAM_WITH_LIDAR)
+  rs_test(malformed_test SOURCES malformed_test.cc)
+endif()
