@@ -112,10 +112,12 @@ CLEAN_TMP = @rm -f $(addsuffix .tmp.*,$(1))
 # ---- while the Makefile is read: config sections and input identities -------------------
 # Goals that read no OUT; any other goal (pipeline, radio, lidar, a file) runs this block.
 NON_PIPELINE_GOALS := all deps build test bench results clean format help run
-ifneq ($(filter-out $(NON_PIPELINE_GOALS),$(MAKECMDGOALS)),)
+ifneq ($(filter-out $(NON_PIPELINE_GOALS),$(MAKECMDGOALS))$(filter run,$(MAKECMDGOALS)),)
 ifneq ($(words $(OUT)),1)
   $(error OUT='$(OUT)': a folder name with spaces is not supported; choose another OUT)
 endif
+endif
+ifneq ($(filter-out $(NON_PIPELINE_GOALS),$(MAKECMDGOALS)),)
 ifeq ($(wildcard $(BIN)/rs-config),)
   $(error $(BIN)/rs-config does not exist: run `make build` first, or `make run`)
 endif
