@@ -39,7 +39,10 @@ bool Finite(const RosPose& p) {
   return true;
 }
 
-std::string TopicList(const std::vector<BagTopic>& topics) {
+// "name (type), ..." sorted by name, whatever order the storage keeps.
+std::string TopicList(std::vector<BagTopic> topics) {
+  std::sort(topics.begin(), topics.end(),
+            [](const BagTopic& a, const BagTopic& b) { return a.name < b.name; });
   std::string s;
   for (const BagTopic& t : topics) s += (s.empty() ? "" : ", ") + t.name + " (" + t.type + ")";
   return s.empty() ? "none" : s;

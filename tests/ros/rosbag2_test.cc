@@ -3,10 +3,14 @@
 // mount from tf_static, MultiEchoLaserScan echoes, missing topics, and the Intel campaign.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "pipeline/core/error.h"
 #include "pipeline/io/config.h"
@@ -374,6 +378,34 @@ TEST(Rosbag2, MissingTopicsListTheBagsTopics) {
   EXPECT_NE(ErrorOf(dir + "/empty", o).find("without metadata.yaml"), std::string::npos);
   WriteText(dir + "/junk.db3", "not sqlite");
   EXPECT_THROW(ReadRosbag(dir + "/junk.db3", o), InputError);
+}
+
+// rs-parse itself: a mistyped scan topic exits 2 with the bag's topics and writes no output;
+// the defaults of configs/rosbag.yaml read the tf-only bag with nothing typed in but the topic.
+TEST(Rosbag2, RsParseExitsTwoOnAMissingTopic) {
+  const std::string dir = TestDir();
+  const std::string bag = WriteTfBag(dir + "/bag", "sqlite3");
+  const std::string parse = std::string(RS_BINARY_DIR) + "/bin/rs-parse";
+  const std::string config = std::string(RS_SOURCE_DIR) + "/configs/rosbag.yaml";
+  const std::string cmd = parse + " --campaign " + bag + " --config " + config + " --out " + dir +
+                          "/parsed 2>" + dir + "/stderr.txt";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_FALSE(fs::exists(dir + "/parsed/odometry.json"));
+  std::ifstream err(dir + "/stderr.txt");
+  const std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("scan topic '/scan' is not in the bag; its topics: /echoes "
+                      "(sensor_msgs/MultiEchoLaserScan), /imu (sensor_msgs/Imu), /tf "
+                      "(tf2_msgs/TFMessage), /tf_static (tf2_msgs/TFMessage)"),
+            std::string::npos)
+      << text;
+  WriteText(dir + "/echoes.yaml", "parse:\n  format: rosbag\n  rosbag: {scan_topic: /echoes}\n");
+  const std::string ok = parse + " --campaign " + bag + " --config " + dir + "/echoes.yaml --out " +
+                         dir + "/parsed 2>" + dir + "/stderr.txt";
+  EXPECT_EQ(std::system(ok.c_str()), 0);
+  EXPECT_TRUE(fs::exists(dir + "/parsed/odometry.json"));
+  EXPECT_TRUE(fs::exists(dir + "/parsed/scans.json"));
 }
 
 // The Intel campaign (CARMEN log) written as ROS 2 bags reads back as the campaign itself, so
