@@ -28,10 +28,20 @@ std::vector<std::string> Args::GetAll(const std::string& name) const {
 
 namespace {
 
+// What a flag's value is, for --help: a path unless the flag names a section, a technology
+// or NAME=PATH pairs.
+std::string ValueName(const FlagSpec& f) {
+  if (f.name == "help") return "";
+  if (f.name == "section") return "SECTION";
+  if (f.name == "technology") return "TECH";
+  if (f.help.rfind("NAME=", 0) == 0) return "NAME=PATH";
+  return "PATH";
+}
+
 void PrintHelp(const StageSpec& spec, std::vector<FlagSpec> flags) {
   std::cout << "Usage: " << spec.tool << " [flags]\n\n" << spec.summary << "\n\nFlags:\n";
   for (const FlagSpec& f : flags) {
-    std::string left = "  --" + f.name + " " + (f.name == "help" ? "" : "PATH");
+    std::string left = "  --" + f.name + " " + ValueName(f);
     if (left.size() < 26) left.resize(26, ' ');
     std::cout << left << f.help << (f.required ? "" : " (optional)")
               << (f.is_output ? " [output]" : "") << "\n";
