@@ -208,6 +208,8 @@ optimize:
     max_outer_iterations: 60
     # stop when sum w (1 - w) over the GNC edges is below this
     binary_tolerance: 0.001
+    # Cauchy kernel (sigmas) of the GNC edges in the first solve; 0 = least squares
+    initial_cauchy_scale: 0
     # Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none
     final_cauchy_scale: 1
   # warn when more than warn_share of a family's kept edges end beyond this many sigmas
@@ -458,6 +460,8 @@ optimize_lidar:
     max_outer_iterations: 60
     # stop when sum w (1 - w) over the GNC edges is below this
     binary_tolerance: 0.001
+    # Cauchy kernel (sigmas) of the GNC edges in the first solve; 0 = least squares
+    initial_cauchy_scale: 0
     # Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none
     final_cauchy_scale: 1
   # warn when more than warn_share of a family's kept edges end beyond this many sigmas

@@ -20,6 +20,24 @@ void Accumulate(SolveSummary* total, const SolveSummary& s) {
   total->solve_time_s = time_s;
 }
 
+// `options` with the GNC families (threshold > 0) under a Cauchy kernel of `scale` sigmas
+// (unchanged for scale 0).
+SolverOptions WithCauchy(const SolverOptions& options, const PoseGraph& graph,
+                         const std::vector<double>& threshold, double scale) {
+  if (scale <= 0.0) return options;
+  std::vector<LossSpec> losses;
+  for (size_t k = 0; k < graph.edges.size(); ++k) {
+    const std::string& f = graph.edges[k].family;
+    const bool listed =
+        std::any_of(losses.begin(), losses.end(), [&](const LossSpec& l) { return l.family == f; });
+    if (threshold[k] > 0.0 && !listed) losses.push_back({f, "cauchy", scale});
+  }
+  SolverOptions out = options;
+  out.losses = losses;
+  out.losses.insert(out.losses.end(), options.losses.begin(), options.losses.end());
+  return out;
+}
+
 }  // namespace
 
 void GncOptions::Visit(FieldVisitor& v) {
@@ -27,6 +45,8 @@ void GncOptions::Visit(FieldVisitor& v) {
   v.Field("max_outer_iterations", &max_outer_iterations, "bound on GNC re-weighting steps");
   v.Field("binary_tolerance", &binary_tolerance,
           "stop when sum w (1 - w) over the GNC edges is below this");
+  v.Field("initial_cauchy_scale", &initial_cauchy_scale,
+          "Cauchy kernel (sigmas) of the GNC edges in the first solve; 0 = least squares");
   v.Field("final_cauchy_scale", &final_cauchy_scale,
           "Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none");
 }
@@ -36,6 +56,8 @@ void GncOptions::Check() const {
           "must be in (1, 100]");
   Require(max_outer_iterations >= 1 && max_outer_iterations <= 1000, "max_outer_iterations",
           "must be in [1, 1000]");
+  Require(std::isfinite(initial_cauchy_scale) && initial_cauchy_scale >= 0.0,
+          "initial_cauchy_scale", "must be >= 0");
   Require(std::isfinite(final_cauchy_scale) && final_cauchy_scale >= 0.0, "final_cauchy_scale",
           "must be >= 0");
   Require(std::isfinite(binary_tolerance) && binary_tolerance > 0.0, "binary_tolerance",
@@ -78,7 +100,9 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
   }
   RobustReport local;
   const std::vector<Se2> initial = graph.world_from_node;
-  SolveSummary total = SolvePoseGraph(graph, options);  // Least squares on every edge.
+  // First estimate: least squares (Yang et al.) or, with initial_cauchy_scale, a Cauchy kernel.
+  SolveSummary total = SolvePoseGraph(
+      graph, any ? WithCauchy(options, graph, threshold, gnc.initial_cauchy_scale) : options);
   if (any && total.usable) {
     // mu_0 from the largest GNC residual of the least-squares solution.
     double mu = 1e6;
@@ -109,19 +133,8 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
       if (threshold[k] > 0.0) graph.edges[k].weight = graph.edges[k].weight >= 0.5 ? 1.0 : 0.0;
     }
     if (total.usable) {
-      SolverOptions final_options = options;
-      if (gnc.final_cauchy_scale > 0.0) {
-        std::vector<LossSpec> losses;
-        for (size_t k = 0; k < graph.edges.size(); ++k) {
-          const std::string& f = graph.edges[k].family;
-          const bool listed = std::any_of(losses.begin(), losses.end(),
-                                          [&](const LossSpec& l) { return l.family == f; });
-          if (threshold[k] > 0.0 && !listed)
-            losses.push_back({f, "cauchy", gnc.final_cauchy_scale});
-        }
-        losses.insert(losses.end(), options.losses.begin(), options.losses.end());
-        final_options.losses = losses;
-      }
+      const SolverOptions final_options =
+          WithCauchy(options, graph, threshold, gnc.final_cauchy_scale);
       PoseGraph cold = graph;
       cold.world_from_node = initial;
       const SolveSummary warm_summary = SolvePoseGraph(graph, final_options);

@@ -22,6 +22,10 @@ struct GncOptions {
   // 0 = plain least squares): TLS rejects the gross outliers, the kernel tempers the
   // remaining heavy tail of the radio model's errors.
   double final_cauchy_scale = 1.0;
+  // The first solve, whose residuals start the graduation, puts the GNC edges under a Cauchy
+  // kernel of this scale (sigmas; 0 = least squares as in Yang et al.): a less distorted start
+  // when the false closures are many.
+  double initial_cauchy_scale = 0.0;
 
   void Visit(FieldVisitor& v);
   void Check() const;
@@ -53,7 +57,8 @@ double TlsInitialMu(double r_max, double c);
 double EdgeWhitenedNorm(const PoseGraph& graph, const GraphEdge& e, double epsilon_m);
 
 // Solves the graph in place. Families whose LossSpec type is "gnc" (scale = TLS threshold c
-// in sigmas) are re-weighted by GNC-TLS; the first solve is plain least squares on them.
+// in sigmas) are re-weighted by GNC-TLS; the first solve is least squares on them (or
+// under initial_cauchy_scale).
 // The final solve uses binarised weights (rejected edges weigh 0, kept ones 1 under
 // final_cauchy_scale), from the GNC estimate and from the initial values; the lower cost
 // wins. Without a GNC family this is one SolvePoseGraph. Iteration counts of the returned

@@ -317,11 +317,19 @@ TEST(RunOptimize, FilesInByteIdenticalTrajectoryOut) {
       RunOptimize(dir + "/odometry.json", {dir + "/wifi.json"}, dir + "/traj0.json", options);
   const Trajectory first = ReadTrajectoryJson(dir + "/traj0.json");
   ASSERT_EQ(again.trajectory.size(), first.size());
-  EXPECT_NEAR(again.summary.initial_cost, again.summary.final_cost,
-              1e-3 * again.summary.final_cost);
   for (size_t k = 0; k < first.size(); ++k) {
     EXPECT_NEAR(again.trajectory[k].world_from_robot.x(), first[k].world_from_robot.x(), 1e-3);
   }
+  // With a fixed kernel (one solve, so initial and final cost share the loss) the restart's
+  // cost does not move either. (GNC's initial_cost is that of its least-squares first solve.)
+  OptimizeOptions fixed = options;
+  fixed.robust_losses = {"odometry:none", "*:cauchy:2"};
+  const OptimizeResult f = RunOptimize(dir + "/odometry.json", {dir + "/wifi.json"}, "", fixed);
+  WriteTrajectoryJson(dir + "/fixed.json", f.trajectory, p);
+  const OptimizeResult f_again =
+      RunOptimize(dir + "/odometry.json", {dir + "/wifi.json"}, dir + "/fixed.json", fixed);
+  EXPECT_NEAR(f_again.summary.initial_cost, f_again.summary.final_cost,
+              1e-3 * f_again.summary.final_cost);
   // A constraint outside the odometry names the constraints file.
   std::vector<Constraint> late = Distances(gt, 11);
   late[3].t_j_s = gt.back().t_s + 5.0;
