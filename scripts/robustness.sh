@@ -5,6 +5,8 @@
 # optimize section), and prints a markdown table of ATE (mean, m) and GNC's rejection
 # precision / recall against the labels and against the true distance.
 # Usage: scripts/robustness.sh BUILD_DIR RUN_DIR...   (RUN_DIR: an OUT of `make pipeline`)
+# 36 optimisations per run (4 rates x 3 seeds x 3 methods): the longest part of
+# `make results` on the building world. RATES= and SEEDS= narrow it.
 set -euo pipefail
 BUILD=$1
 shift
