@@ -99,7 +99,7 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
     fps.push_back(set.fingerprints[n]);
     travel_m.push_back(located[n]->travelled_m);
   }
-  const InvertedIndex index(fps, options.min_similarity);
+  const InvertedIndex index(fps);
   std::vector<double> scratch(fps.size(), 0.0);
   std::vector<Constraint> out;
   Progress progress("radio loops", fps.size());

@@ -34,17 +34,14 @@ struct RadioLoopOptions {
 };
 
 struct RadioLoopStats {
-  int num_fingerprints = 0;      // Fingerprints built from the scans.
-  int num_outside_odometry = 0;  // Of those, outside the odometry time span (unused).
-  // Pairs beyond min_travel_m sharing a transmitter of the prefix-filtered index
-  // (InvertedIndex): every pair that can pass min_similarity, far fewer than all sharing one.
-  long long candidates_examined = 0;
-  long long above_similarity = 0;  // Of those, with similarity > min_similarity.
-  long long accepted = 0;          // Closures written (after thinning).
+  int num_fingerprints = 0;           // Fingerprints built from the scans.
+  int num_outside_odometry = 0;       // Of those, outside the odometry time span (unused).
+  long long candidates_examined = 0;  // Pairs beyond min_travel_m sharing a transmitter.
+  long long above_similarity = 0;     // Of those, with similarity > min_similarity.
+  long long accepted = 0;             // Closures written (after thinning).
 };
 
-// Finds closures with the prefix-filtered inverted index (never an N x N matrix); exact: the
-// same closures as comparing every pair.
+// Finds closures with the inverted index (never an N x N matrix).
 std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajectory& odometry,
                                          const RadioModel& model, const RadioLoopOptions& options,
                                          RadioLoopStats* stats);

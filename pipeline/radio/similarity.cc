@@ -1,8 +1,6 @@
 #include "pipeline/radio/similarity.h"
 
 #include <algorithm>
-#include <cmath>
-#include <stdexcept>
 
 namespace rs::radio {
 
@@ -29,46 +27,16 @@ double Similarity(const Fingerprint& a, const Fingerprint& b, int* num_common) {
   return denom > 0.0 ? dot / denom : 0.0;
 }
 
-InvertedIndex::InvertedIndex(const std::vector<Fingerprint>& fingerprints, double min_similarity)
-    : tail_norm_(fingerprints.size(), 0.0), min_similarity_(min_similarity) {
+InvertedIndex::InvertedIndex(const std::vector<Fingerprint>& fingerprints) {
   int max_id = -1;
   for (const Fingerprint& fp : fingerprints) {
     if (!fp.ids.empty()) max_id = std::max(max_id, fp.ids.back());
   }
   postings_.resize(max_id + 1);
-  // Rank of each transmitter in the global order: rarest first, ties by id.
-  std::vector<long long> count(max_id + 1, 0);
-  for (const Fingerprint& fp : fingerprints) {
-    for (int id : fp.ids) ++count[id];
-  }
-  std::vector<int> by_rank(max_id + 1);
-  for (int t = 0; t <= max_id; ++t) by_rank[t] = t;
-  std::stable_sort(by_rank.begin(), by_rank.end(),
-                   [&](int a, int b) { return count[a] < count[b]; });
-  std::vector<int> rank(max_id + 1);
-  for (int r = 0; r <= max_id; ++r) rank[by_rank[r]] = r;
-  // A margin of 1e-9 keeps round-off in the tail norm from dropping a borderline pair.
-  const double limit = std::max(0.0, min_similarity - 1e-9);
-  std::vector<size_t> order;
   for (size_t n = 0; n < fingerprints.size(); ++n) {
     const Fingerprint& fp = fingerprints[n];
-    order.resize(fp.ids.size());
-    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::sort(order.begin(), order.end(),
-              [&](size_t a, size_t b) { return rank[fp.ids[a]] > rank[fp.ids[b]]; });
-    // Most common first: grow the tail while its norm stays within limit * ||b||.
-    std::vector<bool> indexed(fp.ids.size(), true);
-    double tail2 = 0.0;
-    const double max_tail2 = limit * limit * fp.norm * fp.norm;
-    for (size_t k : order) {
-      const double next = tail2 + fp.features[k] * fp.features[k];
-      if (next > max_tail2) break;
-      tail2 = next;
-      indexed[k] = false;
-    }
-    tail_norm_[n] = std::sqrt(tail2);
     for (size_t k = 0; k < fp.ids.size(); ++k) {
-      if (indexed[k]) postings_[fp.ids[k]].push_back({static_cast<int>(n), fp.features[k]});
+      postings_[fp.ids[k]].push_back({static_cast<int>(n), fp.features[k]});
     }
   }
 }
@@ -77,12 +45,10 @@ std::vector<SimilarPair> SimilarTo(const std::vector<Fingerprint>& fingerprints,
                                    const InvertedIndex& index, int i, int j_begin,
                                    double min_similarity, std::vector<double>* scratch,
                                    long long* num_touched) {
-  if (min_similarity < index.min_similarity()) {
-    throw std::invalid_argument("SimilarTo: threshold below the inverted index's");
-  }
   std::vector<double>& dot = *scratch;
   const Fingerprint& a = fingerprints[i];
-  // Every j with a shared indexed transmitter, and the dot product over those.
+  // Every j with a shared transmitter. Contributions to dot[j] are added in increasing
+  // transmitter order, as in Similarity(), so both give bit-identical values.
   std::vector<int> touched;
   for (size_t k = 0; k < a.ids.size(); ++k) {
     if (a.ids[k] >= index.num_transmitters()) continue;
@@ -99,12 +65,10 @@ std::vector<SimilarPair> SimilarTo(const std::vector<Fingerprint>& fingerprints,
   std::vector<SimilarPair> out;
   for (int j : touched) {
     const Fingerprint& b = fingerprints[j];
-    const double denom = a.norm * b.norm;
-    // Upper bound of Eq. 2: the un-indexed tail contributes at most ||a|| ||b_tail||.
-    const double bound = denom > 0.0 ? (dot[j] + a.norm * index.TailNorm(j)) / denom : 0.0;
+    const double s = a.norm * b.norm > 0.0 ? dot[j] / (a.norm * b.norm) : 0.0;
     dot[j] = 0.0;
-    if (bound > min_similarity - 1e-9) {
-      SimilarPair pair{i, j, bound, 0};
+    if (s > min_similarity) {
+      SimilarPair pair{i, j, s, 0};
       // Exact recomputation by sorted merge: same value as Similarity() and gives num_common.
       pair.similarity = Similarity(a, b, &pair.num_common);
       if (pair.similarity > min_similarity) out.push_back(pair);
