@@ -9,7 +9,8 @@
 #                                     a real log with ground truth: rs-parse (LOG_CONFIG) ->
 #                                     rs-synthesize (odometry drift + radio of RADIO_WORLD) -> run
 #   make test                         build and run every test through ctest
-#   make bench                        scan-matching and similarity benchmarks
+#   make bench                        pose-graph, scan-matching and similarity benchmarks
+#                                     -> docs/benchmarks.md
 #   make results                      regenerate docs/results.md
 #
 # Every stage reads only its own config section (extracted by rs-config into
@@ -67,8 +68,7 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 1500
 
 bench: build
-	@for b in $(BIN)/*_benchmark; do echo "== $$b"; $$b --benchmark_repetitions=5 \
-	  --benchmark_report_aggregates_only=true || exit 1; done
+	scripts/bench.sh $(BIN) docs/benchmarks.md
 
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cc' '*.cpp')
