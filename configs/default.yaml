@@ -205,7 +205,7 @@ optimize:
   # first minimizer: levenberg_marquardt | dogleg
   trust_region: levenberg_marquardt
   # iterations of the other minimizer when the first hits max_iterations; 0 = none
-  fallback_iterations: 100
+  fallback_iterations: 0
   # sparse Cholesky: suite_sparse | eigen_sparse
   sparse_backend: suite_sparse
   # constraint sources used from the files; empty = all
@@ -449,7 +449,7 @@ optimize_lidar:
   # first minimizer: levenberg_marquardt | dogleg
   trust_region: levenberg_marquardt
   # iterations of the other minimizer when the first hits max_iterations; 0 = none
-  fallback_iterations: 100
+  fallback_iterations: 0
   # sparse Cholesky: suite_sparse | eigen_sparse
   sparse_backend: suite_sparse
   # constraint sources used from the files; empty = all

@@ -42,9 +42,9 @@ if g:
         graphs.setdefault(graph, []).append((case[len(graph) + 1:], b))
     lines += ["## Pose graphs (../shared/datasets/posegraphs-2d)", "",
               "chi2 = 2 x the Ceres cost (sum of squared whitened residuals). Best known: the "
-              "lowest chi2 of any row of this graph (the `reference` row runs LM then dog-leg to "
-              "tolerances of 1e-15). `default` is SolverOptions{} (initialization auto: the "
-              "orientation-first guess when its cost is lower; dog-leg after an LM cap); "
+              "lowest chi2 of any row of this graph (the `reference` row runs LM, then dog-leg "
+              "after a cap, to tolerances of 1e-15). `default` is SolverOptions{} (initialization auto: the "
+              "orientation-first guess when its cost is lower; no dog-leg fallback); "
               "`given_lm` is the solver before issue 15 (LM from the given guess, no fallback); "
               "`corrupted`: every heading turned by up to +-pi and every position moved by up to "
               "5 m (seed 3). Time is wall clock of one solve on the shared machine.", "",

@@ -27,8 +27,9 @@ struct OptimizeOptions {
   // when its cost is lower than the given estimate's); see SolverOptions.
   std::string initialization = "auto";
   std::string trust_region = "levenberg_marquardt";  // first minimizer: or dogleg
-  // Iterations of the other minimizer when the first stops at max_iterations (0 = none).
-  int fallback_iterations = 100;
+  // Iterations of the other minimizer when the first stops at max_iterations (0 = none; the
+  // default, see SolverOptions::fallback_iterations for the measurement).
+  int fallback_iterations = 0;
   std::string sparse_backend = "suite_sparse";  // or eigen_sparse
   // Constraint sources taken from the constraint files ("wifi", "icp", ...); empty = all.
   std::vector<std::string> sources;

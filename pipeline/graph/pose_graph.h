@@ -61,8 +61,11 @@ struct SolverOptions {
   // First minimizer: "levenberg_marquardt" or "dogleg" (Powell's dog-leg).
   std::string trust_region = "levenberg_marquardt";
   // When the first minimizer stops at max_iterations, the other trust-region strategy
-  // continues from its result for up to this many iterations (0 = no fallback).
-  int fallback_iterations = 100;
+  // continues from its result for up to this many iterations (0 = no fallback). Off by
+  // default: on the ILC 2.0 floor (real PDR + WiFi) LM stops at the cap at cost 151.4 with
+  // WiFi SLAM at 40.1 m ATE; 100 dog-leg iterations more reach cost 144.8 but 48.0 m, i.e. the
+  // lower cost is the worse trajectory there. The cap is reported as a warning either way.
+  int fallback_iterations = 0;
   // Sparse Cholesky back-end of the normal equations: "suite_sparse" (CHOLMOD) or
   // "eigen_sparse" (Eigen's simplicial LDL^T).
   std::string sparse_backend = "suite_sparse";

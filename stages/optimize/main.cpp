@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
       "rs-optimize",
       "Builds a pose graph (nodes at constraint times and subsampled odometry; odometry,\n"
       "SE2 and radio distance edges) and solves it with Ceres (orientation-first initial guess\n"
-      "when it is better, Levenberg-Marquardt, dog-leg when LM hits its cap). Writes the\n"
+      "when it is better, Levenberg-Marquardt; dog-leg after its cap if fallback_iterations;\n"
+      "a cap is a warning). Writes the\n"
       "trajectory at node times (JSON with the solver summary, TUM), the graph with its initial\n"
       "estimates and the optimized graph as g2o. --section optimize_lidar selects the\n"
       "Radio+LiDAR options (same keys). With --g2o FILE it solves a standard g2o graph instead\n"
