@@ -35,6 +35,12 @@ if(RADIOSLAM_WITH_LIDAR)
     PROPERTIES FIXTURES_REQUIRED sample_worlds)
 endif()
 
+# rs-optimize --g2o on a small graph with a distance edge, and its exit-2 errors.
+add_test(NAME stage.optimize_g2o
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/optimize_g2o_test.sh
+    ${PROJECT_BINARY_DIR}/bin ${PROJECT_BINARY_DIR}/stage_optimize_g2o)
+set_tests_properties(stage.optimize_g2o PROPERTIES PASS_REGULAR_EXPRESSION "^ok")
+
 # Real smartphone traces (ILC 2.0, ../shared): WiFi SLAM with PDR odometry. Skipped (exit 77)
 # when the shared datasets are absent.
 set(RS_ILC20_DIR ${PROJECT_SOURCE_DIR}/../shared/datasets/ilc20-site1-F1)
