@@ -104,6 +104,10 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
   SolveSummary total = SolvePoseGraph(
       graph, any ? WithCauchy(options, graph, threshold, gnc.initial_cauchy_scale) : options);
   if (any && total.usable) {
+    // The GNC continuation warm-starts every later solve from the previous estimate: no new
+    // initial guess (SolverOptions::initialization) inside the loop.
+    SolverOptions warm = options;
+    warm.initialization = "given";
     // mu_0 from the largest GNC residual of the least-squares solution.
     double mu = 1e6;
     for (size_t k = 0; k < graph.edges.size(); ++k) {
@@ -120,7 +124,7 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
         graph.edges[k].weight = w;
         non_binary += w * (1.0 - w);
       }
-      Accumulate(&total, SolvePoseGraph(graph, options));
+      Accumulate(&total, SolvePoseGraph(graph, warm));
       ++local.outer_iterations;
       if (!total.usable) break;
       if (non_binary < gnc.binary_tolerance) break;
@@ -137,7 +141,9 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
           WithCauchy(options, graph, threshold, gnc.final_cauchy_scale);
       PoseGraph cold = graph;
       cold.world_from_node = initial;
-      const SolveSummary warm_summary = SolvePoseGraph(graph, final_options);
+      SolverOptions warm_final = final_options;
+      warm_final.initialization = "given";
+      const SolveSummary warm_summary = SolvePoseGraph(graph, warm_final);
       const SolveSummary cold_summary = SolvePoseGraph(cold, final_options);
       local.outer_iterations += 2;
       const bool take_cold =
