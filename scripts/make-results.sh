@@ -9,39 +9,72 @@ OUTROOT=out/results
 DOC=docs/results.md
 mkdir -p "$OUTROOT"
 
-run() {  # run NAME WORLD [CONFIG]
-  make --no-print-directory pipeline BUILD="$BUILD" WORLD="data/worlds/$2.yaml" \
-    OUT="$OUTROOT/$1" CONFIG="${3:-configs/default.yaml}" >"$OUTROOT/$1.log" 2>&1 ||
-    { echo "pipeline $1 failed; see $OUTROOT/$1.log" >&2; exit 1; }
+# The independent runs go RESULTS_JOBS at a time (default: one per core); each writes its own
+# OUT and log, so the results do not depend on the order.
+RESULTS_JOBS=${RESULTS_JOBS:-$(nproc)}
+FAILED=0
+spawn() {  # spawn COMMAND...: runs it in the background once a job slot is free
+  while [ "$(jobs -rp | wc -l)" -ge "$RESULTS_JOBS" ]; do wait -n || FAILED=1; done
+  "$@" &
 }
-run small small
-run building building
-run building-paper building configs/paper.yaml
-ILC=../shared/datasets/ilc20-site1-F1
-if [ -d "$ILC" ]; then
-  make --no-print-directory pipeline BUILD="$BUILD" CAMPAIGN="$ILC" CONFIG=configs/ilc20.yaml \
-    LIDAR=0 TECHS=wifi OUT="$OUTROOT/ilc20" >"$OUTROOT/ilc20.log" 2>&1 ||
-    { echo "pipeline ilc20 failed; see $OUTROOT/ilc20.log" >&2; exit 1; }
-  # The same model trained on true distances (waypoints as the "odometry" labels).
+join() {  # join: waits for every spawned job; stops when one failed
+  while [ -n "$(jobs -rp)" ]; do wait -n || FAILED=1; done
+  wait || FAILED=1
+  [ "$FAILED" = 0 ] || { echo "make-results: a run failed (see the logs above)" >&2; exit 1; }
+}
+pipeline() {  # pipeline NAME LOG MAKE-ARGS...: one `make pipeline` into $OUTROOT/NAME
+  local name=$1 log=$2
+  shift 2
+  make --no-print-directory pipeline BUILD="$BUILD" OUT="$OUTROOT/$name" "$@" >>"$log" 2>&1 ||
+    { echo "pipeline $name failed; see $log" >&2; return 1; }
+}
+run() {  # run NAME WORLD [CONFIG]
+  : >"$OUTROOT/$1.log"
+  pipeline "$1" "$OUTROOT/$1.log" WORLD="data/worlds/$2.yaml" CONFIG="${3:-configs/default.yaml}"
+}
+ilc20() {  # WiFi SLAM on the ILC floor, and the same model trained on true distances
+  : >"$OUTROOT/ilc20.log"
+  pipeline ilc20 "$OUTROOT/ilc20.log" CAMPAIGN="$ILC" CONFIG=configs/ilc20.yaml LIDAR=0 \
+    TECHS=wifi || return 1
+  # (waypoints as the "odometry" labels).
   "$BUILD/bin/rs-train" --fingerprints "$OUTROOT/ilc20/parsed/fingerprints.json" \
     --odometry "$OUTROOT/ilc20/parsed/ground_truth.json" --technology wifi \
     --config "$OUTROOT/ilc20/config/train.yaml" --out "$OUTROOT/ilc20/radio/model_wifi_true.json" \
     --plot "$OUTROOT/ilc20/radio/model_wifi_true.png" >>"$OUTROOT/ilc20.log" 2>&1
-fi
+}
+carmen() {  # carmen LOG [RADIO=0]: the real log with synthesized odometry and radio
+  local name="carmen-$1${2:+-lidar-only}"
+  : >"$OUTROOT/$name.log"
+  pipeline "$name" "$OUTROOT/$name.log" LOG="$CARMEN/$1-corrected.log.gz" \
+    LOG_CONFIG=configs/carmen.yaml RADIO_WORLD="data/worlds/carmen-$1-radio.yaml" $2
+}
+ros2_intel() {  # ros2_intel STORAGE: the Intel campaign as a ROS 2 bag, then the pipeline
+  local bag="$OUTROOT/bags/intel_$1" log="$OUTROOT/ros2-$1.log"
+  rm -rf "$bag"
+  "$BUILD/bin/campaign_to_rosbag2" "$CARMEN/intel-corrected.log.gz" configs/carmen.yaml "$bag" \
+    "$1" $([ "$1" = mcap ] && echo zstd) >"$log" 2>&1 || return 1
+  pipeline "ros2-intel-$1" "$log" LOG="$bag" LOG_CONFIG="$OUTROOT/intel-ros2.yaml" \
+    RADIO_WORLD=data/worlds/carmen-intel-radio.yaml
+}
+robustness() {  # robustness RUN: the false-closure study on one sample run
+  scripts/robustness.sh "$BUILD" "$OUTROOT/$1" >"$OUTROOT/robustness-$1.md" \
+    2>"$OUTROOT/robustness-$1.log" ||
+    { echo "robustness study $1 failed; see $OUTROOT/robustness-$1.log" >&2; return 1; }
+}
+
+ILC=../shared/datasets/ilc20-site1-F1
 CARMEN=../shared/datasets/carmen-corrected
+# The longest runs first.
+spawn run building building
+spawn run building-paper building configs/paper.yaml
+spawn run small small
+[ -d "$ILC" ] && spawn ilc20
 for log in intel aces; do
   [ -f "$CARMEN/$log-corrected.log.gz" ] || continue
-  d="$OUTROOT/carmen-$log"
-  make --no-print-directory pipeline BUILD="$BUILD" LOG="$CARMEN/$log-corrected.log.gz" \
-    LOG_CONFIG=configs/carmen.yaml RADIO_WORLD="data/worlds/carmen-$log-radio.yaml" OUT="$d" \
-    >"$d.log" 2>&1 || { echo "pipeline carmen-$log failed; see $d.log" >&2; exit 1; }
+  spawn carmen "$log"
   # LiDAR-only baseline (GMapping-class input): the same scans and odometry, radio ignored.
-  make --no-print-directory pipeline BUILD="$BUILD" LOG="$CARMEN/$log-corrected.log.gz" \
-    LOG_CONFIG=configs/carmen.yaml RADIO_WORLD="data/worlds/carmen-$log-radio.yaml" RADIO=0 \
-    OUT="$d-lidar-only" >"$d-lidar-only.log" 2>&1 ||
-    { echo "pipeline carmen-$log-lidar-only failed; see $d-lidar-only.log" >&2; exit 1; }
+  spawn carmen "$log" RADIO=0
 done
-
 # The Intel campaign as ROS 2 bags (tests/ros/campaign_to_rosbag2: odometry, truth and scans of
 # the CARMEN parse, the mount on /tf_static), then the same pipeline from each bag.
 ROS2_RUNS=()
@@ -49,21 +82,18 @@ if [ -f "$CARMEN/intel-corrected.log.gz" ] && [ -x "$BUILD/bin/campaign_to_rosba
   printf 'parse:\n  format: rosbag\n  rosbag:\n    ground_truth_topic: /ground_truth\n' \
     >"$OUTROOT/intel-ros2.yaml"
   for storage in sqlite3 mcap; do
-    bag="$OUTROOT/bags/intel_$storage"
-    rm -rf "$bag"
-    "$BUILD/bin/campaign_to_rosbag2" "$CARMEN/intel-corrected.log.gz" configs/carmen.yaml "$bag" \
-      "$storage" $([ "$storage" = mcap ] && echo zstd) >"$OUTROOT/ros2-$storage.log" 2>&1
-    make --no-print-directory pipeline BUILD="$BUILD" LOG="$bag" LOG_CONFIG="$OUTROOT/intel-ros2.yaml" \
-      RADIO_WORLD=data/worlds/carmen-intel-radio.yaml OUT="$OUTROOT/ros2-intel-$storage" \
-      >>"$OUTROOT/ros2-$storage.log" 2>&1 ||
-      { echo "pipeline ros2-intel-$storage failed; see $OUTROOT/ros2-$storage.log" >&2; exit 1; }
+    spawn ros2_intel "$storage"
     ROS2_RUNS+=("$storage")
   done
 fi
+join
 # False-closure study (issue 9): labelled false WiFi closures injected into the two sample
 # runs, re-optimised with least squares, the fixed Cauchy kernel and the defaults (GNC-TLS).
-scripts/robustness.sh "$BUILD" "$OUTROOT/small" "$OUTROOT/building" >"$OUTROOT/robustness.md" \
-  2>"$OUTROOT/robustness.log" || { echo "robustness study failed; see $OUTROOT/robustness.log" >&2; exit 1; }
+spawn robustness building
+spawn robustness small
+join
+{ cat "$OUTROOT/robustness-small.md"; tail -n +3 "$OUTROOT/robustness-building.md"; } \
+  >"$OUTROOT/robustness.md"
 
 # Images linked from results.md: the final CARMEN maps and the building map comparison.
 mkdir -p docs/img
