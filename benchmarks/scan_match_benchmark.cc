@@ -131,8 +131,8 @@ struct Errors {
     translation_mm += 1000.0 * e.translation().norm();
     rotation_deg += std::abs(e.theta()) * 180.0 / rs::kPi;
     int num_matched = 0;
-    fitness += rs::IcpTarget(p.target, rs::IcpOptions()).Fitness(p.source, estimate, 0.3,
-                                                                  &num_matched);
+    fitness +=
+        rs::IcpTarget(p.target, rs::IcpOptions()).Fitness(p.source, estimate, 0.3, &num_matched);
     matched += static_cast<double>(num_matched) / p.source.size();
     ++n;
   }
@@ -188,7 +188,8 @@ pcl::PointCloud<pcl::PointNormal>::Ptr WithNormals(
       const Eigen::Vector2d d = Eigen::Vector2d((*cloud)[k].x, (*cloud)[k].y) - mean;
       cov += d * d.transpose();
     }
-    const Eigen::Vector2d n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvectors().col(0);
+    const Eigen::Vector2d n =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvectors().col(0);
     pn.normal_x = static_cast<float>(n.x());
     pn.normal_y = static_cast<float>(n.y());
     pn.normal_z = 0.0f;
@@ -205,7 +206,8 @@ Se2 MatchPclPointToPlane(const Pair& p) {
   MatchedCriteria(&icp);
   auto estimation =
       pcl::make_shared<pcl::registration::TransformationEstimationPointToPlane<PointT, PointT>>();
-  estimation->setWarpFunction(pcl::make_shared<pcl::registration::WarpPointRigid3D<PointT, PointT>>());
+  estimation->setWarpFunction(
+      pcl::make_shared<pcl::registration::WarpPointRigid3D<PointT, PointT>>());
   icp.setTransformationEstimation(estimation);
   icp.setInputSource(WithNormals(p.pcl_source));
   icp.setInputTarget(WithNormals(p.pcl_target));

@@ -274,8 +274,10 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
 std::string LidarLoopsStatsJson(const LidarLoopsResult& r) {
   std::ostringstream out;
   out << "{\"statistics\": {\"num_candidates\": " << r.num_candidates
-      << ", \"num_pass_rule\": " << r.num_pass_rule << ", \"num_fail_fitness\": " << r.num_fail_fitness << ", \"num_degenerate\": " << r.num_degenerate
-      << ", \"num_accepted\": " << r.num_accepted << ", \"num_rejected_by_consistency\": "
+      << ", \"num_pass_rule\": " << r.num_pass_rule
+      << ", \"num_fail_fitness\": " << r.num_fail_fitness
+      << ", \"num_degenerate\": " << r.num_degenerate << ", \"num_accepted\": " << r.num_accepted
+      << ", \"num_rejected_by_consistency\": "
       << (r.num_pass_rule - r.num_degenerate - r.num_accepted) << "}}";
   return out.str();
 }

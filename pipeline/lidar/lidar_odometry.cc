@@ -93,8 +93,8 @@ bool Accept(const IcpResult& icp, size_t num_target, size_t num_source, const Se
 }
 
 // An SE2 constraint a_from_b from a fit, with its information and attributes.
-Constraint FitConstraint(const ScanPoints& scan_a, const ScanPoints& scan_b,
-                         const IcpResult& icp, double avg_points) {
+Constraint FitConstraint(const ScanPoints& scan_a, const ScanPoints& scan_b, const IcpResult& icp,
+                         double avg_points) {
   Constraint c;
   c.type = Constraint::Type::kSe2;
   c.t_i_s = scan_a.t_s;
@@ -120,13 +120,13 @@ bool RegisterPair(const ScanPoints& scan_a, const PreparedScan& a, const ScanPoi
 }
 
 // Fallback of a failed consecutive pair (keyframes n - 1, n): keyframe n registered against
-// the submap of keyframes first .. n - 1 in the frame of n - 1, placed by the chain so far (chain[m] = keyframe 0 from keyframe m), by ICP from `guess`, then from each
-// correlative seed. The rule counts the source twice (the submap is larger by design).
-// Returns 0 (failed), 1 (ICP) or 2 (correlative seed).
+// the submap of keyframes first .. n - 1 in the frame of n - 1, placed by the chain so far
+// (chain[m] = keyframe 0 from keyframe m), by ICP from `guess`, then from each correlative seed.
+// The rule counts the source twice (the submap is larger by design). Returns 0 (failed), 1 (ICP) or
+// 2 (correlative seed).
 int RegisterSubmap(const std::vector<ScanPoints>& scans, const std::vector<PreparedScan>& prepared,
                    const std::vector<int>& selected, const std::vector<Se2>& chain, size_t first,
-                   size_t n, const Se2& guess, const LidarOdometryOptions& options,
-                   Constraint* c) {
+                   size_t n, const Se2& guess, const LidarOdometryOptions& options, Constraint* c) {
   std::vector<Eigen::Vector2d> submap;
   for (size_t m = first; m < n; ++m) {
     const Se2 last_from_m = Between(chain[n - 1], chain[m]);
@@ -222,8 +222,8 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
     const Se2 guess = Between(odom[a], odom[b]);
     Constraint c;
     double fitness_m2 = 0.0;
-    const bool pair_ok = RegisterPair(scans[a], prepared[a], scans[b], prepared[b], guess,
-                                      options, &c, &fitness_m2);
+    const bool pair_ok =
+        RegisterPair(scans[a], prepared[a], scans[b], prepared[b], guess, options, &c, &fitness_m2);
     if (!(fitness_m2 < options.max_fitness_m2)) ++result.num_rejected_fitness;
     int submap = 0;
     // The submap is only as good as the chain that placed it: the keyframes joined to n - 1

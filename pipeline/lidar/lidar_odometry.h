@@ -63,7 +63,7 @@ struct LidarOdometryOptions {
   // "icp" constraint with attribute submap (1 = ICP, 2 = correlative seed); 0 disables.
   int submap_keyframes = 5;
   CorrelativeOptions fallback_search = FallbackSearchDefaults();  // Group "fallback_search".
-  OdometryNoiseOptions odometry_noise;                 // Group "odometry_noise".
+  OdometryNoiseOptions odometry_noise;                            // Group "odometry_noise".
   // Skip edges: keyframe n is also registered against keyframe n - h for every h listed
   // (h >= 2), starting from the composed chain. They bound the heading random walk of the
   // chain (one match over a long baseline replaces h short ones). Accepted by the same

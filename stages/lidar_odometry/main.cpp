@@ -11,7 +11,8 @@ int main(int argc, char** argv) {
       "Prepares the LiDAR scans, selects keyframes by travelled distance / rotation / time,\n"
       "and registers consecutive keyframes with point-to-line ICP seeded by odometry. Writes\n"
       "one SE2 constraint per keyframe pair (source 'icp', or 'odometry-fallback' when the\n"
-      "match is poor even against a submap of recent keyframes), skip edges to keyframe n - h for each h in skip_hops ('icp-skip'), and\n"
+      "match is poor even against a submap of recent keyframes), skip edges to keyframe n - h for "
+      "each h in skip_hops ('icp-skip'), and\n"
       "the keyframe list (radioslam.keyframes) for the later LiDAR stages.",
       "lidar_odometry",
       {{"scans", "scans.json from rs-parse"},

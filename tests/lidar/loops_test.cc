@@ -165,8 +165,9 @@ TEST(MatchLoopTest, RecoversClosureFromRadioGuessMetresOff) {
   EXPECT_LT(Between(truth_back, back.i_from_j).translation().norm(), 0.05);
   EXPECT_TRUE(back.passes_rule);
   int matched = 0;
-  const double off_m2 = IcpTarget(a.p_in_robot, IcpOptions())
-                            .Fitness(c.p_in_robot, back.i_from_j * Se2(0.4, 0.0, 0.0), 0.3, &matched);
+  const double off_m2 =
+      IcpTarget(a.p_in_robot, IcpOptions())
+          .Fitness(c.p_in_robot, back.i_from_j * Se2(0.4, 0.0, 0.0), 0.3, &matched);
   EXPECT_GT(off_m2, 0.1);
 }
 
