@@ -868,7 +868,7 @@ std::map<std::string, std::string> Snapshot(const std::string& dir) {
   return out;
 }
 
-TEST_F(Malformed, CorpusHasAtLeast60Cases) { EXPECT_GE(Cases().size(), 60u); }
+TEST(MalformedCorpus, HasAtLeast60Cases) { EXPECT_GE(Cases().size(), 60u); }
 
 TEST_F(Malformed, EveryCaseExitsTwoWithOneClearMessageAndTouchesNoOutput) {
   std::set<std::string> names;
