@@ -93,7 +93,11 @@ inline void Yaml(const std::string& bytes) {
     ParseOptions options;
     LoadConfigSectionFromString(bytes, "fuzz.yaml", "parse",
                                 [&](FieldVisitor& v) { options.Visit(v); });
-    options.Check();
+    try {
+      options.Check();
+    } catch (const OptionError& e) {
+      ThrowOptionError("fuzz.yaml", "parse", e);  // As LoadOptions does for a stage.
+    }
   });
   ExpectOnlyInputErrors([&] { ExtractSectionYaml(ScratchFile("c.yaml", bytes), "parse"); });
   ExpectOnlyInputErrors([&] {
