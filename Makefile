@@ -115,8 +115,9 @@ export RS_PROVENANCE_ROOT := $(OUT)
 # Technologies to run Radio SLAM on (TECHS=wifi for logs without LTE).
 TECHS ?= wifi lte
 
-# Removes the temporary files a killed stage may have left beside its outputs $(1).
-CLEAN_TMP = @rm -f $(addsuffix .tmp.*,$(1))
+# Removes the temporary files a killed stage may have left beside its outputs $(1): the
+# io layer's `.<name>.tmp.XXXXXX` (pipeline/io/atomic_file.h).
+CLEAN_TMP = @rm -f $(foreach f,$(1),$(dir $(f)).$(notdir $(f)).tmp.*)
 
 # ---- while the Makefile is read: config sections and input identities -------------------
 # Goals that read no OUT; any other goal (pipeline, radio, lidar, a file) runs this block.

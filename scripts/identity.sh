@@ -21,7 +21,7 @@ dir=${1:?$usage}
 shift
 clean+=("$dir")
 for d in "${clean[@]}"; do
-  for f in "$d"/*.tmp.*; do if [ -e "$f" ]; then rm -f -- "$f"; fi; done
+  for f in "$d"/.*.tmp.* "$d"/*.tmp.*; do if [ -e "$f" ]; then rm -f -- "$f"; fi; done
 done
 names=() specs=() files=()
 while [ $# -gt 0 ] && [ "$1" != "--" ]; do
