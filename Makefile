@@ -182,9 +182,11 @@ else
   LIDAR_TRAJ :=
   pipeline: radio $(D)/evaluate.d
 endif
-pipeline:
-	@if [ "$(RADIO)" = 0 ]; then echo "pipeline: RADIO=0: no Radio SLAM ran; odometry + LiDAR" \
-	  "SLAM (loops seeded by the ICP chain), final trajectory $(L)/traj_lidar.json"; fi
+# Said when the Makefile is read: a recipe on `pipeline` would make `make -q` always false.
+ifeq ($(RADIO)$(filter pipeline,$(MAKECMDGOALS)),0pipeline)
+  $(info pipeline: RADIO=0: no Radio SLAM; odometry + LiDAR SLAM (loops seeded by the ICP \
+    chain), final trajectory $(L)/traj_lidar.json)
+endif
 # One rs-config call extracts every section while the Makefile is read (see above).
 configs:
 .PHONY: configs

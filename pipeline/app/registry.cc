@@ -5,6 +5,7 @@
 #include "pipeline/eval/evaluate.h"
 #include "pipeline/eval/outliers.h"
 #include "pipeline/graph/optimize.h"
+#include "pipeline/io/config_sections.h"
 #include "pipeline/io/parse.h"
 #include "pipeline/radio/loops.h"
 #include "pipeline/radio/model.h"
@@ -124,42 +125,24 @@ SectionEntry Make(const char* summary) {
           &Defaults<Options>, &Keys<Options>, &DocYaml<Options>};
 }
 
-constexpr char kSimulate[] = "simulate", kSynthesize[] = "synthesize", kParse[] = "parse",
-               kTrain[] = "train", kRadioLoops[] = "radio_loops", kOptimize[] = "optimize",
-               kRadioMap[] = "radio_map", kOptimizeLidar[] = "optimize_lidar",
-               kEvaluate[] = "evaluate", kInjectOutliers[] = "inject_outliers";
-#ifdef RS_WITH_LIDAR
-constexpr char kLidarOdometry[] = "lidar_odometry", kLidarLoops[] = "lidar_loops",
-               kRasterize[] = "rasterize";
-#endif
+// One name constant per section (a template argument needs linkage).
+#define RS_SECTION_CONSTANT(name, type, summary) constexpr char k_##name[] = #name;
+RS_CONFIG_SECTIONS(RS_SECTION_CONSTANT, RS_SECTION_CONSTANT)
+#undef RS_SECTION_CONSTANT
 
 }  // namespace
 
 const std::vector<SectionEntry>& RegisteredSections() {
+#define RS_SECTION_ENTRY(name, type, summary) Make<type, k_##name>(summary),
+#ifdef RS_WITH_LIDAR
+#define RS_LIDAR_SECTION_ENTRY RS_SECTION_ENTRY
+#else
+#define RS_LIDAR_SECTION_ENTRY(name, type, summary)
+#endif
   static const std::vector<SectionEntry> kEntries = {
-      Make<SimulateOptions, kSimulate>("rs-simulate: campaign simulator"),
-      Make<SynthesizeOptions, kSynthesize>(
-          "rs-synthesize: simulated odometry / radio on a real campaign's ground truth"),
-      Make<ParseOptions, kParse>("rs-parse: campaign logs -> intermediate files"),
-      Make<radio::TrainOptions, kTrain>("rs-train: self-trained distance model (per technology)"),
-      Make<radio::RadioLoopOptions, kRadioLoops>("rs-radio-loops: radio loop closures"),
-      Make<OptimizeOptions, kOptimize>("rs-optimize: Radio SLAM pose graph"),
-      Make<radio::RadioMapOptions, kRadioMap>("rs-radio-map: fingerprints at optimized poses"),
-#ifdef RS_WITH_LIDAR
-      Make<LidarOdometryOptions, kLidarOdometry>(
-          "rs-lidar-odometry: scan preparation, keyframes, consecutive ICP"),
-      Make<LidarLoopsOptions, kLidarLoops>(
-          "rs-lidar-loops: LiDAR loop closures seeded by the Radio SLAM trajectory"),
-#endif
-      Make<OptimizeLidarOptions, kOptimizeLidar>(
-          "rs-optimize --section optimize_lidar: the Radio+LiDAR pose graph"),
-#ifdef RS_WITH_LIDAR
-      Make<RasterizeOptions, kRasterize>("rs-rasterize: occupancy grid and point cloud"),
-#endif
-      Make<EvaluateOptions, kEvaluate>("rs-evaluate: trajectory errors against ground truth"),
-      Make<InjectOutliersOptions, kInjectOutliers>(
-          "rs-inject-outliers: labelled false closures for robustness experiments (evaluation)"),
-  };
+      RS_CONFIG_SECTIONS(RS_SECTION_ENTRY, RS_LIDAR_SECTION_ENTRY)};
+#undef RS_SECTION_ENTRY
+#undef RS_LIDAR_SECTION_ENTRY
   return kEntries;
 }
 

@@ -1,5 +1,7 @@
 #include "pipeline/io/config.h"
 
+#include "pipeline/io/config_sections.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -173,10 +175,10 @@ void ApplyDocument(const YAML::Node& root, const std::string& origin, const std:
 }  // namespace
 
 const std::vector<std::string>& KnownConfigSections() {
+#define RS_SECTION_NAME(name, type, summary) #name,
   static const std::vector<std::string> kSections = {
-      "simulate",  "synthesize", "parse",          "train",       "radio_loops",
-      "optimize",  "radio_map",  "lidar_odometry", "lidar_loops", "optimize_lidar",
-      "rasterize", "evaluate",   "inject_outliers"};
+      RS_CONFIG_SECTIONS(RS_SECTION_NAME, RS_SECTION_NAME)};
+#undef RS_SECTION_NAME
   return kSections;
 }
 

@@ -11,7 +11,7 @@
 
 namespace rs {
 
-// The stage sections a config file may contain.
+// The stage sections a config file may contain (listed once in io/config_sections.h).
 const std::vector<std::string>& KnownConfigSections();
 
 using VisitFn = std::function<void(FieldVisitor&)>;

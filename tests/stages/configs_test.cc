@@ -10,6 +10,7 @@
 
 #include "pipeline/app/registry.h"
 #include "pipeline/core/error.h"
+#include "pipeline/io/strict_yaml.h"
 
 namespace rs {
 namespace {
@@ -39,7 +40,7 @@ void CollectKeys(const YAML::Node& node, const std::string& prefix, std::vector<
 
 TEST(Configs, DefaultYamlDocumentsEveryKeyWithItsDefault) {
   const std::string path = kConfigs + "/default.yaml";
-  const YAML::Node root = YAML::LoadFile(path);
+  const YAML::Node root = LoadStrictYamlFile(path);  // The one strict reader: no duplicates.
   for (const SectionEntry& e : RegisteredSections()) {
     ASSERT_TRUE(root[e.section]) << "default.yaml lacks section " << e.section;
     std::vector<std::string> documented;

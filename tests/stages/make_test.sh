@@ -28,9 +28,10 @@ fail() {
 pipe() { make --no-print-directory BUILD="$build" "$@"; }
 # Stage commands a make run executed (one line per stage run).
 stages_run() { grep -o "$bin/rs-[a-z-]*" "$1" | sed "s|$bin/||" | sort | tr '\n' ' ' || true; }
-# Every output file of two OUT folders is byte-identical (stamps list OUT paths: skipped).
+# Every output file of two OUT folders is byte-identical (stamps list OUT paths, timings.tsv
+# holds wall times: skipped).
 same_outputs() {
-  diff -r --exclude=.done --exclude=.identity "$1" "$2" >"$work/diff.txt" 2>&1 ||
+  diff -r --exclude=.done --exclude=.identity --exclude=timings.tsv "$1" "$2" >"$work/diff.txt" 2>&1 ||
     fail "$1 and $2 differ: $(head -c 600 "$work/diff.txt")"
 }
 [ -f "$ref/.done/evaluate.d" ] || fail "no reference run in $ref (run ctest's pipeline.small)"
