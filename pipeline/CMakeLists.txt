@@ -1,4 +1,5 @@
-# Layers, bottom-up: core -> io -> sim / radio / lidar -> graph -> map / eval / viz -> app.
+# Layers, bottom-up (docs/architecture.md, checked by the test architecture.layers):
+# core -> io -> sim / pdr / ros / radio / lidar -> graph -> viz -> map / eval -> app.
 rs_library(rs_core
   SOURCES core/se2.cc core/types.cc core/trajectory.cc core/error.cc core/sha256.cc
           core/progress.cc

@@ -32,9 +32,8 @@ struct FingerprintOptions {
   // Combination of a transmitter seen by several scans of a window, in dBm: "mean" (average of
   // the readings that saw it; scans that did not see it do not count) or "max".
   std::string merge_rule = "mean";
-  // Feature transform: "offset" or "linear" (see FeatureTransform). "linear" is the default:
-  // on the building-scale sample world it halves WiFi SLAM's error against "offset" at the
-  // same threshold (3.0 m vs 4.0 m) and makes high-similarity bins tighter on real data too.
+  // Feature transform: "offset" or "linear" (see FeatureTransform). "linear" is the default;
+  // docs/results.md (`make results`) compares the defaults with the paper's offset settings.
   std::string transform = "linear";
   // Offset added to dBm by the "offset" transform (dB); readings at or below -offset_dbm vanish.
   double offset_dbm = 100.0;

@@ -44,8 +44,7 @@ TEST_P(Pipeline, OccupiedCellsLieOnTrueWalls) {
   const Json& final_map = q["maps"][0];
   EXPECT_EQ(final_map["name"], "Radio+LiDAR SLAM");
   // The acceptance target of Radio+LiDAR SLAM (issue 4): at least 90 % of the occupied cells
-  // within 0.10 m of a true wall. Measured 99.5 % on building, 98.7 % on small
-  // (docs/results.md).
+  // within 0.10 m of a true wall. The measured shares: docs/results.md (`make results`).
   EXPECT_GE(final_map["occupied_near_wall_share"].get<double>(), 0.90);
 }
 
