@@ -12,7 +12,9 @@ endif()
 add_compile_options(-Wall -Wextra)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-option(RADIOSLAM_WITH_LIDAR "Build the PCL-based LiDAR library and stages" ON)
+# The LiDAR library (pipeline/lidar) uses no PCL. OFF drops the LiDAR sections from the config
+# registry, the LiDAR end-to-end tests and the ICP-against-PCL benchmark, the only PCL user.
+option(RADIOSLAM_WITH_LIDAR "LiDAR config sections, end-to-end tests and the PCL benchmark" ON)
 option(RADIOSLAM_FUZZ "Build the libFuzzer targets of the readers (clang; make fuzz)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -37,7 +39,8 @@ else()
   target_include_directories(rs_opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
 endif()
 if(RADIOSLAM_WITH_LIDAR)
-  # Debian 12: PCL's config loads VTK, whose targets need MPI::MPI_C.
+  # PCL, for benchmarks/scan_match_benchmark only. Debian 12: PCL's config loads VTK, whose
+  # targets need MPI::MPI_C.
   find_package(MPI COMPONENTS C)
   find_package(PCL REQUIRED COMPONENTS common kdtree search registration)
 endif()

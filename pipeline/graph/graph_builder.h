@@ -1,5 +1,6 @@
-// Builds the pipeline's pose graph from odometry and constraint files (docs/pipeline.md,
-// "optimize"). Nodes are identified by time:
+// Builds the pipeline's pose graph from odometry and constraint files (rs-optimize in
+// docs/architecture.md; the constraints format in docs/formats.md). Nodes are identified by
+// time:
 //   * every constraint endpoint time (t_i_s, t_j_s), merged within node_time_tolerance_s;
 //   * odometry poses subsampled whenever the robot travelled spacing_m, turned spacing_rad
 //     (accumulated |dtheta|) or spacing_s elapsed since the previous node; the first and last
