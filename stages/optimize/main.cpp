@@ -62,8 +62,8 @@ int main(int argc, char** argv) {
     rs::OptimizeResult result;
     if (g2o_mode) {
       Require(args, "out-g2o", "with --g2o");
-      for (const char* f : {"odometry", "constraints", "initial", "out-g2o-optimized",
-                            "out-closures"}) {
+      for (const char* f :
+           {"odometry", "constraints", "initial", "out-g2o-optimized", "out-closures"}) {
         if (args.Has(f)) throw rs::InputError(std::string("--") + f, 0, "not allowed with --g2o");
       }
       inputs = {args.Get("g2o")};

@@ -11,7 +11,8 @@
 
 namespace {
 
-// Removes the PNGs of an earlier run in `dir` that this run did not write (fewer heatmaps).
+// Removes the plots (PNG) and heatmap grids (PGM + YAML) of an earlier run in `dir` that this
+// run did not write (fewer heatmaps).
 void RemoveOldPlots(const std::string& dir, const std::vector<std::string>& written) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -20,7 +21,9 @@ void RemoveOldPlots(const std::string& dir, const std::vector<std::string>& writ
   for (const std::string& w : written) keep.push_back(fs::path(w).lexically_normal());
   for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
     const fs::path p = e.path().lexically_normal();
-    if (p.extension() == ".png" && std::find(keep.begin(), keep.end(), p) == keep.end()) {
+    const bool plot =
+        p.extension() == ".png" || p.extension() == ".pgm" || p.extension() == ".yaml";
+    if (plot && std::find(keep.begin(), keep.end(), p) == keep.end()) {
       fs::remove(p, ec);
     }
   }

@@ -50,14 +50,16 @@ incremental)
   [ -z "$(stages_run "$work/log1")" ] || fail "same config re-ran: $(stages_run "$work/log1")"
   touch "$work/copy.yaml"
   pipe -q pipeline OUT="$out" CONFIG="$work/copy.yaml" || fail "touching the config re-runs"
-  # One changed section: only its stage re-runs (both technologies).
+  # One changed section: only its stage re-runs (both technologies, each placed with the
+  # Radio SLAM and with the Radio+LiDAR trajectory).
   sed 's/^  num_heatmaps: 4$/  num_heatmaps: 2/' configs/default.yaml >"$work/heatmaps.yaml"
   cmp -s configs/default.yaml "$work/heatmaps.yaml" && fail "sed did not change num_heatmaps"
   pipe pipeline OUT="$out" CONFIG="$work/heatmaps.yaml" >"$work/log2" 2>&1 || fail "edit run"
-  [ "$(stages_run "$work/log2")" = "rs-radio-map rs-radio-map " ] ||
+  [ "$(stages_run "$work/log2")" = "rs-radio-map rs-radio-map rs-radio-map rs-radio-map " ] ||
     fail "radio_map edit ran: $(stages_run "$work/log2")"
+  # Each heatmap is a PNG plus its PGM + YAML grid.
   n=$(ls "$out/radio/radio_map_wifi" | grep -c '^heatmap_')
-  [ "$n" = 2 ] || fail "$n heatmaps after num_heatmaps 4 -> 2 (old ones left)"
+  [ "$n" = 6 ] || fail "$n heatmap files (3 per heatmap) after num_heatmaps 4 -> 2 (old ones left)"
   # Switching to an older file with other content re-runs what reads the changed section.
   sed 's/^  plot_width_px: 1000$/  plot_width_px: 900/' "$work/heatmaps.yaml" >"$work/old.yaml"
   touch -d '2001-01-01' "$work/old.yaml"
