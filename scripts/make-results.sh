@@ -46,7 +46,7 @@ carmen() {  # carmen LOG [RADIO=0]: the real log with synthesized odometry and r
   local name="carmen-$1${2:+-lidar-only}"
   : >"$OUTROOT/$name.log"
   pipeline "$name" "$OUTROOT/$name.log" LOG="$CARMEN/$1-corrected.log.gz" \
-    LOG_CONFIG=configs/carmen.yaml RADIO_WORLD="data/worlds/carmen-$1-radio.yaml" $2
+    LOG_CONFIG=configs/carmen.yaml RADIO_WORLD="data/worlds/carmen-$1-radio.yaml" ${2:+"$2"}
 }
 ros2_intel() {  # ros2_intel STORAGE: the Intel campaign as a ROS 2 bag, then the pipeline
   local bag="$OUTROOT/bags/intel_$1" log="$OUTROOT/ros2-$1.log"
