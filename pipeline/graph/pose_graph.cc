@@ -140,6 +140,14 @@ std::string Initialize(const PoseGraph& graph, const SolverOptions& options,
                        ceres::Problem& problem, std::vector<Block>* blocks) {
   const std::string& mode = options.initialization;
   if (mode == "given" || problem.NumResidualBlocks() == 0) return "given";
+  // The orientation-first guess ignores distance edges, so with radio closures in the graph
+  // auto keeps the given estimate: it may already be a radio solution (the fused graph starts
+  // from WiFi SLAM), and a least-squares cost that counts the closures GNC will reject is no
+  // fair comparison.
+  const auto is_distance = [](const GraphEdge& e) { return e.type == GraphEdge::Type::kDistance; };
+  if (mode == "auto" && std::any_of(graph.edges.begin(), graph.edges.end(), is_distance)) {
+    return "given";
+  }
   const std::vector<Se2> guess =
       mode == "spanning_tree" ? SpanningTreeGuess(graph) : OrientationFirstGuess(graph);
   const std::vector<Block> given = *blocks;

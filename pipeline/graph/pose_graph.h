@@ -67,7 +67,8 @@ struct SolverOptions {
   std::vector<LossSpec> losses;  // First match wins; no match = no robust loss.
   // Initial estimate (pipeline/graph/initialize.h): "given" (graph.world_from_node),
   // "spanning_tree", "orientation_first", or "auto": the orientation-first guess when its cost
-  // (robust losses included) is lower than the given estimate's, else the given estimate.
+  // (robust losses included) is lower than the given estimate's, else the given estimate;
+  // always the given estimate for a graph with distance edges, which that guess ignores.
   std::string initialization = "auto";
   // First minimizer: "levenberg_marquardt" or "dogleg" (Powell's dog-leg).
   std::string trust_region = "levenberg_marquardt";

@@ -106,6 +106,27 @@ TEST(SolvePoseGraph, AutoInitialisationRecoversFromAUselessGuess) {
   EXPECT_GT(bad.final_cost, 1.0);  // LM alone from the given guess ends in a local minimum.
 }
 
+TEST(SolvePoseGraph, AutoInitialisationKeepsTheGivenEstimateOfARadioGraph) {
+  std::vector<Se2> truth;
+  PoseGraph g = Laps(&truth);
+  GraphEdge d;  // A radio closure, which the orientation-first guess would ignore.
+  d.type = GraphEdge::Type::kDistance;
+  d.i = 0;
+  d.j = 60;
+  d.distance_m = (truth[0].translation() - truth[60].translation()).norm();
+  d.family = "wifi";
+  g.edges.push_back(d);
+  const std::vector<Se2> start = g.world_from_node;
+  SolverOptions o;
+  o.max_iterations = 1;
+  const SolveSummary s = SolvePoseGraph(g, o);
+  EXPECT_EQ(s.initialization, "given");
+  PoseGraph tree = g;
+  tree.world_from_node = start;
+  o.initialization = "orientation_first";  // Asked for explicitly: still taken.
+  EXPECT_EQ(SolvePoseGraph(tree, o).initialization, "orientation_first");
+}
+
 TEST(SolvePoseGraph, CapFallsBackToDoglegAndWarnsWhenStillUnconverged) {
   std::vector<Se2> truth;
   PoseGraph g = Laps(&truth);
