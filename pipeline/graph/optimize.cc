@@ -111,6 +111,15 @@ void CheckResiduals(const PoseGraph& solved, double epsilon_m, const OptimizeOpt
   }
 }
 
+// The graph's estimates as a trajectory at node times.
+Trajectory NodeTrajectory(const PoseGraph& graph) {
+  Trajectory trajectory;
+  for (size_t k = 0; k < graph.times_s.size(); ++k) {
+    trajectory.push_back({graph.times_s[k], graph.world_from_node[k]});
+  }
+  return trajectory;
+}
+
 }  // namespace
 
 OptimizeResult RunOptimize(const std::string& odometry_path,
@@ -146,9 +155,7 @@ OptimizeResult RunOptimize(const std::string& odometry_path,
   result.initial_graph = graph;
   const SolverOptions solver = options.Solver();
   result.summary = SolveRobust(graph, solver, options.gnc, &result.robust);
-  for (size_t k = 0; k < graph.times_s.size(); ++k) {
-    result.trajectory.push_back({graph.times_s[k], graph.world_from_node[k]});
-  }
+  result.trajectory = NodeTrajectory(graph);
   CheckResiduals(graph, solver.distance_epsilon_m, options, &result);
   result.solved_graph = std::move(graph);
   return result;
@@ -170,9 +177,7 @@ OptimizeResult RunOptimizeG2o(const std::string& g2o_path, const OptimizeOptions
     ++(e.type == GraphEdge::Type::kSe2 ? result.build.num_se2_edges
                                        : result.build.num_distance_edges);
   }
-  for (size_t k = 0; k < graph.times_s.size(); ++k) {
-    result.trajectory.push_back({graph.times_s[k], graph.world_from_node[k]});
-  }
+  result.trajectory = NodeTrajectory(graph);
   result.solved_graph = std::move(graph);
   return result;
 }
