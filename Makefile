@@ -5,6 +5,8 @@
 #   make run CAMPAIGN=/path/to/campaign OUT=out/mine   a recorded campaign (format per CONFIG)
 #   make run CAMPAIGN=... LIDAR=0 TECHS=wifi           Radio SLAM only, WiFi only
 #   make run CAMPAIGN=... RADIO=0     odometry + LiDAR SLAM only (no radio; also with LOG=)
+#   make run CAMPAIGNS="dir1 dir2 ..."  several recorded campaigns merged as the sessions of
+#                                     one (or CAMPAIGN_LIST=file, one path per line)
 #   make run LOG=../shared/datasets/carmen-corrected/intel-corrected.log.gz \
 #     LOG_CONFIG=configs/carmen.yaml RADIO_WORLD=data/worlds/carmen-intel-radio.yaml
 #                                     a real log with ground truth: rs-parse (LOG_CONFIG) ->
@@ -37,6 +39,17 @@ JOBS ?= 2
 CONFIG ?= configs/default.yaml
 WORLD ?= data/worlds/small.yaml
 CAMPAIGN ?=
+# Several recorded campaigns to merge as sessions (rs-parse --campaign ...), or a file listing
+# them (rs-parse --campaign-list); either replaces CAMPAIGN.
+CAMPAIGNS ?=
+CAMPAIGN_LIST ?=
+EMPTY :=
+COMMA := ,
+ifneq ($(CAMPAIGN_LIST),)
+  CAMPAIGN := $(CAMPAIGN_LIST)
+else ifneq ($(strip $(CAMPAIGNS)),)
+  CAMPAIGN := $(subst $(EMPTY) $(EMPTY),+,$(strip $(foreach c,$(CAMPAIGNS),$(notdir $(abspath $(c))))))
+endif
 # A real log to add synthesized sensors to (see the header), its parse config and radio world.
 LOG ?=
 LOG_CONFIG ?= configs/carmen.yaml
@@ -50,6 +63,18 @@ else ifeq ($(CAMPAIGN),)
 else
   OUT ?= out/$(notdir $(abspath $(CAMPAIGN)))
   CAMPAIGN_DIR := $(CAMPAIGN)
+endif
+# What rs-parse reads: the campaign, the merged campaigns, or the list of them; their identity
+# (scripts/identity.sh: the path of each campaign, the content hash of a list file).
+ifneq ($(CAMPAIGN_LIST),)
+  PARSE_INPUTS := --campaign-list $(CAMPAIGN_LIST)
+  CAMPAIGN_IDENTITY := $(CAMPAIGN_LIST)
+else ifneq ($(strip $(CAMPAIGNS)),)
+  PARSE_INPUTS := $(addprefix --campaign ,$(CAMPAIGNS))
+  CAMPAIGN_IDENTITY := $(subst $(EMPTY) $(EMPTY),$(COMMA),$(addprefix @,$(strip $(CAMPAIGNS))))
+else
+  PARSE_INPUTS := --campaign $(CAMPAIGN_DIR)
+  CAMPAIGN_IDENTITY := $(if $(CAMPAIGN),@$(CAMPAIGN))
 endif
 
 .PHONY: all deps build test run pipeline radio lidar bench results clean format help report
@@ -88,7 +113,7 @@ clean:
 # `run` builds first, then runs the pipeline in a sub-make so the stage binaries exist.
 run: build
 	$(MAKE) --no-print-directory pipeline BUILD=$(BUILD) CONFIG=$(CONFIG) WORLD=$(WORLD) \
-	  CAMPAIGN=$(CAMPAIGN) OUT=$(OUT) LIDAR=$(LIDAR) RADIO=$(RADIO) LOG=$(LOG) \
+	  CAMPAIGN=$(CAMPAIGN) CAMPAIGNS="$(CAMPAIGNS)" CAMPAIGN_LIST=$(CAMPAIGN_LIST) OUT=$(OUT) LIDAR=$(LIDAR) RADIO=$(RADIO) LOG=$(LOG) \
 	  LOG_CONFIG=$(LOG_CONFIG) RADIO_WORLD=$(RADIO_WORLD) TECHS="$(TECHS)"
 	@scripts/summary.sh $(OUT)
 
@@ -139,7 +164,7 @@ NOW = $(if $(filter 0,$(lastword $(shell $(1) >&2; echo $$?))),,$(error failed: 
 # (No $(wildcard) of $(C) or $(I) before this: make would cache their listings.)
 $(call NOW,scripts/identity.sh -c $(C) $(I) config=$(CONFIG) world=$(WORLD) \
   radio_world=$(RADIO_WORLD) log=$(if $(LOG),@$(LOG)$(COMMA))$(LOG_CONFIG) \
-  campaign=$(if $(CAMPAIGN),@$(CAMPAIGN)) -- $(BIN)/rs-config --in $(CONFIG) --out-dir $(C))
+  campaign=$(CAMPAIGN_IDENTITY) -- $(BIN)/rs-config --in $(CONFIG) --out-dir $(C))
 endif
 # A section file that went missing (precious: not an intermediate file to delete).
 .PRECIOUS: $(C)/%.yaml
@@ -225,8 +250,7 @@ PARSED := $(addprefix $(P)/,odometry.json odometry.tum fingerprints.json scans.j
   campaign.json)
 $(PARSED) $(D)/parse.d &: $(CAMPAIGN_FILES) $(C)/parse.yaml $(BIN)/rs-parse
 	$(call CLEAN_TMP,$(PARSED) $(addprefix $(P)/,ground_truth.json ground_truth.tum walls.csv))
-	$(BIN)/rs-parse --campaign $(CAMPAIGN_DIR) --config $(C)/parse.yaml --out $(P) \
-	  --depfile $(D)/parse.d
+	$(BIN)/rs-parse $(PARSE_INPUTS) --config $(C)/parse.yaml --out $(P) --depfile $(D)/parse.d
 
 # Radio SLAM, once per technology. Every output is named here so that make treats none
 # as intermediate: models, loops and config sections are kept, as the debugging surface.
@@ -363,7 +387,7 @@ $(M)/radio_map_%.json $(M)/radio_map_%.csv $(D)/map_radio_map_%.d: $(P)/fingerpr
 
 # Evaluation against ground truth. Without ground truth the stamp says so (and old results
 # are removed), so that make does not retry it on every run.
-EVAL_FILES := $(addprefix $(OUT)/eval/,metrics.json table.md overlay.png)
+EVAL_FILES := $(addprefix $(OUT)/eval/,metrics.json table.md overlay.png sessions.png)
 $(EVAL_FILES) $(D)/evaluate.d &: $(P)/campaign.json $(P)/odometry.json \
     $(foreach t,$(TECHS),$(R)/traj_$(t).json) $(FUSED) $(LIDAR_TRAJ) $(C)/evaluate.yaml \
     $(BIN)/rs-evaluate
@@ -379,7 +403,7 @@ $(EVAL_FILES) $(D)/evaluate.d &: $(P)/campaign.json $(P)/odometry.json \
 	  $(if $(LIDAR_TRAJ),--trajectory lidar=$(LIDAR_TRAJ)) $(WALLS_ARG) \
 	  --config $(C)/evaluate.yaml --out-metrics $(OUT)/eval/metrics.json \
 	  --out-table $(OUT)/eval/table.md --out-plot $(OUT)/eval/overlay.png \
-	  --depfile $(D)/evaluate.d
+	  --out-session-plot $(OUT)/eval/sessions.png --depfile $(D)/evaluate.d
 
 # ---- fuzzing (libFuzzer) -------------------------------------------------------------
 # make fuzz [FUZZ_SECONDS=60]: builds the reader fuzz targets (tests/fuzz) with clang, ASan

@@ -15,6 +15,10 @@ simulate:
   wifi: true
   # simulate LTE scans
   lte: true
+  # split into this many sessions with unknown start poses
+  sessions: 1
+  # session start positions uniform in +-this (m), headings uniform
+  session_start_spread_m: 50
 
 # rs-synthesize: simulated odometry / radio on a real campaign's ground truth
 synthesize:
@@ -598,6 +602,8 @@ evaluate:
   rpe_delta_unit: m
   # ATE statistic in the table: rmse|mean|median
   table_statistic: rmse
+  # a session is within this of the truth when its mean position error is (m)
+  session_within_m: 10
   # overlay PNG width (px)
   plot_width_px: 1000
   # overlay PNG height (px)

@@ -56,6 +56,13 @@ ros2_intel() {  # ros2_intel STORAGE: the Intel campaign as a ROS 2 bag, then th
   pipeline "ros2-intel-$1" "$log" LOG="$bag" LOG_CONFIG="$OUTROOT/intel-ros2.yaml" \
     RADIO_WORLD=data/worlds/carmen-intel-radio.yaml
 }
+b14() {  # b14 NAME CAMPAIGN-DIR...: the robot's WiFi runs, one alone or several merged
+  local name=$1
+  shift
+  : >"$OUTROOT/$name.log"
+  pipeline "$name" "$OUTROOT/$name.log" CAMPAIGNS="$*" CONFIG=configs/robot-wifi.yaml LIDAR=0 \
+    TECHS=wifi
+}
 robustness() {  # robustness RUN: the false-closure study on one sample run
   scripts/robustness.sh "$BUILD" "$OUTROOT/$1" >"$OUTROOT/robustness-$1.md" \
     2>"$OUTROOT/robustness-$1.log" ||
@@ -64,11 +71,22 @@ robustness() {  # robustness RUN: the false-closure study on one sample run
 
 ILC=../shared/datasets/ilc20-site1-F1
 CARMEN=../shared/datasets/carmen-corrected
+B14=../shared/datasets/robot-wifi-miyagusuku
 # The longest runs first.
 spawn run building building
 spawn run building-paper building configs/paper.yaml
 spawn run small small
 [ -d "$ILC" ] && spawn ilc20
+# Multi-session: the building campaign split into sessions with unknown start poses, and the
+# robot's three WiFi runs alone and merged.
+spawn run building-split building configs/split.yaml
+B14_RUNS=()
+for r in 1 2 3; do
+  [ -d "$B14/b14test$r" ] || continue
+  spawn b14 "b14test$r" "$B14/b14test$r"
+  B14_RUNS+=("$B14/b14test$r")
+done
+[ ${#B14_RUNS[@]} -eq 3 ] && spawn b14 b14-merged "${B14_RUNS[@]}"
 for log in intel aces; do
   [ -f "$CARMEN/$log-corrected.log.gz" ] || continue
   spawn carmen "$log"
@@ -183,6 +201,55 @@ if os.path.exists(f"{root}/ilc20/eval/metrics.json"):
     print(f"| Real ILC 2.0 floor: WiFi SLAM vs PDR (rmse) | {i_w:.1f} m vs {i_o:.1f} m | |")
 PY
 }
+multi_session() {  # sessions of the ILC floor, the robot's runs alone and merged, the split
+  python3 - "$OUTROOT" <<'PY'
+import json, os, sys
+root = sys.argv[1]
+def metrics(run):
+    p = f"{root}/{run}/eval/metrics.json"
+    return json.load(open(p))["trajectories"] if os.path.exists(p) else None
+m = metrics("ilc20")
+if m and "sessions" in m["wifi"]:
+    w, o = m["wifi"]["sessions"], m["odometry"]["sessions"]
+    print(f"- ILC 2.0 site 1 F1 (configs/ilc20.yaml): sessions (traces) within {w['within_m']:g} m "
+          f"of the truth (mean position error after the campaign's SE2 alignment): WiFi SLAM "
+          f"{w['num_within']} of {w['num_scored']}, PDR {o['num_within']} of {o['num_scored']}.")
+single, split = metrics("building"), metrics("building-split")
+if single and split:
+    print("- Building world split into 4 sessions with unknown start poses (configs/split.yaml; "
+          "session 0 keeps the true start), ATE rmse against the single-session run:")
+    print()
+    print("  | trajectory | single session | split into sessions | ratio |")
+    print("  |---|---:|---:|---:|")
+    for n in ("odometry", "wifi", "lte", "fused", "lidar"):
+        if n in single and n in split:
+            a, b = single[n]["ate_m"]["rmse"], split[n]["ate_m"]["rmse"]
+            print(f"  | {n} | {a:.2f} m | {b:.2f} m | {b / a:.2f} |")
+    if "sessions" in split["wifi"]:
+        s = split["wifi"]["sessions"]
+        print()
+        print(f"  WiFi SLAM sessions within {s['within_m']:g} m: {s['num_within']} of {s['num_scored']}.")
+merged = metrics("b14-merged")
+alone = {r: metrics(f"b14test{r}") for r in (1, 2, 3)}
+if merged and all(alone.values()):
+    print()
+    print("- The robot's WiFi runs (../shared/datasets/robot-wifi-miyagusuku, configs/robot-wifi.yaml, "
+          "`LIDAR=0 TECHS=wifi`, SE2 alignment), ATE rmse against each run's reference: alone, and "
+          "merged as the sessions of one campaign (`CAMPAIGNS=...`; one alignment for all):")
+    print()
+    print("  | run | wheel odometry alone | WiFi SLAM alone | wheel odometry merged | WiFi SLAM merged |")
+    print("  |---|---:|---:|---:|---:|")
+    sess = {k: {s["name"]: s for s in merged[k]["sessions"]["list"]} for k in ("odometry", "wifi")}
+    for r in (1, 2, 3):
+        a = alone[r]
+        name = next((n for n in sess["wifi"] if n.endswith(f"b14test{r}")), None)
+        if name is None:
+            continue
+        f = lambda k: sess[k][name]["ate_m"]["rmse"]
+        print(f"  | b14test{r} | {a['odometry']['ate_m']['rmse']:.2f} m | {a['wifi']['ate_m']['rmse']:.2f} m "
+              f"| {f('odometry'):.2f} m | {f('wifi'):.2f} m |")
+PY
+}
 fixed_cost() {  # fixed_cost -> the cost of a run that does not depend on the data (small world)
   python3 - "$BUILD" "$OUTROOT/small" <<'PY'
 import os, resource, statistics, subprocess, sys, time
@@ -295,6 +362,10 @@ for x, y in zip(a, b):
     print(f"| {x['s_lo']:.2f}–{x['s_hi']:.2f} | {f(x)} | {f(y)} |")
 PY
   fi
+  echo
+  echo "## Multi-session campaigns"
+  echo
+  multi_session
   for log in intel aces; do
     [ -f "$OUTROOT/carmen-$log/eval/table.md" ] || continue
     echo

@@ -23,6 +23,8 @@ void EvaluateOptions::Visit(FieldVisitor& v) {
   v.Field("rpe_delta", &rpe_delta, "RPE pair spacing in rpe_delta_unit");
   v.Field("rpe_delta_unit", &rpe_delta_unit, "m (path length) or frames");
   v.Field("table_statistic", &table_statistic, "ATE statistic in the table: rmse|mean|median");
+  v.Field("session_within_m", &session_within_m,
+          "a session is within this of the truth when its mean position error is (m)");
   v.Field("plot_width_px", &plot_width_px, "overlay PNG width (px)");
   v.Field("plot_height_px", &plot_height_px, "overlay PNG height (px)");
 }
@@ -35,6 +37,7 @@ void EvaluateOptions::Check() const {
           "must be 'm' or 'frames'");
   Require(table_statistic == "rmse" || table_statistic == "mean" || table_statistic == "median",
           "table_statistic", "must be rmse, mean or median");
+  Require(session_within_m > 0.0, "session_within_m", "must be > 0");
   Require(plot_width_px >= 200 && plot_width_px <= 8000, "plot_width_px", "must be in [200, 8000]");
   Require(plot_height_px >= 200 && plot_height_px <= 8000, "plot_height_px",
           "must be in [200, 8000]");
@@ -65,6 +68,7 @@ struct Evaluated {
   int num_poses = 0;
   AteResult ate;
   RpeResult rpe;
+  std::vector<SessionError> sessions;  // Empty for a single-session campaign.
 };
 
 Json StatsJson(const ErrorStats& s) {
@@ -85,8 +89,28 @@ std::string Fmt(const char* format, double value) {
 struct Summary {
   std::string name;
   double duration_s, gt_length_m, odo_length_m;
-  double tx_per_scan[2], tx_total[2];  // wifi, lte
+  double tx_per_scan[2], tx_total[2];      // wifi, lte
+  std::vector<std::string> session_names;  // From "sessions" (optional); empty = one session.
+  std::vector<double> session_starts_s;    // t_start_s of each session after the first.
 };
+
+// The optional "sessions" list of a campaign summary: names and start times, increasing.
+void ReadSummarySessions(const Json& doc, const std::string& path, Summary* s) {
+  if (!doc.contains("sessions")) return;
+  const Json& list = GetArray(doc, "sessions", path, "");
+  for (size_t k = 0; k < list.size(); ++k) {
+    const std::string where = "sessions[" + std::to_string(k) + "]";
+    if (!list[k].is_object() || !list[k].contains("name") || !list[k]["name"].is_string()) {
+      throw InputError(path, 0, where + ".name: expected a string");
+    }
+    s->session_names.push_back(list[k]["name"].get<std::string>());
+    const double t = GetNumber(list[k], "t_start_s", path, where);
+    if (k > 0 && !s->session_starts_s.empty() && !(t > s->session_starts_s.back())) {
+      throw InputError(path, 0, where + ".t_start_s: not increasing");
+    }
+    if (k > 0) s->session_starts_s.push_back(t);
+  }
+}
 
 Summary ReadSummary(const std::string& path) {
   const Json doc = ReadJsonFile(path);
@@ -104,6 +128,7 @@ Summary ReadSummary(const std::string& path) {
     s.tx_per_scan[k] = GetNumber(doc[techs[k]], "transmitters_per_scan", path, techs[k]);
     s.tx_total[k] = GetNumber(doc[techs[k]], "num_transmitters", path, techs[k]);
   }
+  ReadSummarySessions(doc, path, &s);
   return s;
 }
 
@@ -157,7 +182,35 @@ std::string TableMarkdown(const Summary& c, const std::vector<Evaluated>& result
           Fmt("%.2f", e.rpe.rotation_rad.rmse * 180.0 / kPi) + " |\n";
   }
   md += "\nRPE over " + Fmt("%g", o.rpe_delta) + " " + o.rpe_delta_unit + " pairs.\n";
+  if (!results.empty() && !results.front().sessions.empty()) {
+    md += "\nSessions within " + Fmt("%g", o.session_within_m) +
+          " m of the truth (mean position error after the campaign's alignment):";
+    for (const Evaluated& e : results) {
+      const SessionShare share = ShareWithin(e.sessions, o.session_within_m);
+      md += " " + e.name + " " + std::to_string(share.within) + " / " +
+            std::to_string(share.scored) + ";";
+    }
+    md.back() = '.';
+    md += "\n";
+  }
   return md;
+}
+
+Json SessionsJson(const std::vector<SessionError>& sessions, double within_m) {
+  Json list = Json::array();
+  for (const SessionError& s : sessions) {
+    list.push_back({{"name", s.name},
+                    {"num_poses", s.num_poses},
+                    {"length_m", s.length_m},
+                    {"ate_m", StatsJson(s.ate_m)}});
+  }
+  const SessionShare share = ShareWithin(sessions, within_m);
+  return {
+      {"within_m", within_m},
+      {"num_scored", share.scored},
+      {"num_within", share.within},
+      {"share_within", share.scored > 0 ? static_cast<double>(share.within) / share.scored : 0.0},
+      {"list", std::move(list)}};
 }
 
 // A metric that is not finite would be written as null: an error, never a result.
@@ -201,6 +254,10 @@ void RunEvaluate(const EvaluateInputs& inputs, const EvaluateOptions& options,
       e.rpe = ComputeRpe(gt, aligned, options.max_time_difference_s, options.rpe_delta,
                          options.rpe_delta_unit);
       RequireFinite(e, path);
+      if (!summary.session_starts_s.empty()) {
+        e.sessions = SessionErrors(gt, aligned, summary.session_starts_s, summary.session_names,
+                                   options.max_time_difference_s);
+      }
       tracks.push_back({name, std::move(aligned)});
       results.push_back(std::move(e));
     }
@@ -217,7 +274,8 @@ void RunEvaluate(const EvaluateInputs& inputs, const EvaluateOptions& options,
                          {"num_transmitters", summary.tx_total[0]}}},
                        {"lte",
                         {{"transmitters_per_scan", summary.tx_per_scan[1]},
-                         {"num_transmitters", summary.tx_total[1]}}}};
+                         {"num_transmitters", summary.tx_total[1]}}},
+                       {"num_sessions", summary.session_starts_s.size() + 1}};
     doc["align"] = options.align;
     doc["max_time_difference_s"] = options.max_time_difference_s;
     doc["table_statistic"] = options.table_statistic;
@@ -239,6 +297,7 @@ void RunEvaluate(const EvaluateInputs& inputs, const EvaluateOptions& options,
                   {"num_pairs", e.rpe.num_pairs},
                   {"translation_m", StatsJson(e.rpe.translation_m)},
                   {"rotation_rad", StatsJson(e.rpe.rotation_rad)}}}};
+      if (!e.sessions.empty()) j["sessions"] = SessionsJson(e.sessions, options.session_within_m);
       if (odo && &e != odo) {
         const double base = Statistic(odo->ate.translation_m, options.table_statistic);
         const double err = Statistic(e.ate.translation_m, options.table_statistic);
@@ -258,6 +317,17 @@ void RunEvaluate(const EvaluateInputs& inputs, const EvaluateOptions& options,
     SaveOverlayPng(outputs.plot_path, gt, tracks, walls,
                    "Trajectories" + (summary.name.empty() ? "" : ": " + summary.name),
                    options.plot_width_px, options.plot_height_px);
+  }
+  if (!outputs.session_plot_path.empty() && !tracks.empty()) {
+    std::vector<Segment> walls;
+    if (!inputs.walls_path.empty()) walls = ReadWallsCsv(inputs.walls_path);
+    // The last trajectory of the fixed order: the final estimate of the run.
+    const OverlayTrack& last = tracks.back();
+    SaveSessionOverlayPng(
+        outputs.session_plot_path, gt, last.trajectory, summary.session_starts_s,
+        summary.session_names, walls,
+        "Sessions of " + last.name + (summary.name.empty() ? "" : ": " + summary.name),
+        options.plot_width_px, options.plot_height_px);
   }
 }
 

@@ -19,6 +19,9 @@ struct EvaluateOptions {
   double rpe_delta = 10.0;               // RPE pair spacing, in rpe_delta_unit
   std::string rpe_delta_unit = "m";      // "m" (path length) or "frames"
   std::string table_statistic = "rmse";  // ATE statistic in the table: rmse | mean | median
+  // A session (multi-session campaigns) counts as within this distance of the truth when its
+  // mean position error after the campaign's alignment is at most this (m).
+  double session_within_m = 10.0;
   int plot_width_px = 1000;
   int plot_height_px = 800;
 
@@ -38,6 +41,7 @@ struct EvaluateInputs {
 
 struct EvaluateOutputs {
   std::string metrics_path, table_path, plot_path;  // "" = not written
+  std::string session_plot_path;  // the final estimate coloured by session; "" = not written
 };
 
 // Parses "name=path" (name one of TrajectoryNames()); throws InputError otherwise.

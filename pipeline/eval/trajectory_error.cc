@@ -144,4 +144,42 @@ RpeResult ComputeRpe(const Trajectory& reference, const Trajectory& estimate, do
   return out;
 }
 
+std::vector<SessionError> SessionErrors(const Trajectory& reference, const Trajectory& aligned,
+                                        const std::vector<double>& session_starts_s,
+                                        const std::vector<std::string>& names, double max_dt_s) {
+  auto session_of = [&](double t_s) {
+    return static_cast<size_t>(
+        std::upper_bound(session_starts_s.begin(), session_starts_s.end(), t_s) -
+        session_starts_s.begin());
+  };
+  std::vector<SessionError> out(session_starts_s.size() + 1);
+  std::vector<Trajectory> parts(out.size());
+  for (const StampedPose& p : aligned) parts[session_of(p.t_s)].push_back(p);
+  std::vector<std::vector<double>> errors(out.size());
+  const Association a = AssociateByTime(reference, aligned, max_dt_s);
+  for (size_t k = 0; k < a.reference.size(); ++k) {
+    const StampedPose& est = aligned[a.estimate[k]];
+    const Se2& ref = reference[a.reference[k]].world_from_robot;
+    errors[session_of(est.t_s)].push_back(
+        (ref.translation() - est.world_from_robot.translation()).norm());
+  }
+  for (size_t s = 0; s < out.size(); ++s) {
+    out[s].name = s < names.size() ? names[s] : "session" + std::to_string(s);
+    out[s].num_poses = static_cast<int>(parts[s].size());
+    out[s].length_m = PathLength(parts[s]);
+    out[s].ate_m = ComputeErrorStats(errors[s]);
+  }
+  return out;
+}
+
+SessionShare ShareWithin(const std::vector<SessionError>& sessions, double within_m) {
+  SessionShare share;
+  for (const SessionError& s : sessions) {
+    if (s.ate_m.n == 0) continue;
+    ++share.scored;
+    if (s.ate_m.mean <= within_m) ++share.within;
+  }
+  return share;
+}
+
 }  // namespace rs

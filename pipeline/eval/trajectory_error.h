@@ -58,4 +58,25 @@ struct RpeResult {
 RpeResult ComputeRpe(const Trajectory& reference, const Trajectory& estimate, double max_dt_s,
                      double delta, const std::string& delta_unit);
 
+// Per-session error of a multi-session campaign: the estimate (already aligned, e.g. by the
+// whole campaign's ComputeAte) split into sessions by time (`session_starts_s`: start of each
+// session after the first; `names` one per session or empty), each scored against the
+// reference by the same association as ComputeAte.
+struct SessionError {
+  std::string name;
+  int num_poses = 0;      // Estimate poses in the session.
+  double length_m = 0.0;  // Path length of the estimate within the session.
+  ErrorStats ate_m;       // Position error of its matched poses (n = 0: none matched).
+};
+std::vector<SessionError> SessionErrors(const Trajectory& reference, const Trajectory& aligned,
+                                        const std::vector<double>& session_starts_s,
+                                        const std::vector<std::string>& names, double max_dt_s);
+
+// Sessions with matched poses (`scored`) and those of them whose mean error is <= within_m.
+struct SessionShare {
+  int scored = 0;
+  int within = 0;
+};
+SessionShare ShareWithin(const std::vector<SessionError>& sessions, double within_m);
+
 }  // namespace rs

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -88,6 +89,76 @@ void WritePoseCsv(const std::string& path, const Trajectory& trajectory) {
   });
 }
 
+// campaign.yaml "sessions": [{name, start_s}, ...], the first without start_s (it starts with
+// the campaign). Times are rounded as odometry.csv writes them.
+void WriteSessions(const Campaign& c, YAML::Emitter* meta) {
+  if (c.odometry_segment_starts_s.empty() && c.session_names.empty()) return;
+  *meta << YAML::Key << "sessions" << YAML::Value << YAML::BeginSeq;
+  for (size_t k = 0; k < NumSessions(c); ++k) {
+    *meta << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value
+          << (k < c.session_names.size() ? c.session_names[k] : "session" + std::to_string(k));
+    if (k > 0) {
+      *meta << YAML::Key << "start_s" << YAML::Value
+            << std::round(c.odometry_segment_starts_s[k - 1] * 1000.0) / 1000.0;
+    }
+    *meta << YAML::EndMap;
+  }
+  *meta << YAML::EndSeq;
+}
+
+struct SessionDecl {
+  std::string name;
+  double start_s = 0.0;
+  int line = 0;
+};
+
+std::vector<SessionDecl> ReadSessions(const YAML::Node& node, const std::string& path) {
+  std::vector<SessionDecl> out;
+  if (!node.IsDefined()) return out;
+  RequireSequence(node, path, "sessions");
+  for (size_t k = 0; k < node.size(); ++k) {
+    const std::string key = "sessions[" + std::to_string(k) + "]";
+    StrictMap m(node[k], path, key);
+    SessionDecl d;
+    d.line = m.line();
+    d.name = m.String("name", "");
+    if (d.name.empty()) m.Fail("name", "missing or empty");
+    for (const SessionDecl& o : out) {
+      if (o.name == d.name) m.Fail("name", "'" + d.name + "' given twice");
+    }
+    if (k == 0 && m.Has("start_s")) m.Fail("start_s", "the first session starts with the campaign");
+    if (k > 0) {
+      if (!m.Has("start_s")) m.Fail("start_s", "missing (every session after the first has one)");
+      d.start_s = m.Number("start_s", 0.0);
+    }
+    m.Finish();
+    out.push_back(d);
+  }
+  return out;
+}
+
+// Sessions declared in campaign.yaml onto the odometry: each start_s must be the time of an
+// odometry pose after the first (within the 1 ms of odometry.csv), increasing.
+void ApplySessions(const std::vector<SessionDecl>& decls, const std::string& path, Campaign* c) {
+  for (size_t k = 0; k < decls.size(); ++k) {
+    c->session_names.push_back(decls[k].name);
+    if (k == 0) continue;
+    const std::string where = "sessions[" + std::to_string(k) + "].start_s";
+    const auto it =
+        std::lower_bound(c->odometry.begin(), c->odometry.end(), decls[k].start_s - 5e-4,
+                         [](const StampedPose& p, double v) { return p.t_s < v; });
+    if (it == c->odometry.end() || it == c->odometry.begin() ||
+        std::abs(it->t_s - decls[k].start_s) > 5e-4) {
+      throw InputError(path, decls[k].line,
+                       where + ": not the time of an odometry pose after the first");
+    }
+    if (!c->odometry_segment_starts_s.empty() && !(it->t_s > c->odometry_segment_starts_s.back())) {
+      throw InputError(path, decls[k].line, where + ": not increasing");
+    }
+    c->odometry_segment_starts_s.push_back(it->t_s);
+  }
+}
+
 // Groups consecutive rows with the same (time, device) into one scan.
 void AppendReading(std::vector<RadioScan>* scans, double t_s, Technology tech,
                    const std::string& device, RssReading reading) {
@@ -143,7 +214,9 @@ void WriteNativeCampaign(const std::string& dir, const Campaign& c) {
        << c.name << YAML::Key << "lidar" << YAML::Value << YAML::BeginMap << YAML::Key
        << "robot_from_sensor" << YAML::Value << YAML::Flow << YAML::BeginSeq
        << c.robot_from_lidar.x() << c.robot_from_lidar.y() << c.robot_from_lidar.theta()
-       << YAML::EndSeq << YAML::EndMap << YAML::EndMap;
+       << YAML::EndSeq << YAML::EndMap;
+  WriteSessions(c, &meta);
+  meta << YAML::EndMap;
   WriteTextAtomically(dir + "/campaign.yaml", std::string(meta.c_str()) + "\n");
   WritePoseCsv(dir + "/odometry.csv", c.odometry);
   if (!c.ground_truth.empty()) WritePoseCsv(dir + "/ground_truth.csv", c.ground_truth);
@@ -209,10 +282,12 @@ Campaign ReadNativeCampaign(const std::string& dir) {
     c.robot_from_lidar = Se2(m[0], m[1], m[2]);
   }
   lidar.Finish();
+  const std::vector<SessionDecl> sessions = ReadSessions(meta.Child("sessions"), meta_path);
   meta.Finish();
 
   c.odometry = ReadPoseCsv(dir + "/odometry.csv");
   if (c.odometry.empty()) throw InputError(dir + "/odometry.csv", 0, "no poses (only a header?)");
+  ApplySessions(sessions, meta_path, &c);
   if (fs::exists(dir + "/ground_truth.csv"))
     c.ground_truth = ReadPoseCsv(dir + "/ground_truth.csv");
   if (fs::exists(dir + "/walls.csv")) c.walls = ReadWallsCsv(dir + "/walls.csv");

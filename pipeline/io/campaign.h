@@ -22,12 +22,22 @@ struct Campaign {
   // Times of odometry poses that start a new segment: the motion from the previous pose was
   // not measured (e.g. the next smartphone trace of a floor). Empty: one continuous odometry.
   std::vector<double> odometry_segment_starts_s;
+  // A segment is a session (one recording with its own odometry frame). Their names, one
+  // per session with the first included, or empty (unnamed).
+  std::vector<std::string> session_names;
+  // Per session (or empty = all 0): what was added to the session's recorded times to keep
+  // the campaign clock strictly increasing when campaigns overlapping in time were merged
+  // (recorded time = t_s - offset).
+  std::vector<double> session_time_offsets_s;
   Trajectory ground_truth;       // world_from_robot; empty when unknown.
   std::vector<RadioScan> radio;  // WiFi and LTE scans of every device, by time.
   std::vector<LaserScan> scans;  // LiDAR scans, by time.
   Se2 robot_from_lidar;          // Mounting pose of the LiDAR.
   std::vector<Segment> walls;    // True floor plan in the world frame; empty when unknown.
 };
+
+// Number of sessions of a campaign (segment starts + 1).
+inline size_t NumSessions(const Campaign& c) { return c.odometry_segment_starts_s.size() + 1; }
 
 // Writes a campaign directory (creates it). Each file is written atomically.
 void WriteNativeCampaign(const std::string& dir, const Campaign& campaign);

@@ -11,15 +11,32 @@
 namespace rs {
 
 // radioslam.trajectory v1 (JSON) ------------------------------------------------------
-// `segment_starts_s` (optional, odometry only): times of poses that start a new segment,
-// i.e. the motion from the previous pose was not measured (e.g. the next smartphone trace).
+// `segment_starts_s` (optional): times of poses that start a new segment (a session), i.e.
+// the motion from the previous pose was not measured (e.g. the next smartphone trace).
+// `session_names` (optional, empty or one per session, the first included): their names.
 void WriteTrajectoryJson(const std::string& path, const Trajectory& trajectory,
                          const Provenance& provenance,
-                         const std::vector<double>& segment_starts_s = {});
+                         const std::vector<double>& segment_starts_s = {},
+                         const std::vector<std::string>& session_names = {});
 // With `segment_starts_s`, also reads them (empty when the file has none); each must be the
-// time of a pose after the first, increasing.
+// time of a pose after the first, increasing. With `session_names`, also reads those (empty
+// when the file has none): distinct non-empty strings, one per session. Either pointer reads
+// and checks both keys; without them neither is looked at.
 Trajectory ReadTrajectoryJson(const std::string& path,
-                              std::vector<double>* segment_starts_s = nullptr);
+                              std::vector<double>* segment_starts_s = nullptr,
+                              std::vector<std::string>* session_names = nullptr);
+
+// Session index (0-based) of time t_s given the segment starts: the number of starts <= t_s.
+int SessionOf(const std::vector<double>& segment_starts_s, double t_s);
+
+// The segment starts of `trajectory` (sessions given by `segment_starts_s` of another
+// trajectory on the same clock, e.g. the odometry): the first pose time of each session after
+// the first that has a pose. `names` (one per session or empty) is thinned alike into
+// `kept_names`: a session with no pose in `trajectory` is dropped.
+std::vector<double> SessionStartsOn(const Trajectory& trajectory,
+                                    const std::vector<double>& segment_starts_s,
+                                    const std::vector<std::string>& names,
+                                    std::vector<std::string>* kept_names);
 
 // TUM text: "t x y z qx qy qz qw" per line, z = 0, yaw-only quaternion.
 void WriteTrajectoryTum(const std::string& path, const Trajectory& trajectory);

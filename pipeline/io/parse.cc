@@ -1,11 +1,13 @@
 #include "pipeline/io/parse.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <set>
 #include <stdexcept>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/se2.h"
 #include "pipeline/core/trajectory.h"
 #include "pipeline/io/formats.h"
 #include "pipeline/io/json_util.h"
@@ -34,7 +36,99 @@ std::string CampaignName(const std::string& input) {
   return name;
 }
 
+double EarliestTime(const Campaign& c) {
+  double t = c.odometry.front().t_s;
+  if (!c.ground_truth.empty()) t = std::min(t, c.ground_truth.front().t_s);
+  if (!c.radio.empty()) t = std::min(t, c.radio.front().t_s);
+  if (!c.scans.empty()) t = std::min(t, c.scans.front().t_s);
+  return t;
+}
+
+double LatestTime(const Campaign& c) {
+  double t = c.odometry.back().t_s;
+  if (!c.ground_truth.empty()) t = std::max(t, c.ground_truth.back().t_s);
+  for (const RadioScan& s : c.radio) t = std::max(t, s.t_s);  // By time, but stable-sorted.
+  if (!c.scans.empty()) t = std::max(t, c.scans.back().t_s);
+  return t;
+}
+
+void ShiftTimes(double dt_s, Campaign* c) {
+  if (dt_s == 0.0) return;
+  for (StampedPose& p : c->odometry) p.t_s += dt_s;
+  for (StampedPose& p : c->ground_truth) p.t_s += dt_s;
+  for (RadioScan& s : c->radio) s.t_s += dt_s;
+  for (LaserScan& s : c->scans) s.t_s += dt_s;
+  for (double& t : c->odometry_segment_starts_s) t += dt_s;
+}
+
+// A name not yet in `taken` ("name", else "name-2", "name-3", ...).
+std::string UniqueName(const std::string& name, const std::vector<std::string>& taken) {
+  std::string out = name;
+  for (int k = 2; std::find(taken.begin(), taken.end(), out) != taken.end(); ++k) {
+    out = name + "-" + std::to_string(k);
+  }
+  return out;
+}
+
 }  // namespace
+
+Campaign MergeCampaigns(std::vector<Campaign> campaigns, const std::vector<std::string>& names,
+                        double gap_s) {
+  if (campaigns.empty()) throw std::invalid_argument("MergeCampaigns: no campaign");
+  if (!names.empty() && names.size() != campaigns.size()) {
+    throw std::invalid_argument("MergeCampaigns: one name per campaign");
+  }
+  for (size_t k = 0; k < names.size(); ++k) campaigns[k].name = names[k];
+  if (campaigns.size() == 1) return std::move(campaigns[0]);
+  std::vector<size_t> order(campaigns.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return EarliestTime(campaigns[a]) < EarliestTime(campaigns[b]);
+  });
+  Campaign out;
+  double end_s = 0.0;
+  bool have_scans = false;
+  for (size_t idx : order) {
+    Campaign& c = campaigns[idx];
+    out.name += (out.name.empty() ? "" : "+") + c.name;
+    double offset_s = 0.0;
+    const double start_s = EarliestTime(c);
+    if (!out.odometry.empty() && !(start_s > end_s)) offset_s = end_s + gap_s - start_s;
+    ShiftTimes(offset_s, &c);
+    if (!out.odometry.empty()) out.odometry_segment_starts_s.push_back(c.odometry.front().t_s);
+    out.odometry_segment_starts_s.insert(out.odometry_segment_starts_s.end(),
+                                         c.odometry_segment_starts_s.begin(),
+                                         c.odometry_segment_starts_s.end());
+    for (size_t k = 0; k < NumSessions(c); ++k) {
+      std::string name = c.name;
+      if (NumSessions(c) > 1) {
+        name +=
+            "/" + (k < c.session_names.size() ? c.session_names[k] : "session" + std::to_string(k));
+      }
+      out.session_names.push_back(UniqueName(name, out.session_names));
+      const double own_s = k < c.session_time_offsets_s.size() ? c.session_time_offsets_s[k] : 0.0;
+      out.session_time_offsets_s.push_back(own_s + offset_s);
+    }
+    if (!c.scans.empty()) {
+      const Se2 a = out.robot_from_lidar, b = c.robot_from_lidar;
+      if (have_scans && (std::abs(a.x() - b.x()) > 1e-6 || std::abs(a.y() - b.y()) > 1e-6 ||
+                         std::abs(a.theta() - b.theta()) > 1e-6)) {
+        throw InputError(c.name, 0,
+                         "lidar.robot_from_sensor differs from the campaigns before it: "
+                         "merged campaigns need one LiDAR mount");
+      }
+      out.robot_from_lidar = b;
+      have_scans = true;
+    }
+    if (out.walls.empty()) out.walls = c.walls;
+    out.odometry.insert(out.odometry.end(), c.odometry.begin(), c.odometry.end());
+    out.ground_truth.insert(out.ground_truth.end(), c.ground_truth.begin(), c.ground_truth.end());
+    out.radio.insert(out.radio.end(), c.radio.begin(), c.radio.end());
+    out.scans.insert(out.scans.end(), c.scans.begin(), c.scans.end());
+    end_s = LatestTime(c);
+  }
+  return out;
+}
 
 void RosbagOptions::Visit(FieldVisitor& v) {
   v.Field("odometry_topic", &odometry_topic, "nav_msgs/Odometry topic of the odometry");
@@ -173,10 +267,35 @@ std::vector<std::string> CampaignInputFiles(const std::string& input, const Pars
   return files;
 }
 
+std::vector<SessionStats> CampaignSessionStats(const Campaign& c) {
+  std::vector<SessionStats> out(NumSessions(c));
+  std::vector<Trajectory> odometry(out.size()), truth(out.size());
+  for (const StampedPose& p : c.odometry) {
+    odometry[SessionOf(c.odometry_segment_starts_s, p.t_s)].push_back(p);
+  }
+  for (const StampedPose& p : c.ground_truth) {
+    truth[SessionOf(c.odometry_segment_starts_s, p.t_s)].push_back(p);
+  }
+  for (size_t k = 0; k < out.size(); ++k) {
+    SessionStats& s = out[k];
+    s.name = k < c.session_names.size() ? c.session_names[k] : "session" + std::to_string(k);
+    s.time_offset_s = k < c.session_time_offsets_s.size() ? c.session_time_offsets_s[k] : 0.0;
+    s.num_odometry = static_cast<int>(odometry[k].size());
+    if (!odometry[k].empty()) {
+      s.t_start_s = odometry[k].front().t_s;
+      s.t_end_s = odometry[k].back().t_s;
+    }
+    s.duration_s = s.t_end_s - s.t_start_s;
+    s.odometry_length_m = PathLength(odometry[k]);
+    s.ground_truth_length_m = PathLength(truth[k]);
+  }
+  return out;
+}
+
 void WriteIntermediate(const std::string& out_dir, const Campaign& c,
                        const Provenance& provenance) {
   WriteTrajectoryJson(out_dir + "/odometry.json", c.odometry, provenance,
-                      c.odometry_segment_starts_s);
+                      c.odometry_segment_starts_s, c.session_names);
   WriteTrajectoryTum(out_dir + "/odometry.tum", c.odometry);
   if (!c.ground_truth.empty()) {
     WriteTrajectoryJson(out_dir + "/ground_truth.json", c.ground_truth, provenance);
@@ -192,11 +311,29 @@ void WriteIntermediate(const std::string& out_dir, const Campaign& c,
   // Summary, the numbers of the paper's Table I that the campaign alone determines.
   Json summary = NewDocument("radioslam.campaign_summary", 1, provenance);
   summary["name"] = c.name;
-  summary["duration_s"] = c.odometry.empty() ? 0.0 : c.odometry.back().t_s - c.odometry.front().t_s;
-  summary["odometry_length_m"] = PathLength(c.odometry);
-  summary["ground_truth_length_m"] = PathLength(c.ground_truth);
+  // Length and duration summed over sessions: the jumps between them were not travelled.
+  const std::vector<SessionStats> sessions = CampaignSessionStats(c);
+  double duration_s = 0.0, odometry_length_m = 0.0, ground_truth_length_m = 0.0;
+  Json session_list = Json::array();
+  for (const SessionStats& s : sessions) {
+    duration_s += s.duration_s;
+    odometry_length_m += s.odometry_length_m;
+    ground_truth_length_m += s.ground_truth_length_m;
+    session_list.push_back({{"name", s.name},
+                            {"t_start_s", s.t_start_s},
+                            {"t_end_s", s.t_end_s},
+                            {"time_offset_s", s.time_offset_s},
+                            {"num_odometry", s.num_odometry},
+                            {"duration_s", s.duration_s},
+                            {"odometry_length_m", s.odometry_length_m},
+                            {"ground_truth_length_m", s.ground_truth_length_m}});
+  }
+  summary["duration_s"] = duration_s;
+  summary["odometry_length_m"] = odometry_length_m;
+  summary["ground_truth_length_m"] = ground_truth_length_m;
   summary["num_odometry"] = c.odometry.size();
   summary["num_odometry_segments"] = c.odometry_segment_starts_s.size() + 1;
+  summary["sessions"] = std::move(session_list);
   summary["num_ground_truth"] = c.ground_truth.size();
   summary["num_scans"] = c.scans.size();
   for (Technology tech : {Technology::kWifi, Technology::kLte}) {

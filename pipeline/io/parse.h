@@ -95,6 +95,32 @@ std::vector<std::string> CampaignInputFiles(const std::string& input, const Pars
 // else its parent.
 std::string InputDirectory(const std::string& input);
 
+// Per-session figures of a campaign (sessions by odometry_segment_starts_s; ground truth
+// assigned to sessions by time). Durations and lengths stop at session boundaries.
+struct SessionStats {
+  std::string name;        // session_names[k], or "session<k>" when unnamed.
+  double t_start_s = 0.0;  // First and last odometry time (campaign clock).
+  double t_end_s = 0.0;
+  double time_offset_s = 0.0;  // Recorded time = t_s - time_offset_s.
+  int num_odometry = 0;
+  double duration_s = 0.0;
+  double odometry_length_m = 0.0;
+  double ground_truth_length_m = 0.0;
+};
+std::vector<SessionStats> CampaignSessionStats(const Campaign& campaign);
+
+// Concatenates campaigns read separately as the sessions of one, in start-time order (the
+// earliest time of any record). Each campaign keeps its sessions (named "<campaign>/<name>"
+// when it has several, else by the campaign's name; `names` (one per campaign) replaces the
+// campaign names when not empty). A campaign starting at or before the end of the previous
+// one (several robots at once) is shifted in time to start `gap_s` after it; the shift is
+// recorded in session_time_offsets_s. Odometry frames are kept as recorded: no motion is
+// invented between sessions. Ground truth, radio and LiDAR scans are shifted alike; the
+// LiDAR mounts must agree (InputError on `names`), walls come from the first campaign with
+// any. One campaign is returned as is.
+Campaign MergeCampaigns(std::vector<Campaign> campaigns, const std::vector<std::string>& names,
+                        double gap_s = 1.0);
+
 // Writes the intermediate files into `out_dir`:
 //   odometry.json/.tum, ground_truth.json/.tum (when known), fingerprints.json,
 //   scans.json + scans.ply, campaign.json (summary).

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/trajectory.h"
@@ -15,8 +16,11 @@ namespace rs {
 constexpr char kTrajectorySchema[] = "radioslam.trajectory";
 
 void WriteTrajectoryJson(const std::string& path, const Trajectory& trajectory,
-                         const Provenance& provenance,
-                         const std::vector<double>& segment_starts_s) {
+                         const Provenance& provenance, const std::vector<double>& segment_starts_s,
+                         const std::vector<std::string>& session_names) {
+  if (!session_names.empty() && session_names.size() != segment_starts_s.size() + 1) {
+    throw std::invalid_argument("WriteTrajectoryJson: session_names must be one per session");
+  }
   Json doc = NewDocument(kTrajectorySchema, 1, provenance);
   doc["frame"] = "world_from_robot";
   doc["columns"] = {"t_s", "x_m", "y_m", "theta_rad"};
@@ -27,10 +31,66 @@ void WriteTrajectoryJson(const std::string& path, const Trajectory& trajectory,
   }
   doc["poses"] = std::move(poses);
   if (!segment_starts_s.empty()) doc["segment_starts_s"] = segment_starts_s;
+  if (!session_names.empty()) doc["session_names"] = session_names;
   WriteJsonFile(path, doc);
 }
 
-Trajectory ReadTrajectoryJson(const std::string& path, std::vector<double>* segment_starts_s) {
+namespace {
+
+// The optional "session_names": distinct non-empty strings, one per session.
+std::vector<std::string> ReadSessionNames(const Json& doc, const std::string& path,
+                                          size_t num_sessions) {
+  std::vector<std::string> names;
+  if (!doc.contains("session_names")) return names;
+  const Json& list = GetArray(doc, "session_names", path, "");
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string where = "session_names[" + std::to_string(i) + "]";
+    if (!list[i].is_string() || list[i].get<std::string>().empty()) {
+      throw InputError(path, 0, where + ": expected a non-empty string");
+    }
+    names.push_back(list[i].get<std::string>());
+    if (std::find(names.begin(), names.end() - 1, names.back()) != names.end() - 1) {
+      throw InputError(path, 0, where + ": '" + names.back() + "' given twice");
+    }
+  }
+  if (names.size() != num_sessions) {
+    throw InputError(path, 0,
+                     "session_names: " + std::to_string(names.size()) + " names, expected " +
+                         std::to_string(num_sessions) +
+                         " (one per session: segment_starts_s has one per session after the "
+                         "first)");
+  }
+  return names;
+}
+
+}  // namespace
+
+int SessionOf(const std::vector<double>& segment_starts_s, double t_s) {
+  return static_cast<int>(std::upper_bound(segment_starts_s.begin(), segment_starts_s.end(), t_s) -
+                          segment_starts_s.begin());
+}
+
+std::vector<double> SessionStartsOn(const Trajectory& trajectory,
+                                    const std::vector<double>& segment_starts_s,
+                                    const std::vector<std::string>& names,
+                                    std::vector<std::string>* kept_names) {
+  std::vector<double> starts;
+  if (kept_names != nullptr) kept_names->clear();
+  int previous = -1;
+  for (const StampedPose& p : trajectory) {
+    const int session = SessionOf(segment_starts_s, p.t_s);
+    if (session == previous) continue;
+    if (previous >= 0) starts.push_back(p.t_s);
+    if (kept_names != nullptr && session < static_cast<int>(names.size())) {
+      kept_names->push_back(names[session]);
+    }
+    previous = session;
+  }
+  return starts;
+}
+
+Trajectory ReadTrajectoryJson(const std::string& path, std::vector<double>* segment_starts_s,
+                              std::vector<std::string>* session_names) {
   const Json doc = ReadJsonFile(path);
   CheckSchema(doc, path, kTrajectorySchema, 1);
   const Json& poses = GetArray(doc, "poses", path, "");
@@ -53,7 +113,11 @@ Trajectory ReadTrajectoryJson(const std::string& path, std::vector<double>* segm
     }
     out.push_back(sp);
   }
-  if (segment_starts_s != nullptr) {
+  // Sessions are read (and checked) only when asked for.
+  if (segment_starts_s == nullptr && session_names == nullptr) return out;
+  std::vector<double> starts_read;
+  if (segment_starts_s == nullptr) segment_starts_s = &starts_read;
+  {
     segment_starts_s->clear();
     if (doc.contains("segment_starts_s")) {
       const Json& starts = GetArray(doc, "segment_starts_s", path, "");
@@ -72,6 +136,8 @@ Trajectory ReadTrajectoryJson(const std::string& path, std::vector<double>* segm
       }
     }
   }
+  std::vector<std::string> names = ReadSessionNames(doc, path, segment_starts_s->size() + 1);
+  if (session_names != nullptr) *session_names = std::move(names);
   return out;
 }
 

@@ -158,6 +158,8 @@ IlcCampaign BuildIlcCampaign(const std::vector<Ilc20Trace>& traces, const std::s
         if (segment.size() == 1 && !out.campaign.odometry.empty()) {
           out.campaign.odometry_segment_starts_s.push_back(p.t_s);
         }
+        // Each trace is a session, named by its file.
+        if (segment.size() == 1) out.campaign.session_names.push_back(traces[k].name);
         out.campaign.odometry.push_back(segment.back());
       }
       if (!segment.empty()) chain_end = segment.back().world_from_robot.translation();

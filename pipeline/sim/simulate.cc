@@ -37,7 +37,35 @@ Campaign Simulate(const World& world, const SimulateOptions& options) {
   if (options.lidar) {
     c.scans = sim::SimulateLidar(grid, world.lidar, c.ground_truth, sim::DeriveSeed(seed, "lidar"));
   }
+  if (options.sessions > 1) {
+    SplitIntoSessions(options.sessions, options.session_start_spread_m,
+                      sim::DeriveSeed(seed, "sessions"), &c);
+  }
   return c;
+}
+
+void SplitIntoSessions(int sessions, double spread_m, uint64_t seed, Campaign* c) {
+  Trajectory& odometry = c->odometry;
+  c->odometry_segment_starts_s.clear();
+  c->session_names = {"session0"};
+  if (sessions <= 1 || odometry.size() < 2) return;
+  const double t0 = odometry.front().t_s;
+  const double span_s = odometry.back().t_s - t0;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> position(-spread_m, spread_m), heading(-kPi, kPi);
+  int session = 0;
+  Se2 new_from_old;  // Session 0 keeps its frame.
+  for (StampedPose& p : odometry) {
+    const int k = std::min(sessions - 1, static_cast<int>((p.t_s - t0) / span_s * sessions));
+    if (k != session && &p != &odometry.front()) {
+      session = k;
+      const Se2 start(position(rng), position(rng), heading(rng));
+      new_from_old = start * p.world_from_robot.Inverse();
+      c->odometry_segment_starts_s.push_back(p.t_s);
+      c->session_names.push_back("session" + std::to_string(c->session_names.size()));
+    }
+    p.world_from_robot = new_from_old * p.world_from_robot;
+  }
 }
 
 }  // namespace rs

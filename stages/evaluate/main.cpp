@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
        {"walls", "walls.csv floor plan drawn under the overlay", false},
        {"out-metrics", "metrics JSON", true, true},
        {"out-table", "markdown table", true, true},
-       {"out-plot", "overlay PNG", true, true}}};
+       {"out-plot", "overlay PNG", true, true},
+       {"out-session-plot", "the final trajectory coloured by session (PNG)", false, true}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     auto options = rs::LoadStageOptions<rs::EvaluateOptions>(spec, args);
     rs::EvaluateInputs in{
@@ -32,7 +33,8 @@ int main(int argc, char** argv) {
     }
     if (!in.walls_path.empty()) files.push_back(in.walls_path);
     rs::RunEvaluate(in, options, rs::StageProvenance(spec, args, options, files),
-                    {args.Get("out-metrics"), args.Get("out-table"), args.Get("out-plot")});
+                    {args.Get("out-metrics"), args.Get("out-table"), args.Get("out-plot"),
+                     args.Get("out-session-plot")});
     std::fprintf(stderr, "rs-evaluate: %zu trajectories -> %s\n", in.trajectories.size(),
                  args.Get("out-metrics").c_str());
   });

@@ -86,7 +86,18 @@ int main(int argc, char** argv) {
     rs::Provenance provenance = rs::StageProvenance(spec, args, options, inputs);
     const std::string summary = rs::OptimizeSummaryJson(result);
     provenance.extra_json.emplace_back("optimization", summary);
-    if (args.Has("out")) rs::WriteTrajectoryJson(args.Get("out"), result.trajectory, provenance);
+    // The trajectory keeps the odometry's sessions (each pose labelled by time).
+    std::vector<double> starts;
+    std::vector<std::string> names;
+    if (!g2o_mode) {
+      std::vector<double> odometry_starts;
+      std::vector<std::string> odometry_names;
+      rs::ReadTrajectoryJson(args.Get("odometry"), &odometry_starts, &odometry_names);
+      starts = rs::SessionStartsOn(result.trajectory, odometry_starts, odometry_names, &names);
+    }
+    if (args.Has("out")) {
+      rs::WriteTrajectoryJson(args.Get("out"), result.trajectory, provenance, starts, names);
+    }
     if (args.Has("out-tum")) rs::WriteTrajectoryTum(args.Get("out-tum"), result.trajectory);
     if (g2o_mode) {
       rs::WriteG2o(

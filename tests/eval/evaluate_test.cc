@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -110,6 +111,53 @@ TEST_F(EvaluateTest, BadInputsAreInputErrors) {
   EvaluateOptions o;
   o.align = "sim3";
   EXPECT_THROW(o.Check(), OptionError);
+}
+
+TEST_F(EvaluateTest, PerSessionErrorsAndShareWithin) {
+  // Two sessions: [0, 5) and [5, 10]. Odometry error 0.02 k: mean 0.49 m in the first
+  // (k = 0..49) and 1.5 m in the second (k = 50..100); WiFi 0.5 m everywhere.
+  Json s = ReadJsonFile(dir_ + "/campaign.json");
+  s["sessions"] = {{{"name", "first"}, {"t_start_s", 0.0}},
+                   {{"name", "second"}, {"t_start_s", 5.0}}};
+  WriteJsonFile(dir_ + "/campaign.json", s);
+  EvaluateOptions options;
+  options.session_within_m = 1.0;
+  outputs_.session_plot_path = dir_ + "/sessions.png";
+  RunEvaluate(inputs_, options, Provenance{}, outputs_);
+  const Json m = ReadJsonFile(outputs_.metrics_path);
+  EXPECT_EQ(m["campaign"]["num_sessions"], 2);
+  const Json& odo = m["trajectories"]["odometry"]["sessions"];
+  EXPECT_EQ(odo["num_scored"], 2);
+  EXPECT_EQ(odo["num_within"], 1);
+  EXPECT_DOUBLE_EQ(odo["share_within"].get<double>(), 0.5);
+  ASSERT_EQ(odo["list"].size(), 2u);
+  EXPECT_EQ(odo["list"][0]["name"], "first");
+  EXPECT_EQ(odo["list"][0]["num_poses"], 50);
+  EXPECT_NEAR(odo["list"][0]["ate_m"]["mean"].get<double>(), 0.49, 1e-9);
+  EXPECT_NEAR(odo["list"][1]["ate_m"]["mean"].get<double>(), 1.5, 1e-9);
+  EXPECT_NEAR(odo["list"][0]["length_m"].get<double>(), std::hypot(4.9, 0.98), 1e-9);
+  const Json& wifi = m["trajectories"]["wifi"]["sessions"];
+  EXPECT_EQ(wifi["num_within"], 2);
+  EXPECT_EQ(wifi["list"][0]["num_poses"], 5);
+  EXPECT_EQ(wifi["list"][1]["num_poses"], 6);
+  EXPECT_NEAR(wifi["list"][1]["ate_m"]["rmse"].get<double>(), 0.5, 1e-9);
+  const std::string table = ReadAll(outputs_.table_path);
+  EXPECT_NE(table.find("odometry 1 / 2; wifi 2 / 2."), std::string::npos) << table;
+  EXPECT_GT(std::filesystem::file_size(dir_ + "/sessions.png"), 1000u);
+  // A single-session campaign writes no per-session block.
+  s.erase("sessions");
+  WriteJsonFile(dir_ + "/campaign.json", s);
+  RunEvaluate(inputs_, options, Provenance{}, outputs_);
+  EXPECT_FALSE(ReadJsonFile(outputs_.metrics_path)["trajectories"]["wifi"].contains("sessions"));
+  // Bad session entries name the field.
+  s["sessions"] = {{{"name", "a"}, {"t_start_s", 0.0}}, {{"name", "b"}}};
+  WriteJsonFile(dir_ + "/campaign.json", s);
+  try {
+    RunEvaluate(inputs_, options, Provenance{}, outputs_);
+    FAIL() << "accepted a session without t_start_s";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("t_start_s"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

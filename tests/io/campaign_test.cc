@@ -5,6 +5,8 @@
 #include <cctype>
 
 #include "pipeline/core/error.h"
+#include "pipeline/io/formats.h"
+#include "pipeline/io/json_util.h"
 #include "pipeline/io/parse.h"
 #include "tests/io/test_util.h"
 
@@ -60,6 +62,120 @@ TEST(NativeCampaign, ParseFiltersWeakReadings) {
   EXPECT_EQ(c.radio[0].readings.size(), 1u);
 }
 
+TEST(NativeCampaign, SessionsRoundTrip) {
+  const std::string dir = TestDir();
+  Campaign c = Tiny();
+  c.odometry_segment_starts_s = {c.odometry[5].t_s, c.odometry[12].t_s};
+  c.session_names = {"morning", "noon", "evening"};
+  WriteNativeCampaign(dir, c);
+  const Campaign back = ReadNativeCampaign(dir);
+  ASSERT_EQ(back.odometry_segment_starts_s.size(), 2u);
+  EXPECT_EQ(back.odometry_segment_starts_s[0], back.odometry[5].t_s);
+  EXPECT_EQ(back.odometry_segment_starts_s[1], back.odometry[12].t_s);
+  EXPECT_EQ(back.session_names, c.session_names);
+  // A campaign without sessions writes none and reads as one session.
+  WriteNativeCampaign(dir, Tiny());
+  EXPECT_TRUE(ReadNativeCampaign(dir).odometry_segment_starts_s.empty());
+  EXPECT_TRUE(ReadNativeCampaign(dir).session_names.empty());
+}
+
+// Tiny() shifted by `t0_s`, its odometry in its own frame.
+Campaign TinyAt(const std::string& name, double t0_s) {
+  Campaign c = Tiny();
+  c.name = name;
+  for (StampedPose& p : c.odometry) p.t_s += t0_s;
+  for (StampedPose& p : c.ground_truth) p.t_s += t0_s;
+  for (RadioScan& s : c.radio) s.t_s += t0_s;
+  for (LaserScan& s : c.scans) s.t_s += t0_s;
+  return c;
+}
+
+TEST(MergeCampaigns, SessionsInStartOrderShiftedWhenOverlapping) {
+  // b starts first; c overlaps a (both at 100 s): c is shifted after a.
+  Campaign a = TinyAt("a", 100.0), b = TinyAt("b", 10.0), c = TinyAt("c", 100.0);
+  c.odometry_segment_starts_s = {c.odometry[10].t_s};  // c has two sessions of its own.
+  c.session_names = {"x", "y"};
+  const Campaign m = MergeCampaigns({a, b, c}, {});
+  EXPECT_EQ(m.name, "b+a+c");
+  EXPECT_EQ(m.session_names, (std::vector<std::string>{"b", "a", "c/x", "c/y"}));
+  ASSERT_EQ(m.odometry.size(), 60u);
+  ASSERT_EQ(m.odometry_segment_starts_s.size(), 3u);
+  for (size_t k = 1; k < m.odometry.size(); ++k)
+    EXPECT_GT(m.odometry[k].t_s, m.odometry[k - 1].t_s);
+  for (size_t k = 1; k < m.ground_truth.size(); ++k) {
+    EXPECT_GT(m.ground_truth[k].t_s, m.ground_truth[k - 1].t_s);
+  }
+  for (size_t k = 1; k < m.radio.size(); ++k) EXPECT_GE(m.radio[k].t_s, m.radio[k - 1].t_s);
+  for (size_t k = 1; k < m.scans.size(); ++k) EXPECT_GT(m.scans[k].t_s, m.scans[k - 1].t_s);
+  // c starts 1 s after the end of a (its last record, 101.9 s): offset 2.9 s.
+  ASSERT_EQ(m.session_time_offsets_s.size(), 4u);
+  EXPECT_DOUBLE_EQ(m.session_time_offsets_s[0], 0.0);
+  EXPECT_DOUBLE_EQ(m.session_time_offsets_s[1], 0.0);
+  EXPECT_NEAR(m.session_time_offsets_s[2], 2.9, 1e-9);
+  EXPECT_NEAR(m.session_time_offsets_s[3], 2.9, 1e-9);
+  // Mapped back: recorded time = t_s - offset of the pose's session; nothing is lost.
+  for (size_t k = 0; k < 20; ++k) {
+    const StampedPose& p = m.odometry[40 + k];
+    const int session = SessionOf(m.odometry_segment_starts_s, p.t_s);
+    EXPECT_EQ(session, k < 10 ? 2 : 3);
+    EXPECT_NEAR(p.t_s - m.session_time_offsets_s[session], c.odometry[k].t_s, 1e-9);
+    EXPECT_EQ(p.world_from_robot.x(), c.odometry[k].world_from_robot.x());  // Frame kept.
+  }
+  EXPECT_EQ(m.radio.size(), 6u);
+  EXPECT_EQ(m.scans.size(), 3u);
+  EXPECT_EQ(m.odometry_segment_starts_s[0], m.odometry[20].t_s);
+  // Names given replace the campaigns' names; equal names are made distinct.
+  const Campaign named = MergeCampaigns({a, b}, {"run", "run"});
+  EXPECT_EQ(named.session_names, (std::vector<std::string>{"run", "run-2"}));
+  // One campaign is returned as is: no sessions invented.
+  EXPECT_TRUE(MergeCampaigns({a}, {}).odometry_segment_starts_s.empty());
+}
+
+TEST(MergeCampaigns, RejectsDifferentLidarMounts) {
+  Campaign a = TinyAt("a", 0.0), b = TinyAt("b", 10.0);
+  b.robot_from_lidar = Se2(0.3, 0.0, 0.0);
+  try {
+    MergeCampaigns({a, b}, {});
+    FAIL() << "merged different LiDAR mounts";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot_from_sensor"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("b"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CampaignSessionStats, LengthAndDurationStopAtSessions) {
+  // Two sessions 1 km apart and 1000 s apart: 4 m and 2 m walked, 4 s and 2 s long.
+  Campaign c;
+  for (int i = 0; i <= 4; ++i) c.odometry.push_back({1.0 * i, Se2(1.0 * i, 0.0, 0.0)});
+  for (int i = 0; i <= 2; ++i) c.odometry.push_back({1000.0 + i, Se2(1000.0, 1.0 * i, 0.0)});
+  c.ground_truth = c.odometry;
+  c.odometry_segment_starts_s = {1000.0};
+  c.session_names = {"a", "b"};
+  const std::vector<SessionStats> s = CampaignSessionStats(c);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[0].name, "a");
+  EXPECT_EQ(s[1].num_odometry, 3);
+  EXPECT_DOUBLE_EQ(s[0].duration_s, 4.0);
+  EXPECT_DOUBLE_EQ(s[1].duration_s, 2.0);
+  EXPECT_DOUBLE_EQ(s[0].odometry_length_m, 4.0);
+  EXPECT_DOUBLE_EQ(s[1].ground_truth_length_m, 2.0);
+  EXPECT_DOUBLE_EQ(s[1].t_start_s, 1000.0);
+  // The summary sums them: 6 s and 6 m, not 1002 s and ~1006 m.
+  const std::string dir = TestDir();
+  WriteIntermediate(dir, c, MakeProvenance("rs-test", "", "{}", {}));
+  const Json summary = ReadJsonFile(dir + "/campaign.json");
+  EXPECT_DOUBLE_EQ(summary["duration_s"].get<double>(), 6.0);
+  EXPECT_DOUBLE_EQ(summary["odometry_length_m"].get<double>(), 6.0);
+  EXPECT_DOUBLE_EQ(summary["ground_truth_length_m"].get<double>(), 6.0);
+  EXPECT_EQ(summary["sessions"].size(), 2u);
+  EXPECT_EQ(summary["sessions"][1]["name"], "b");
+  std::vector<double> starts;
+  std::vector<std::string> names;
+  ReadTrajectoryJson(dir + "/odometry.json", &starts, &names);
+  EXPECT_EQ(starts, c.odometry_segment_starts_s);
+  EXPECT_EQ(names, c.session_names);
+}
+
 // Each case corrupts one file and expects "file:line: message".
 struct BadLine {
   const char* file;
@@ -101,7 +217,27 @@ INSTANTIATE_TEST_SUITE_P(
         BadLine{"lidar.txt", "# h\n1.0 -1 0.5 0.05 20 3 1 2\n", 2, "expected 3 ranges"},
         BadLine{"lidar.txt", "1.0 -1 0.5 0.05 20 2 1 -2\n", 1, "range 1"},
         BadLine{"lidar.txt", "1.0 -1 0.5 20 0.05 2 1 2\n", 1, "range limits"},
-        BadLine{"campaign.yaml", "format: something\n", 1, "format"}),
+        BadLine{"campaign.yaml", "format: something\n", 1, "format"},
+        BadLine{"campaign.yaml",
+                "format: radioslam.campaign\nformat_version: 1\nsessions:\n  - {name: a}\n"
+                "  - {name: b, start_s: 0.55}\n",
+                5, "sessions[1].start_s: not the time of an odometry pose"},
+        BadLine{"campaign.yaml",
+                "format: radioslam.campaign\nformat_version: 1\nsessions:\n  - {name: a}\n"
+                "  - {name: b}\n",
+                5, "sessions[1].start_s: missing"},
+        BadLine{"campaign.yaml",
+                "format: radioslam.campaign\nformat_version: 1\nsessions:\n  - {name: a}\n"
+                "  - {name: a, start_s: 0.5}\n",
+                5, "sessions[1].name: 'a' given twice"},
+        BadLine{"campaign.yaml",
+                "format: radioslam.campaign\nformat_version: 1\nsessions:\n  - {name: a}\n"
+                "  - {name: b, start_s: 0.8}\n  - {name: c, start_s: 0.5}\n",
+                6, "sessions[2].start_s: not increasing"},
+        BadLine{"campaign.yaml",
+                "format: radioslam.campaign\nformat_version: 1\nsessions:\n  - {name: a, "
+                "start_s: 0}\n",
+                4, "sessions[0].start_s"}),
     [](const ::testing::TestParamInfo<BadLine>& info) {
       std::string name = std::to_string(info.index) + "_" + info.param.file;
       for (char& c : name) {

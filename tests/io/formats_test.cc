@@ -67,6 +67,62 @@ TEST(TrajectoryIo, SegmentStartsRoundTripAndAreChecked) {
   expect_error("[\"x\"]", "segment_starts_s[0]");
 }
 
+TEST(TrajectoryIo, SessionNamesRoundTripAndAreChecked) {
+  const std::string dir = TestDir();
+  const Trajectory t = RandomTrajectory(10);
+  WriteTrajectoryJson(dir + "/t.json", t, TestProvenance(), {t[3].t_s, t[7].t_s},
+                      {"run1", "run2", "run3"});
+  std::vector<double> starts;
+  std::vector<std::string> names;
+  ReadTrajectoryJson(dir + "/t.json", &starts, &names);
+  EXPECT_EQ(names, (std::vector<std::string>{"run1", "run2", "run3"}));
+  EXPECT_EQ(SessionOf(starts, t[2].t_s), 0);
+  EXPECT_EQ(SessionOf(starts, t[3].t_s), 1);
+  EXPECT_EQ(SessionOf(starts, t[9].t_s), 2);
+  // Names without starts are read alone too; a file without names gives none.
+  ReadTrajectoryJson(dir + "/t.json", nullptr, &names);
+  EXPECT_EQ(names.size(), 3u);
+  WriteTrajectoryJson(dir + "/none.json", t, TestProvenance(), {t[3].t_s});
+  ReadTrajectoryJson(dir + "/none.json", &starts, &names);
+  EXPECT_TRUE(names.empty());
+  EXPECT_THROW(WriteTrajectoryJson(dir + "/w.json", t, TestProvenance(), {t[3].t_s}, {"a"}),
+               std::invalid_argument);
+  auto expect_error = [&](const std::string& names_json, const std::string& needle) {
+    WriteText(dir + "/bad.json", R"({"schema":"radioslam.trajectory","schema_version":1,
+      "poses":[[0,0,0,0],[1,1,0,0],[2,2,0,0]], "segment_starts_s": [1], "session_names": )" +
+                                     names_json + "}");
+    try {
+      ReadTrajectoryJson(dir + "/bad.json", &starts, &names);
+      ADD_FAILURE() << names_json;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
+    }
+  };
+  expect_error(R"(["a"])", "session_names: 1 names, expected 2");
+  expect_error(R"(["a", "b", "c"])", "session_names: 3 names, expected 2");
+  expect_error(R"(["a", ""])", "session_names[1]: expected a non-empty string");
+  expect_error(R"(["a", 3])", "session_names[1]: expected a non-empty string");
+  expect_error(R"(["a", "a"])", "session_names[1]: 'a' given twice");
+  expect_error(R"("a")", "session_names");
+}
+
+TEST(TrajectoryIo, SessionStartsMapOntoAnotherTrajectory) {
+  Trajectory t;
+  for (int i = 0; i < 10; ++i) t.push_back({1.0 * i, Se2()});
+  // Sessions start at 2.5 (no pose then: the next pose, 3, starts it), 5 and 6; the session
+  // of [5, 6) has no pose of a trajectory without t = 5.
+  Trajectory thin;
+  for (double s : {0.0, 1.0, 3.0, 4.0, 6.0, 9.0}) thin.push_back({s, Se2()});
+  std::vector<std::string> names;
+  const std::vector<double> starts =
+      SessionStartsOn(thin, {2.5, 5.0, 6.0}, {"a", "b", "c", "d"}, &names);
+  EXPECT_EQ(starts, (std::vector<double>{3.0, 6.0}));
+  EXPECT_EQ(names, (std::vector<std::string>{"a", "b", "d"}));
+  EXPECT_TRUE(SessionStartsOn(t, {}, {}, &names).empty());
+  EXPECT_TRUE(names.empty());
+}
+
 TEST(TrajectoryIo, TumRoundTripKeepsYaw) {
   const std::string dir = TestDir();
   const Trajectory t = RandomTrajectory(30);

@@ -101,6 +101,8 @@ TEST(IlcCampaign, ChainAndFirstWaypointAnchoring) {
   EXPECT_TRUE(IsTimeSorted(chained.campaign.odometry));
   // Trace b starts a new odometry segment: the step from a's end was not walked.
   EXPECT_EQ(chained.campaign.odometry_segment_starts_s, std::vector<double>{seg_b.front().t_s});
+  // Each trace is a session named by its file.
+  EXPECT_EQ(chained.campaign.session_names, (std::vector<std::string>{"a", "b"}));
   ASSERT_EQ(chained.campaign.radio.size(), 2u);
   EXPECT_EQ(chained.campaign.radio[1].device, "b");
   // Ground truth only inside each trace's waypoint span, heading along the segment.

@@ -194,5 +194,39 @@ TEST(SimulateTest, RobotAndLidarStayInFreeSpace) {
   }
 }
 
+TEST(SimulateTest, SplitIntoSessionsRebasesEachSessionAndKeepsItsMotion) {
+  Campaign c;
+  for (int i = 0; i < 100; ++i) c.odometry.push_back({0.5 * i, Se2(0.3 * i, 0.1 * i, 0.02 * i)});
+  const Campaign original = c;
+  SplitIntoSessions(4, 50.0, 7, &c);
+  ASSERT_EQ(c.odometry_segment_starts_s, (std::vector<double>{12.5, 25.0, 37.5}));
+  EXPECT_EQ(c.session_names,
+            (std::vector<std::string>{"session0", "session1", "session2", "session3"}));
+  ASSERT_EQ(c.odometry.size(), original.odometry.size());
+  for (size_t i = 1; i < c.odometry.size(); ++i) {
+    const Se2 step = Between(c.odometry[i - 1].world_from_robot, c.odometry[i].world_from_robot);
+    const Se2 truth =
+        Between(original.odometry[i - 1].world_from_robot, original.odometry[i].world_from_robot);
+    const bool session_start =
+        c.odometry[i].t_s == 12.5 || c.odometry[i].t_s == 25.0 || c.odometry[i].t_s == 37.5;
+    const double diff = (step.translation() - truth.translation()).norm();
+    if (session_start) {
+      EXPECT_GT(diff, 1.0) << "session start " << c.odometry[i].t_s << " not moved";
+    } else {
+      EXPECT_LT(diff, 1e-9) << i;  // Within a session the motion is unchanged.
+      EXPECT_NEAR(step.theta(), truth.theta(), 1e-9);
+    }
+  }
+  // Session 0 keeps its frame; the others start inside the spread; the same seed repeats.
+  EXPECT_EQ(c.odometry[10].world_from_robot.x(), original.odometry[10].world_from_robot.x());
+  EXPECT_LE(std::abs(c.odometry[25].world_from_robot.x()), 50.0);
+  Campaign again = original;
+  SplitIntoSessions(4, 50.0, 7, &again);
+  EXPECT_EQ(again.odometry[60].world_from_robot.x(), c.odometry[60].world_from_robot.x());
+  Campaign other = original;
+  SplitIntoSessions(4, 50.0, 8, &other);
+  EXPECT_NE(other.odometry[60].world_from_robot.x(), c.odometry[60].world_from_robot.x());
+}
+
 }  // namespace
 }  // namespace rs
