@@ -191,6 +191,10 @@ radio_loops:
     tolerance_sigma: 2
     # odometry displacement error per m of path (m/m)
     drift_per_m: 0.05
+  # closures between the same two stretches merged into one
+  merge:
+    # closures whose ends share a cell this long on both passes become one (combined information) (m); 0 = off
+    cell_m: 0
 
 # rs-optimize: Radio SLAM pose graph
 optimize:

@@ -2,13 +2,20 @@
 # above similarity 0.7 and more than 100 m of travel apart, no thinning. On the simulated
 # sample worlds these admit many wrong closures (see docs/results.md); the defaults in
 # default.yaml are tuned instead. Use: make run CONFIG=configs/paper.yaml
-# Departures from the paper that remain here (defaults of every section not listed): the
-# back-end rejects closures by GNC-TLS (optimize.robust_losses "wifi:gnc:3"; the paper uses
-# plain Levenberg-Marquardt), the distance model is trained on pairs less than
-# max_path_separation_m apart along the odometry, and the pose graph has nodes at closure
-# times plus odometry subsampled every optimize.graph.node_spacing_m. GNC does not rescue
-# these settings on the building world: the false closures come in runs along both passes
-# (similarity aliases), so they are as consistent with each other as the true ones.
+# Departures from the paper that remain here (defaults of every section not listed):
+# - the back-end rejects closures by GNC-TLS (optimize.robust_losses "wifi:gnc:3"; the paper
+#   uses plain Levenberg-Marquardt);
+# - closures whose ends share a 10 m x 10 m cell of (travel at one end, travel at the other)
+#   are merged into one with their combined information (radio_loops.merge.cell_m; no closure
+#   is dropped, the least-squares weight of each place pair is kept). Without it the building
+#   world's 74,188 closures make one GNC solve take minutes; merged they are 2,043;
+# - the distance model is trained on pairs less than max_path_separation_m apart along the
+#   odometry, and the pose graph has nodes at closure times plus odometry subsampled every
+#   optimize.graph.node_spacing_m.
+# GNC does not rescue these settings on the building world: many false closures come in runs
+# along both passes (the model, trained on pairs < 15 m apart, gives 11.8 +- 2.0 m at
+# similarity 0.72 where the pairs are often 30 m apart), so they are as consistent with each
+# other as the true ones.
 train:
   max_path_separation_m: 15
   fingerprint:
@@ -19,3 +26,5 @@ radio_loops:
   min_similarity: 0.7
   thin_cluster_m: 0
   max_per_node: 0
+  merge:
+    cell_m: 10

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <sstream>
+#include <utility>
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/trajectory.h"
@@ -148,6 +150,89 @@ std::string ConsistencyStatsJson(const ConsistencyStats& s) {
   std::ostringstream o;
   o << "{\"num_input\":" << s.num_input << ",\"num_rejected\":" << s.num_rejected
     << ",\"pairs_tested\":" << s.pairs_tested << "}";
+  return o.str();
+}
+
+void MergeOptions::Visit(FieldVisitor& v) {
+  v.Field("cell_m", &cell_m,
+          "closures whose ends share a cell this long on both passes become one (combined "
+          "information) (m); 0 = off");
+}
+
+void MergeOptions::Check() const {
+  Require(std::isfinite(cell_m) && cell_m >= 0.0, "cell_m", "must be >= 0");
+}
+
+namespace {
+
+// A closure's similarity attribute (0 when it has none).
+double Similarity(const Constraint& c) {
+  for (const auto& [name, value] : c.attributes) {
+    if (name == "similarity") return value;
+  }
+  return 0.0;
+}
+
+// The combined closure of one cell's members (indices into `closures`, in input order).
+Constraint Combine(const std::vector<Constraint>& closures, const std::vector<int>& members) {
+  int best = members.front();
+  double info = 0.0, weighted = 0.0;
+  for (int k : members) {
+    const Constraint& c = closures[k];
+    const double w = 1.0 / (c.sigma_m * c.sigma_m);
+    info += w;
+    weighted += w * c.distance_m;
+    if (Similarity(c) > Similarity(closures[best])) best = k;
+  }
+  Constraint out = closures[best];
+  out.distance_m = weighted / info;
+  out.sigma_m = 1.0 / std::sqrt(info);
+  out.attributes.emplace_back("merged_count", static_cast<double>(members.size()));
+  return out;
+}
+
+}  // namespace
+
+std::vector<Constraint> MergeClosures(const std::vector<Constraint>& closures,
+                                      const Trajectory& odometry, const MergeOptions& options,
+                                      MergeStats* stats) {
+  MergeStats local;
+  local.num_input = static_cast<long long>(closures.size());
+  if (options.cell_m <= 0.0) {
+    local.num_output = local.num_input;
+    if (stats != nullptr) *stats = local;
+    return closures;
+  }
+  const std::vector<Ends> ends = Locate(closures, odometry);
+  // Per cell (source, cell of s_i, cell of s_j): its members; per input: the cell it starts.
+  std::map<std::pair<std::string, std::pair<long long, long long>>, std::vector<int>> cells;
+  std::vector<std::vector<int>*> starts(closures.size(), nullptr);
+  for (size_t k = 0; k < closures.size(); ++k) {
+    if (!ends[k].valid || !(closures[k].sigma_m > 0.0)) continue;
+    const auto key = std::make_pair(
+        closures[k].source,
+        std::make_pair(static_cast<long long>(std::floor(ends[k].s_i / options.cell_m)),
+                       static_cast<long long>(std::floor(ends[k].s_j / options.cell_m))));
+    std::vector<int>& members = cells[key];
+    if (members.empty()) starts[k] = &members;
+    members.push_back(static_cast<int>(k));
+  }
+  std::vector<Constraint> out;
+  for (size_t k = 0; k < closures.size(); ++k) {
+    if (starts[k] != nullptr) {
+      out.push_back(Combine(closures, *starts[k]));
+    } else if (!ends[k].valid || !(closures[k].sigma_m > 0.0)) {
+      out.push_back(closures[k]);
+    }
+  }
+  local.num_output = static_cast<long long>(out.size());
+  if (stats != nullptr) *stats = local;
+  return out;
+}
+
+std::string MergeStatsJson(const MergeStats& s) {
+  std::ostringstream o;
+  o << "{\"num_input\":" << s.num_input << ",\"num_output\":" << s.num_output << "}";
   return o.str();
 }
 

@@ -54,4 +54,37 @@ std::vector<Constraint> FilterConsistent(const std::vector<Constraint>& closures
 // Statistics as a JSON object text.
 std::string ConsistencyStatsJson(const ConsistencyStats& stats);
 
+// Merging of redundant closures (issues 9 and 15). A revisit at a low similarity threshold
+// gives closures between every fingerprint of one stretch and every fingerprint of the other
+// (74,188 on the building world at the paper's 0.7, about 70 per fingerprint): they say nearly
+// the same thing, and the pose graph's Cholesky factor fills in with them. Distance closures
+// whose ends lie in the same cell_m x cell_m cell of (s_i, s_j) (s = travelled odometry
+// distance of the earlier and the later end) become one closure: between the ends of the
+// member with the highest similarity (the first on ties; its attributes, plus
+// "merged_count"), with the members' combined information, i.e. the best linear unbiased
+// estimate of one distance from independent measurements:
+//   1 / sigma^2 = sum_k 1 / sigma_k^2,   z = sigma^2 sum_k z_k / sigma_k^2.
+// The least-squares problem keeps its total weight per place pair; a robust back-end then
+// accepts or rejects the place pair as a whole.
+struct MergeOptions {
+  double cell_m = 0.0;  // side of a merge cell along both passes (m); 0 = no merging
+
+  void Visit(FieldVisitor& v);
+  void Check() const;
+};
+
+struct MergeStats {
+  long long num_input = 0;
+  long long num_output = 0;
+};
+
+// Merged closures, in the input order of each cell's first member. Constraints that are not
+// distance closures or lie outside the odometry span pass unchanged; cell_m 0 returns the input.
+std::vector<Constraint> MergeClosures(const std::vector<Constraint>& closures,
+                                      const Trajectory& odometry, const MergeOptions& options,
+                                      MergeStats* stats);
+
+// Statistics as a JSON object text.
+std::string MergeStatsJson(const MergeStats& stats);
+
 }  // namespace rs::radio

@@ -20,6 +20,7 @@ void RadioLoopOptions::Visit(FieldVisitor& v) {
           "0 = off");
   v.Field("max_per_node", &max_per_node, "at most this many closures per fingerprint; 0 = off");
   VisitGroup(v, "consistency", "consistency pass over the accepted closures", &consistency);
+  VisitGroup(v, "merge", "closures between the same two stretches merged into one", &merge);
 }
 
 void RadioLoopOptions::Check() const {
@@ -28,6 +29,7 @@ void RadioLoopOptions::Check() const {
   Require(std::isfinite(thin_cluster_m) && thin_cluster_m >= 0.0, "thin_cluster_m", "must be >= 0");
   Require(max_per_node >= 0, "max_per_node", "must be >= 0");
   CheckGroup("consistency", consistency);
+  CheckGroup("merge", merge);
 }
 
 Constraint MakeRadioClosure(double t_i_s, double t_j_s, double similarity, int num_common,

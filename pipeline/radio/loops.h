@@ -31,6 +31,8 @@ struct RadioLoopOptions {
   int max_per_node = 3;
   // Consistency pass over the accepted closures (consistency.h), run by rs-radio-loops.
   ConsistencyOptions consistency;
+  // Merging of the consistent closures per pair of route stretches (consistency.h).
+  MergeOptions merge;
 
   void Visit(FieldVisitor& v);
   void Check() const;

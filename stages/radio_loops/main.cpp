@@ -40,10 +40,13 @@ int main(int argc, char** argv) {
     rs::radio::RadioLoopStats stats;
     const auto candidates = rs::radio::DetectRadioLoops(set, odometry, model, options, &stats);
     rs::radio::ConsistencyStats consistency;
-    const auto loops =
+    const auto consistent =
         rs::radio::FilterConsistent(candidates, odometry, options.consistency, &consistency);
+    rs::radio::MergeStats merge;
+    const auto loops = rs::radio::MergeClosures(consistent, odometry, options.merge, &merge);
     rs::Json extra = rs::Json::parse(rs::radio::RadioLoopStatsJson(stats));
     extra["consistency"] = rs::Json::parse(rs::radio::ConsistencyStatsJson(consistency));
+    extra["merge"] = rs::Json::parse(rs::radio::MergeStatsJson(merge));
     rs::WriteConstraintsJson(
         args.Get("out"), loops,
         rs::StageProvenance(spec, args, options,
@@ -51,8 +54,8 @@ int main(int argc, char** argv) {
         extra.dump());
     std::fprintf(stderr,
                  "rs-radio-loops: %d fingerprints, %lld examined, %lld accepted, %lld "
-                 "inconsistent -> %s\n",
+                 "inconsistent, %lld after merging -> %s\n",
                  stats.num_fingerprints, stats.candidates_examined, stats.accepted,
-                 consistency.num_rejected, args.Get("out").c_str());
+                 consistency.num_rejected, merge.num_output, args.Get("out").c_str());
   });
 }

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace rs::radio {
 namespace {
 
@@ -89,6 +91,47 @@ TEST(ConsistencyOptions, CheckRejectsBadValues) {
   o.window_m = 0.0;
   EXPECT_THROW(o.Check(), OptionError);
   EXPECT_NO_THROW(Sequence().Check());
+}
+
+Constraint WithSimilarity(Constraint c, double s) {
+  c.attributes = {{"similarity", s}};
+  return c;
+}
+
+TEST(MergeClosures, SameStretchesBecomeOneClosureWithCombinedInformation) {
+  const Trajectory odo = TwoLapOdometry();  // 1 m of travel per s; lap 120 m.
+  MergeOptions o;
+  o.cell_m = 10.0;
+  std::vector<Constraint> c = {
+      WithSimilarity(Closure(11, 131, 2.0, 2.0), 0.80),  // cell (1, 13)
+      WithSimilarity(Closure(13, 135, 4.0, 1.0), 0.90),  // cell (1, 13): the representative
+      WithSimilarity(Closure(15, 125, 1.0, 1.0), 0.95),  // cell (1, 12): alone
+      WithSimilarity(Closure(19, 139, 3.0, 2.0), 0.70),  // cell (1, 13)
+      WithSimilarity(Closure(10, 1000), 0.99),           // outside the odometry: unchanged
+  };
+  c.push_back(c[0]);
+  c.back().source = "lte";  // Another technology is never merged with WiFi.
+  MergeStats stats;
+  const std::vector<Constraint> m = MergeClosures(c, odo, o, &stats);
+  EXPECT_EQ(stats.num_input, 6);
+  EXPECT_EQ(stats.num_output, 4);
+  ASSERT_EQ(m.size(), 4u);
+  // Information 1/4 + 1 + 1/4 = 1.5; z = (2/4 + 4 + 3/4) / 1.5 = 3.5 m.
+  EXPECT_DOUBLE_EQ(m[0].t_i_s, 13.0);
+  EXPECT_DOUBLE_EQ(m[0].t_j_s, 135.0);
+  EXPECT_NEAR(m[0].distance_m, 3.5, 1e-12);
+  EXPECT_NEAR(m[0].sigma_m, 1.0 / std::sqrt(1.5), 1e-12);
+  EXPECT_EQ(m[0].attributes.back().first, "merged_count");
+  EXPECT_DOUBLE_EQ(m[0].attributes.back().second, 3.0);
+  EXPECT_DOUBLE_EQ(m[1].t_i_s, 15.0);
+  EXPECT_DOUBLE_EQ(m[1].sigma_m, 1.0);
+  EXPECT_DOUBLE_EQ(m[2].t_j_s, 1000.0);
+  EXPECT_EQ(m[3].source, "lte");
+  // cell_m 0: the input as it is.
+  EXPECT_EQ(MergeClosures(c, odo, MergeOptions{}, &stats).size(), 6u);
+  EXPECT_EQ(stats.num_output, 6);
+  o.cell_m = -1.0;
+  EXPECT_THROW(o.Check(), OptionError);
 }
 
 }  // namespace
