@@ -240,6 +240,8 @@ optimize:
     initial_cauchy_scale: 0
     # Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none
     final_cauchy_scale: 1
+    # least_squares (Yang et al.) | initial (TLS decision at the initial estimate, once) | auto (initial with --initial)
+    start: auto
   # warn when more than warn_share of a family's kept edges end beyond this many sigmas
   warn_sigma: 5
   # share of a family's kept edges (see warn_sigma)
@@ -526,6 +528,8 @@ optimize_lidar:
     initial_cauchy_scale: 0
     # Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none
     final_cauchy_scale: 1
+    # least_squares (Yang et al.) | initial (TLS decision at the initial estimate, once) | auto (initial with --initial)
+    start: auto
   # warn when more than warn_share of a family's kept edges end beyond this many sigmas
   warn_sigma: 5
   # share of a family's kept edges (see warn_sigma)

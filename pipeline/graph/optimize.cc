@@ -154,7 +154,9 @@ OptimizeResult RunOptimize(const std::string& odometry_path,
                      options.graph, &result.build, segment_starts_s);
   result.initial_graph = graph;
   const SolverOptions solver = options.Solver();
-  result.summary = SolveRobust(graph, solver, options.gnc, &result.robust);
+  GncOptions gnc = options.gnc;
+  if (gnc.start == "auto") gnc.start = initial_path.empty() ? "least_squares" : "initial";
+  result.summary = SolveRobust(graph, solver, gnc, &result.robust);
   result.trajectory = NodeTrajectory(graph);
   CheckResiduals(graph, solver.distance_epsilon_m, options, &result);
   result.solved_graph = std::move(graph);

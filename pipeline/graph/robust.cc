@@ -38,6 +38,17 @@ SolverOptions WithCauchy(const SolverOptions& options, const PoseGraph& graph,
   return out;
 }
 
+// gnc.start "initial": the TLS decision at the initial estimate, once (kept when |r| <= c).
+// Re-deciding after each solve lets the kept false closures pull the estimate and admit
+// more: on CARMEN aces (fused WiFi+LTE from WiFi SLAM, 75% of the LTE closures false) mean
+// ATE 8.32 m re-deciding until stable, 4.26 m deciding once (WiFi alone 3.75 m).
+void DecideAtInitial(PoseGraph& graph, const std::vector<double>& threshold, double epsilon_m) {
+  for (size_t k = 0; k < graph.edges.size(); ++k) {
+    GraphEdge& e = graph.edges[k];
+    if (threshold[k] > 0.0) e.weight = EdgeWhitenedNorm(graph, e, epsilon_m) <= threshold[k];
+  }
+}
+
 }  // namespace
 
 void GncOptions::Visit(FieldVisitor& v) {
@@ -49,6 +60,9 @@ void GncOptions::Visit(FieldVisitor& v) {
           "Cauchy kernel (sigmas) of the GNC edges in the first solve; 0 = least squares");
   v.Field("final_cauchy_scale", &final_cauchy_scale,
           "Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none");
+  v.Field("start", &start,
+          "least_squares (Yang et al.) | initial (TLS decision at the initial estimate, once) "
+          "| auto (initial with --initial)");
 }
 
 void GncOptions::Check() const {
@@ -62,6 +76,8 @@ void GncOptions::Check() const {
           "must be >= 0");
   Require(std::isfinite(binary_tolerance) && binary_tolerance > 0.0, "binary_tolerance",
           "must be > 0");
+  Require(start == "least_squares" || start == "initial" || start == "auto", "start",
+          "must be least_squares, initial or auto");
 }
 
 double EdgeWhitenedNorm(const PoseGraph& graph, const GraphEdge& e, double epsilon_m) {
@@ -100,14 +116,23 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
   }
   RobustReport local;
   const std::vector<Se2> initial = graph.world_from_node;
-  // First estimate: least squares (Yang et al.) or, with initial_cauchy_scale, a Cauchy kernel.
-  SolveSummary total = SolvePoseGraph(
-      graph, any ? WithCauchy(options, graph, threshold, gnc.initial_cauchy_scale) : options);
-  if (any && total.usable) {
-    // The GNC continuation warm-starts every later solve from the previous estimate: no new
-    // initial guess (SolverOptions::initialization) inside the loop.
-    SolverOptions warm = options;
-    warm.initialization = "given";
+  // The GNC continuation warm-starts every later solve from the previous estimate: no new
+  // initial guess (SolverOptions::initialization) inside the loop.
+  SolverOptions warm = options;
+  warm.initialization = "given";
+  const bool from_initial = any && gnc.start == "initial";
+  SolveSummary total;
+  if (from_initial) {
+    DecideAtInitial(graph, threshold, options.distance_epsilon_m);
+    total = SolvePoseGraph(graph, warm);
+    ++local.outer_iterations;
+  } else {
+    // First estimate: least squares (Yang et al.) or, with initial_cauchy_scale, a Cauchy
+    // kernel.
+    total = SolvePoseGraph(
+        graph, any ? WithCauchy(options, graph, threshold, gnc.initial_cauchy_scale) : options);
+  }
+  if (any && total.usable && !from_initial) {
     // mu_0 from the largest GNC residual of the least-squares solution.
     double mu = 1e6;
     for (size_t k = 0; k < graph.edges.size(); ++k) {
@@ -130,6 +155,8 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
       if (non_binary < gnc.binary_tolerance) break;
       mu *= gnc.mu_step;
     }
+  }
+  if (any && total.usable) {
     // Final solve on binarised weights (kept edges count fully, rejected ones not at all),
     // with the kept GNC edges under final_cauchy_scale, from both the GNC estimate and the
     // initial values: both minimise the same inlier problem, the lower cost wins.
@@ -159,6 +186,7 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
         total.termination = warm_summary.termination;
         total.final_cost = warm_summary.final_cost;
         total.families = warm_summary.families;
+        total.warnings = warm_summary.warnings;  // The taken solve's, not the cold one's.
       }
     }
   }

@@ -26,6 +26,14 @@ struct GncOptions {
   // kernel of this scale (sigmas; 0 = least squares as in Yang et al.): a less distorted start
   // when the false closures are many.
   double initial_cauchy_scale = 0.0;
+  // Where the re-weighting starts. "least_squares" (Yang et al.): a least-squares solve (or
+  // under initial_cauchy_scale), then the graduation from mu_0. "initial": the graph's initial
+  // estimate is trusted (e.g. the WiFi SLAM trajectory that seeds the fused WiFi+LTE graph):
+  // the TLS decision at that estimate (mu -> infinity: kept when |r| <= c), taken once, then
+  // the final solves; no least-squares solve lets the false closures of another family pull
+  // the estimate first.
+  // "auto": "initial" when rs-optimize is given --initial, else "least_squares".
+  std::string start = "auto";
 
   void Visit(FieldVisitor& v);
   void Check() const;
@@ -58,7 +66,8 @@ double EdgeWhitenedNorm(const PoseGraph& graph, const GraphEdge& e, double epsil
 
 // Solves the graph in place. Families whose LossSpec type is "gnc" (scale = TLS threshold c
 // in sigmas) are re-weighted by GNC-TLS; the first solve is least squares on them (or
-// under initial_cauchy_scale).
+// under initial_cauchy_scale), or with gnc.start "initial" the TLS re-weighting starts at the
+// graph's initial estimate ("auto" is taken as "least_squares" here; RunOptimize resolves it).
 // The final solve uses binarised weights (rejected edges weigh 0, kept ones 1 under
 // final_cauchy_scale), from the GNC estimate and from the initial values; the lower cost
 // wins. Without a GNC family this is one SolvePoseGraph. Iteration counts of the returned

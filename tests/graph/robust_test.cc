@@ -159,6 +159,49 @@ TEST(SolveRobust, GncRejectsFalseClosuresThatLeastSquaresFollows) {
   }
 }
 
+TEST(SolveRobust, StartAtInitialKeepsTheTrustedEstimate) {
+  // The clean graph's least-squares solution is the trusted estimate (as WiFi SLAM seeds the
+  // fused graph). The graph to solve adds an alias: every second-lap node also "matches" the
+  // first-lap place 8 m further on, consistent closures outnumbering the true ones 2:1.
+  Scenario base = TwoLaps(0.0, 1);
+  PoseGraph clean = base.graph;
+  SolvePoseGraph(clean, Losses("wifi:none"));
+  const double e_clean = MeanError(clean, base.truth);
+  const int n_lap = static_cast<int>(base.truth.size()) / 2;
+  for (int k = n_lap; k < 2 * n_lap; ++k) {
+    GraphEdge e;
+    e.type = GraphEdge::Type::kDistance;
+    e.i = (k - n_lap + 8) % n_lap;
+    e.j = k;
+    e.distance_m = 0.5;
+    e.sigma_m = 0.5;
+    e.family = "wifi";
+    base.graph.edges.push_back(e);
+    base.is_false.push_back(true);
+  }
+  base.graph.world_from_node = clean.world_from_node;
+  GncOptions from_initial;
+  from_initial.final_cauchy_scale = 0.0;
+  from_initial.start = "initial";
+  PoseGraph a = base.graph, b = base.graph;
+  RobustReport report;
+  EXPECT_TRUE(SolveRobust(a, Losses("wifi:gnc:3"), from_initial, &report).usable);
+  EXPECT_EQ(report.outer_iterations, 3);  // One decision and solve, the two final solves.
+  EXPECT_NEAR(MeanError(a, base.truth), e_clean, 0.02);
+  for (size_t k = 0; k < a.edges.size(); ++k) {
+    if (base.is_false[k]) {
+      EXPECT_EQ(report.weights[k], 0.0) << "edge " << k;
+    }
+  }
+  // Least squares first, from the same estimate: the alias pulls it away.
+  GncOptions yang = from_initial;
+  yang.start = "least_squares";
+  SolveRobust(b, Losses("wifi:gnc:3"), yang, &report);
+  EXPECT_GT(MeanError(b, base.truth), e_clean + 0.5);
+  yang.start = "first";
+  EXPECT_THROW(yang.Check(), OptionError);
+}
+
 TEST(SolveRobust, WithoutGncFamilyIsOneSolve) {
   Scenario base = TwoLaps(0.0, 1);
   PoseGraph a = base.graph, b = base.graph;
