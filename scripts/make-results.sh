@@ -151,11 +151,16 @@ loop_stats() {  # loop_stats OUT -> accepted radio and LiDAR closures
   python3 - "$1" <<'PY'
 import json, sys
 out = sys.argv[1]
-w = json.load(open(f"{out}/radio/loops_wifi.json"))["stats"]
-l = json.load(open(f"{out}/radio/loops_lte.json"))["stats"]
+wj = json.load(open(f"{out}/radio/loops_wifi.json"))
+lj = json.load(open(f"{out}/radio/loops_lte.json"))
+w, l = wj["stats"], lj["stats"]
 d = json.load(open(f"{out}/lidar/loops_lidar.json"))["statistics"]
-print(f"WiFi {w['accepted']} of {w['candidates_examined']} examined; LTE {l['accepted']} of "
-      f"{l['candidates_examined']}; LiDAR {d['num_accepted']} of {d['num_candidates']} candidates")
+def merged(j):  # radio_loops.merge: closures after merging, when it merged any
+    m = j.get("merge", {})
+    return f" ({m['num_output']} after merging)" if m and m["num_output"] != m["num_input"] else ""
+print(f"WiFi {w['accepted']} of {w['candidates_examined']} examined{merged(wj)}; LTE "
+      f"{l['accepted']} of {l['candidates_examined']}{merged(lj)}; LiDAR {d['num_accepted']} of "
+      f"{d['num_candidates']} candidates")
 PY
 }
 
@@ -236,6 +241,8 @@ PY
   echo
   echo "The paper's Radio SLAM settings (offset features, similarity > 0.7, no thinning) admit"
   echo "tens of thousands of closures between places 20+ m apart on the simulated building,"
+  echo "(configs/paper.yaml merges those of one 10 m x 10 m place pair into one closure with"
+  echo "their combined information, radio_loops.merge, so that the solve takes seconds),"
   echo "and WiFi SLAM ends far worse than odometry; the defaults (linear features, > 0.9,"
   echo "thinned) are the result of that comparison. LTE cells are few and distant, so LTE"
   echo "SLAM gains less than WiFi, as in the paper. Radio+LiDAR SLAM is accurate with either"

@@ -3,6 +3,7 @@
 // thresholds are the acceptance criteria of Radio SLAM and Radio+LiDAR SLAM.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "pipeline/core/trajectory.h"
@@ -63,6 +64,12 @@ TEST_P(Pipeline, NoAcceptedLidarLoopContradictsTheFinalTrajectory) {
     worst_m = std::max(worst_m, error.translation().norm());
   }
   EXPECT_LE(worst_m, 0.3) << loops.size() << " loops";
+}
+
+// The fused WiFi+LTE graph (started from WiFi SLAM, optimize.gnc.start auto) should be no
+// worse than the better technology alone (issue 9); it is not there yet: within 10%.
+TEST_P(Pipeline, FusedRadioSlamNearTheBetterTechnology) {
+  EXPECT_LE(AteMean("fused"), 1.10 * std::min(AteMean("wifi"), AteMean("lte")));
 }
 
 INSTANTIATE_TEST_SUITE_P(SampleWorlds, Pipeline, ::testing::Values("small", "building"));
