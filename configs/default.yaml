@@ -195,6 +195,10 @@ radio_loops:
     tolerance_sigma: 2
     # odometry displacement error per m of path (m/m)
     drift_per_m: 0.05
+  # closures between the same two stretches merged into one
+  merge:
+    # closures whose ends share a cell this long on both passes become one (combined information) (m); 0 = off
+    cell_m: 0
 
 # rs-optimize: Radio SLAM pose graph
 optimize:
@@ -240,6 +244,8 @@ optimize:
     initial_cauchy_scale: 0
     # Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none
     final_cauchy_scale: 1
+    # least_squares (Yang et al.) | initial (TLS decision at the initial estimate, once) | auto (initial with --initial)
+    start: auto
   # warn when more than warn_share of a family's kept edges end beyond this many sigmas
   warn_sigma: 5
   # share of a family's kept edges (see warn_sigma)
@@ -526,6 +532,8 @@ optimize_lidar:
     initial_cauchy_scale: 0
     # Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none
     final_cauchy_scale: 1
+    # least_squares (Yang et al.) | initial (TLS decision at the initial estimate, once) | auto (initial with --initial)
+    start: auto
   # warn when more than warn_share of a family's kept edges end beyond this many sigmas
   warn_sigma: 5
   # share of a family's kept edges (see warn_sigma)
