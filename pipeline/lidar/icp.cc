@@ -53,6 +53,37 @@ void IcpOptions::Check() const {
   Require(min_sigma_theta_rad > 0.0, "min_sigma_theta_rad", "must be > 0");
 }
 
+namespace {
+
+// Unit normal of the line through the points `nn` of the tree: the eigenvector of the smallest
+// eigenvalue of their covariance (closed form in 2D); zero when fewer than 3 points or the
+// neighbourhood is not line-like (smallest / largest eigenvalue above max_eigen_ratio).
+Eigen::Vector2d LineNormal(const KdTree2d& tree, const std::vector<int>& nn,
+                           double max_eigen_ratio) {
+  if (nn.size() < 3) return Eigen::Vector2d::Zero();
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (int k : nn) mean += tree.point(k);
+  mean /= static_cast<double>(nn.size());
+  double cxx = 0.0, cxy = 0.0, cyy = 0.0;
+  for (int k : nn) {
+    const Eigen::Vector2d d = tree.point(k) - mean;
+    cxx += d.x() * d.x();
+    cxy += d.x() * d.y();
+    cyy += d.y() * d.y();
+  }
+  const double half_trace = 0.5 * (cxx + cyy);
+  const double root = std::hypot(0.5 * (cxx - cyy), cxy);
+  const double lo = half_trace - root, hi = half_trace + root;
+  if (!(hi > 0.0) || lo > max_eigen_ratio * hi) return Eigen::Vector2d::Zero();
+  // Eigenvector of the smallest eigenvalue: (cxy, lo - cxx) or (lo - cyy, cxy).
+  const Eigen::Vector2d a(cxy, lo - cxx), b(lo - cyy, cxy);
+  const Eigen::Vector2d& n = a.squaredNorm() >= b.squaredNorm() ? a : b;
+  const double norm = n.norm();
+  return norm > 0.0 ? Eigen::Vector2d(n / norm) : Eigen::Vector2d(0.0, 1.0);
+}
+
+}  // namespace
+
 IcpTarget::IcpTarget(std::vector<Eigen::Vector2d> points, const IcpOptions& options)
     : options_(options), tree_(std::move(points)) {
   const int n = static_cast<int>(tree_.size());
@@ -72,27 +103,7 @@ IcpTarget::IcpTarget(std::vector<Eigen::Vector2d> points, const IcpOptions& opti
     if (static_cast<int>(nn.size()) < std::min(3, half_window + 1)) {
       tree_.KNearest(tree_.point(i), options_.normal_neighbours, radius_sq, &nn);
     }
-    if (nn.size() < 3) continue;
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (int k : nn) mean += tree_.point(k);
-    mean /= static_cast<double>(nn.size());
-    double cxx = 0.0, cxy = 0.0, cyy = 0.0;
-    for (int k : nn) {
-      const Eigen::Vector2d d = tree_.point(k) - mean;
-      cxx += d.x() * d.x();
-      cxy += d.x() * d.y();
-      cyy += d.y() * d.y();
-    }
-    // Closed-form eigen decomposition of the 2x2 neighbour covariance.
-    const double half_trace = 0.5 * (cxx + cyy);
-    const double root = std::hypot(0.5 * (cxx - cyy), cxy);
-    const double lo = half_trace - root, hi = half_trace + root;
-    if (!(hi > 0.0) || lo > options_.max_line_eigen_ratio * hi) continue;
-    // Eigenvector of the smallest eigenvalue: (cxy, lo - cxx) or (lo - cyy, cxy).
-    const Eigen::Vector2d a(cxy, lo - cxx), b(lo - cyy, cxy);
-    const Eigen::Vector2d& n = a.squaredNorm() >= b.squaredNorm() ? a : b;
-    const double norm = n.norm();
-    normals_[i] = norm > 0.0 ? Eigen::Vector2d(n / norm) : Eigen::Vector2d(0.0, 1.0);
+    normals_[i] = LineNormal(tree_, nn, options_.max_line_eigen_ratio);
   }
 }
 
@@ -122,110 +133,180 @@ bool AcceptMatch(const IcpResult& match, size_t num_points_target, size_t num_po
   return match.fitness_m2 < max_fitness_m2 && match.num_matched > min_matched_ratio * avg_points;
 }
 
+namespace {
+
+// One correspondence of the point-to-line fit: source point p (own frame), q = T p, and the
+// target point k nearest to q.
+struct Correspondence {
+  Eigen::Vector2d p, q;
+  int k = 0;
+};
+
+// Nearest-neighbour statistics of one pass, for the fitness (within range_sq) and the matched
+// count (within match_sq), uncapped by the correspondence distance.
+struct NearestStats {
+  double sq_sum = 0.0;
+  int count = 0, matched = 0;
+};
+
+// Normal equations of the weighted point-to-line residuals (Gauss-Newton, as KISS-ICP's
+// BuildLinearSystem), and the weighted squared residuals for the covariance.
+struct LinearSystem {
+  Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+  double weighted_sq = 0.0, weight_sum = 0.0;
+  int used = 0;
+};
+
+double SquaredOrInfinite(double distance_m) {
+  return distance_m > 0.0 ? distance_m * distance_m : std::numeric_limits<double>::infinity();
+}
+
+// Data association: each source point at pose (x, y, theta) with its nearest target point
+// within max_sq that has a usable normal; every nearest neighbour within range_sq or match_sq
+// also enters *stats.
+std::vector<Correspondence> FindCorrespondences(const KdTree2d& tree,
+                                                const std::vector<Eigen::Vector2d>& normals,
+                                                const std::vector<Eigen::Vector2d>& source,
+                                                const Eigen::Vector3d& pose, double max_sq,
+                                                double match_sq, double range_sq,
+                                                NearestStats* stats) {
+  std::vector<Correspondence> out;
+  out.reserve(source.size());
+  *stats = NearestStats();
+  const double c = std::cos(pose(2)), s = std::sin(pose(2));
+  for (const Eigen::Vector2d& p : source) {
+    const Eigen::Vector2d q(c * p.x() - s * p.y() + pose(0), s * p.x() + c * p.y() + pose(1));
+    double d_sq = 0.0;
+    const int k = tree.Nearest(q, std::max(range_sq, max_sq), &d_sq);
+    if (k < 0) continue;
+    if (d_sq <= match_sq) ++stats->matched;
+    if (d_sq <= range_sq) {
+      stats->sq_sum += d_sq;
+      ++stats->count;
+    }
+    if (d_sq > max_sq) continue;
+    const Eigen::Vector2d& n = normals[k];
+    if (n.x() == 0.0 && n.y() == 0.0) continue;
+    out.push_back({p, q, k});
+  }
+  return out;
+}
+
+// Huber weight of a residual (iteratively reweighted least squares).
+double HuberWeight(double residual_m, double huber_m) {
+  const double abs_r = std::abs(residual_m);
+  return abs_r <= huber_m ? 1.0 : huber_m / abs_r;
+}
+
+// Point-to-line residual r = n . (T p - q_k) and its Jacobian over (x, y, theta) (Censi 2008,
+// PLICP), Huber-weighted, summed into the normal equations.
+LinearSystem BuildLinearSystem(const KdTree2d& tree, const std::vector<Eigen::Vector2d>& normals,
+                               const std::vector<Correspondence>& correspondences, double theta,
+                               double huber_m) {
+  LinearSystem sys;
+  const double c = std::cos(theta), s = std::sin(theta);
+  for (const Correspondence& m : correspondences) {
+    const Eigen::Vector2d& n = normals[m.k];
+    const double r = n.dot(m.q - tree.point(m.k));
+    const Eigen::Vector2d dq_dtheta(-s * m.p.x() - c * m.p.y(), c * m.p.x() - s * m.p.y());
+    const Eigen::Vector3d j(n.x(), n.y(), n.dot(dq_dtheta));
+    const double w = HuberWeight(r, huber_m);
+    sys.hessian += w * j * j.transpose();
+    sys.gradient += w * r * j;
+    sys.weighted_sq += w * r * r;
+    sys.weight_sum += w;
+    ++sys.used;
+  }
+  return sys;
+}
+
+// Gauss-Newton step of the system, slightly damped; non-finite when it is singular.
+Eigen::Vector3d SolveStep(const LinearSystem& sys) {
+  const Eigen::Matrix3d damped =
+      sys.hessian + (1e-9 * sys.hessian.trace() + 1e-12) * Eigen::Matrix3d::Identity();
+  return -damped.ldlt().solve(sys.gradient);
+}
+
+// Whether a step moves less than factor times the convergence thresholds.
+bool StepBelow(const Eigen::Vector3d& step, const IcpOptions& o, double factor) {
+  return step.head<2>().norm() < factor * o.convergence_translation_m &&
+         std::abs(step(2)) < factor * o.convergence_rotation_rad;
+}
+
+// Covariance of the fit over (x, y, theta) in the g2o edge error convention: sigma^2 (J^T W J)^-1
+// with sigma^2 from the weighted residuals, scaled, plus the floors (IcpResult::covariance).
+Eigen::Matrix3d FitCovariance(const LinearSystem& sys, const Se2& target_from_source,
+                              const IcpOptions& o) {
+  const double dof = std::max(1.0, sys.weight_sum - 3.0);
+  const double sigma = std::max(o.min_residual_sigma_m, std::sqrt(sys.weighted_sq / dof));
+  Eigen::Matrix3d fit_information = sys.hessian / (sigma * sigma);
+  if (sys.used < 3) fit_information.setZero();
+  // Regularize degenerate directions (corridors) before inverting: at most 1e6 m^2 variance.
+  Eigen::Matrix3d covariance =
+      (fit_information + 1e-6 * Eigen::Matrix3d::Identity()).inverse() * o.covariance_scale;
+  covariance(0, 0) += o.min_sigma_xy_m * o.min_sigma_xy_m;
+  covariance(1, 1) += o.min_sigma_xy_m * o.min_sigma_xy_m;
+  covariance(2, 2) += o.min_sigma_theta_rad * o.min_sigma_theta_rad;
+  // Parameters perturb the translation in the target frame; the g2o edge error is the
+  // translation error rotated into the measured frame: e = A delta, A = diag(R^T, 1).
+  Eigen::Matrix3d a = Eigen::Matrix3d::Identity();
+  a.topLeftCorner<2, 2>() = target_from_source.rotation().transpose();
+  covariance = a * covariance * a.transpose();
+  return 0.5 * (covariance + covariance.transpose());
+}
+
+}  // namespace
+
 IcpResult IcpTarget::Align(const std::vector<Eigen::Vector2d>& source, const Se2& guess) const {
   IcpResult result;
   result.num_source = static_cast<int>(source.size());
-  double x = guess.x(), y = guess.y(), theta = guess.theta();
+  Eigen::Vector3d pose(guess.x(), guess.y(), guess.theta());
+  // Schedule: the coarse correspondence distance until the updates settle, then the fine one.
   bool fine = options_.coarse_correspondence_m <= options_.max_correspondence_m;
-  Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
-  double weighted_sq = 0.0, weight_sum = 0.0;
-  int used = 0;
-  // Uncapped point-to-point terms of the last iteration and its count within
-  // max_correspondence_m, for the fitness and the matched count.
-  double nn_sq_sum = 0.0;
-  int nn_count = 0, nn_matched = 0;
-  const double inf = std::numeric_limits<double>::infinity();
-  const double match_sq = options_.max_correspondence_m * options_.max_correspondence_m;
-  const double range_sq =
-      options_.fitness_range_m > 0.0 ? options_.fitness_range_m * options_.fitness_range_m : inf;
+  LinearSystem sys;
+  NearestStats stats;  // Of the last pass, for the fitness and the matched count.
+  const double match_sq = SquaredOrInfinite(options_.max_correspondence_m);
+  const double range_sq = SquaredOrInfinite(options_.fitness_range_m);
   for (int iter = 0; iter < options_.max_iterations; ++iter) {
-    const double dist_m = fine ? options_.max_correspondence_m : options_.coarse_correspondence_m;
-    const double max_sq = dist_m * dist_m;
-    const double c = std::cos(theta), s = std::sin(theta);
-    hessian.setZero();
-    Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
-    weighted_sq = weight_sum = nn_sq_sum = 0.0;
-    used = nn_count = nn_matched = 0;
-    for (const Eigen::Vector2d& p : source) {
-      const Eigen::Vector2d q(c * p.x() - s * p.y() + x, s * p.x() + c * p.y() + y);
-      double d_sq = 0.0;
-      const int k = tree_.Nearest(q, std::max(range_sq, max_sq), &d_sq);
-      if (k < 0) continue;
-      if (d_sq <= match_sq) ++nn_matched;
-      if (d_sq <= range_sq) {
-        nn_sq_sum += d_sq;
-        ++nn_count;
-      }
-      if (d_sq > max_sq) continue;
-      const Eigen::Vector2d& n = normals_[k];
-      if (n.x() == 0.0 && n.y() == 0.0) continue;
-      // Point-to-line residual r = n . (T p - q_k), Jacobian over (x, y, theta).
-      const double r = n.dot(q - tree_.point(k));
-      const Eigen::Vector2d dq_dtheta(-s * p.x() - c * p.y(), c * p.x() - s * p.y());
-      const Eigen::Vector3d j(n.x(), n.y(), n.dot(dq_dtheta));
-      const double abs_r = std::abs(r);
-      const double w = abs_r <= options_.huber_m ? 1.0 : options_.huber_m / abs_r;
-      hessian += w * j * j.transpose();
-      gradient += w * r * j;
-      weighted_sq += w * r * r;
-      weight_sum += w;
-      ++used;
-    }
+    const double max_sq =
+        SquaredOrInfinite(fine ? options_.max_correspondence_m : options_.coarse_correspondence_m);
+    const std::vector<Correspondence> matches =
+        FindCorrespondences(tree_, normals_, source, pose, max_sq, match_sq, range_sq, &stats);
+    sys = BuildLinearSystem(tree_, normals_, matches, pose(2), options_.huber_m);
     result.iterations = iter + 1;
-    if (used < 3) break;
-    const Eigen::Matrix3d damped =
-        hessian + (1e-9 * hessian.trace() + 1e-12) * Eigen::Matrix3d::Identity();
-    const Eigen::Vector3d step = -damped.ldlt().solve(gradient);
+    if (sys.used < 3) break;
+    const Eigen::Vector3d step = SolveStep(sys);
     if (!step.allFinite()) break;
-    x += step(0);
-    y += step(1);
-    theta = NormalizeAngle(theta + step(2));
-    const bool small = step.head<2>().norm() < options_.convergence_translation_m &&
-                       std::abs(step(2)) < options_.convergence_rotation_rad;
+    pose(0) += step(0);
+    pose(1) += step(1);
+    pose(2) = NormalizeAngle(pose(2) + step(2));
     // Coarse stage ends once updates fall below 100x the convergence thresholds.
-    const bool settled = step.head<2>().norm() < 100 * options_.convergence_translation_m &&
-                         std::abs(step(2)) < 100 * options_.convergence_rotation_rad;
-    if (!fine && settled) {
+    if (!fine && StepBelow(step, options_, 100.0)) {
       fine = true;
-    } else if (fine && small) {
+    } else if (fine && StepBelow(step, options_, 1.0)) {
       result.converged = true;
       break;
     }
   }
-  result.target_from_source = Se2(x, y, theta);
+  result.target_from_source = Se2(pose(0), pose(1), pose(2));
   if (result.converged) {
     // The last step moved less than the convergence thresholds: its nearest neighbours give
     // the fitness and matched count at the final pose.
-    result.num_matched = nn_matched;
+    result.num_matched = stats.matched;
     result.fitness_m2 =
-        nn_count > 0 ? nn_sq_sum / nn_count : std::numeric_limits<double>::infinity();
+        stats.count > 0 ? stats.sq_sum / stats.count : std::numeric_limits<double>::infinity();
   } else {
     result.fitness_m2 = Fitness(source, result.target_from_source, options_.max_correspondence_m,
                                 &result.num_matched);
   }
-  result.rms_line_residual_m = weight_sum > 0 ? std::sqrt(weighted_sq / weight_sum) : 0.0;
-
-  // Covariance of the fit: sigma^2 (J^T W J)^-1, sigma^2 from the weighted residuals.
-  const double dof = std::max(1.0, weight_sum - 3.0);
-  const double sigma = std::max(options_.min_residual_sigma_m, std::sqrt(weighted_sq / dof));
-  Eigen::Matrix3d fit_information = hessian / (sigma * sigma);
-  if (used < 3) fit_information.setZero();
-  // Regularize degenerate directions (corridors) before inverting: at most 1e6 m^2 variance.
-  const Eigen::Matrix3d fit_covariance =
-      (fit_information + 1e-6 * Eigen::Matrix3d::Identity()).inverse() * options_.covariance_scale;
-  Eigen::Matrix3d covariance = fit_covariance;
-  covariance(0, 0) += options_.min_sigma_xy_m * options_.min_sigma_xy_m;
-  covariance(1, 1) += options_.min_sigma_xy_m * options_.min_sigma_xy_m;
-  covariance(2, 2) += options_.min_sigma_theta_rad * options_.min_sigma_theta_rad;
-  // Parameters perturb the translation in the target frame; the g2o edge error is the
-  // translation error rotated into the measured frame: e = A delta, A = diag(R^T, 1).
-  Eigen::Matrix3d a = Eigen::Matrix3d::Identity();
-  a.topLeftCorner<2, 2>() = result.target_from_source.rotation().transpose();
-  covariance = a * covariance * a.transpose();
-  covariance = 0.5 * (covariance + covariance.transpose());
-  result.covariance = covariance;
-  result.information = covariance.inverse();
-  result.information = 0.5 * (result.information + result.information.transpose());
+  result.rms_line_residual_m =
+      sys.weight_sum > 0 ? std::sqrt(sys.weighted_sq / sys.weight_sum) : 0.0;
+  result.covariance = FitCovariance(sys, result.target_from_source, options_);
+  // Symmetrized into a new matrix: `a = 0.5 * (a + a.transpose())` aliases in Eigen and
+  // leaves a asymmetric in the last bit.
+  const Eigen::Matrix3d information = result.covariance.inverse();
+  result.information = 0.5 * (information + information.transpose());
   return result;
 }
 

@@ -58,6 +58,11 @@ TEST(IcpTest, RecoversKnownTransformFromIdentityGuess) {
   EXPECT_LT(std::abs(err.theta()), 0.2 * kPi / 180.0);
   EXPECT_LT(r.fitness_m2, 0.005);  // Point-to-point, 0.1 m voxels.
   EXPECT_GT(r.num_matched, 0.9 * r.num_source);
+  // Covariance and information are exactly symmetric (an aliased in-place symmetrization
+  // left them asymmetric in the last bit) and inverse to each other.
+  EXPECT_EQ(r.covariance, r.covariance.transpose());
+  EXPECT_EQ(r.information, r.information.transpose());
+  EXPECT_LT((r.covariance * r.information - Eigen::Matrix3d::Identity()).norm(), 1e-9);
   // Covariance and information: symmetric positive definite, covariance above the floors.
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> cov(r.covariance), info(r.information);
   EXPECT_GT(cov.eigenvalues().minCoeff(), 0.0);

@@ -1,4 +1,4 @@
-// ICP odometry chain and radio-seeded loop closures on a simulated ring-corridor run.
+// ICP odometry chain on a simulated ring-corridor run.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,48 +9,14 @@
 #include "pipeline/lidar/lidar_loops.h"
 #include "pipeline/lidar/lidar_odometry.h"
 #include "tests/io/test_util.h"
-#include "tests/lidar/synthetic_scans.h"
+#include "tests/lidar/ring_run.h"
 
 namespace rs {
 namespace {
 
-struct SimRun {
-  Trajectory truth, odometry, radio;
-  std::vector<ScanPoints> scans;
-  SimRun() {
-    std::mt19937 rng(2024);
-    truth = test::RingPath(1.4, 0.2, 0.5);  // 0.4 m/s, 2 Hz scans.
-    const Se2 mount(0.2, 0.0, 0.0);
-    const auto walls = test::RingCorridor();
-    // Odometry: 2% scale error and 0.01 rad/m heading drift; radio: 1.5 m / 0.05 rad bias
-    // plus 0.5 m noise.
-    std::normal_distribution<double> radio_noise(0.0, 0.5);
-    Se2 odom = truth.front().world_from_robot;
-    for (size_t k = 0; k < truth.size(); ++k) {
-      if (k > 0) {
-        const Se2 d = Between(truth[k - 1].world_from_robot, truth[k].world_from_robot);
-        const double dist = d.translation().norm();
-        odom = odom * Se2(1.02 * d.x(), 1.02 * d.y(), d.theta() + 0.01 * dist);
-      }
-      odometry.push_back({truth[k].t_s, odom});
-      if (k % 5 == 0) {
-        radio.push_back({truth[k].t_s, Se2(1.5 + radio_noise(rng), -1.0 + radio_noise(rng), 0.05) *
-                                           truth[k].world_from_robot});
-      }
-      scans.push_back(
-          test::CastScan(walls, truth[k].world_from_robot, mount, 0.01, &rng, 1081, truth[k].t_s));
-    }
-  }
-};
-
-const SimRun& TheRun() {
-  static const SimRun run;
-  return run;
-}
-
-Se2 TruthBetween(const SimRun& r, double t_i, double t_j) {
-  return Between(*InterpolateAt(r.truth, t_i), *InterpolateAt(r.truth, t_j));
-}
+using test::SimRun;
+using test::TheRun;
+using test::TruthBetween;
 
 TEST(LidarOdometryTest, ChainIsAccurateWithFewFallbacks) {
   const SimRun& r = TheRun();
@@ -162,33 +128,6 @@ TEST(LidarOdometryTest, SkipEdgesBeatTheComposedChain) {
   std::printf("hop 4 heading error median: skip edge %.5f rad, composed chain %.5f rad\n",
               skip_median, chain_median);
   EXPECT_LT(skip_median, 0.85 * chain_median);
-}
-
-TEST(LidarLoopsTest, RadioSeededClosuresAreCorrect) {
-  const SimRun& r = TheRun();
-  const LidarOdometryResult odo = RunLidarOdometry(r.scans, r.odometry, LidarOdometryOptions());
-  const LidarLoopsOptions options;
-  const LidarLoopsResult loops =
-      RunLidarLoops(r.scans, odo.keyframes, ScanPrepOptions(), r.radio, r.odometry, options);
-  EXPECT_GT(loops.num_candidates, 20);
-  EXPECT_GE(loops.num_accepted, 10);
-  std::printf("loops: %d candidates, %d pass rule, %d accepted\n", loops.num_candidates,
-              loops.num_pass_rule, loops.num_accepted);
-  for (const Constraint& c : loops.constraints) {
-    EXPECT_EQ(c.source, "lidar-loop");
-    const Se2 err = Between(TruthBetween(r, c.t_i_s, c.t_j_s), c.i_from_j);
-    EXPECT_LT(err.translation().norm(), 0.05) << c.t_i_s << " " << c.t_j_s;
-    EXPECT_LT(std::abs(err.theta()), 0.01);
-  }
-  // Write the run for the stage executables (manual end-to-end runs).
-  const std::string dir = TestDir();
-  Provenance prov;
-  prov.tool = "test";
-  WriteScans(dir + "/scans.json", dir + "/scans.ply", r.scans, prov);
-  WriteTrajectoryJson(dir + "/odometry.json", r.odometry, prov);
-  WriteTrajectoryJson(dir + "/traj_wifi.json", r.radio, prov);
-  WriteTrajectoryJson(dir + "/ground_truth.json", r.truth, prov);
-  WriteWallsCsv(dir + "/walls.csv", test::RingCorridor());
 }
 
 }  // namespace
