@@ -352,6 +352,8 @@ lidar_odometry:
   max_odometry_deviation_rad: 0.3
   # a failed pair is retried against a submap of this many recent keyframes (0 = off)
   submap_keyframes: 5
+  # register each keyframe first against this many recent keyframes (0 = off)
+  local_map_keyframes: 5
   # correlative search against the submap, around odometry
   fallback_search:
     # translation search half-width around the guess (m)
@@ -390,6 +392,10 @@ lidar_odometry:
   skip_max_deviation_m: 0.1
   # reject a skip edge departing from the composed chain by more (rad)
   skip_max_deviation_rad: 0.02
+  # same bound for a skip edge spanning an odometry fallback (m)
+  skip_fallback_max_deviation_m: 0.5
+  # same bound for a skip edge spanning an odometry fallback (rad)
+  skip_fallback_max_deviation_rad: 0.3
 
 # rs-lidar-loops: LiDAR loop closures seeded by the Radio SLAM trajectory
 lidar_loops:

@@ -50,6 +50,8 @@ void LidarOdometryOptions::Visit(FieldVisitor& v) {
           "poor match if it departs from odometry by more (rad)");
   v.Field("submap_keyframes", &submap_keyframes,
           "a failed pair is retried against a submap of this many recent keyframes (0 = off)");
+  v.Field("local_map_keyframes", &local_map_keyframes,
+          "register each keyframe first against this many recent keyframes (0 = off)");
   VisitGroup(v, "fallback_search", "correlative search against the submap, around odometry",
              &fallback_search);
   VisitGroup(v, "odometry_noise", "odometry motion model of fallback constraints", &odometry_noise);
@@ -59,6 +61,10 @@ void LidarOdometryOptions::Visit(FieldVisitor& v) {
           "reject a skip edge departing from the composed chain by more (m)");
   v.Field("skip_max_deviation_rad", &skip_max_deviation_rad,
           "reject a skip edge departing from the composed chain by more (rad)");
+  v.Field("skip_fallback_max_deviation_m", &skip_fallback_max_deviation_m,
+          "same bound for a skip edge spanning an odometry fallback (m)");
+  v.Field("skip_fallback_max_deviation_rad", &skip_fallback_max_deviation_rad,
+          "same bound for a skip edge spanning an odometry fallback (rad)");
 }
 
 void LidarOdometryOptions::Check() const {
@@ -68,6 +74,7 @@ void LidarOdometryOptions::Check() const {
   CheckGroup("odometry_noise", odometry_noise);
   CheckGroup("fallback_search", fallback_search);
   Require(submap_keyframes >= 0, "submap_keyframes", "must be >= 0");
+  Require(local_map_keyframes >= 0, "local_map_keyframes", "must be >= 0");
   Require(max_fitness_m2 > 0.0, "max_fitness_m2", "must be > 0");
   Require(min_matched_ratio >= 0.0 && min_matched_ratio <= 1.0, "min_matched_ratio",
           "must be in [0, 1]");
@@ -75,6 +82,10 @@ void LidarOdometryOptions::Check() const {
   Require(max_odometry_deviation_rad > 0.0, "max_odometry_deviation_rad", "must be > 0");
   Require(skip_max_deviation_m > 0.0, "skip_max_deviation_m", "must be > 0");
   Require(skip_max_deviation_rad > 0.0, "skip_max_deviation_rad", "must be > 0");
+  Require(skip_fallback_max_deviation_m >= skip_max_deviation_m, "skip_fallback_max_deviation_m",
+          "must be >= skip_max_deviation_m");
+  Require(skip_fallback_max_deviation_rad >= skip_max_deviation_rad,
+          "skip_fallback_max_deviation_rad", "must be >= skip_max_deviation_rad");
   for (double h : skip_hops) {
     Require(h >= 2 && h == std::floor(h), "skip_hops", "every hop must be an integer >= 2");
   }
@@ -121,12 +132,14 @@ bool RegisterPair(const ScanPoints& scan_a, const PreparedScan& a, const ScanPoi
 
 // Fallback of a failed consecutive pair (keyframes n - 1, n): keyframe n registered against
 // the submap of keyframes first .. n - 1 in the frame of n - 1, placed by the chain so far
-// (chain[m] = keyframe 0 from keyframe m), by ICP from `guess`, then from each correlative seed.
+// (chain[m] = keyframe 0 from keyframe m), by ICP from `guess`, then (search) from each
+// correlative seed.
 // The rule counts the source twice (the submap is larger by design). Returns 0 (failed), 1 (ICP) or
 // 2 (correlative seed).
 int RegisterSubmap(const std::vector<ScanPoints>& scans, const std::vector<PreparedScan>& prepared,
                    const std::vector<int>& selected, const std::vector<Se2>& chain, size_t first,
-                   size_t n, const Se2& guess, const LidarOdometryOptions& options, Constraint* c) {
+                   size_t n, const Se2& guess, const LidarOdometryOptions& options, bool search,
+                   Constraint* c) {
   std::vector<Eigen::Vector2d> submap;
   for (size_t m = first; m < n; ++m) {
     const Se2 last_from_m = Between(chain[n - 1], chain[m]);
@@ -147,6 +160,7 @@ int RegisterSubmap(const std::vector<ScanPoints>& scans, const std::vector<Prepa
     return true;
   };
   if (attempt(guess)) return 1;
+  if (!search) return 0;
   for (const CorrelativeMatch& seed :
        CorrelativeSearch(submap, source, guess, options.fallback_search)) {
     if (attempt(seed.target_from_source)) return 2;
@@ -159,9 +173,11 @@ int RegisterSubmap(const std::vector<ScanPoints>& scans, const std::vector<Prepa
 void AddSkipEdges(const std::vector<ScanPoints>& scans, const std::vector<PreparedScan>& prepared,
                   const std::vector<int>& selected, const LidarOdometryOptions& options,
                   LidarOdometryResult* result) {
-  std::vector<Se2> chain(selected.size());  // chain[n] = keyframe 0 from keyframe n.
+  std::vector<Se2> chain(selected.size());         // chain[n] = keyframe 0 from keyframe n.
+  std::vector<int> fallbacks(selected.size(), 0);  // Odometry fallbacks in the chain up to n.
   for (size_t n = 1; n < selected.size(); ++n) {
     chain[n] = chain[n - 1] * result->constraints[n - 1].i_from_j;
+    fallbacks[n] = fallbacks[n - 1] + (result->constraints[n - 1].source == "icp" ? 0 : 1);
   }
   Progress progress("rs-lidar-odometry: skip edges", selected.size());
   for (size_t n = 1; n < selected.size(); ++n) {
@@ -175,8 +191,13 @@ void AddSkipEdges(const std::vector<ScanPoints>& scans, const std::vector<Prepar
       const bool good = RegisterPair(scans[a], prepared[a], scans[b], prepared[b], guess, options,
                                      &c, &fitness_m2);
       const Se2 deviation = Between(guess, c.i_from_j);
-      if (!good || deviation.translation().norm() > options.skip_max_deviation_m ||
-          std::abs(deviation.theta()) > options.skip_max_deviation_rad) {
+      const bool spans_fallback = fallbacks[n] > fallbacks[n - h];
+      const double max_m =
+          spans_fallback ? options.skip_fallback_max_deviation_m : options.skip_max_deviation_m;
+      const double max_rad =
+          spans_fallback ? options.skip_fallback_max_deviation_rad : options.skip_max_deviation_rad;
+      if (!good || deviation.translation().norm() > max_m ||
+          std::abs(deviation.theta()) > max_rad) {
         ++result->num_skip_rejected;
         continue;
       }
@@ -222,9 +243,21 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
     const Se2 guess = Between(odom[a], odom[b]);
     Constraint c;
     double fitness_m2 = 0.0;
-    const bool pair_ok =
-        RegisterPair(scans[a], prepared[a], scans[b], prepared[b], guess, options, &c, &fitness_m2);
-    if (!(fitness_m2 < options.max_fitness_m2)) ++result.num_rejected_fitness;
+    const size_t local_first =
+        n > static_cast<size_t>(options.local_map_keyframes) ? n - options.local_map_keyframes : 0;
+    const bool local_ok = options.local_map_keyframes > 0 && local_first + 1 < n &&
+                          RegisterSubmap(scans, prepared, selected, chain, local_first, n, guess,
+                                         options, false, &c) > 0;
+    bool pair_ok = local_ok;
+    if (local_ok) {
+      c.attributes.push_back({"local_map", 1.0});
+      fitness_m2 = c.attributes[0].second;
+      ++result.num_local_map;
+    } else {
+      pair_ok = RegisterPair(scans[a], prepared[a], scans[b], prepared[b], guess, options, &c,
+                             &fitness_m2);
+      if (!(fitness_m2 < options.max_fitness_m2)) ++result.num_rejected_fitness;
+    }
     int submap = 0;
     // The submap is only as good as the chain that placed it: the keyframes joined to n - 1
     // by ICP, at most submap_keyframes of them, and at least two.
@@ -234,7 +267,7 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
       --first;
     }
     if (!pair_ok && first + 1 < n) {
-      submap = RegisterSubmap(scans, prepared, selected, chain, first, n, guess, options, &c);
+      submap = RegisterSubmap(scans, prepared, selected, chain, first, n, guess, options, true, &c);
       if (submap > 0) {
         c.attributes.push_back({"submap", static_cast<double>(submap)});
         fitness_m2 = c.attributes[0].second;
@@ -267,7 +300,8 @@ std::string LidarOdometryStatsJson(const LidarOdometryResult& r) {
   out.precision(17);
   out << "{\"statistics\": {\"num_keyframes\": " << r.keyframes.size()
       << ", \"num_icp\": " << r.num_icp << ", \"num_fallback\": " << r.num_fallback
-      << ", \"num_submap\": " << r.num_submap << ", \"num_correlative\": " << r.num_correlative
+      << ", \"num_local_map\": " << r.num_local_map << ", \"num_submap\": " << r.num_submap
+      << ", \"num_correlative\": " << r.num_correlative
       << ", \"num_rejected_fitness\": " << r.num_rejected_fitness
       << ", \"num_skip\": " << r.num_skip << ", \"num_skip_rejected\": " << r.num_skip_rejected
       << ", \"num_scans_unused\": " << r.num_scans_unused

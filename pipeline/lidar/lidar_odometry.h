@@ -1,7 +1,9 @@
-// ICP odometry chain between keyframes (the Radio+LiDAR SLAM front end): consecutive
-// keyframes are registered with odometry as the initial guess; each result becomes an SE2
-// constraint (source "icp") with information from the fit, or, when the match is poor, the
-// odometry relative pose (source "odometry-fallback") with motion-model information.
+// ICP odometry chain between keyframes (the Radio+LiDAR SLAM front end): each keyframe is
+// registered, with odometry as the initial guess, against a local map of the last keyframes
+// placed by the chain, else against the previous keyframe, else against a submap with a
+// correlative search; each result becomes an SE2 constraint from the previous keyframe (source
+// "icp") with information from the fit, or, when every match is poor, the odometry relative
+// pose (source "odometry-fallback") with motion-model information.
 #pragma once
 
 #include <optional>
@@ -62,6 +64,12 @@ struct LidarOdometryOptions {
   // from the seeds of a correlative search around it (fallback_search). A success becomes an
   // "icp" constraint with attribute submap (1 = ICP, 2 = correlative seed); 0 disables.
   int submap_keyframes = 5;
+  // Local-map registration (KISS-ICP's local map, Cartographer's submap): every keyframe n is
+  // first registered by ICP against the last local_map_keyframes keyframes placed by the chain
+  // (in the frame of n - 1; fallbacks included, so a match corrects the error a fallback left),
+  // and only when that fails against keyframe n - 1 alone, then the submap fallback above.
+  // A local-map match is an "icp" constraint with attribute local_map 1; 0 disables.
+  int local_map_keyframes = 5;
   CorrelativeOptions fallback_search = FallbackSearchDefaults();  // Group "fallback_search".
   OdometryNoiseOptions odometry_noise;                            // Group "odometry_noise".
   // Skip edges: keyframe n is also registered against keyframe n - h for every h listed
@@ -75,6 +83,12 @@ struct LidarOdometryOptions {
   double skip_max_deviation_m = 0.1;
   // ... or by more than this rotation (rad).
   double skip_max_deviation_rad = 0.02;
+  // A skip edge whose hop spans an odometry fallback is compared with a chain that carries
+  // the fallback's error (decimetres, degrees): it may depart by up to this (m) ...
+  double skip_fallback_max_deviation_m = 0.5;
+  // ... and this rotation (rad), so that it corrects the fallback instead of being rejected
+  // and leaving the error in the chain for good. Equal to the two above disables it.
+  double skip_fallback_max_deviation_rad = 0.3;
 
   void Visit(FieldVisitor& v);
   void Check() const;
@@ -85,6 +99,7 @@ struct LidarOdometryResult {
   std::vector<Constraint> constraints;  // One per consecutive pair, then the skip edges.
   int num_icp = 0;
   int num_fallback = 0;
+  int num_local_map = 0;         // Consecutive pairs registered against the local map.
   int num_submap = 0;            // Consecutive pairs rescued by the submap ICP ...
   int num_correlative = 0;       // ... or by a correlative seed against the submap.
   int num_rejected_fitness = 0;  // Consecutive matches failing the paper's fitness < max.

@@ -37,13 +37,14 @@ int main(int argc, char** argv) {
     rs::WriteKeyframesJson(args.Get("out-keyframes"), result.keyframes, options.scan_prep,
                            provenance);
     std::fprintf(stderr,
-                 "rs-lidar-odometry: %zu scans, %zu keyframes, %d ICP (%d rescued by the "
-                 "submap, %d by its correlative search), %d odometry fallbacks, %d pair "
+                 "rs-lidar-odometry: %zu scans, %zu keyframes, %d ICP (%d against the local "
+                 "map, %d rescued by the submap, %d by its correlative search), %d odometry "
+                 "fallbacks, %d pair "
                  "matches failing fitness < %g, mean fitness %.4f m^2; %d skip edges (%d "
                  "rejected)\n",
-                 scans.size(), result.keyframes.size(), result.num_icp, result.num_submap,
-                 result.num_correlative, result.num_fallback, result.num_rejected_fitness,
-                 options.max_fitness_m2, result.mean_fitness_m2, result.num_skip,
-                 result.num_skip_rejected);
+                 scans.size(), result.keyframes.size(), result.num_icp, result.num_local_map,
+                 result.num_submap, result.num_correlative, result.num_fallback,
+                 result.num_rejected_fitness, options.max_fitness_m2, result.mean_fitness_m2,
+                 result.num_skip, result.num_skip_rejected);
   });
 }

@@ -58,10 +58,14 @@ TEST(LidarOdometryTest, FallsBackToOdometryOnGarbageScan) {
   options.keyframes.min_translation_m = 0.15;  // Every scan is a keyframe.
   const LidarOdometryResult result = RunLidarOdometry(scans, r.odometry, options);
   ASSERT_EQ(result.keyframes.size(), 40u);
-  EXPECT_EQ(result.num_fallback, 2);  // 19 -> 20 and 20 -> 21.
+  // 19 -> 20 falls back; 21 is registered against the local map of keyframes 16..20, where
+  // 16..19 are good.
+  EXPECT_EQ(result.num_fallback, 1);
   EXPECT_EQ(result.constraints[19].source, "odometry-fallback");
-  EXPECT_EQ(result.constraints[20].source, "odometry-fallback");
+  EXPECT_EQ(result.constraints[20].source, "icp");
   EXPECT_EQ(result.constraints[18].source, "icp");
+  options.local_map_keyframes = 0;  // Keyframe to keyframe only: 20 -> 21 falls back too.
+  EXPECT_EQ(RunLidarOdometry(scans, r.odometry, options).num_fallback, 2);
   // No skip edge reaches the garbage scan; the others bridge it.
   int bridging = 0;
   for (size_t k = 39; k < result.constraints.size(); ++k) {
@@ -73,6 +77,79 @@ TEST(LidarOdometryTest, FallsBackToOdometryOnGarbageScan) {
   }
   EXPECT_GE(bridging, 4);
   EXPECT_GT(result.num_skip_rejected, 0);
+}
+
+// Scans 0..39 of the ring run with scan 20 replaced by returns of another place, and a wheel
+// slip there that turns the odometry by 0.05 rad: a fallback carries it into the chain.
+struct SlipRun {
+  std::vector<ScanPoints> scans;
+  Trajectory odometry;
+  SlipRun() {
+    const SimRun& r = TheRun();
+    scans.assign(r.scans.begin(), r.scans.begin() + 40);
+    std::mt19937 rng(1);
+    scans[20] =
+        test::CastScan(test::Room(), Se2(5, 3, 1), Se2(0.2, 0, 0), 0.01, &rng, 1081, scans[20].t_s);
+    odometry = r.odometry;
+    const Se2 pivot = odometry[20].world_from_robot;
+    for (size_t k = 21; k < odometry.size(); ++k) {
+      odometry[k].world_from_robot =
+          pivot * Se2(0.0, 0.0, 0.05) * Between(pivot, odometry[k].world_from_robot);
+    }
+  }
+};
+
+// Heading error of the chain (consecutive constraints composed) from keyframe a to b.
+double ChainHeadingError(const LidarOdometryResult& result, size_t a, size_t b) {
+  Se2 a_from_b;
+  for (size_t k = a; k < b; ++k) a_from_b = a_from_b * result.constraints[k].i_from_j;
+  const Se2 truth = TruthBetween(TheRun(), result.keyframes[a].t_s, result.keyframes[b].t_s);
+  return std::abs(Between(truth, a_from_b).theta());
+}
+
+// The local map registers keyframe 21 against 16..20: the slip does not stay in the chain.
+// Keyframe to keyframe, 20 -> 21 falls back and the chain keeps the slip.
+TEST(LidarOdometryTest, LocalMapRemovesTheHeadingErrorOfAFallback) {
+  const SlipRun slip;
+  LidarOdometryOptions options;
+  options.keyframes.min_translation_m = 0.15;  // Every scan is a keyframe.
+  const LidarOdometryResult result = RunLidarOdometry(slip.scans, slip.odometry, options);
+  ASSERT_EQ(result.keyframes.size(), 40u);
+  EXPECT_EQ(result.constraints[20].source, "icp");
+  EXPECT_LT(ChainHeadingError(result, 15, 25), 0.005);
+  options.local_map_keyframes = 0;
+  const LidarOdometryResult pairwise = RunLidarOdometry(slip.scans, slip.odometry, options);
+  EXPECT_EQ(pairwise.constraints[20].source, "odometry-fallback");
+  EXPECT_GT(ChainHeadingError(pairwise, 15, 25), 0.04);
+}
+
+// Keyframe to keyframe (no local map), skip edges bridging the fallbacks correct the slip (their
+// bound is the fallback one); with the tight chain bound they would all be rejected.
+TEST(LidarOdometryTest, SkipEdgesBridgeAFallbackThatTurnedTheChain) {
+  const SlipRun slip;
+  LidarOdometryOptions options;
+  options.keyframes.min_translation_m = 0.15;  // Every scan is a keyframe.
+  options.local_map_keyframes = 0;
+  const double t_20 = slip.scans[20].t_s;
+  auto bridging = [&](const LidarOdometryResult& result) {
+    int count = 0;
+    for (size_t k = 39; k < result.constraints.size(); ++k) {
+      const Constraint& c = result.constraints[k];
+      if (!(c.t_i_s < t_20 && c.t_j_s > t_20)) continue;
+      ++count;
+      const Se2 err = Between(TruthBetween(TheRun(), c.t_i_s, c.t_j_s), c.i_from_j);
+      EXPECT_LT(std::abs(err.theta()), 0.005) << c.t_i_s << " " << c.t_j_s;
+      EXPECT_LT(err.translation().norm(), 0.03) << c.t_i_s << " " << c.t_j_s;
+    }
+    return count;
+  };
+  const LidarOdometryResult result = RunLidarOdometry(slip.scans, slip.odometry, options);
+  ASSERT_EQ(result.keyframes.size(), 40u);
+  EXPECT_EQ(result.constraints[20].source, "odometry-fallback");
+  EXPECT_GE(bridging(result), 4);
+  options.skip_fallback_max_deviation_m = options.skip_max_deviation_m;
+  options.skip_fallback_max_deviation_rad = options.skip_max_deviation_rad;
+  EXPECT_EQ(bridging(RunLidarOdometry(slip.scans, slip.odometry, options)), 0);
 }
 
 double Attribute(const Constraint& c, const std::string& key) {
