@@ -218,10 +218,32 @@ optimize:
       theta_rad_per_sqrt_rad: 0.05
       # heading sigma added to every step (rad)
       theta_floor_rad: 0.002
-    # odometry edges across a segment start (unmeasured motion): translation std (m)
+    # link between consecutive sessions (segment starts): none = each session free, no invented edge; gap = weak odometry-gap edge
+    session_link: none
+    # session_link gap: edge across a segment start (unmeasured motion), translation std (m)
     segment_gap_sigma_xy_m: 30
     # ... and rotation std (rad)
     segment_gap_sigma_theta_rad: 0.5
+  # placement of the sessions from their radio closures
+  placement:
+    # place the sessions of a multi-session graph (session_link none) from their radio closures before the joint solve
+    enabled: true
+    # se2 (each session's heading unknown) | translation (headings share a frame, e.g. compass PDR)
+    model: se2
+    # inlier threshold on |p_a - T p_b| / sqrt(mean^2 + sigma^2) of a closure (sigmas)
+    inlier_sigma: 2
+    # inlier closures needed to merge two components of sessions
+    min_inliers: 4
+    # share of the closures between two components that must be inliers to merge them
+    min_inlier_share: 0.3
+    # se2: skip samples whose two closures are closer than this many noise scales
+    min_baseline_sigma: 2
+    # RANSAC hypotheses per registration
+    max_hypotheses: 500
+    # RANSAC sampling seed (se2)
+    seed: 1
+    # truncated least-squares refinement rounds
+    max_refinements: 20
   # per family 'source:none|huber|cauchy[:scale]' ('*' = any other source); scale in sigmas
   robust_losses: ["odometry:none", "icp:none", "wifi:gnc:3", "lte:gnc:3", "*:cauchy:2"]
   # graduated non-convexity of the 'gnc' families
@@ -504,10 +526,32 @@ optimize_lidar:
       theta_rad_per_sqrt_rad: 0.05
       # heading sigma added to every step (rad)
       theta_floor_rad: 0.002
-    # odometry edges across a segment start (unmeasured motion): translation std (m)
+    # link between consecutive sessions (segment starts): none = each session free, no invented edge; gap = weak odometry-gap edge
+    session_link: none
+    # session_link gap: edge across a segment start (unmeasured motion), translation std (m)
     segment_gap_sigma_xy_m: 30
     # ... and rotation std (rad)
     segment_gap_sigma_theta_rad: 0.5
+  # placement of the sessions from their radio closures
+  placement:
+    # place the sessions of a multi-session graph (session_link none) from their radio closures before the joint solve
+    enabled: true
+    # se2 (each session's heading unknown) | translation (headings share a frame, e.g. compass PDR)
+    model: se2
+    # inlier threshold on |p_a - T p_b| / sqrt(mean^2 + sigma^2) of a closure (sigmas)
+    inlier_sigma: 2
+    # inlier closures needed to merge two components of sessions
+    min_inliers: 4
+    # share of the closures between two components that must be inliers to merge them
+    min_inlier_share: 0.3
+    # se2: skip samples whose two closures are closer than this many noise scales
+    min_baseline_sigma: 2
+    # RANSAC hypotheses per registration
+    max_hypotheses: 500
+    # RANSAC sampling seed (se2)
+    seed: 1
+    # truncated least-squares refinement rounds
+    max_refinements: 20
   # per family 'source:none|huber|cauchy[:scale]' ('*' = any other source); scale in sigmas
   robust_losses: ["odometry:none", "icp:none", "wifi:gnc:3", "lte:gnc:3", "*:cauchy:2"]
   # graduated non-convexity of the 'gnc' families

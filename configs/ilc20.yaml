@@ -5,5 +5,10 @@ parse:
   format: ilc20
 radio_loops:
   min_similarity: 0.85
+optimize:
+  # The traces' PDR headings are compass-referenced (pipeline/pdr/ilc_campaign.h): sessions
+  # share one heading frame, placement estimates their positions only.
+  placement:
+    model: translation
 evaluate:
   align: se2

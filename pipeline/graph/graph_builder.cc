@@ -47,8 +47,11 @@ void GraphOptions::Visit(FieldVisitor& v) {
   v.Field("odometry_edges", &odometry_edges,
           "all: between all consecutive nodes; gaps: only where SE2 constraints do not link them");
   VisitGroup(v, "odometry_noise", "odometry edge covariance (random walk model)", &odometry_noise);
+  v.Field("session_link", &session_link,
+          "link between consecutive sessions (segment starts): none = each session free, no "
+          "invented edge; gap = weak odometry-gap edge");
   v.Field("segment_gap_sigma_xy_m", &segment_gap_sigma_xy_m,
-          "odometry edges across a segment start (unmeasured motion): translation std (m)");
+          "session_link gap: edge across a segment start (unmeasured motion), translation std (m)");
   v.Field("segment_gap_sigma_theta_rad", &segment_gap_sigma_theta_rad,
           "... and rotation std (rad)");
 }
@@ -62,6 +65,8 @@ void GraphOptions::Check() const {
   Require(odometry_edges == "all" || odometry_edges == "gaps", "odometry_edges",
           "must be 'all' or 'gaps'");
   odometry_noise.Check();
+  Require(session_link == "none" || session_link == "gap", "session_link",
+          "must be 'none' or 'gap'");
   Require(segment_gap_sigma_xy_m > 0.0, "segment_gap_sigma_xy_m", "must be > 0");
   Require(segment_gap_sigma_theta_rad > 0.0, "segment_gap_sigma_theta_rad", "must be > 0");
 }
@@ -124,7 +129,45 @@ int NodeOf(const std::vector<double>& times, double t_s) {
   return best;
 }
 
+// Union-find root with path halving.
+int Root(std::vector<int>& parent, int a) {
+  while (parent[a] != a) a = parent[a] = parent[parent[a]];
+  return a;
+}
+
 }  // namespace
+
+int SessionOf(const std::vector<double>& segment_starts_s, double t_s) {
+  return static_cast<int>(std::upper_bound(segment_starts_s.begin(), segment_starts_s.end(), t_s) -
+                          segment_starts_s.begin());
+}
+
+std::vector<int> SessionComponents(const PoseGraph& graph, int num_sessions) {
+  const size_t n = graph.world_from_node.size();
+  const auto session = [&](int k) { return graph.session.empty() ? 0 : graph.session[k]; };
+  std::vector<int> parent(std::max(num_sessions, 1));
+  for (size_t s = 0; s < parent.size(); ++s) parent[s] = static_cast<int>(s);
+  for (const GraphEdge& e : graph.edges) {
+    parent[Root(parent, session(e.i))] = Root(parent, session(e.j));
+  }
+  std::vector<int> label(parent.size(), -1), out(n, 0);
+  int next = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const int r = Root(parent, session(static_cast<int>(k)));
+    if (label[r] < 0) label[r] = next++;
+    out[k] = label[r];
+  }
+  return out;
+}
+
+std::vector<int> GaugeNodes(const PoseGraph& graph, int num_sessions) {
+  const std::vector<int> component = SessionComponents(graph, num_sessions);
+  std::vector<int> fixed;
+  for (size_t k = 0; k < component.size(); ++k) {
+    if (component[k] == static_cast<int>(fixed.size())) fixed.push_back(static_cast<int>(k));
+  }
+  return fixed;
+}
 
 PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry_path,
                          const std::vector<ConstraintFile>& files, const Trajectory* initial,
@@ -199,6 +242,10 @@ PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry
 
   PoseGraph graph;
   graph.times_s = times;
+  const int num_sessions = static_cast<int>(segment_starts_s.size()) + 1;
+  if (num_sessions > 1) {
+    for (double t : times) graph.session.push_back(SessionOf(segment_starts_s, t));
+  }
   for (double t : times) {
     graph.world_from_node.push_back(initial ? InitialAt(*initial, odometry, t)
                                             : OdometryAt(odometry, t));
@@ -263,6 +310,7 @@ PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry
     // A segment start s with times[k] < s <= times[k + 1]: the motion was not measured.
     const auto start = std::upper_bound(segment_starts_s.begin(), segment_starts_s.end(), times[k]);
     if (start != segment_starts_s.end() && *start <= times[k + 1]) {
+      if (options.session_link == "none") continue;  // No invented edge between sessions.
       e.family = "odometry-gap";
       const double s_xy = options.segment_gap_sigma_xy_m;
       const double s_th = options.segment_gap_sigma_theta_rad;
@@ -279,7 +327,8 @@ PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry
     graph.edges.push_back(e);
     ++bi.num_odometry_edges;
   }
-  graph.fixed_nodes = {0};
+  bi.num_sessions = num_sessions;
+  graph.fixed_nodes = GaugeNodes(graph, num_sessions);
   if (info) *info = bi;
   return graph;
 }

@@ -45,9 +45,15 @@ struct GraphOptions {
   // constraints do not already link the nodes (see BuildPoseGraph).
   std::string odometry_edges = "all";
   OdometryNoiseModel odometry_noise;
-  // An odometry edge across a segment start (the odometry's segment_starts_s: that motion was
-  // not measured, e.g. between two smartphone traces) keeps the odometry's relative pose as a
-  // weak prior with this standard deviation instead of the motion model: translation (m) ...
+  // How consecutive sessions (the odometry's segment_starts_s: each segment is a session, the
+  // motion between them was not measured, e.g. two smartphone traces) are linked:
+  //   "none": no edge is invented; each session has its own free SE2 offset, fixed by radio
+  //           closures (and session placement, session_placement.h); the gauge is fixed once
+  //           per connected component of the session graph (see BuildPoseGraph).
+  //   "gap":  an "odometry-gap" edge keeps the odometry's relative pose across the start as a
+  //           weak prior with the standard deviations below (the behaviour before sessions).
+  std::string session_link = "none";
+  // "gap" edges: translation std (m) ...
   double segment_gap_sigma_xy_m = 30.0;
   // ... and rotation (rad).
   double segment_gap_sigma_theta_rad = 0.5;
@@ -70,7 +76,19 @@ struct BuildInfo {
   int num_se2_edges = 0;
   int num_distance_edges = 0;
   int num_skipped_same_node = 0;  // Constraints whose two ends fall on the same node.
+  int num_sessions = 1;           // 1 + the odometry's segment starts.
 };
+
+// Session index of time t_s: the number of segment starts <= t_s (sorted starts).
+int SessionOf(const std::vector<double>& segment_starts_s, double t_s);
+
+// Per node, its session's connected component in the graph of sessions joined by edges
+// (odometry edges join only within a session, "gap" edges join consecutive ones): components
+// numbered 0.. in order of their first node.
+std::vector<int> SessionComponents(const PoseGraph& graph, int num_sessions);
+
+// One fixed node per connected component of the session graph: its first node.
+std::vector<int> GaugeNodes(const PoseGraph& graph, int num_sessions);
 
 // Builds the graph. Initial estimates: the odometry at node times, or `initial` (when not
 // null) interpolated at node times; beyond the ends of `initial` its end pose is carried on
@@ -86,8 +104,10 @@ struct BuildInfo {
 // time span or an information matrix is not symmetric positive semi-definite, and
 // InputError(odometry_path, ...) for an odometry with fewer than 2 poses.
 //
-// `segment_starts_s`: the odometry's segment starts (from ReadTrajectoryJson); an
-// odometry edge whose interval contains one is an "odometry-gap" edge (see GraphOptions).
+// `segment_starts_s`: the odometry's segment starts (from ReadTrajectoryJson), i.e. session
+// boundaries; graph.session holds each node's session. An odometry edge whose interval contains
+// one is left out (session_link "none") or an "odometry-gap" edge ("gap"). The graph's fixed
+// nodes are GaugeNodes: node 0 for a single session.
 PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry_path,
                          const std::vector<ConstraintFile>& files, const Trajectory* initial,
                          const GraphOptions& options, BuildInfo* info = nullptr,

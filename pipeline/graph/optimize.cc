@@ -14,6 +14,7 @@ namespace rs {
 
 void OptimizeOptions::Visit(FieldVisitor& v) {
   VisitGroup(v, "graph", "pose graph nodes and odometry edges", &graph);
+  VisitGroup(v, "placement", "placement of the sessions from their radio closures", &placement);
   v.Field(
       "robust_losses", &robust_losses,
       "per family 'source:none|huber|cauchy[:scale]' ('*' = any other source); scale in sigmas");
@@ -40,6 +41,7 @@ void OptimizeOptions::Visit(FieldVisitor& v) {
 
 void OptimizeOptions::Check() const {
   graph.Check();
+  CheckGroup("placement", placement);
   for (const std::string& s : robust_losses) {
     LossSpec spec;
     Require(ParseLossSpec(s, &spec), "robust_losses",
@@ -120,6 +122,60 @@ Trajectory NodeTrajectory(const PoseGraph& graph) {
   return trajectory;
 }
 
+// Per constraint (all files, in order) its "similarity" attribute; 0 without one.
+std::vector<double> EdgeSimilarity(const PoseGraph& graph,
+                                   const std::vector<ConstraintFile>& files) {
+  std::vector<double> by_constraint;
+  for (const ConstraintFile& f : files) {
+    for (const Constraint& c : f.constraints) {
+      double s = 0.0;
+      for (const auto& [key, value] : c.attributes) {
+        if (key == "similarity") s = value;
+      }
+      by_constraint.push_back(s);
+    }
+  }
+  std::vector<double> out;
+  for (const GraphEdge& e : graph.edges) {
+    out.push_back(e.constraint_index >= 0 ? by_constraint[e.constraint_index] : 0.0);
+  }
+  return out;
+}
+
+// Sessions of the graph, with the placement when it ran; a warning names the unplaced ones.
+void SummarizeSessions(const PoseGraph& graph, const std::vector<double>& starts_s,
+                       const SessionPlacement* p, OptimizeResult* result) {
+  const int n = static_cast<int>(starts_s.size()) + 1;
+  if (n < 2) return;
+  std::vector<int> component = SessionComponents(graph, n);
+  std::vector<int> session_component(n, -1);
+  result->sessions.resize(n);
+  for (size_t k = 0; k < graph.session.size(); ++k) {
+    ++result->sessions[graph.session[k]].num_nodes;
+    session_component[graph.session[k]] = component[k];
+  }
+  std::string unplaced;
+  for (int s = 0; s < n; ++s) {
+    SessionSummary& out = result->sessions[s];
+    out.index = s;
+    out.start_s = s == 0 ? 0.0 : starts_s[s - 1];
+    out.component = p ? p->component[s] : session_component[s];
+    out.placed = out.component == 0 && out.num_nodes > 0;
+    if (p) {
+      out.parent = p->parent[s];
+      out.num_closures = p->num_closures[s];
+      out.num_inliers = p->num_inliers[s];
+      out.world_from_session = p->world_from_session[s];
+    }
+    if (!out.placed) unplaced += (unplaced.empty() ? "" : ", ") + std::to_string(s);
+  }
+  if (!unplaced.empty()) {
+    result->warnings.push_back("sessions " + unplaced + " (of " + std::to_string(n) +
+                               ") have no radio tie to the largest component: kept at their "
+                               "odometry guess, placed: false");
+  }
+}
+
 }  // namespace
 
 OptimizeResult RunOptimize(const std::string& odometry_path,
@@ -152,6 +208,15 @@ OptimizeResult RunOptimize(const std::string& odometry_path,
   PoseGraph graph =
       BuildPoseGraph(odometry, odometry_path, files, initial_path.empty() ? nullptr : &initial,
                      options.graph, &result.build, segment_starts_s);
+  SessionPlacement placement;
+  const bool place = options.graph.session_link == "none" && options.placement.enabled &&
+                     result.build.num_sessions > 1;
+  if (place) {
+    placement = PlaceGraphSessions(graph, result.build.num_sessions, EdgeSimilarity(graph, files),
+                                   options.placement, &result.num_cross_component_dropped);
+    result.sessions_placed = true;
+  }
+  SummarizeSessions(graph, segment_starts_s, place ? &placement : nullptr, &result);
   result.initial_graph = graph;
   const SolverOptions solver = options.Solver();
   result.summary = SolveRobust(graph, solver, options.gnc, &result.robust);
@@ -223,6 +288,38 @@ std::vector<Constraint> ClosureDecisions(const OptimizeResult& r,
   return out;
 }
 
+namespace {
+
+// Sessions block of the summary: counts, the unplaced indices and one entry per session.
+Json SessionsJson(const OptimizeResult& r) {
+  Json per = Json::array(), unplaced = Json::array();
+  int num_placed = 0, num_components = 0;
+  for (const SessionSummary& s : r.sessions) {
+    num_placed += s.placed;
+    num_components = std::max(num_components, s.component + 1);
+    if (!s.placed) unplaced.push_back(s.index);
+    const Se2& t = s.world_from_session;
+    per.push_back({{"index", s.index},
+                   {"start_s", s.start_s},
+                   {"num_nodes", s.num_nodes},
+                   {"placed", s.placed},
+                   {"component", s.component},
+                   {"parent", s.parent},
+                   {"num_closures", s.num_closures},
+                   {"num_inliers", s.num_inliers},
+                   {"world_from_session", {t.x(), t.y(), t.theta()}}});
+  }
+  return {{"num_sessions", r.sessions.size()},
+          {"placement", r.sessions_placed},
+          {"num_placed", num_placed},
+          {"num_components", num_components},
+          {"num_cross_component_dropped", r.num_cross_component_dropped},
+          {"unplaced", unplaced},
+          {"per_session", per}};
+}
+
+}  // namespace
+
 std::string OptimizeSummaryJson(const OptimizeResult& r) {
   const SolveSummary& s = r.summary;
   Json j;
@@ -233,6 +330,7 @@ std::string OptimizeSummaryJson(const OptimizeResult& r) {
   j["num_se2_edges"] = r.build.num_se2_edges;
   j["num_distance_edges"] = r.build.num_distance_edges;
   j["num_skipped_same_node"] = r.build.num_skipped_same_node;
+  if (!r.sessions.empty()) j["sessions"] = SessionsJson(r);
   j["initial_cost"] = s.initial_cost;
   j["final_cost"] = s.final_cost;
   j["iterations"] = s.iterations;

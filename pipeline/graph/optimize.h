@@ -9,11 +9,15 @@
 #include "pipeline/graph/graph_builder.h"
 #include "pipeline/graph/pose_graph.h"
 #include "pipeline/graph/robust.h"
+#include "pipeline/graph/session_placement.h"
 
 namespace rs {
 
 struct OptimizeOptions {
   GraphOptions graph;
+  // Placement of the sessions of a multi-session campaign from their radio closures, the
+  // initial guess of the joint solve (graph.session_link "none"; session_placement.h).
+  SessionPlacementOptions placement;
   // Robust losses, "family:type[:scale]" with family = a constraint source ("odometry",
   // "wifi", "lte", "icp", "lidar-loop", ...) or "*" for any other; type none | huber | cauchy
   // | gnc (truncated least squares by graduated non-convexity, robust.h); scale in standard
@@ -58,6 +62,19 @@ struct OptimizeLidarOptions : OptimizeOptions {
   }
 };
 
+// The sessions of a multi-session graph (empty `sessions` for one session).
+struct SessionSummary {
+  int index = 0;
+  double start_s = 0.0;  // Time of its first odometry pose (0 = the odometry's start).
+  int num_nodes = 0;
+  bool placed = true;  // In the largest component of the session graph.
+  int component = 0;
+  int parent = -1;         // Session it was registered against first (-1: seed or not placed).
+  int num_closures = 0;    // Radio closures used to register it ...
+  int num_inliers = 0;     // ... and their inliers.
+  Se2 world_from_session;  // Placement applied to its odometry guess.
+};
+
 struct OptimizeResult {
   PoseGraph initial_graph;  // As built, with initial estimates (for g2o export).
   PoseGraph solved_graph;   // The same graph with the optimized estimates.
@@ -65,6 +82,9 @@ struct OptimizeResult {
   BuildInfo build;
   SolveSummary summary;
   RobustReport robust;  // GNC weights per edge of initial_graph and kept / rejected counts.
+  std::vector<SessionSummary> sessions;
+  bool sessions_placed = false;         // Placement ran.
+  int num_cross_component_dropped = 0;  // Distance edges between unconnected components.
   // Per constraint family: kept edges ending more than warn_sigma from the solution.
   std::vector<std::pair<std::string, int>> num_over_warn_sigma;
   std::vector<std::string> warnings;  // Families over warn_share, as messages.

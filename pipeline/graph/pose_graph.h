@@ -37,6 +37,9 @@ struct PoseGraph {
   std::vector<Se2> world_from_node;  // Estimates; initial values before Solve.
   std::vector<GraphEdge> edges;
   std::vector<int> fixed_nodes = {0};  // Held constant (gauge freedom).
+  // Per node, the index of its session (a separately recorded piece of the campaign with its
+  // own odometry frame; BuildPoseGraph); empty = one session.
+  std::vector<int> session;
 };
 
 // Robust loss for one family. type: "none", "huber", "cauchy", or "gnc" (truncated least

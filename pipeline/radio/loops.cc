@@ -83,7 +83,8 @@ std::vector<SimilarPair> Thin(std::vector<SimilarPair> pairs, const std::vector<
 
 std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajectory& odometry,
                                          const RadioModel& model, const RadioLoopOptions& options,
-                                         RadioLoopStats* stats) {
+                                         RadioLoopStats* stats,
+                                         const std::vector<double>& segment_starts_s) {
   if (set.technology != model.technology) {
     throw std::invalid_argument("DetectRadioLoops: fingerprints and model differ in technology");
   }
@@ -101,15 +102,27 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
     fps.push_back(set.fingerprints[n]);
     travel_m.push_back(located[n]->travelled_m);
   }
+  // First fingerprint index of the session after fingerprint i's (fps are time-sorted).
+  const auto next_session_begin = [&](int i) {
+    const auto start =
+        std::upper_bound(segment_starts_s.begin(), segment_starts_s.end(), fps[i].t_s);
+    if (start == segment_starts_s.end()) return static_cast<int>(fps.size());
+    return static_cast<int>(
+        std::lower_bound(fps.begin(), fps.end(), *start,
+                         [](const Fingerprint& f, double t) { return f.t_s < t; }) -
+        fps.begin());
+  };
   const InvertedIndex index(fps);
   std::vector<double> scratch(fps.size(), 0.0);
   std::vector<Constraint> out;
   Progress progress("radio loops", fps.size());
   for (int i = 0; i < static_cast<int>(fps.size()); ++i) {
-    // Travelled distance is non-decreasing: partners start at the first j beyond min_travel_m.
-    const int j_begin = static_cast<int>(
+    // Travelled distance is non-decreasing: partners start at the first j beyond min_travel_m,
+    // or at the first fingerprint of a later session if that comes first.
+    const int far = static_cast<int>(
         std::upper_bound(travel_m.begin() + i, travel_m.end(), travel_m[i] + options.min_travel_m) -
         travel_m.begin());
+    const int j_begin = std::min(far, next_session_begin(i));
     if (j_begin < static_cast<int>(fps.size())) {
       std::vector<SimilarPair> pairs = SimilarTo(fps, index, i, j_begin, options.min_similarity,
                                                  &scratch, &local.candidates_examined);

@@ -15,7 +15,8 @@ namespace rs::radio {
 // Options of rs-radio-loops (config section "radio_loops"). The fingerprint options come from
 // the model file, so they always match the training.
 struct RadioLoopOptions {
-  // Candidates must be more than this far apart in travelled odometry distance (m).
+  // Candidates in the same session must be more than this far apart in travelled odometry
+  // distance (m); pairs in different sessions (the odometry's segment starts) always are.
   double min_travel_m = 100.0;
   // Candidates must have an Eq. 2 similarity above this. The paper uses 0.7 (configs/paper.yaml);
   // on the sample worlds 0.7 admits tens of thousands of closures between places 20+ m apart
@@ -39,15 +40,18 @@ struct RadioLoopOptions {
 struct RadioLoopStats {
   int num_fingerprints = 0;           // Fingerprints built from the scans.
   int num_outside_odometry = 0;       // Of those, outside the odometry time span (unused).
-  long long candidates_examined = 0;  // Pairs beyond min_travel_m sharing a transmitter.
+  long long candidates_examined = 0;  // Pairs beyond min_travel_m (or in different sessions)
+                                      // sharing a transmitter.
   long long above_similarity = 0;     // Of those, with similarity > min_similarity.
   long long accepted = 0;             // Closures after thinning (before consistency).
 };
 
-// Finds closures with the inverted index (never an N x N matrix).
+// Finds closures with the inverted index (never an N x N matrix). `segment_starts_s`: the
+// odometry's session boundaries (ReadTrajectoryJson); min_travel_m applies within a session.
 std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajectory& odometry,
                                          const RadioModel& model, const RadioLoopOptions& options,
-                                         RadioLoopStats* stats);
+                                         RadioLoopStats* stats,
+                                         const std::vector<double>& segment_starts_s = {});
 
 // The closure for one pair: kDistance with the model's mean and standard deviation at s.
 Constraint MakeRadioClosure(double t_i_s, double t_j_s, double similarity, int num_common,

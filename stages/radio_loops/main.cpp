@@ -11,7 +11,8 @@ int main(int argc, char** argv) {
   const rs::StageSpec spec{
       "rs-radio-loops",
       "Builds fingerprints with the options recorded in --model, finds pairs more than\n"
-      "radio_loops.min_travel_m apart along the odometry with similarity above\n"
+      "radio_loops.min_travel_m apart along the odometry (or in different sessions, i.e.\n"
+      "segments of the odometry) with similarity above\n"
       "radio_loops.min_similarity (inverted index), and writes distance constraints\n"
       "z = mu(d|s), sigma^2 = var(d|s) (radioslam.constraints JSON with top-level stats).",
       "radio_loops",
@@ -36,9 +37,11 @@ int main(int argc, char** argv) {
     }
     const auto set = rs::radio::BuildFingerprints(rs::ReadRadioScansJson(args.Get("fingerprints")),
                                                   tech, model.fingerprint);
-    const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"));
+    std::vector<double> segment_starts_s;
+    const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"), &segment_starts_s);
     rs::radio::RadioLoopStats stats;
-    const auto candidates = rs::radio::DetectRadioLoops(set, odometry, model, options, &stats);
+    const auto candidates =
+        rs::radio::DetectRadioLoops(set, odometry, model, options, &stats, segment_starts_s);
     rs::radio::ConsistencyStats consistency;
     const auto loops =
         rs::radio::FilterConsistent(candidates, odometry, options.consistency, &consistency);

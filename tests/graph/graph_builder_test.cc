@@ -126,6 +126,7 @@ TEST(BuildPoseGraph, SegmentStartMakesAWeakGapEdge) {
   const Trajectory gt = Rectangle();
   const Trajectory odo = Drift(gt, 7);
   GraphOptions options;
+  options.session_link = "gap";
   options.segment_gap_sigma_xy_m = 20.0;
   options.segment_gap_sigma_theta_rad = 0.4;
   const double start_s = odo[odo.size() / 2].t_s;
@@ -151,6 +152,37 @@ TEST(BuildPoseGraph, SegmentStartMakesAWeakGapEdge) {
     EXPECT_NEAR((e.i_from_j.translation() - odo_rel.translation()).norm(), 0.0, 1e-9);
   }
   EXPECT_EQ(gaps, 1);
+}
+
+TEST(BuildPoseGraph, SessionsAreNotLinkedByDefaultAndEachUntiedOneHasAGauge) {
+  const Trajectory gt = Rectangle();
+  const Trajectory odo = Drift(gt, 7);
+  const std::vector<double> starts = {odo[odo.size() / 3].t_s, odo[2 * odo.size() / 3].t_s};
+  BuildInfo info;
+  const PoseGraph g = BuildPoseGraph(odo, "o.json", {}, nullptr, GraphOptions{}, &info, starts);
+  EXPECT_EQ(info.num_sessions, 3);
+  EXPECT_EQ(info.num_segment_gap_edges, 0);
+  EXPECT_EQ(info.num_odometry_edges, info.num_nodes - 3);  // No edge across the two starts.
+  ASSERT_EQ(g.session.size(), g.times_s.size());
+  for (const GraphEdge& e : g.edges) EXPECT_EQ(g.session[e.i], g.session[e.j]);
+  ASSERT_EQ(g.fixed_nodes.size(), 3u);  // Nothing ties the sessions: one gauge each.
+  for (int s = 0; s < 3; ++s) {
+    const int k = g.fixed_nodes[s];
+    EXPECT_EQ(g.session[k], s);
+    EXPECT_TRUE(k == 0 || g.session[k - 1] == s - 1);  // The session's first node.
+  }
+  // A radio closure between sessions 0 and 2 joins them: one gauge for both.
+  Constraint c;
+  c.type = Constraint::Type::kDistance;
+  c.t_i_s = odo[10].t_s;
+  c.t_j_s = odo[odo.size() - 10].t_s;
+  c.distance_m = 1.0;
+  c.source = "wifi";
+  const PoseGraph tied =
+      BuildPoseGraph(odo, "o.json", {{"c.json", {c}}}, nullptr, GraphOptions{}, nullptr, starts);
+  ASSERT_EQ(tied.fixed_nodes.size(), 2u);
+  EXPECT_EQ(tied.session[tied.fixed_nodes[0]], 0);
+  EXPECT_EQ(tied.session[tied.fixed_nodes[1]], 1);
 }
 
 TEST(BuildPoseGraph, DeterministicWithTwoThreads) {

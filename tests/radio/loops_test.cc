@@ -87,6 +87,38 @@ TEST(InvertedIndex, CandidatesEqualBruteForce) {
   EXPECT_EQ(stats.accepted, static_cast<long long>(loops.size()));
 }
 
+TEST(RadioLoops, MinTravelAppliesOnlyWithinASession) {
+  const RandomCase c = MakeRandomCase(400, 30, 5);
+  RadioLoopOptions o;
+  o.thin_cluster_m = 0.0;
+  o.max_per_node = 0;
+  o.min_travel_m = 25.5;
+  o.min_similarity = 0.6;
+  const std::vector<double> starts = {100.0, 250.5};  // Sessions [0, 100), [100, 250], [251, ..
+  const auto session = [&](double t) {
+    return static_cast<int>(std::upper_bound(starts.begin(), starts.end(), t) - starts.begin());
+  };
+  const auto loops = DetectRadioLoops(c.set, c.odometry, SimpleModel(), o, nullptr, starts);
+  std::vector<std::pair<double, double>> expected;
+  int near_cross = 0;
+  const auto& f = c.set.fingerprints;
+  for (size_t i = 0; i < f.size(); ++i) {
+    for (size_t j = i + 1; j < f.size(); ++j) {
+      const bool cross = session(f[i].t_s) != session(f[j].t_s);
+      if (!cross && !(f[j].t_s - f[i].t_s > o.min_travel_m)) continue;
+      if (Similarity(f[i], f[j], nullptr) <= o.min_similarity) continue;
+      expected.emplace_back(f[i].t_s, f[j].t_s);
+      near_cross += cross && f[j].t_s - f[i].t_s <= o.min_travel_m;
+    }
+  }
+  EXPECT_GT(near_cross, 0);  // Pairs the single-session rule would have dropped.
+  ASSERT_EQ(loops.size(), expected.size());
+  for (size_t k = 0; k < loops.size(); ++k) {
+    EXPECT_EQ(loops[k].t_i_s, expected[k].first);
+    EXPECT_EQ(loops[k].t_j_s, expected[k].second);
+  }
+}
+
 TEST(RadioLoops, ConstraintsCarryModelValues) {
   const RandomCase c = MakeRandomCase(200, 20, 11);
   RadioLoopOptions o;

@@ -1,0 +1,205 @@
+#include "pipeline/graph/session_placement.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "pipeline/graph/graph_builder.h"
+
+namespace rs {
+namespace {
+
+// A seeded random walk in a 40 m x 30 m hall, cut into `num_sessions` sessions; each session's
+// nodes are given in its own frame session_from_world (a random unknown offset; with
+// `rotate` also a random heading).
+struct Scene {
+  std::vector<Eigen::Vector2d> p_in_world;
+  std::vector<PlacementNode> nodes;
+  std::vector<Se2> world_from_session;  // Truth.
+};
+
+Scene MakeScene(int num_sessions, int nodes_per_session, bool rotate, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Scene s;
+  for (int k = 0; k < num_sessions; ++k) {
+    const double theta = rotate ? (u(rng) * 2.0 - 1.0) * kPi : 0.0;
+    const Se2 world_from_session(u(rng) * 200.0 - 100.0, u(rng) * 200.0 - 100.0, theta);
+    s.world_from_session.push_back(world_from_session);
+    Eigen::Vector2d p(u(rng) * 40.0, u(rng) * 30.0);
+    double heading = u(rng) * 2.0 * kPi;
+    for (int n = 0; n < nodes_per_session; ++n) {
+      heading += (u(rng) - 0.5) * 0.8;
+      Eigen::Vector2d next = p + Eigen::Vector2d(std::cos(heading), std::sin(heading));
+      if (next.x() < 0 || next.x() > 40 || next.y() < 0 || next.y() > 30) {
+        heading += kPi;
+        next = p;
+      }
+      p = next;
+      s.p_in_world.push_back(p);
+      const Eigen::Vector2d local = world_from_session.Inverse() * p;
+      s.nodes.push_back({k, Se2(local.x(), local.y(), heading - theta)});
+    }
+  }
+  return s;
+}
+
+// True closures: node pairs of different sessions closer than 3 m, every 7th one, with the
+// model of a radio closure (mean 2 m, sigma 1 m); plus `num_false` random far pairs.
+std::vector<PlacementClosure> Closures(const Scene& s, int num_false, unsigned seed) {
+  std::vector<PlacementClosure> out;
+  int count = 0;
+  for (size_t i = 0; i < s.nodes.size(); ++i) {
+    for (size_t j = i + 1; j < s.nodes.size(); ++j) {
+      if (s.nodes[i].session == s.nodes[j].session) continue;
+      if ((s.p_in_world[i] - s.p_in_world[j]).norm() > 3.0) continue;
+      if (count++ % 7 == 0) {
+        out.push_back({static_cast<int>(i), static_cast<int>(j), 2.0, 1.0, 0.95});
+      }
+    }
+  }
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(s.nodes.size()) - 1);
+  while (num_false > 0) {
+    const int i = pick(rng), j = pick(rng);
+    if (s.nodes[i].session == s.nodes[j].session) continue;
+    if ((s.p_in_world[i] - s.p_in_world[j]).norm() < 15.0) continue;
+    out.push_back({i, j, 2.0, 1.0, 0.99});  // False closures look even more similar.
+    --num_false;
+  }
+  return out;
+}
+
+// Largest error of the recovered offsets relative to the root session (translation m, rad).
+void OffsetErrors(const Scene& s, const SessionPlacement& p, double* max_m, double* max_rad) {
+  int root = 0;
+  while (p.parent[root] >= 0 || !p.placed[root]) ++root;
+  *max_m = 0.0;
+  *max_rad = 0.0;
+  for (size_t k = 0; k < s.world_from_session.size(); ++k) {
+    if (!p.placed[k]) continue;
+    const Se2 truth = s.world_from_session[root].Inverse() * s.world_from_session[k];
+    const Se2 est = p.world_from_session[root].Inverse() * p.world_from_session[k];
+    *max_m = std::max(*max_m, (truth.translation() - est.translation()).norm());
+    *max_rad = std::max(*max_rad, std::abs(NormalizeAngle(truth.theta() - est.theta())));
+  }
+}
+
+TEST(FitRigid, RecoversATransformAndIgnoresZeroWeights) {
+  const Se2 truth(3.0, -2.0, 0.7);
+  std::vector<Eigen::Vector2d> from = {{0, 0}, {4, 0}, {1, 3}, {-2, 5}}, to;
+  for (const auto& p : from) to.push_back(truth * p);
+  to[3] += Eigen::Vector2d(50.0, 0.0);  // An outlier with weight 0.
+  const Se2 fit = FitRigid(from, to, {1.0, 2.0, 1.0, 0.0}, true);
+  EXPECT_NEAR(fit.x(), 3.0, 1e-9);
+  EXPECT_NEAR(fit.y(), -2.0, 1e-9);
+  EXPECT_NEAR(fit.theta(), 0.7, 1e-9);
+  const Se2 shift = FitRigid(from, to, {1.0, 1.0, 1.0, 0.0}, false);
+  EXPECT_EQ(shift.theta(), 0.0);
+}
+
+TEST(PlaceSessions, RecoversUnknownSe2Offsets) {
+  const Scene s = MakeScene(5, 400, true, 11);
+  const std::vector<PlacementClosure> closures = Closures(s, 0, 1);
+  SessionPlacementOptions options;
+  const SessionPlacement p = PlaceSessions(5, s.nodes, closures, options);
+  for (int k = 0; k < 5; ++k) EXPECT_TRUE(p.placed[k]) << "session " << k;
+  double max_m, max_rad;
+  OffsetErrors(s, p, &max_m, &max_rad);
+  RecordProperty("max_offset_error_m", std::to_string(max_m));
+  EXPECT_LT(max_m, 1.0);
+  EXPECT_LT(max_rad, 0.05);
+}
+
+TEST(PlaceSessions, RobustToInjectedFalseClosures) {
+  const Scene s = MakeScene(5, 400, true, 12);
+  std::vector<PlacementClosure> closures = Closures(s, 0, 2);
+  const size_t num_true = closures.size();
+  closures = Closures(s, static_cast<int>(num_true), 3);  // As many false ones as true ones.
+  SessionPlacementOptions options;
+  const SessionPlacement p = PlaceSessions(5, s.nodes, closures, options);
+  for (int k = 0; k < 5; ++k) EXPECT_TRUE(p.placed[k]) << "session " << k;
+  double max_m, max_rad;
+  OffsetErrors(s, p, &max_m, &max_rad);
+  EXPECT_LT(max_m, 1.5);
+  EXPECT_LT(max_rad, 0.05);
+  int false_inliers = 0;
+  for (size_t k = num_true; k < closures.size(); ++k) false_inliers += p.inlier[k];
+  EXPECT_LT(false_inliers, 0.05 * num_true);
+  // Without the robust registration (every closure an inlier) the same data place badly:
+  // the test can fail.
+  SessionPlacementOptions loose = options;
+  loose.inlier_sigma = 1e3;
+  const SessionPlacement bad = PlaceSessions(5, s.nodes, closures, loose);
+  OffsetErrors(s, bad, &max_m, &max_rad);
+  EXPECT_GT(max_m, 3.0);
+}
+
+TEST(PlaceSessions, TranslationModelAndAnUntiedSession) {
+  Scene s = MakeScene(4, 300, false, 13);
+  std::vector<PlacementClosure> closures;
+  for (const PlacementClosure& c : Closures(s, 0, 4)) {
+    // Session 3 loses every closure: nothing ties it.
+    if (s.nodes[c.i].session != 3 && s.nodes[c.j].session != 3) closures.push_back(c);
+  }
+  SessionPlacementOptions options;
+  options.model = "translation";
+  const SessionPlacement p = PlaceSessions(4, s.nodes, closures, options);
+  EXPECT_TRUE(p.placed[0] && p.placed[1] && p.placed[2]);
+  EXPECT_FALSE(p.placed[3]);
+  EXPECT_EQ(p.num_components, 2);
+  EXPECT_EQ(p.component[3], 1);
+  // Kept at its odometry guess.
+  EXPECT_EQ(p.world_from_session[3].x(), 0.0);
+  EXPECT_EQ(p.world_from_session[3].theta(), 0.0);
+  double max_m, max_rad;
+  OffsetErrors(s, p, &max_m, &max_rad);
+  EXPECT_LT(max_m, 1.0);
+  EXPECT_EQ(max_rad, 0.0);
+}
+
+TEST(PlaceSessions, TooFewInliersLeaveASessionUnplaced) {
+  const Scene s = MakeScene(2, 300, true, 14);
+  std::vector<PlacementClosure> closures = Closures(s, 0, 5);
+  ASSERT_GE(closures.size(), 6u);
+  closures = {closures.front(), closures[closures.size() / 2], closures.back()};
+  SessionPlacementOptions options;  // min_inliers 4
+  const SessionPlacement p = PlaceSessions(2, s.nodes, closures, options);
+  EXPECT_EQ(p.num_components, 2);
+  EXPECT_EQ(p.placed[0] + p.placed[1], 1);
+  options.min_inliers = 2;
+  options.min_baseline_sigma = 0.0;
+  const SessionPlacement q = PlaceSessions(2, s.nodes, closures, options);
+  EXPECT_EQ(q.num_components, 1);
+}
+
+TEST(PlaceSessions, RejectsBadIndices) {
+  SessionPlacementOptions options;
+  EXPECT_THROW(PlaceSessions(1, {{2, Se2()}}, {}, options), std::invalid_argument);
+  EXPECT_THROW(PlaceSessions(1, {{0, Se2()}}, {{0, 5, 1.0, 1.0, 0.9}}, options),
+               std::invalid_argument);
+  options.model = "affine";
+  EXPECT_THROW(options.Check(), OptionError);
+}
+
+TEST(GaugeNodes, OneFixedNodePerConnectedComponentOfSessions) {
+  PoseGraph g;
+  g.world_from_node.resize(6);
+  g.times_s = {0, 1, 2, 3, 4, 5};
+  g.session = {0, 0, 1, 1, 2, 2};
+  GraphEdge odo;
+  odo.i = 0, odo.j = 1;
+  g.edges.push_back(odo);
+  odo.i = 4, odo.j = 5;
+  g.edges.push_back(odo);
+  GraphEdge radio;
+  radio.type = GraphEdge::Type::kDistance;
+  radio.i = 1, radio.j = 5;  // Sessions 0 and 2 are tied; session 1 is alone.
+  g.edges.push_back(radio);
+  EXPECT_EQ(GaugeNodes(g, 3), (std::vector<int>{0, 2}));
+  EXPECT_EQ(SessionComponents(g, 3), (std::vector<int>{0, 0, 1, 1, 0, 0}));
+}
+
+}  // namespace
+}  // namespace rs
