@@ -42,6 +42,19 @@ ilc20() {  # WiFi SLAM on the ILC floor, and the same model trained on true dist
     --config "$OUTROOT/ilc20/config/train.yaml" --out "$OUTROOT/ilc20/radio/model_wifi_true.json" \
     --plot "$OUTROOT/ilc20/radio/model_wifi_true.png" >>"$OUTROOT/ilc20.log" 2>&1
 }
+likelihood() {  # likelihood NAME BASE_CONFIG LIKELIHOOD MAKE-ARGS...: WiFi SLAM, one likelihood
+  local name="lik-$1-$3" base=$2 l=$3
+  shift 3
+  # BASE_CONFIG with radio_loops.likelihood set ("" = the defaults); "oracle" in NAME also
+  # anchors each ILC trace at its true first waypoint (a diagnosis, never a real run).
+  { if [ -n "$base" ]; then cat "$base"; fi
+    grep -q '^radio_loops:' "${base:-/dev/null}" || echo "radio_loops:"; } |
+    sed "/^radio_loops:/a\\  likelihood: $l" |
+    if [[ $name == *oracle* ]]; then sed '/^parse:/a\\  ilc20:\n    anchor: first_waypoint'; else cat; fi \
+      >"$OUTROOT/$name.yaml"
+  : >"$OUTROOT/$name.log"
+  pipeline "$name" "$OUTROOT/$name.log" CONFIG="$OUTROOT/$name.yaml" LIDAR=0 TECHS=wifi "$@"
+}
 carmen() {  # carmen LOG [RADIO=0]: the real log with synthesized odometry and radio
   local name="carmen-$1${2:+-lidar-only}"
   : >"$OUTROOT/$name.log"
@@ -69,6 +82,20 @@ spawn run building building
 spawn run building-paper building configs/paper.yaml
 spawn run small small
 [ -d "$ILC" ] && spawn ilc20
+# The radio closure likelihoods side by side (issue 10): WiFi only, no LiDAR.
+ROBOT=../shared/datasets/robot-wifi-miyagusuku
+printf 'evaluate:\n  align: se2\n' >"$OUTROOT/robot-se2.yaml"
+for l in gaussian within; do
+  spawn likelihood building "" "$l" WORLD=data/worlds/building.yaml
+  spawn likelihood small "" "$l" WORLD=data/worlds/small.yaml
+  if [ -d "$ILC" ]; then
+    spawn likelihood ilc20 configs/ilc20.yaml "$l" CAMPAIGN="$ILC"
+    spawn likelihood ilc20-oracle configs/ilc20.yaml "$l" CAMPAIGN="$ILC"
+  fi
+  for run in b14test1 b14test2 b14test3; do
+    [ -d "$ROBOT/$run" ] && spawn likelihood "$run" "$OUTROOT/robot-se2.yaml" "$l" CAMPAIGN="$ROBOT/$run"
+  done
+done
 for log in intel aces; do
   [ -f "$CARMEN/$log-corrected.log.gz" ] || continue
   spawn carmen "$log"
@@ -348,6 +375,37 @@ PY
     echo "LaserScan stores its angles and range limits as float32, so the scans from a bag differ"
     echo "from the log's by up to 4.4e-8 rad in angle_min; odometry, truth and ranges are the same."
   fi
+  echo
+  echo "## Radio closure likelihood: the paper's Gaussian against \"within\""
+  echo
+  echo "WiFi SLAM (LIDAR=0 TECHS=wifi) with radio_loops.likelihood gaussian (the paper's Eq. 5:"
+  echo "z = mu(d|s), sigma = sd(d|s)) and within (at most z = the radio_loops.within_quantile"
+  echo "quantile of d|s apart, no cost inside, quadratic beyond with the same sigma); everything"
+  echo "else at its defaults (ILC: configs/ilc20.yaml; robot runs: evaluate.align se2). ATE rmse"
+  echo "(m); ILC and the robot runs after an SE2 alignment. \"ILC oracle\" anchors each trace at"
+  echo "its true first waypoint (parse.ilc20.anchor: first_waypoint), a diagnosis of the radio"
+  echo "constraints on a well-placed campaign, never a real run."
+  echo
+  python3 - "$OUTROOT" <<'PY'
+import json, os, sys
+root = sys.argv[1]
+rows = [("building", "building world"), ("small", "small world"), ("ilc20", "ILC site 1 F1"),
+        ("ilc20-oracle", "ILC oracle anchor"), ("b14test1", "robot b14test1"),
+        ("b14test2", "robot b14test2"), ("b14test3", "robot b14test3")]
+print("| data | odometry | WiFi SLAM, gaussian | WiFi SLAM, within |")
+print("|---|---:|---:|---:|")
+for key, label in rows:
+    cells = {}
+    for l in ("gaussian", "within"):
+        f = f"{root}/lik-{key}-{l}/eval/metrics.json"
+        if os.path.exists(f):
+            cells[l] = json.load(open(f))["trajectories"]
+    if len(cells) < 2:
+        continue
+    rmse = lambda t, n: f"{t[n]['ate_m']['rmse']:.2f}"
+    print(f"| {label} | {rmse(cells['gaussian'], 'odometry')} | {rmse(cells['gaussian'], 'wifi')} "
+          f"| {rmse(cells['within'], 'wifi')} |")
+PY
   echo
   echo "## Fixed cost per run"
   echo

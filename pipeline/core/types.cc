@@ -18,6 +18,22 @@ bool ParseTechnology(const std::string& name, Technology* tech) {
   return false;
 }
 
+const char* DistanceFormName(DistanceForm form) {
+  return form == DistanceForm::kGaussian ? "gaussian" : "within";
+}
+
+bool ParseDistanceForm(const std::string& name, DistanceForm* form) {
+  if (name == "gaussian") {
+    *form = DistanceForm::kGaussian;
+    return true;
+  }
+  if (name == "within") {
+    *form = DistanceForm::kWithin;
+    return true;
+  }
+  return false;
+}
+
 ScanPoints ToPoints(const LaserScan& scan) {
   ScanPoints out;
   out.t_s = scan.t_s;

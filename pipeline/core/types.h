@@ -69,6 +69,17 @@ struct ScanPoints {
 // Converts valid returns of a scan into points in the sensor frame.
 ScanPoints ToPoints(const LaserScan& scan);
 
+// The likelihood of a distance measurement z with scale sigma between positions p_i, p_j.
+enum class DistanceForm {
+  kGaussian,  // r = (||p_i - p_j|| - z) / sigma: the paper's Gaussian around z (Eq. 5).
+  kWithin,    // r = max(0, ||p_i - p_j|| - z) / sigma: at most z apart, no cost inside.
+};
+
+// "gaussian" / "within".
+const char* DistanceFormName(DistanceForm form);
+// Parses "gaussian" / "within"; returns false for anything else.
+bool ParseDistanceForm(const std::string& name, DistanceForm* form);
+
 // A relative-pose or distance measurement between two poses, identified by time.
 struct Constraint {
   enum class Type { kSe2, kDistance };
@@ -78,9 +89,11 @@ struct Constraint {
   // kSe2: measured i_from_j with a 3x3 information matrix over (x, y, theta).
   Se2 i_from_j;
   Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
-  // kDistance: measured ||p_i - p_j|| with its standard deviation.
+  // kDistance: measured ||p_i - p_j|| with its standard deviation (kWithin: the bound z and
+  // the scale of the cost beyond it).
   double distance_m = 0.0;
   double sigma_m = 1.0;
+  DistanceForm form = DistanceForm::kGaussian;
   std::string source;  // "odometry", "wifi", "lte", "icp", "lidar-loop", ...
   // Named scalars kept for debugging (similarity, model mean, fitness, inliers, ...).
   std::vector<std::pair<std::string, double>> attributes;

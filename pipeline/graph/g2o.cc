@@ -63,7 +63,8 @@ PoseGraph ReadG2o(const std::string& path) {
       if (vertices.count(id)) throw InputError(path, line, "duplicate VERTEX_SE2 " + f[1]);
       vertices[id] = Se2(v[0], v[1], v[2]);
       ids.insert(id);
-    } else if (f[0] == "EDGE_SE2" || f[0] == "EDGE_SE2_DISTANCE") {
+    } else if (f[0] == "EDGE_SE2" || f[0] == "EDGE_SE2_DISTANCE" ||
+               f[0] == "EDGE_SE2_DISTANCE_WITHIN") {
       const bool se2 = f[0] == "EDGE_SE2";
       if (f.size() < 3) throw InputError(path, line, f[0] + ": missing vertex ids");
       RawEdge r{Id(f[1], path, line), Id(f[2], path, line), {}};
@@ -77,9 +78,10 @@ PoseGraph ReadG2o(const std::string& path) {
         r.edge.family = "g2o";
       } else {
         if (!(v[0] >= 0.0) || !(v[1] > 0.0)) {
-          throw InputError(path, line, "EDGE_SE2_DISTANCE: need distance >= 0 and info > 0");
+          throw InputError(path, line, f[0] + ": need distance >= 0 and info > 0");
         }
         r.edge.type = GraphEdge::Type::kDistance;
+        if (f[0] == "EDGE_SE2_DISTANCE_WITHIN") r.edge.form = DistanceForm::kWithin;
         r.edge.distance_m = v[0];
         r.edge.sigma_m = 1.0 / std::sqrt(v[1]);
         r.edge.family = "g2o-distance";
@@ -156,7 +158,8 @@ void WriteG2o(const std::string& path, const PoseGraph& graph, G2oIds ids,
                         : "# radioslam pose graph. Vertex ids are those of the input graph.\n";
   out +=
       "# EDGE_SE2_DISTANCE id_i id_j distance_m information_1_per_m2: a radio distance edge\n"
-      "# (radioslam extension; stock g2o does not know this tag and drops these edges).\n";
+      "# EDGE_SE2_DISTANCE_WITHIN id_i id_j bound_m information_1_per_m2: a one-sided one\n"
+      "# (radioslam extensions; stock g2o does not know these tags and drops these edges).\n";
   std::string line;
   for (char c : comment) {
     line += c;
@@ -185,7 +188,9 @@ void WriteG2o(const std::string& path, const PoseGraph& graph, G2oIds ids,
                     id(e.i), id(e.j), e.i_from_j.x(), e.i_from_j.y(), e.i_from_j.theta(), m(0, 0),
                     m(0, 1), m(0, 2), m(1, 1), m(1, 2), m(2, 2));
     } else {
-      std::snprintf(buf, sizeof(buf), "EDGE_SE2_DISTANCE %lld %lld %.10g %.10g\n", id(e.i), id(e.j),
+      const char* tag =
+          e.form == DistanceForm::kWithin ? "EDGE_SE2_DISTANCE_WITHIN" : "EDGE_SE2_DISTANCE";
+      std::snprintf(buf, sizeof(buf), "%s %lld %lld %.10g %.10g\n", tag, id(e.i), id(e.j),
                     e.distance_m, 1.0 / (e.sigma_m * e.sigma_m));
     }
     out += buf;

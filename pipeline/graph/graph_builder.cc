@@ -234,6 +234,7 @@ PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry
         e.type = GraphEdge::Type::kDistance;
         e.distance_m = c.distance_m;
         e.sigma_m = c.sigma_m;
+        e.form = c.form;
         ++bi.num_distance_edges;
       }
       graph.edges.push_back(e);

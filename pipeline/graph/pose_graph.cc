@@ -73,19 +73,27 @@ struct Se2Cost {
 
 // Distance residual (sqrt(|p_j - p_i|^2 + eps^2) - z) / sigma. The smoothed norm keeps the
 // derivative finite (zero) at p_i == p_j, where the plain norm's gradient d/|d| is 0/0.
+// Within form: the excess over z is clamped at zero (no cost, no gradient inside the bound);
+// the cost 0.5 r^2 is continuously differentiable at the bound.
 struct DistanceCost {
-  DistanceCost(double distance_m, double sigma_m, double epsilon_m)
-      : z_m(distance_m), sigma(sigma_m), eps2_m2(epsilon_m * epsilon_m) {}
+  DistanceCost(double distance_m, double sigma_m, double epsilon_m, DistanceForm form)
+      : z_m(distance_m),
+        sigma(sigma_m),
+        eps2_m2(epsilon_m * epsilon_m),
+        within(form == DistanceForm::kWithin) {}
 
   template <typename T>
   bool operator()(const T* a, const T* b, T* r) const {
     using std::sqrt;
     const T dx = b[0] - a[0], dy = b[1] - a[1];
-    r[0] = (sqrt(dx * dx + dy * dy + T(eps2_m2)) - T(z_m)) / T(sigma);
+    T excess = sqrt(dx * dx + dy * dy + T(eps2_m2)) - T(z_m);
+    if (within && excess < T(0.0)) excess = T(0.0);
+    r[0] = excess / T(sigma);
     return true;
   }
 
   double z_m, sigma, eps2_m2;
+  bool within;
 };
 
 // S with S^T S = information, for symmetric positive semi-definite information
@@ -103,7 +111,23 @@ ceres::CostFunction* MakeCost(const GraphEdge& e, double epsilon_m) {
         new Se2Cost(e.i_from_j, SqrtInformation(e.information)));
   }
   return new ceres::AutoDiffCostFunction<DistanceCost, 1, 3, 3>(
-      new DistanceCost(e.distance_m, e.sigma_m, epsilon_m));
+      new DistanceCost(e.distance_m, e.sigma_m, epsilon_m, e.form));
+}
+
+// Value and Jacobians of one distance cost at two poses.
+double EvaluateDistance(const Se2& world_from_i, const Se2& world_from_j, DistanceCost* functor,
+                        Eigen::Vector3d* jacobian_i, Eigen::Vector3d* jacobian_j) {
+  ceres::AutoDiffCostFunction<DistanceCost, 1, 3, 3> cost(functor);
+  const std::array<double, 3> a = {world_from_i.x(), world_from_i.y(), world_from_i.theta()};
+  const std::array<double, 3> b = {world_from_j.x(), world_from_j.y(), world_from_j.theta()};
+  const double* params[2] = {a.data(), b.data()};
+  double r = 0.0;
+  double ji[3], jj[3];
+  double* jac[2] = {ji, jj};
+  cost.Evaluate(params, &r, jac);
+  if (jacobian_i) *jacobian_i = Eigen::Vector3d(ji[0], ji[1], ji[2]);
+  if (jacobian_j) *jacobian_j = Eigen::Vector3d(jj[0], jj[1], jj[2]);
+  return r;
 }
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(const LossSpec* spec) {
@@ -331,7 +355,9 @@ SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options) {
     sum_sq[e.family] += r2;
     if (e.type == GraphEdge::Type::kDistance) {
       const double d = std::hypot(blocks[e.j][0] - blocks[e.i][0], blocks[e.j][1] - blocks[e.i][1]);
-      sum_dist_sq[e.family] += (d - e.distance_m) * (d - e.distance_m);
+      double error = d - e.distance_m;
+      if (e.form == DistanceForm::kWithin) error = std::max(0.0, error);
+      sum_dist_sq[e.family] += error * error;
     }
   }
   for (auto& kv : stats) {
@@ -349,17 +375,17 @@ SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options) {
 double DistanceResidual(const Se2& world_from_i, const Se2& world_from_j, double distance_m,
                         double sigma_m, double epsilon_m, Eigen::Vector3d* jacobian_i,
                         Eigen::Vector3d* jacobian_j) {
-  ceres::AutoDiffCostFunction<DistanceCost, 1, 3, 3> cost(
-      new DistanceCost(distance_m, sigma_m, epsilon_m));
-  const Block a = ToBlock(world_from_i), b = ToBlock(world_from_j);
-  const double* params[2] = {a.data(), b.data()};
-  double r = 0.0;
-  double ji[3], jj[3];
-  double* jac[2] = {ji, jj};
-  cost.Evaluate(params, &r, jac);
-  if (jacobian_i) *jacobian_i = Eigen::Vector3d(ji[0], ji[1], ji[2]);
-  if (jacobian_j) *jacobian_j = Eigen::Vector3d(jj[0], jj[1], jj[2]);
-  return r;
+  return EvaluateDistance(world_from_i, world_from_j,
+                          new DistanceCost(distance_m, sigma_m, epsilon_m, DistanceForm::kGaussian),
+                          jacobian_i, jacobian_j);
+}
+
+double DistanceEdgeResidual(const Se2& world_from_i, const Se2& world_from_j, const GraphEdge& e,
+                            double epsilon_m, Eigen::Vector3d* jacobian_i,
+                            Eigen::Vector3d* jacobian_j) {
+  return EvaluateDistance(world_from_i, world_from_j,
+                          new DistanceCost(e.distance_m, e.sigma_m, epsilon_m, e.form), jacobian_i,
+                          jacobian_j);
 }
 
 Eigen::Vector3d Se2Residual(const Se2& world_from_i, const Se2& world_from_j, const Se2& i_from_j,
@@ -379,7 +405,7 @@ double GraphCost(const PoseGraph& graph, double distance_epsilon_m) {
     if (e.type == GraphEdge::Type::kSe2) {
       total += 0.5 * Se2Residual(a, b, e.i_from_j, e.information).squaredNorm();
     } else {
-      const double r = DistanceResidual(a, b, e.distance_m, e.sigma_m, distance_epsilon_m);
+      const double r = DistanceEdgeResidual(a, b, e, distance_epsilon_m);
       total += 0.5 * r * r;
     }
   }

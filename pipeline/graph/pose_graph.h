@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pipeline/core/se2.h"
+#include "pipeline/core/types.h"
 
 namespace rs {
 
@@ -18,9 +19,11 @@ struct GraphEdge {
   // kSe2: measured i_from_j and its 3x3 information over (x, y, theta).
   Se2 i_from_j;
   Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
-  // kDistance: measured ||p_i - p_j|| (m) and its standard deviation (m).
+  // kDistance: measured ||p_i - p_j|| (m) and its standard deviation (m); with form kWithin,
+  // the bound (m) and the scale of the cost beyond it (m).
   double distance_m = 0.0;
   double sigma_m = 1.0;
+  DistanceForm form = DistanceForm::kGaussian;
   // Constraint family (the constraint's source: "odometry", "wifi", "icp", ...); selects the
   // robust loss and groups residual statistics.
   std::string family;
@@ -91,11 +94,12 @@ void CheckSolverOptions(const SolverOptions& options);
 struct FamilyStats {
   std::string family;
   int num_edges = 0;
-  double initial_cost = 0.0;          // 0.5 sum |r|^2 without robust loss, at the initial values.
-  double final_cost = 0.0;            // Same at the solution.
-  double rms_whitened = 0.0;          // sqrt(sum |r|^2 / num_edges) at the solution.
-  double max_whitened = 0.0;          // max |r| at the solution.
-  double rms_distance_error_m = 0.0;  // kDistance only: RMS of (||p_i - p_j|| - z).
+  double initial_cost = 0.0;  // 0.5 sum |r|^2 without robust loss, at the initial values.
+  double final_cost = 0.0;    // Same at the solution.
+  double rms_whitened = 0.0;  // sqrt(sum |r|^2 / num_edges) at the solution.
+  double max_whitened = 0.0;  // max |r| at the solution.
+  // kDistance only: RMS of (||p_i - p_j|| - z) (kWithin edges: of max(0, ||p_i - p_j|| - z)).
+  double rms_distance_error_m = 0.0;
 };
 
 struct SolveSummary {
@@ -129,6 +133,14 @@ SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options);
 double DistanceResidual(const Se2& world_from_i, const Se2& world_from_j, double distance_m,
                         double sigma_m, double epsilon_m, Eigen::Vector3d* jacobian_i = nullptr,
                         Eigen::Vector3d* jacobian_j = nullptr);
+
+// The residual of a kDistance edge in its form: DistanceResidual for kGaussian; for kWithin
+// (a one-sided "within z" cost) r = max(0, sqrt(|p_i - p_j|^2 + eps^2) - z) / sigma, zero with a
+// zero Jacobian while the poses are at most z apart, growing linearly (the cost
+// quadratically) beyond.
+double DistanceEdgeResidual(const Se2& world_from_i, const Se2& world_from_j, const GraphEdge& e,
+                            double epsilon_m, Eigen::Vector3d* jacobian_i = nullptr,
+                            Eigen::Vector3d* jacobian_j = nullptr);
 
 // SE2 residual (g2o convention): r = L^T e with e = (R_ij^T (R_i^T (t_j - t_i) - t_ij),
 // wrap(theta_j - theta_i - theta_ij)) and information = L L^T.

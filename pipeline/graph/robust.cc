@@ -68,7 +68,7 @@ double EdgeWhitenedNorm(const PoseGraph& graph, const GraphEdge& e, double epsil
   const Se2& a = graph.world_from_node[e.i];
   const Se2& b = graph.world_from_node[e.j];
   if (e.type == GraphEdge::Type::kSe2) return Se2Residual(a, b, e.i_from_j, e.information).norm();
-  return std::abs(DistanceResidual(a, b, e.distance_m, e.sigma_m, epsilon_m));
+  return std::abs(DistanceEdgeResidual(a, b, e, epsilon_m));
 }
 
 double TlsWeight(double r, double c, double mu) {

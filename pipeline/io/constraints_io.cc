@@ -30,6 +30,8 @@ void WriteConstraintsJson(const std::string& path, const std::vector<Constraint>
       j["type"] = "distance";
       j["distance_m"] = c.distance_m;
       j["sigma_m"] = c.sigma_m;
+      // Optional, absent = gaussian (files written before the field read the same).
+      if (c.form != DistanceForm::kGaussian) j["form"] = DistanceFormName(c.form);
     }
     Json attributes = Json::object();
     for (const auto& kv : c.attributes) attributes[kv.first] = kv.second;
@@ -72,6 +74,12 @@ std::vector<Constraint> ReadConstraintsJson(const std::string& path) {
       c.sigma_m = GetNumber(j, "sigma_m", path, where);
       if (!(c.sigma_m > 0.0)) throw InputError(path, 0, where + ".sigma_m: must be > 0");
       if (c.distance_m < 0.0) throw InputError(path, 0, where + ".distance_m: must be >= 0");
+      if (j.contains("form")) {
+        const std::string form = GetString(j, "form", path, where);
+        if (!ParseDistanceForm(form, &c.form)) {
+          throw InputError(path, 0, where + ".form: '" + form + "' is not gaussian or within");
+        }
+      }
     } else {
       throw InputError(path, 0, where + ".type: '" + type + "' is not se2 or distance");
     }

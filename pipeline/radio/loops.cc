@@ -19,6 +19,11 @@ void RadioLoopOptions::Visit(FieldVisitor& v) {
           "keep the best partner per cluster of partners closer than this along the path (m); "
           "0 = off");
   v.Field("max_per_node", &max_per_node, "at most this many closures per fingerprint; 0 = off");
+  v.Field("likelihood", &likelihood,
+          "closure likelihood: gaussian (z = mu(d|s), the paper's) or within (at most the "
+          "within_quantile quantile of d|s apart, no cost inside)");
+  v.Field("within_quantile", &within_quantile,
+          "quantile level of d|s bounding a within closure, in (0, 1)");
   VisitGroup(v, "consistency", "consistency pass over the accepted closures", &consistency);
 }
 
@@ -27,23 +32,33 @@ void RadioLoopOptions::Check() const {
   Require(min_similarity >= 0.0 && min_similarity < 1.0, "min_similarity", "must be in [0, 1)");
   Require(std::isfinite(thin_cluster_m) && thin_cluster_m >= 0.0, "thin_cluster_m", "must be >= 0");
   Require(max_per_node >= 0, "max_per_node", "must be >= 0");
+  DistanceForm form;
+  Require(ParseDistanceForm(likelihood, &form), "likelihood", "must be gaussian or within");
+  Require(within_quantile > 0.0 && within_quantile < 1.0, "within_quantile", "must be in (0, 1)");
   CheckGroup("consistency", consistency);
 }
 
 Constraint MakeRadioClosure(double t_i_s, double t_j_s, double similarity, int num_common,
-                            double travel_separation_m, const RadioModel& model) {
+                            double travel_separation_m, const RadioModel& model,
+                            const RadioLoopOptions& options) {
   Constraint c;
   c.type = Constraint::Type::kDistance;
   c.t_i_s = t_i_s;
   c.t_j_s = t_j_s;
-  c.distance_m = model.Mean(similarity);
+  const double mean_m = model.Mean(similarity);
   c.sigma_m = std::sqrt(model.Variance(similarity));
+  c.distance_m = mean_m;
   c.source = TechnologyName(model.technology);
   c.attributes = {{"similarity", similarity},
-                  {"model_mean_m", c.distance_m},
+                  {"model_mean_m", mean_m},
                   {"model_std_m", c.sigma_m},
                   {"num_common", static_cast<double>(num_common)},
                   {"travel_separation_m", travel_separation_m}};
+  if (options.likelihood == "within") {
+    c.form = DistanceForm::kWithin;
+    c.distance_m = model.Quantile(similarity, options.within_quantile);
+    c.attributes.emplace_back("model_quantile_m", c.distance_m);
+  }
   return c;
 }
 
@@ -116,7 +131,7 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
       local.above_similarity += static_cast<long long>(pairs.size());
       for (const SimilarPair& p : Thin(std::move(pairs), travel_m, options)) {
         out.push_back(MakeRadioClosure(fps[p.i].t_s, fps[p.j].t_s, p.similarity, p.num_common,
-                                       travel_m[p.j] - travel_m[p.i], model));
+                                       travel_m[p.j] - travel_m[p.i], model, options));
       }
     }
     progress.Update(i + 1);

@@ -1,5 +1,7 @@
 // Radio loop closures (paper Sec. III-C): pairs of fingerprints far apart along the odometry
-// path but similar enough become distance constraints z_ij = mu(d|s), sigma_ij^2 = var(d|s).
+// path but similar enough become distance constraints z_ij = mu(d|s), sigma_ij^2 = var(d|s)
+// (the paper's Gaussian), or "within" constraints ||p_i - p_j|| <= z_ij = a high quantile of
+// d|s (radio_loops.likelihood).
 #pragma once
 
 #include <string>
@@ -29,6 +31,14 @@ struct RadioLoopOptions {
   double thin_cluster_m = 5.0;
   // Thinning 2 (0 = off): at most this many closures per fingerprint i (the most similar).
   int max_per_node = 3;
+  // Likelihood of a closure (DistanceForm, core/types.h). "gaussian": the paper's Eq. 5,
+  // z = mu(d|s) with sigma = sd(d|s). "within": the poses are at most z = the
+  // within_quantile quantile of d|s apart, no cost inside, quadratic beyond with sigma =
+  // sd(d|s). Real pairs at high similarity are mostly much closer than mu(d|s) (d|s is broad
+  // and skewed), so the Gaussian pushes them apart; the within form only pulls.
+  std::string likelihood = "gaussian";
+  // Quantile level of d|s that bounds a "within" closure (in (0, 1); needs a v2 model).
+  double within_quantile = 0.9;
   // Consistency pass over the accepted closures (consistency.h), run by rs-radio-loops.
   ConsistencyOptions consistency;
 
@@ -49,9 +59,12 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
                                          const RadioModel& model, const RadioLoopOptions& options,
                                          RadioLoopStats* stats);
 
-// The closure for one pair: kDistance with the model's mean and standard deviation at s.
+// The closure for one pair: kDistance with the model's mean and standard deviation at s
+// (likelihood "gaussian"), or form kWithin with z = the within_quantile quantile of d|s and
+// the standard deviation at s ("within"; attribute model_quantile_m).
 Constraint MakeRadioClosure(double t_i_s, double t_j_s, double similarity, int num_common,
-                            double travel_separation_m, const RadioModel& model);
+                            double travel_separation_m, const RadioModel& model,
+                            const RadioLoopOptions& options);
 
 // Statistics as a JSON object text (for the constraints file's top level).
 std::string RadioLoopStatsJson(const RadioLoopStats& stats);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/trajectory.h"
@@ -54,22 +55,66 @@ struct Moments {
   double SampleVariance() const { return n >= 2 ? m2 / (n - 1) : 0.0; }
 };
 
-double Lookup(const std::vector<ModelKnot>& knots, double s, double ModelKnot::*field) {
+// A knot value, piecewise linear in s between knots and constant beyond the ends.
+template <typename Value>
+double Lookup(const std::vector<ModelKnot>& knots, double s, Value value) {
   if (knots.empty()) return 0.0;
-  if (s <= knots.front().s) return knots.front().*field;
-  if (s >= knots.back().s) return knots.back().*field;
+  if (s <= knots.front().s) return value(knots.front());
+  if (s >= knots.back().s) return value(knots.back());
   auto it = std::upper_bound(knots.begin(), knots.end(), s,
                              [](double v, const ModelKnot& k) { return v < k.s; });
   const ModelKnot& b = *it;
   const ModelKnot& a = *(it - 1);
   const double alpha = (s - a.s) / (b.s - a.s);
-  return a.*field + alpha * (b.*field - a.*field);
+  return value(a) + alpha * (value(b) - value(a));
+}
+
+// The quantile at `level` from quantiles q at increasing `levels`: linear in between, the
+// end values beyond.
+double AtLevel(const std::vector<double>& levels, const std::vector<double>& q, double level) {
+  if (level <= levels.front()) return q.front();
+  if (level >= levels.back()) return q.back();
+  const size_t b = std::upper_bound(levels.begin(), levels.end(), level) - levels.begin();
+  const double alpha = (level - levels[b - 1]) / (levels[b] - levels[b - 1]);
+  return q[b - 1] + alpha * (q[b] - q[b - 1]);
+}
+
+// Quantiles of `values` at `levels` (Hyndman and Fan 1996, type 7: linear interpolation
+// between order statistics); empty for no values.
+std::vector<double> Quantiles(std::vector<double> values, const std::vector<double>& levels) {
+  std::vector<double> out;
+  if (values.empty()) return out;
+  std::sort(values.begin(), values.end());
+  for (double level : levels) {
+    const double h = level * static_cast<double>(values.size() - 1);
+    const size_t lo = static_cast<size_t>(std::floor(h));
+    const size_t hi = std::min(lo + 1, values.size() - 1);
+    out.push_back(values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]));
+  }
+  return out;
 }
 
 }  // namespace
 
-double RadioModel::Mean(double s) const { return Lookup(lookup, s, &ModelKnot::mean_d_m); }
-double RadioModel::Variance(double s) const { return Lookup(lookup, s, &ModelKnot::var_d_m2); }
+const std::vector<double>& ModelQuantileLevels() {
+  static const std::vector<double> levels = {0.05, 0.1, 0.25, 0.5, 0.75, 0.9, 0.95};
+  return levels;
+}
+
+double RadioModel::Mean(double s) const {
+  return Lookup(lookup, s, [](const ModelKnot& k) { return k.mean_d_m; });
+}
+double RadioModel::Variance(double s) const {
+  return Lookup(lookup, s, [](const ModelKnot& k) { return k.var_d_m2; });
+}
+double RadioModel::Quantile(double s, double level) const {
+  if (quantile_levels.empty()) {
+    throw std::logic_error("the radio model has no distance quantiles (a v1 model file)");
+  }
+  return Lookup(lookup, s, [&](const ModelKnot& k) {
+    return AtLevel(quantile_levels, k.d_quantiles_m, level);
+  });
+}
 
 std::vector<std::optional<OdometryAtFingerprint>> LocateOnOdometry(
     const std::vector<Fingerprint>& fingerprints, const Trajectory& odometry) {
@@ -131,6 +176,136 @@ std::vector<TrainingPair> TrainingPairs(const std::vector<Fingerprint>& fingerpr
   return pairs;
 }
 
+namespace {
+
+// The training pairs sorted into similarity bins of width r: moments and distances per bin.
+struct BinnedPairs {
+  std::vector<Moments> moments;
+  std::vector<std::vector<double>> distances_m;
+};
+
+BinnedPairs BinPairs(const std::vector<TrainingPair>& pairs, double bin_width) {
+  const int num_bins = static_cast<int>(std::ceil(1.0 / bin_width - 1e-9));
+  BinnedPairs out;
+  out.moments.resize(num_bins);
+  out.distances_m.resize(num_bins);
+  for (const TrainingPair& p : pairs) {
+    const int k =
+        std::clamp(static_cast<int>(std::floor(p.similarity / bin_width)), 0, num_bins - 1);
+    out.moments[k].Add(p.distance_m, p.similarity);
+    out.distances_m[k].push_back(p.distance_m);
+  }
+  return out;
+}
+
+std::vector<ModelBin> MakeBins(const BinnedPairs& binned, double bin_width) {
+  std::vector<ModelBin> bins;
+  for (size_t k = 0; k < binned.moments.size(); ++k) {
+    const Moments& m = binned.moments[k];
+    ModelBin bin;
+    // Rounded to 1e-12 so the file shows 0.85, not 0.8500000000000001.
+    bin.s_lo = std::round(k * bin_width * 1e12) / 1e12;
+    bin.s_hi = std::min(1.0, std::round((k + 1) * bin_width * 1e12) / 1e12);
+    bin.count = static_cast<int>(m.n);
+    if (bin.count > 0) {
+      bin.mean_s = m.sum_s / bin.count;
+      bin.mean_d_m = m.mean;
+      bin.var_d_m2 = m.SampleVariance();
+      bin.d_quantiles_m = Quantiles(binned.distances_m[k], ModelQuantileLevels());
+    }
+    bins.push_back(bin);
+  }
+  return bins;
+}
+
+// Adjacent bins [first_bin, last_bin] pooled into one knot.
+struct Pool {
+  Moments m;
+  int first_bin = -1, last_bin = -1;
+};
+
+// Sparse bins: adjacent bins are pooled from high similarity downwards until a pool holds
+// min_count pairs (the high-similarity end is what loop closures use, so it gets the finest
+// pools); a short remainder at the low end joins the last pool. Increasing similarity.
+std::vector<Pool> PoolBins(const std::vector<Moments>& moments, int min_count) {
+  std::vector<Pool> pools;
+  Pool open;
+  for (int k = static_cast<int>(moments.size()) - 1; k >= 0; --k) {
+    if (open.last_bin < 0) open.last_bin = k;
+    open.first_bin = k;
+    open.m.Merge(moments[k]);
+    if (open.m.n >= min_count) {
+      pools.push_back(open);
+      open = Pool();
+    }
+  }
+  if (open.m.n > 0) {
+    pools.back().m.Merge(open.m);
+    pools.back().first_bin = open.first_bin;
+  }
+  std::reverse(pools.begin(), pools.end());
+  return pools;
+}
+
+// A run of pools [first, last] sharing one fitted mean.
+struct Block {
+  Moments m;
+  int first, last;
+};
+
+// Isotonic regression (pool-adjacent-violators, weights = counts): the fitted mean distance
+// must not increase with similarity. Blocks of pools are merged while a block's mean is below
+// its right neighbour's.
+std::vector<Block> IsotonicBlocks(const std::vector<Pool>& pools) {
+  std::vector<Block> blocks;
+  for (int p = 0; p < static_cast<int>(pools.size()); ++p) {
+    blocks.push_back({pools[p].m, p, p});
+    while (blocks.size() >= 2 && blocks[blocks.size() - 2].m.mean < blocks.back().m.mean) {
+      Block right = blocks.back();
+      blocks.pop_back();
+      blocks.back().m.Merge(right.m);
+      blocks.back().last = right.last;
+    }
+  }
+  return blocks;
+}
+
+// One knot per pool at its mean similarity, with the block's fitted mean, the pool's variance
+// about that fitted mean (so a pool whose own mean was pulled keeps its spread) and the pool's
+// distance quantiles.
+std::vector<ModelKnot> MakeKnots(const std::vector<Pool>& pools, const std::vector<Block>& blocks,
+                                 const BinnedPairs& binned, double min_sigma_m) {
+  std::vector<ModelKnot> knots;
+  for (const Block& b : blocks) {
+    for (int p = b.first; p <= b.last; ++p) {
+      const Moments& m = pools[p].m;
+      ModelKnot knot;
+      knot.s = m.sum_s / m.n;
+      knot.count = static_cast<int>(m.n);
+      knot.mean_d_m = b.m.mean;
+      const double shift = m.mean - b.m.mean;
+      const double var = m.n >= 2 ? (m.m2 + m.n * shift * shift) / (m.n - 1) : b.m.SampleVariance();
+      knot.var_d_m2 = std::max(var, min_sigma_m * min_sigma_m);
+      std::vector<double> d;
+      for (int k = pools[p].first_bin; k <= pools[p].last_bin; ++k) {
+        d.insert(d.end(), binned.distances_m[k].begin(), binned.distances_m[k].end());
+      }
+      knot.d_quantiles_m = Quantiles(std::move(d), ModelQuantileLevels());
+      knots.push_back(knot);
+    }
+  }
+  // Upper envelope from high similarity down: a quantile never grows with similarity.
+  for (int k = static_cast<int>(knots.size()) - 2; k >= 0; --k) {
+    for (size_t l = 0; l < knots[k].d_quantiles_m.size(); ++l) {
+      knots[k].d_quantiles_m[l] =
+          std::max(knots[k].d_quantiles_m[l], knots[k + 1].d_quantiles_m[l]);
+    }
+  }
+  return knots;
+}
+
+}  // namespace
+
 RadioModel FitRadioModel(const std::vector<TrainingPair>& pairs, const TrainOptions& options,
                          Technology technology, const std::string& input_name) {
   RadioModel model;
@@ -141,27 +316,9 @@ RadioModel FitRadioModel(const std::vector<TrainingPair>& pairs, const TrainOpti
   model.min_bin_count = options.min_bin_count;
   model.min_sigma_m = options.min_sigma_m;
   model.num_pairs = static_cast<long long>(pairs.size());
-
-  const int num_bins = static_cast<int>(std::ceil(1.0 / options.bin_width - 1e-9));
-  std::vector<Moments> moments(num_bins);
-  for (const TrainingPair& p : pairs) {
-    const int k =
-        std::clamp(static_cast<int>(std::floor(p.similarity / options.bin_width)), 0, num_bins - 1);
-    moments[k].Add(p.distance_m, p.similarity);
-  }
-  for (int k = 0; k < num_bins; ++k) {
-    ModelBin bin;
-    // Rounded to 1e-12 so the file shows 0.85, not 0.8500000000000001.
-    bin.s_lo = std::round(k * options.bin_width * 1e12) / 1e12;
-    bin.s_hi = std::min(1.0, std::round((k + 1) * options.bin_width * 1e12) / 1e12);
-    bin.count = static_cast<int>(moments[k].n);
-    if (bin.count > 0) {
-      bin.mean_s = moments[k].sum_s / bin.count;
-      bin.mean_d_m = moments[k].mean;
-      bin.var_d_m2 = moments[k].SampleVariance();
-    }
-    model.bins.push_back(bin);
-  }
+  model.quantile_levels = ModelQuantileLevels();
+  const BinnedPairs binned = BinPairs(pairs, options.bin_width);
+  model.bins = MakeBins(binned, options.bin_width);
   if (static_cast<long long>(pairs.size()) < options.min_bin_count) {
     throw InputError(input_name, 0,
                      "only " + std::to_string(pairs.size()) +
@@ -169,54 +326,8 @@ RadioModel FitRadioModel(const std::vector<TrainingPair>& pairs, const TrainOpti
                          std::to_string(options.min_bin_count) +
                          "); is the odometry covering the fingerprints?");
   }
-
-  // 1. Sparse bins: pool adjacent bins from high similarity downwards until a pool holds
-  //    min_bin_count pairs (the high-similarity end is what loop closures use, so it gets the
-  //    finest pools); a short remainder at the low end joins the last pool.
-  std::vector<Moments> pools;
-  Moments open;
-  for (int k = num_bins - 1; k >= 0; --k) {
-    open.Merge(moments[k]);
-    if (open.n >= options.min_bin_count) {
-      pools.push_back(open);
-      open = Moments();
-    }
-  }
-  if (open.n > 0) pools.back().Merge(open);
-  std::reverse(pools.begin(), pools.end());  // Increasing similarity.
-
-  // 2. Isotonic regression (pool-adjacent-violators, weights = counts): the fitted mean distance
-  //    must not increase with similarity. Blocks of pools are merged while a block's mean is
-  //    below its right neighbour's.
-  struct Block {
-    Moments m;
-    int first, last;  // Pool range.
-  };
-  std::vector<Block> blocks;
-  for (int p = 0; p < static_cast<int>(pools.size()); ++p) {
-    blocks.push_back({pools[p], p, p});
-    while (blocks.size() >= 2 && blocks[blocks.size() - 2].m.mean < blocks.back().m.mean) {
-      Block right = blocks.back();
-      blocks.pop_back();
-      blocks.back().m.Merge(right.m);
-      blocks.back().last = right.last;
-    }
-  }
-  // 3. One knot per pool at its mean similarity, with the block's fitted mean and the pool's
-  //    variance about that fitted mean (so a pool whose own mean was pulled keeps its spread).
-  for (const Block& b : blocks) {
-    for (int p = b.first; p <= b.last; ++p) {
-      const Moments& m = pools[p];
-      ModelKnot knot;
-      knot.s = m.sum_s / m.n;
-      knot.count = static_cast<int>(m.n);
-      knot.mean_d_m = b.m.mean;
-      const double shift = m.mean - b.m.mean;
-      const double var = m.n >= 2 ? (m.m2 + m.n * shift * shift) / (m.n - 1) : b.m.SampleVariance();
-      knot.var_d_m2 = std::max(var, options.min_sigma_m * options.min_sigma_m);
-      model.lookup.push_back(knot);
-    }
-  }
+  const std::vector<Pool> pools = PoolBins(binned.moments, options.min_bin_count);
+  model.lookup = MakeKnots(pools, IsotonicBlocks(pools), binned, options.min_sigma_m);
   return model;
 }
 

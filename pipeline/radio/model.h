@@ -1,6 +1,9 @@
 // The self-trained distance model (paper Sec. III-B): distance between two poses as a function
 // of the similarity of their fingerprints, mu(d|s) and var(d|s), learned from pairs that
-// odometry alone can measure (short travel between them).
+// odometry alone can measure (short travel between them). Beyond the paper, the model keeps
+// quantiles of d per bin and per knot: on real data d|s is broad and skewed, and the "within"
+// likelihood of the radio closures (loops.h) bounds d by a high quantile instead of
+// centring a Gaussian on the mean.
 #pragma once
 
 #include <optional>
@@ -34,6 +37,9 @@ struct TrainOptions {
   void Check() const;
 };
 
+// Quantile levels of d|s the model keeps (increasing, in (0, 1)); radioslam.radio_model v2.
+const std::vector<double>& ModelQuantileLevels();
+
 // One similarity bin of the raw training statistics.
 struct ModelBin {
   double s_lo = 0.0, s_hi = 0.0;  // Bin covers [s_lo, s_hi) (the last also includes 1).
@@ -41,6 +47,9 @@ struct ModelBin {
   double mean_s = 0.0;    // Mean similarity of the bin's pairs.
   double mean_d_m = 0.0;  // Mean odometry distance d of the bin's pairs (the paper's "d^2" is d).
   double var_d_m2 = 0.0;  // Sample variance of d (0 when count < 2).
+  // Quantiles of d (m) at RadioModel::quantile_levels (linear interpolation between order
+  // statistics); empty when count == 0.
+  std::vector<double> d_quantiles_m;
 };
 
 // A knot of the fitted lookup: piecewise linear in s between knots, constant beyond the ends.
@@ -49,6 +58,9 @@ struct ModelKnot {
   int count = 0;
   double mean_d_m = 0.0;
   double var_d_m2 = 0.0;
+  // Quantiles of d (m) of the knot's pool at RadioModel::quantile_levels, each made
+  // non-increasing in s (an upper envelope over the knots of higher similarity).
+  std::vector<double> d_quantiles_m;
 };
 
 struct RadioModel {
@@ -60,12 +72,18 @@ struct RadioModel {
   double min_sigma_m = 0.0;
   int num_fingerprints = 0;  // Fingerprints inside the odometry time span.
   long long num_pairs = 0;   // Training pairs.
+  // Levels of the bins' and knots' d_quantiles_m; empty for a v1 model file (no quantiles).
+  std::vector<double> quantile_levels;
   std::vector<ModelBin> bins;
   std::vector<ModelKnot> lookup;  // Strictly increasing s, non-increasing mean_d_m.
 
   // mu(d|s) (m) and var(d|s) (m^2), interpolated between knots.
   double Mean(double s) const;
   double Variance(double s) const;
+  // The level-quantile of d|s (m): linear in level between the stored levels (clamped to
+  // their range), then linear in s between knots. Throws std::logic_error when the model has
+  // no quantiles (a v1 file).
+  double Quantile(double s, double level) const;
 };
 
 // Per fingerprint: travelled distance along odometry at its time (m) and its odometry pose;
@@ -103,7 +121,8 @@ RadioModel TrainRadioModel(const std::vector<RadioScan>& scans, const Trajectory
                            const std::string& input_name,
                            const std::vector<double>& segment_starts_s = {});
 
-// radioslam.radio_model v1 (JSON). The reader validates everything and throws InputError.
+// radioslam.radio_model v2 (JSON; v1, without quantiles, is still read). The reader
+// validates everything and throws InputError.
 void WriteRadioModelJson(const std::string& path, const RadioModel& model,
                          const Provenance& provenance);
 RadioModel ReadRadioModelJson(const std::string& path);

@@ -1,4 +1,4 @@
-// radioslam.radio_model v1 reader and writer.
+// radioslam.radio_model v2 reader (v1 too: no quantiles) and writer.
 #include <cmath>
 
 #include "pipeline/core/error.h"
@@ -11,16 +11,15 @@ constexpr char kModelSchema[] = "radioslam.radio_model";
 
 void WriteRadioModelJson(const std::string& path, const RadioModel& model,
                          const Provenance& provenance) {
-  Json doc = NewDocument(kModelSchema, 1, provenance);
+  Json doc = NewDocument(kModelSchema, 2, provenance);
   doc["technology"] = TechnologyName(model.technology);
   const FingerprintOptions& f = model.fingerprint;
-  doc["fingerprint"] = {{"merge_window_s", f.merge_window_s},
-                        {"merge_rule", f.merge_rule},
-                        {"transform", f.transform},
-                        {"offset_dbm", f.offset_dbm},
-                        {"lte_offset_dbm", f.lte_offset_dbm},
-                        {"min_transmitters", f.min_transmitters}};
+  doc["fingerprint"] = {
+      {"merge_window_s", f.merge_window_s}, {"merge_rule", f.merge_rule},
+      {"transform", f.transform},           {"offset_dbm", f.offset_dbm},
+      {"lte_offset_dbm", f.lte_offset_dbm}, {"min_transmitters", f.min_transmitters}};
   doc["bin_width"] = model.bin_width;
+  doc["quantile_levels"] = model.quantile_levels;
   doc["training"] = {{"max_path_separation_m", model.max_path_separation_m},
                      {"min_bin_count", model.min_bin_count},
                      {"min_sigma_m", model.min_sigma_m},
@@ -33,13 +32,17 @@ void WriteRadioModelJson(const std::string& path, const RadioModel& model,
                     {"count", b.count},
                     {"mean_s", b.mean_s},
                     {"mean_d_m", b.mean_d_m},
-                    {"var_d_m2", b.var_d_m2}});
+                    {"var_d_m2", b.var_d_m2},
+                    {"d_quantiles_m", b.d_quantiles_m}});
   }
   doc["bins"] = std::move(bins);
   Json lookup = Json::array();
   for (const ModelKnot& k : model.lookup) {
-    lookup.push_back(
-        {{"s", k.s}, {"count", k.count}, {"mean_d_m", k.mean_d_m}, {"var_d_m2", k.var_d_m2}});
+    lookup.push_back({{"s", k.s},
+                      {"count", k.count},
+                      {"mean_d_m", k.mean_d_m},
+                      {"var_d_m2", k.var_d_m2},
+                      {"d_quantiles_m", k.d_quantiles_m}});
   }
   doc["lookup"] = std::move(lookup);
   WriteJsonFile(path, doc, true);
@@ -62,12 +65,49 @@ const Json& GetObject(const Json& j, const char* key, const std::string& path) {
   return j.at(key);
 }
 
+// Strictly increasing levels in (0, 1).
+std::vector<double> ReadLevels(const Json& doc, const std::string& path) {
+  const Json& a = GetArray(doc, "quantile_levels", path, "");
+  if (a.empty()) throw InputError(path, 0, "quantile_levels: must not be empty");
+  std::vector<double> levels;
+  for (size_t k = 0; k < a.size(); ++k) {
+    const double v = AsNumber(a[k], path, "quantile_levels[" + std::to_string(k) + "]");
+    if (!(v > 0.0 && v < 1.0) || (!levels.empty() && !(v > levels.back()))) {
+      throw InputError(path, 0, "quantile_levels: must be strictly increasing in (0, 1)");
+    }
+    levels.push_back(v);
+  }
+  return levels;
+}
+
+// One quantile per level (none allowed when `may_be_empty`), >= 0 and non-decreasing.
+std::vector<double> ReadQuantiles(const Json& j, size_t num_levels, bool may_be_empty,
+                                  const std::string& path, const std::string& where) {
+  const Json& a = GetArray(j, "d_quantiles_m", path, where);
+  if (a.empty() && may_be_empty) return {};
+  if (a.size() != num_levels) {
+    throw InputError(path, 0, where + ".d_quantiles_m: expected one value per quantile level");
+  }
+  std::vector<double> q;
+  for (size_t k = 0; k < a.size(); ++k) {
+    const double v = AsNumber(a[k], path, where + ".d_quantiles_m[" + std::to_string(k) + "]");
+    if (!(v >= 0.0) || (!q.empty() && v < q.back())) {
+      throw InputError(path, 0, where + ".d_quantiles_m: must be >= 0 and non-decreasing");
+    }
+    q.push_back(v);
+  }
+  return q;
+}
+
 }  // namespace
 
 RadioModel ReadRadioModelJson(const std::string& path) {
   const Json doc = ReadJsonFile(path);
-  CheckSchema(doc, path, kModelSchema, 1);
+  CheckSchema(doc, path, kModelSchema, 2);
+  const bool v2 = GetNumber(doc, "schema_version", path, "") >= 2;
   RadioModel model;
+  if (v2) model.quantile_levels = ReadLevels(doc, path);
+  const size_t num_levels = model.quantile_levels.size();
   const std::string tech = GetString(doc, "technology", path, "");
   if (!ParseTechnology(tech, &model.technology)) {
     throw InputError(path, 0, "technology: '" + tech + "' is not wifi or lte");
@@ -110,6 +150,7 @@ RadioModel ReadRadioModelJson(const std::string& path) {
     if (b.var_d_m2 < 0.0 || b.mean_d_m < 0.0) {
       throw InputError(path, 0, where + ": mean_d_m and var_d_m2 must be >= 0");
     }
+    if (v2) b.d_quantiles_m = ReadQuantiles(bins[k], num_levels, b.count == 0, path, where);
     model.bins.push_back(b);
   }
   const Json& lookup = GetArray(doc, "lookup", path, "");
@@ -130,6 +171,7 @@ RadioModel ReadRadioModelJson(const std::string& path) {
     if (k > 0 && knot.mean_d_m > model.lookup.back().mean_d_m) {
       throw InputError(path, 0, where + ".mean_d_m: must not increase with s");
     }
+    if (v2) knot.d_quantiles_m = ReadQuantiles(lookup[k], num_levels, false, path, where);
     model.lookup.push_back(knot);
   }
   return model;

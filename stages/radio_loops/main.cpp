@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
       "Builds fingerprints with the options recorded in --model, finds pairs more than\n"
       "radio_loops.min_travel_m apart along the odometry with similarity above\n"
       "radio_loops.min_similarity (inverted index), and writes distance constraints\n"
-      "z = mu(d|s), sigma^2 = var(d|s) (radioslam.constraints JSON with top-level stats).",
+      "z = mu(d|s), sigma^2 = var(d|s), or with radio_loops.likelihood within the bound\n"
+      "z = a quantile of d|s (radioslam.constraints JSON with top-level stats).",
       "radio_loops",
       {{"fingerprints", "radio scans (radioslam.fingerprints JSON)"},
        {"odometry", "odometry trajectory (radioslam.trajectory JSON)"},
@@ -33,6 +34,11 @@ int main(int argc, char** argv) {
                            std::string("technology: model is for ") +
                                rs::TechnologyName(model.technology) + ", --technology is " +
                                rs::TechnologyName(tech));
+    }
+    if (options.likelihood == "within" && model.quantile_levels.empty()) {
+      throw rs::InputError(args.Get("model"), 0,
+                           "quantile_levels: missing (a radioslam.radio_model v1 file); "
+                           "radio_loops.likelihood within needs a model retrained by rs-train");
     }
     const auto set = rs::radio::BuildFingerprints(rs::ReadRadioScansJson(args.Get("fingerprints")),
                                                   tech, model.fingerprint);

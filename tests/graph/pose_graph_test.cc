@@ -36,6 +36,87 @@ TEST(DistanceResidual, ValueAndJacobianMatchFiniteDifferences) {
   EXPECT_EQ(ji[2], 0.0);
 }
 
+TEST(DistanceEdgeResidual, WithinIsZeroInsideTheBoundAndGrowsBeyond) {
+  GraphEdge e;
+  e.type = GraphEdge::Type::kDistance;
+  e.distance_m = 4.0;
+  e.sigma_m = 0.5;
+  e.form = DistanceForm::kWithin;
+  Eigen::Vector3d ji, jj;
+  // 3 m apart, bound 4 m: no cost, no gradient.
+  EXPECT_EQ(DistanceEdgeResidual(Se2(1, 2, 0.3), Se2(4, 2, -1), e, 1e-3, &ji, &jj), 0.0);
+  EXPECT_EQ(ji.norm(), 0.0);
+  EXPECT_EQ(jj.norm(), 0.0);
+  // 5 m apart (3-4-5): r = (5 - 4) / 0.5, gradient along the separation, 1 / sigma per metre.
+  const Se2 a(1, 2, 0.3), b(4, 6, -1);
+  const double r = DistanceEdgeResidual(a, b, e, 1e-3, &ji, &jj);
+  EXPECT_NEAR(r, 2.0, 1e-6);
+  EXPECT_NEAR(jj.x(), 0.6 / 0.5, 1e-6);
+  EXPECT_NEAR(jj.y(), 0.8 / 0.5, 1e-6);
+  EXPECT_EQ(jj.z(), 0.0);
+  EXPECT_NEAR((ji + jj).norm(), 0.0, 1e-12);
+  const double h = 1e-6;
+  for (int k = 0; k < 2; ++k) {
+    Eigen::Vector3d step = Eigen::Vector3d::Zero();
+    step[k] = h;
+    const Se2 b2(b.x() + step.x(), b.y() + step.y(), b.theta());
+    EXPECT_NEAR((DistanceEdgeResidual(a, b2, e, 1e-3) - r) / h, jj[k], 1e-5);
+  }
+  // Further out it grows linearly; the Gaussian form of the same edge is the paper's.
+  EXPECT_NEAR(DistanceEdgeResidual(a, Se2(7, 10, 0), e, 1e-3), 12.0, 1e-6);
+  e.form = DistanceForm::kGaussian;
+  EXPECT_NEAR(DistanceEdgeResidual(Se2(1, 2, 0.3), Se2(4, 2, -1), e, 1e-3),
+              DistanceResidual(Se2(1, 2, 0.3), Se2(4, 2, -1), 4.0, 0.5, 1e-3), 1e-15);
+  EXPECT_NEAR(DistanceEdgeResidual(Se2(1, 2, 0.3), Se2(4, 2, -1), e, 1e-3), -2.0, 1e-6);
+}
+
+// Two poses a long way apart along the path: odometry (sigma 2 m over that travel) says they
+// are `odometry_m` apart; a radio closure at high similarity has mean 6 m, sigma 3.5 m and a
+// 0.9 quantile of 10 m (the ILC floor's shape: pairs mostly much closer than the mean).
+PoseGraph ClosureGraph(double odometry_m, DistanceForm form) {
+  PoseGraph g;
+  g.times_s = {0, 1};
+  g.world_from_node = {Se2(0, 0, 0), Se2(odometry_m, 0, 0)};
+  GraphEdge o;
+  o.i = 0;
+  o.j = 1;
+  o.i_from_j = Se2(odometry_m, 0, 0);
+  o.information = Eigen::Vector3d(0.25, 0.25, 100).asDiagonal();
+  o.family = "odometry";
+  GraphEdge d;
+  d.type = GraphEdge::Type::kDistance;
+  d.i = 0;
+  d.j = 1;
+  d.form = form;
+  d.distance_m = form == DistanceForm::kWithin ? 10.0 : 6.0;
+  d.sigma_m = 3.5;
+  d.family = "wifi";
+  g.edges = {o, d};
+  return g;
+}
+
+TEST(SolvePoseGraph, GaussianClosurePushesClosePosesApartWithinDoesNot) {
+  SolverOptions options;
+  options.function_tolerance = 1e-14;
+  options.parameter_tolerance = 1e-14;
+  PoseGraph gaussian = ClosureGraph(1.0, DistanceForm::kGaussian);
+  PoseGraph within = ClosureGraph(1.0, DistanceForm::kWithin);
+  SolvePoseGraph(gaussian, options);
+  SolvePoseGraph(within, options);
+  // Gaussian: the information-weighted mean of 1 m (variance 4) and 6 m (variance 12.25).
+  const double expected = (1.0 / 4.0 + 6.0 / 12.25) / (1.0 / 4.0 + 1.0 / 12.25);
+  EXPECT_NEAR(gaussian.world_from_node[1].x(), expected, 1e-3);
+  EXPECT_GT(gaussian.world_from_node[1].x(), 2.2);  // Pushed more than a metre apart.
+  EXPECT_NEAR(within.world_from_node[1].x(), 1.0, 1e-6);
+  // Beyond the bound, the within closure pulls: odometry 20 m, bound 10 m.
+  PoseGraph far = ClosureGraph(20.0, DistanceForm::kWithin);
+  const SolveSummary s = SolvePoseGraph(far, options);
+  const double pulled = 10.0 + 10.0 * 12.25 / (12.25 + 4.0);  // Weighted between 10 and 20.
+  EXPECT_NEAR(far.world_from_node[1].x(), pulled, 1e-3);
+  ASSERT_EQ(s.families.size(), 2u);
+  EXPECT_NEAR(s.families[1].rms_distance_error_m, pulled - 10.0, 1e-3);
+}
+
 TEST(Se2Residual, ZeroAtMeasurementAndWhitenedByInformation) {
   const Se2 a(1.0, 2.0, 3.0), i_from_j(0.5, -0.2, 0.4);
   const Se2 b = a * i_from_j;

@@ -47,7 +47,9 @@ RandomCase MakeRandomCase(int num_fingerprints, int num_transmitters, unsigned s
 
 RadioModel SimpleModel() {
   RadioModel m;
-  m.lookup = {{0.0, 10, 12.0, 9.0}, {1.0, 10, 2.0, 1.0}};  // mu falls 12 -> 2 m, var 9 -> 1.
+  // mu falls 12 -> 2 m, var 9 -> 1; the 0.5 / 0.9 quantiles fall 10 -> 1 and 20 -> 4 m.
+  m.quantile_levels = {0.5, 0.9};
+  m.lookup = {{0.0, 10, 12.0, 9.0, {10.0, 20.0}}, {1.0, 10, 2.0, 1.0, {1.0, 4.0}}};
   return m;
 }
 
@@ -112,6 +114,33 @@ TEST(RadioLoops, ConstraintsCarryModelValues) {
     EXPECT_NEAR(l.attributes[4].second, l.t_j_s - l.t_i_s, 1e-9);  // Travel = time here.
     EXPECT_GT(l.attributes[4].second, 10.0);
   }
+}
+
+TEST(RadioLoops, WithinClosuresCarryTheQuantileBound) {
+  const RandomCase c = MakeRandomCase(200, 20, 11);
+  RadioLoopOptions o;
+  o.min_similarity = 0.7;
+  o.thin_cluster_m = 0.0;
+  o.max_per_node = 0;
+  o.min_travel_m = 10.0;
+  o.likelihood = "within";
+  o.within_quantile = 0.9;
+  const auto loops = DetectRadioLoops(c.set, c.odometry, SimpleModel(), o, nullptr);
+  ASSERT_FALSE(loops.empty());
+  for (const Constraint& l : loops) {
+    EXPECT_EQ(l.form, DistanceForm::kWithin);
+    const double s = l.attributes[0].second;
+    EXPECT_NEAR(l.distance_m, 20.0 - 16.0 * s, 1e-9);  // The 0.9 quantile at s.
+    EXPECT_NEAR(l.sigma_m, std::sqrt(9.0 - 8.0 * s), 1e-9);
+    ASSERT_EQ(l.attributes.size(), 6u);
+    EXPECT_EQ(l.attributes[5].first, "model_quantile_m");
+    EXPECT_NEAR(l.attributes[1].second, 12.0 - 10.0 * s, 1e-9);  // model_mean_m kept.
+  }
+  o.likelihood = "cauchy";
+  EXPECT_THROW(o.Check(), OptionError);
+  o.likelihood = "within";
+  o.within_quantile = 1.0;
+  EXPECT_THROW(o.Check(), OptionError);
 }
 
 TEST(RadioLoops, ThinningKeepsTheBest) {

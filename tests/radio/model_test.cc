@@ -63,6 +63,38 @@ TEST(Model, PoolingAndIsotonicFitByHand) {
   EXPECT_THROW(FitRadioModel(pairs, o, Technology::kWifi, "test"), InputError);
 }
 
+TEST(Model, DistanceQuantilesByHand) {
+  // s = 0.92: d = 1, 2, ..., 21 m; s = 0.52: d = 0.5 m twenty times (a narrower bin).
+  std::vector<TrainingPair> pairs = Repeat(0.52, 0.5, 20);
+  for (int k = 1; k <= 21; ++k) pairs.push_back(TrainingPair{0, 1, 0.92, static_cast<double>(k)});
+  TrainOptions o;
+  o.min_bin_count = 20;
+  const RadioModel m = FitRadioModel(pairs, o, Technology::kWifi, "test");
+  ASSERT_EQ(m.quantile_levels, ModelQuantileLevels());
+  const std::vector<double> levels = {0.05, 0.1, 0.25, 0.5, 0.75, 0.9, 0.95};
+  ASSERT_EQ(m.quantile_levels, levels);
+  // Type 7 quantiles of 1..21: 1 + 20 q.
+  const ModelBin& high = m.bins[18];
+  ASSERT_EQ(high.count, 21);
+  ASSERT_EQ(high.d_quantiles_m.size(), levels.size());
+  for (size_t l = 0; l < levels.size(); ++l) {
+    EXPECT_NEAR(high.d_quantiles_m[l], 1.0 + 20.0 * levels[l], 1e-12);
+  }
+  EXPECT_TRUE(m.bins[0].d_quantiles_m.empty());  // Empty bin.
+  ASSERT_EQ(m.lookup.size(), 2u);
+  EXPECT_NEAR(m.lookup[1].d_quantiles_m[5], 19.0, 1e-12);
+  // The low-similarity knot's quantiles (all 0.5 m) are raised to the envelope of the
+  // higher-similarity knot: a quantile never grows with similarity.
+  EXPECT_NEAR(m.lookup[0].d_quantiles_m[3], 11.0, 1e-12);
+  // Between levels 0.75 (16 m) and 0.9 (19 m); between knots; clamped beyond the levels.
+  EXPECT_NEAR(m.Quantile(0.92, 0.8), 17.0, 1e-9);
+  EXPECT_NEAR(m.Quantile(0.99, 0.99), 20.0, 1e-9);
+  EXPECT_NEAR(m.Quantile(0.72, 0.5), 11.0, 1e-9);
+  RadioModel v1 = m;
+  v1.quantile_levels.clear();
+  EXPECT_THROW(v1.Quantile(0.9, 0.9), std::logic_error);
+}
+
 TEST(Model, TrainingPairsFollowOdometryBand) {
   const SyntheticWorld w = MakeSyntheticWorld(1, 10, 2.0, 7);
   FingerprintOptions fo;
@@ -136,6 +168,33 @@ TEST(Model, SyntheticWorldGivesDistanceFallingWithSimilarity) {
   EXPECT_GT(m.Mean(0.5), 8.0);
   EXPECT_GT(m.Mean(0.5) - m.Mean(0.9), 4.0);
   EXPECT_GE(std::sqrt(m.Variance(0.97)), o.min_sigma_m);
+
+  // Per-bin distance quantiles are those of the bin's training pairs.
+  const FingerprintSet set = BuildFingerprints(w.scans, Technology::kWifi, o.fingerprint);
+  const auto pairs = TrainingPairs(set.fingerprints, w.ground_truth, o.max_path_separation_m);
+  int checked = 0;
+  for (const ModelBin& b : m.bins) {
+    if (b.count < 20) continue;
+    std::vector<double> d;
+    for (const TrainingPair& p : pairs) {
+      if (p.similarity >= b.s_lo && (p.similarity < b.s_hi || b.s_hi == 1.0)) {
+        d.push_back(p.distance_m);
+      }
+    }
+    ASSERT_EQ(static_cast<int>(d.size()), b.count);
+    std::sort(d.begin(), d.end());
+    const double h = 0.5 * (d.size() - 1);
+    const size_t lo = static_cast<size_t>(h);
+    const double median = d[lo] + (h - lo) * (d[std::min(lo + 1, d.size() - 1)] - d[lo]);
+    EXPECT_NEAR(b.d_quantiles_m[3], median, 1e-9);
+    EXPECT_LE(b.d_quantiles_m.back(), d.back());
+    EXPECT_GE(b.d_quantiles_m.front(), d.front());
+    ++checked;
+  }
+  EXPECT_GE(checked, 5);
+  // The 0.9 quantile lies above the mean and falls with similarity, like the mean.
+  EXPECT_GT(m.Quantile(0.9, 0.9), m.Mean(0.9));
+  EXPECT_GT(m.Quantile(0.5, 0.9), m.Quantile(0.9, 0.9));
 }
 
 TEST(Model, NoScansOfTheTechnologyIsAnInputError) {
@@ -172,6 +231,7 @@ TEST(ModelIo, RoundTripAndRejection) {
   }
   for (size_t k = 0; k < m.bins.size(); ++k) EXPECT_EQ(r.bins[k].var_d_m2, m.bins[k].var_d_m2);
   for (double s : {0.0, 0.33, 0.71, 0.9, 1.0}) EXPECT_EQ(r.Mean(s), m.Mean(s));
+  for (double s : {0.0, 0.33, 0.71, 0.9, 1.0}) EXPECT_EQ(r.Quantile(s, 0.9), m.Quantile(s, 0.9));
   // Same model, same bytes.
   WriteRadioModelJson(dir + "/again.json", r, prov);
   EXPECT_EQ(ReadFileToString(dir + "/model.json"), ReadFileToString(dir + "/again.json"));
@@ -190,6 +250,14 @@ TEST(ModelIo, RoundTripAndRejection) {
   corrupt("\"transform\": \"linear\"", "\"transform\": \"db\"");
   corrupt("\"lookup\":", "\"lookup_\":");
   corrupt("\"var_d_m2\":", "\"var_d_m2\": -1, \"x\":");
+  corrupt("\"quantile_levels\": [", "\"quantile_levels\": [1.5, ");
+  corrupt("\"d_quantiles_m\": [", "\"d_quantiles_m\": [-1, ");
+  corrupt("\"quantile_levels\":", "\"levels\":");
+  // A v1 file (no quantiles) still reads, without quantiles.
+  std::string v1 = text;
+  v1.replace(v1.find("\"schema_version\": 2"), 19, "\"schema_version\": 1");
+  WriteText(dir + "/v1.json", v1);
+  EXPECT_TRUE(ReadRadioModelJson(dir + "/v1.json").quantile_levels.empty());
   WriteText(dir + "/bad.json", "{\"schema\": ");
   EXPECT_THROW(ReadRadioModelJson(dir + "/bad.json"), InputError);
 }
