@@ -20,8 +20,7 @@ void RadioLoopOptions::Visit(FieldVisitor& v) {
           "0 = off");
   v.Field("max_per_node", &max_per_node, "at most this many closures per fingerprint; 0 = off");
   v.Field("likelihood", &likelihood,
-          "closure likelihood: gaussian (z = mu(d|s), the paper's) or within (at most the "
-          "within_quantile quantile of d|s apart, no cost inside)");
+          "closure likelihood: gaussian (about mu(d|s)) | within (at most a quantile apart)");
   v.Field("within_quantile", &within_quantile,
           "quantile level of d|s bounding a within closure, in (0, 1)");
   VisitGroup(v, "consistency", "consistency pass over the accepted closures", &consistency);
