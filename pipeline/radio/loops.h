@@ -34,8 +34,10 @@ struct RadioLoopOptions {
   // Likelihood of a closure (DistanceForm, core/types.h). "gaussian": the paper's Eq. 5,
   // z = mu(d|s) with sigma = sd(d|s). "within": the poses are at most z = the
   // within_quantile quantile of d|s apart, no cost inside, quadratic beyond with sigma =
-  // sd(d|s). Real pairs at high similarity are mostly much closer than mu(d|s) (d|s is broad
-  // and skewed), so the Gaussian pushes them apart; the within form only pulls.
+  // sd(d|s); it never pushes two close poses apart, only pulls far ones in. The default
+  // stays gaussian: within ends worse on the simulated worlds and the b14test1 robot run and
+  // only a little better on the oracle-anchored ILC floor, where both hurt (docs/results.md,
+  // "Radio closure likelihood").
   std::string likelihood = "gaussian";
   // Quantile level of d|s that bounds a "within" closure (in (0, 1); needs a v2 model).
   double within_quantile = 0.9;
