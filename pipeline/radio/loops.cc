@@ -7,6 +7,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/progress.h"
+#include "pipeline/radio/place_index.h"
 #include "pipeline/radio/similarity.h"
 
 namespace rs::radio {
@@ -19,6 +20,12 @@ void RadioLoopOptions::Visit(FieldVisitor& v) {
           "keep the best partner per cluster of partners closer than this along the path (m); "
           "0 = off");
   v.Field("max_per_node", &max_per_node, "at most this many closures per fingerprint; 0 = off");
+  v.Field("place_similarity", &place_similarity,
+          "place search: members of a place have at least this similarity to its first "
+          "fingerprint; 0 = off (every pair sharing a transmitter is examined)");
+  v.Field("max_anchors_per_place", &max_anchors_per_place,
+          "place search: the first this many fingerprints of a place are anchors; every pair "
+          "examined has an anchor");
   VisitGroup(v, "consistency", "consistency pass over the accepted closures", &consistency);
 }
 
@@ -27,6 +34,9 @@ void RadioLoopOptions::Check() const {
   Require(min_similarity >= 0.0 && min_similarity < 1.0, "min_similarity", "must be in [0, 1)");
   Require(std::isfinite(thin_cluster_m) && thin_cluster_m >= 0.0, "thin_cluster_m", "must be >= 0");
   Require(max_per_node >= 0, "max_per_node", "must be >= 0");
+  Require(place_similarity >= 0.0 && place_similarity < 1.0, "place_similarity",
+          "must be in [0, 1)");
+  Require(max_anchors_per_place >= 1, "max_anchors_per_place", "must be >= 1");
   CheckGroup("consistency", consistency);
 }
 
@@ -79,6 +89,28 @@ std::vector<SimilarPair> Thin(std::vector<SimilarPair> pairs, const std::vector<
   return pairs;
 }
 
+// The partners of fingerprint i found by the place search, sorted by j: anchors j (j > i when i
+// is an anchor itself, either side otherwise) beyond min_travel_m with similarity above
+// min_similarity. Each pair with an anchor is examined once, by the query of its non-anchor or,
+// for two anchors, of the earlier one.
+std::vector<SimilarPair> PlacePartners(const std::vector<Fingerprint>& fps,
+                                       const std::vector<double>& travel_m,
+                                       const PlaceIndex& places, int i,
+                                       const RadioLoopOptions& options, long long* examined) {
+  std::vector<SimilarPair> out;
+  const bool anchor = places.IsAnchor(i);
+  for (int j : places.CandidateAnchors(i, options.min_similarity)) {
+    if (anchor && j < i) continue;
+    const int lo = std::min(i, j), hi = std::max(i, j);
+    if (!(travel_m[hi] > travel_m[lo] + options.min_travel_m)) continue;
+    ++*examined;
+    SimilarPair pair{i, j, 0.0, 0};
+    pair.similarity = Similarity(fps[i], fps[j], &pair.num_common);
+    if (pair.similarity > options.min_similarity) out.push_back(pair);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajectory& odometry,
@@ -101,25 +133,40 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
     fps.push_back(set.fingerprints[n]);
     travel_m.push_back(located[n]->travelled_m);
   }
-  const InvertedIndex index(fps);
-  std::vector<double> scratch(fps.size(), 0.0);
   std::vector<Constraint> out;
-  Progress progress("radio loops", fps.size());
-  for (int i = 0; i < static_cast<int>(fps.size()); ++i) {
-    // Travelled distance is non-decreasing: partners start at the first j beyond min_travel_m.
-    const int j_begin = static_cast<int>(
-        std::upper_bound(travel_m.begin() + i, travel_m.end(), travel_m[i] + options.min_travel_m) -
-        travel_m.begin());
-    if (j_begin < static_cast<int>(fps.size())) {
-      std::vector<SimilarPair> pairs = SimilarTo(fps, index, i, j_begin, options.min_similarity,
-                                                 &scratch, &local.candidates_examined);
-      local.above_similarity += static_cast<long long>(pairs.size());
-      for (const SimilarPair& p : Thin(std::move(pairs), travel_m, options)) {
-        out.push_back(MakeRadioClosure(fps[p.i].t_s, fps[p.j].t_s, p.similarity, p.num_common,
-                                       travel_m[p.j] - travel_m[p.i], model));
-      }
+  // Thins the partners of one fingerprint and appends their closures (earlier node first).
+  auto emit = [&](std::vector<SimilarPair> pairs) {
+    local.above_similarity += static_cast<long long>(pairs.size());
+    for (const SimilarPair& p : Thin(std::move(pairs), travel_m, options)) {
+      const int lo = std::min(p.i, p.j), hi = std::max(p.i, p.j);
+      out.push_back(MakeRadioClosure(fps[lo].t_s, fps[hi].t_s, p.similarity, p.num_common,
+                                     travel_m[hi] - travel_m[lo], model));
     }
-    progress.Update(i + 1);
+  };
+  Progress progress("radio loops", fps.size());
+  if (options.place_similarity > 0.0) {
+    const PlaceIndex places(fps, options.place_similarity, options.max_anchors_per_place);
+    local.num_places = places.num_places();
+    local.num_anchors = places.num_anchors();
+    for (int i = 0; i < static_cast<int>(fps.size()); ++i) {
+      emit(PlacePartners(fps, travel_m, places, i, options, &local.candidates_examined));
+      progress.Update(i + 1);
+    }
+  } else {
+    const InvertedIndex index(fps);
+    std::vector<double> scratch(fps.size(), 0.0);
+    for (int i = 0; i < static_cast<int>(fps.size()); ++i) {
+      // Travelled distance is non-decreasing: partners start at the first j beyond min_travel_m.
+      const int j_begin = static_cast<int>(
+          std::upper_bound(travel_m.begin() + i, travel_m.end(),
+                           travel_m[i] + options.min_travel_m) -
+          travel_m.begin());
+      if (j_begin < static_cast<int>(fps.size())) {
+        emit(SimilarTo(fps, index, i, j_begin, options.min_similarity, &scratch,
+                       &local.candidates_examined));
+      }
+      progress.Update(i + 1);
+    }
   }
   progress.Done();
   local.accepted = static_cast<long long>(out.size());
@@ -130,7 +177,8 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
 std::string RadioLoopStatsJson(const RadioLoopStats& s) {
   std::ostringstream o;
   o << "{\"stats\":{\"num_fingerprints\":" << s.num_fingerprints
-    << ",\"num_outside_odometry\":" << s.num_outside_odometry
+    << ",\"num_outside_odometry\":" << s.num_outside_odometry << ",\"num_places\":" << s.num_places
+    << ",\"num_anchors\":" << s.num_anchors
     << ",\"candidates_examined\":" << s.candidates_examined
     << ",\"above_similarity\":" << s.above_similarity << ",\"accepted\":" << s.accepted << "}}";
   return o.str();

@@ -29,6 +29,15 @@ struct RadioLoopOptions {
   double thin_cluster_m = 5.0;
   // Thinning 2 (0 = off): at most this many closures per fingerprint i (the most similar).
   int max_per_node = 3;
+  // Place search (place_index.h; 0 = off: every pair sharing a transmitter is examined, which is
+  // O(N^2) on revisited space). Fingerprints are clustered into places whose members have at
+  // least this similarity to the place's first fingerprint.
+  double place_similarity = 0.95;
+  // With the place search, only the first this many fingerprints of each place (in time order)
+  // are anchors; every pair examined has at least one anchor, so a query's cost is bounded by
+  // the area covered, not by the number of revisits. While no place has more members, the
+  // search is exact (the same closures as place_similarity 0).
+  int max_anchors_per_place = 64;
   // Consistency pass over the accepted closures (consistency.h), run by rs-radio-loops.
   ConsistencyOptions consistency;
 
@@ -39,12 +48,18 @@ struct RadioLoopOptions {
 struct RadioLoopStats {
   int num_fingerprints = 0;           // Fingerprints built from the scans.
   int num_outside_odometry = 0;       // Of those, outside the odometry time span (unused).
-  long long candidates_examined = 0;  // Pairs beyond min_travel_m sharing a transmitter.
+  int num_places = 0;                 // Places of the place search (0 when it is off).
+  int num_anchors = 0;                // Anchors of the place search (0 when it is off).
+  // Pairs beyond min_travel_m examined: sharing a transmitter (place search off) or within the
+  // triangle-inequality bounds of the place search.
+  long long candidates_examined = 0;
   long long above_similarity = 0;     // Of those, with similarity > min_similarity.
   long long accepted = 0;             // Closures after thinning (before consistency).
 };
 
-// Finds closures with the inverted index (never an N x N matrix).
+// Finds closures with the place search, or with the inverted index when it is off (never an
+// N x N matrix). Without the place search, pairs (i < j) are thinned per i over partners j > i;
+// with it, per anchor i over anchors j > i and per non-anchor i over anchors on either side.
 std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajectory& odometry,
                                          const RadioModel& model, const RadioLoopOptions& options,
                                          RadioLoopStats* stats);

@@ -1,5 +1,5 @@
 set(radio_test_sources fingerprint_test.cc model_test.cc loops_test.cc radio_map_test.cc
-  consistency_test.cc)
+  consistency_test.cc place_index_test.cc)
 set(radio_test_deps rs_radio_plots)
 # The end-to-end test uses the project's simulator when its library is part of the build.
 if(TARGET rs_sim)

@@ -60,6 +60,7 @@ TEST(InvertedIndex, CandidatesEqualBruteForce) {
   o.max_per_node = 0;
   o.min_travel_m = 25.5;
   o.min_similarity = 0.6;
+  o.place_similarity = 0.0;  // The inverted index (place_index_test.cc tests the place search).
   RadioLoopStats stats;
   const auto loops = DetectRadioLoops(c.set, c.odometry, SimpleModel(), o, &stats);
   std::vector<std::tuple<double, double, double>> expected;
