@@ -182,7 +182,7 @@ radio_loops:
   # place search: members of a place have at least this similarity to its first fingerprint; 0 = off (every pair sharing a transmitter is examined)
   place_similarity: 0.95
   # place search: the first this many fingerprints of a place are anchors; every pair examined has an anchor
-  max_anchors_per_place: 64
+  max_anchors_per_place: 32
   # consistency pass over the accepted closures
   consistency:
     # none | sequence: keep only closures corroborated by nearby consistent closures

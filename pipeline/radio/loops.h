@@ -36,8 +36,9 @@ struct RadioLoopOptions {
   // With the place search, only the first this many fingerprints of each place (in time order)
   // are anchors; every pair examined has at least one anchor, so a query's cost is bounded by
   // the area covered, not by the number of revisits. While no place has more members, the
-  // search is exact (the same closures as place_similarity 0).
-  int max_anchors_per_place = 64;
+  // search is exact (the same closures as place_similarity 0): on the building and small worlds
+  // (one pass of the route) 32 is exact and 16 is not (largest place 17..32 members).
+  int max_anchors_per_place = 32;
   // Consistency pass over the accepted closures (consistency.h), run by rs-radio-loops.
   ConsistencyOptions consistency;
 
