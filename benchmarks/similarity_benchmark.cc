@@ -5,6 +5,7 @@
 
 #include <random>
 
+#include "pipeline/radio/loops.h"
 #include "pipeline/radio/similarity.h"
 
 namespace {
@@ -61,6 +62,43 @@ void BM_InvertedIndexQuery(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * 2000);
 }
 BENCHMARK(BM_InvertedIndexQuery)->Arg(44);
+
+// Revisited space: 200 places 1 m apart along a 200 m pass, each with its own random
+// 44-of-176 transmitter fingerprint; the pass is driven state.range(0) times and every visit
+// reads each transmitter with N(0, 2 dB) noise. DetectRadioLoops (defaults) with the place
+// search (state.range(1) = 1) or the inverted index over every pair (0).
+void BM_LoopSearch(benchmark::State& state) {
+  const int passes = static_cast<int>(state.range(0)), places = 200, per_scan = 44;
+  const auto bases = RandomScans(places, per_scan, 11);
+  std::mt19937_64 rng(13);
+  std::normal_distribution<double> noise(0.0, 2.0);
+  std::vector<rs::RadioScan> scans;
+  rs::Trajectory odometry;
+  for (int n = 0; n < passes * places; ++n) {
+    rs::RadioScan s = bases[n % places];
+    s.t_s = 10.0 * n;
+    for (auto& r : s.readings) r.rss_dbm += noise(rng);
+    scans.push_back(s);
+    odometry.push_back({s.t_s, rs::Se2(n, 0.0, 0.0)});
+  }
+  const auto set =
+      rs::radio::BuildFingerprints(scans, rs::Technology::kWifi, rs::radio::FingerprintOptions());
+  rs::radio::RadioModel model;
+  model.lookup = {{0.0, 10, 12.0, 9.0}, {1.0, 10, 2.0, 1.0}};
+  rs::radio::RadioLoopOptions options;
+  if (state.range(1) == 0) options.place_similarity = 0.0;
+  rs::radio::RadioLoopStats stats;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(rs::radio::DetectRadioLoops(set, odometry, model, options, &stats));
+  }
+  state.counters["fingerprints"] = static_cast<double>(stats.num_fingerprints);
+  state.counters["examined"] = static_cast<double>(stats.candidates_examined);
+  state.counters["accepted"] = static_cast<double>(stats.accepted);
+}
+BENCHMARK(BM_LoopSearch)
+    ->ArgsProduct({{1, 4, 16}, {0, 1}})
+    ->ArgNames({"passes", "places"})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

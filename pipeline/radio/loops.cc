@@ -99,7 +99,7 @@ std::vector<SimilarPair> PlacePartners(const std::vector<Fingerprint>& fps,
                                        const RadioLoopOptions& options, long long* examined) {
   std::vector<SimilarPair> out;
   const bool anchor = places.IsAnchor(i);
-  for (int j : places.CandidateAnchors(i, options.min_similarity)) {
+  for (int j : places.CandidateAnchors(i)) {
     if (anchor && j < i) continue;
     const int lo = std::min(i, j), hi = std::max(i, j);
     if (!(travel_m[hi] > travel_m[lo] + options.min_travel_m)) continue;
@@ -145,7 +145,8 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
   };
   Progress progress("radio loops", fps.size());
   if (options.place_similarity > 0.0) {
-    const PlaceIndex places(fps, options.place_similarity, options.max_anchors_per_place);
+    const PlaceIndex places(fps, options.place_similarity, options.max_anchors_per_place,
+                            options.min_similarity);
     local.num_places = places.num_places();
     local.num_anchors = places.num_anchors();
     for (int i = 0; i < static_cast<int>(fps.size()); ++i) {
@@ -157,10 +158,9 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
     std::vector<double> scratch(fps.size(), 0.0);
     for (int i = 0; i < static_cast<int>(fps.size()); ++i) {
       // Travelled distance is non-decreasing: partners start at the first j beyond min_travel_m.
-      const int j_begin = static_cast<int>(
-          std::upper_bound(travel_m.begin() + i, travel_m.end(),
-                           travel_m[i] + options.min_travel_m) -
-          travel_m.begin());
+      const int j_begin = static_cast<int>(std::upper_bound(travel_m.begin() + i, travel_m.end(),
+                                                            travel_m[i] + options.min_travel_m) -
+                                           travel_m.begin());
       if (j_begin < static_cast<int>(fps.size())) {
         emit(SimilarTo(fps, index, i, j_begin, options.min_similarity, &scratch,
                        &local.candidates_examined));
@@ -178,8 +178,7 @@ std::string RadioLoopStatsJson(const RadioLoopStats& s) {
   std::ostringstream o;
   o << "{\"stats\":{\"num_fingerprints\":" << s.num_fingerprints
     << ",\"num_outside_odometry\":" << s.num_outside_odometry << ",\"num_places\":" << s.num_places
-    << ",\"num_anchors\":" << s.num_anchors
-    << ",\"candidates_examined\":" << s.candidates_examined
+    << ",\"num_anchors\":" << s.num_anchors << ",\"candidates_examined\":" << s.candidates_examined
     << ",\"above_similarity\":" << s.above_similarity << ",\"accepted\":" << s.accepted << "}}";
   return o.str();
 }

@@ -47,15 +47,15 @@ struct RadioLoopOptions {
 };
 
 struct RadioLoopStats {
-  int num_fingerprints = 0;           // Fingerprints built from the scans.
-  int num_outside_odometry = 0;       // Of those, outside the odometry time span (unused).
-  int num_places = 0;                 // Places of the place search (0 when it is off).
-  int num_anchors = 0;                // Anchors of the place search (0 when it is off).
+  int num_fingerprints = 0;      // Fingerprints built from the scans.
+  int num_outside_odometry = 0;  // Of those, outside the odometry time span (unused).
+  int num_places = 0;            // Places of the place search (0 when it is off).
+  int num_anchors = 0;           // Anchors of the place search (0 when it is off).
   // Pairs beyond min_travel_m examined: sharing a transmitter (place search off) or within the
   // triangle-inequality bounds of the place search.
   long long candidates_examined = 0;
-  long long above_similarity = 0;     // Of those, with similarity > min_similarity.
-  long long accepted = 0;             // Closures after thinning (before consistency).
+  long long above_similarity = 0;  // Of those, with similarity > min_similarity.
+  long long accepted = 0;          // Closures after thinning (before consistency).
 };
 
 // Finds closures with the place search, or with the inverted index when it is off (never an

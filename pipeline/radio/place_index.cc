@@ -17,9 +17,9 @@ double AngleRad(double similarity) { return std::acos(std::clamp(similarity, -1.
 }  // namespace
 
 PlaceIndex::PlaceIndex(const std::vector<Fingerprint>& fingerprints, double place_similarity,
-                       int max_anchors)
+                       int max_anchors, double min_similarity)
     : fingerprints_(fingerprints),
-      place_similarity_(place_similarity),
+      theta_s_rad_(AngleRad(min_similarity) + kAngleSlackRad),
       place_(fingerprints.size(), -1),
       anchor_rank_(fingerprints.size(), -1),
       angle_to_leader_rad_(fingerprints.size(), 0.0) {
@@ -34,7 +34,7 @@ PlaceIndex::PlaceIndex(const std::vector<Fingerprint>& fingerprints, double plac
     for (int p : touched) {
       if (best < 0 || sim[p] > sim[best] || (sim[p] == sim[best] && p < best)) best = p;
     }
-    if (best >= 0 && sim[best] >= place_similarity_) {
+    if (best >= 0 && sim[best] >= place_similarity) {
       place_[n] = best;
       angle_to_leader_rad_[n] = AngleRad(sim[best]);
     } else {
@@ -48,6 +48,11 @@ PlaceIndex::PlaceIndex(const std::vector<Fingerprint>& fingerprints, double plac
           std::max(anchor_radius_rad_[place_[n]], angle_to_leader_rad_[n]);
       ++num_anchors_;
     }
+  }
+  // A place is in reach of i when angle(i, L) <= radius + theta_s, i.e. s(i, L) >= this.
+  for (double radius : anchor_radius_rad_) {
+    const double reach = radius + theta_s_rad_;
+    min_leader_similarity_.push_back(reach >= AngleRad(0.0) ? -1.0 : std::cos(reach));
   }
 }
 
@@ -83,23 +88,21 @@ void PlaceIndex::LeaderSimilarities(const Fingerprint& fp, std::vector<double>* 
   }
 }
 
-std::vector<int> PlaceIndex::CandidateAnchors(int i, double min_similarity) const {
-  const double theta_s = AngleRad(min_similarity) + kAngleSlackRad;
-  // The farthest reach of any place: its anchors lie within angle theta_p of the leader.
-  const double limit = AngleRad(place_similarity_) + theta_s;
+std::vector<int> PlaceIndex::CandidateAnchors(int i) const {
   std::vector<double> sim;
   std::vector<int> places;
   LeaderSimilarities(fingerprints_[i], &sim, &places);
-  if (limit >= AngleRad(0.0)) {  // Even places sharing no transmitter are in reach.
-    places.resize(leaders_.size());
+  if (std::any_of(min_leader_similarity_.begin(), min_leader_similarity_.end(),
+                  [](double s) { return s <= 0.0; })) {
+    places.resize(leaders_.size());  // Even places sharing no transmitter are in reach.
     for (int p = 0; p < num_places(); ++p) places[p] = p;
   }
   std::vector<int> out;
   for (int p : places) {
+    if (sim[p] < min_leader_similarity_[p]) continue;
     const double angle_i = AngleRad(sim[p]);
-    if (angle_i > anchor_radius_rad_[p] + theta_s) continue;
     for (int j : anchors_[p]) {
-      if (j != i && std::abs(angle_i - angle_to_leader_rad_[j]) <= theta_s) out.push_back(j);
+      if (j != i && std::abs(angle_i - angle_to_leader_rad_[j]) <= theta_s_rad_) out.push_back(j);
     }
   }
   std::sort(out.begin(), out.end());

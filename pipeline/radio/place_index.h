@@ -27,9 +27,10 @@ namespace rs::radio {
 
 class PlaceIndex {
  public:
-  // Clusters `fingerprints` (in their order). place_similarity in (0, 1); max_anchors >= 1.
-  PlaceIndex(const std::vector<Fingerprint>& fingerprints, double place_similarity,
-             int max_anchors);
+  // Clusters `fingerprints` (in their order; they must outlive the index) for queries at
+  // min_similarity. place_similarity in (0, 1); max_anchors >= 1.
+  PlaceIndex(const std::vector<Fingerprint>& fingerprints, double place_similarity, int max_anchors,
+             double min_similarity);
 
   int num_places() const { return static_cast<int>(leaders_.size()); }
   int PlaceOf(int n) const { return place_[n]; }
@@ -40,7 +41,7 @@ class PlaceIndex {
   // Anchors j (any index, j != i) that can have s(i, j) > min_similarity by the triangle
   // inequality (place bound, then the per-anchor bound |angle(i, L) - angle(j, L)|), sorted by
   // index. Every anchor with s(i, j) > min_similarity is returned.
-  std::vector<int> CandidateAnchors(int i, double min_similarity) const;
+  std::vector<int> CandidateAnchors(int i) const;
 
  private:
   // Eq. 2 similarity of fingerprint `fp` to every leader, via the leaders' postings.
@@ -53,14 +54,15 @@ class PlaceIndex {
     double feature;
   };
   const std::vector<Fingerprint>& fingerprints_;
-  double place_similarity_;
-  std::vector<int> leaders_;                         // Place -> fingerprint index of its leader.
-  std::vector<std::vector<int>> anchors_;            // Place -> its anchors, increasing.
-  std::vector<double> anchor_radius_rad_;            // Place -> max angle(anchor, leader).
-  std::vector<std::vector<Posting>> postings_;       // Transmitter -> leaders that saw it.
-  std::vector<int> place_;                           // Fingerprint -> place.
-  std::vector<int> anchor_rank_;                     // Fingerprint -> rank in its place, or -1.
-  std::vector<double> angle_to_leader_rad_;          // Fingerprint -> angle to its leader.
+  double theta_s_rad_;                          // Angle of min_similarity, with slack.
+  std::vector<int> leaders_;                    // Place -> fingerprint index of its leader.
+  std::vector<std::vector<int>> anchors_;       // Place -> its anchors, increasing.
+  std::vector<double> anchor_radius_rad_;       // Place -> max angle(anchor, leader).
+  std::vector<double> min_leader_similarity_;   // Place -> cos(radius + theta_s).
+  std::vector<std::vector<Posting>> postings_;  // Transmitter -> leaders that saw it.
+  std::vector<int> place_;                      // Fingerprint -> place.
+  std::vector<int> anchor_rank_;                // Fingerprint -> rank in its place, or -1.
+  std::vector<double> angle_to_leader_rad_;     // Fingerprint -> angle to its leader.
   int num_anchors_ = 0;
 };
 

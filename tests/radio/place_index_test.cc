@@ -36,12 +36,12 @@ TEST(PlaceIndex, CandidatesContainEveryAnchorAboveThreshold) {
   const auto& f = set.fingerprints;
   ASSERT_GT(f.size(), 300u);
   for (double place_similarity : {0.8, 0.95, 0.99}) {
-    const PlaceIndex places(f, place_similarity, 5);
+    const PlaceIndex places(f, place_similarity, 5, 0.9);
     EXPECT_GT(places.num_places(), 1);
     EXPECT_LT(places.num_places(), static_cast<int>(f.size()));
     long long above = 0, returned = 0;
     for (int i = 0; i < static_cast<int>(f.size()); i += 7) {
-      const std::vector<int> c = places.CandidateAnchors(i, 0.9);
+      const std::vector<int> c = places.CandidateAnchors(i);
       EXPECT_TRUE(std::is_sorted(c.begin(), c.end()));
       returned += static_cast<long long>(c.size());
       for (int j = 0; j < static_cast<int>(f.size()); ++j) {
@@ -62,7 +62,7 @@ TEST(PlaceIndex, MembersAreCloseToTheirLeaderAndAnchorsBounded) {
   Trajectory truth;
   const FingerprintSet set = WorldFingerprints(4, 9, &truth);
   const auto& f = set.fingerprints;
-  const PlaceIndex places(f, 0.95, 3);
+  const PlaceIndex places(f, 0.95, 3, 0.9);
   std::map<int, int> anchors, first;
   for (int n = 0; n < static_cast<int>(f.size()); ++n) {
     const int p = places.PlaceOf(n);

@@ -1,0 +1,5 @@
+# `make scale` (scripts/scale.sh): WiFi Radio SLAM only, so that the simulator and the parser
+# spend no time on LiDAR and LTE. Defaults of every section not listed.
+simulate:
+  lidar: false
+  lte: false
