@@ -14,6 +14,9 @@
 #   make test                         build and run every test through ctest
 #   make bench                        pose-graph, scan-matching and similarity benchmarks
 #                                     -> docs/benchmarks.md
+#   make scale [SCALE_REPEATS="1 4 16"] [SCALE_TIMEOUT=600]   train, radio-loops, optimize on
+#                                     the building route driven N times: time and peak RSS
+#                                     per stage -> docs/scale.md (work files in out/scale)
 #   make results                      regenerate docs/results.md
 #
 # Every stage reads only its own config section (extracted by rs-config into
@@ -52,7 +55,7 @@ else
   CAMPAIGN_DIR := $(CAMPAIGN)
 endif
 
-.PHONY: all deps build test run pipeline radio lidar bench results clean format help report
+.PHONY: all deps build test run pipeline radio lidar bench scale results clean format help report
 all: build
 
 help:  # The whole header comment, however long it grows.
@@ -77,6 +80,11 @@ test: build
 
 bench: build
 	scripts/bench.sh $(BIN) docs/benchmarks.md
+
+SCALE_REPEATS ?= 1 4 16
+SCALE_TIMEOUT ?= 600
+scale: build
+	scripts/scale.sh $(BIN) out/scale docs/scale.md "$(SCALE_REPEATS)" $(SCALE_TIMEOUT)
 
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cc' '*.cpp')
@@ -121,7 +129,7 @@ CLEAN_TMP = @rm -f $(foreach f,$(1),$(dir $(f)).$(notdir $(f)).tmp.*)
 
 # ---- while the Makefile is read: config sections and input identities -------------------
 # Goals that read no OUT; any other goal (pipeline, radio, lidar, a file) runs this block.
-NON_PIPELINE_GOALS := all deps build test bench results clean format help run report fuzz
+NON_PIPELINE_GOALS := all deps build test bench scale results clean format help run report fuzz
 ifneq ($(filter-out $(NON_PIPELINE_GOALS),$(MAKECMDGOALS))$(filter run report,$(MAKECMDGOALS)),)
 ifneq ($(words $(OUT)),1)
   $(error OUT='$(OUT)': a folder name with spaces is not supported; choose another OUT)

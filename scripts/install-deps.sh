@@ -10,6 +10,8 @@ PACKAGES=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   zlib1g-dev python3
+  # `make scale`: GNU time for the peak RSS of each stage.
+  time
   # ROS 2 bags: sqlite3 storage, zstd / lz4 compressed MCAP chunks.
   libsqlite3-dev libzstd-dev liblz4-dev
   # Optional ROS1 bag reading (RADIOSLAM_WITH_ROS, auto-enabled when these are installed).
