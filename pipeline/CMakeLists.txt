@@ -2,7 +2,7 @@
 # core -> io -> sim / pdr / ros / radio / lidar -> graph -> viz -> map / eval -> app.
 rs_library(rs_core
   SOURCES core/se2.cc core/types.cc core/trajectory.cc core/error.cc core/sha256.cc
-          core/progress.cc
+          core/progress.cc core/align.cc
   DEPS Eigen3::Eigen)
 
 find_package(ZLIB REQUIRED)  # CARMEN logs are gzip-compressed.

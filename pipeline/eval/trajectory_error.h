@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/core/align.h"  // AlignSe2, the SE(2) alignment of ComputeAte.
 #include "pipeline/core/types.h"
 
 namespace rs {
@@ -30,11 +31,6 @@ struct Association {
 };
 Association AssociateByTime(const Trajectory& reference, const Trajectory& estimate,
                             double max_dt_s);
-
-// reference_from_estimate minimizing sum |ref_k - T est_k|^2 (Umeyama 1991, no scale).
-// Needs at least 2 points; returns identity otherwise.
-Se2 AlignSe2(const std::vector<Eigen::Vector2d>& estimate,
-             const std::vector<Eigen::Vector2d>& reference);
 
 struct AteResult {
   int num_matched = 0;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "pipeline/core/align.h"
 #include "pipeline/core/trajectory.h"
 
 namespace rs {
@@ -23,7 +24,7 @@ void CollectPairs(const Trajectory& odometry, const std::vector<Waypoint>& waypo
 PdrError ErrorOf(const std::vector<Eigen::Vector2d>& estimate,
                  const std::vector<Eigen::Vector2d>& truth) {
   PdrError e;
-  const Se2 truth_from_estimate = AlignRigid(estimate, truth);
+  const Se2 truth_from_estimate = AlignSe2(estimate, truth);
   double sum = 0.0, sum2 = 0.0;
   for (size_t i = 0; i < estimate.size(); ++i) {
     const double d = (truth_from_estimate * estimate[i] - truth[i]).norm();
@@ -81,28 +82,6 @@ void AppendGroundTruth(const std::vector<Waypoint>& waypoints, const Trajectory&
 }
 
 }  // namespace
-
-Se2 AlignRigid(const std::vector<Eigen::Vector2d>& estimate,
-               const std::vector<Eigen::Vector2d>& truth) {
-  if (estimate.size() < 2 || estimate.size() != truth.size()) return Se2();
-  Eigen::Vector2d mean_e = Eigen::Vector2d::Zero(), mean_t = Eigen::Vector2d::Zero();
-  for (size_t i = 0; i < estimate.size(); ++i) {
-    mean_e += estimate[i];
-    mean_t += truth[i];
-  }
-  mean_e /= estimate.size();
-  mean_t /= truth.size();
-  // For 2D rotations the Kabsch solution is the angle of sum (e x t, e . t).
-  double sin_sum = 0.0, cos_sum = 0.0;
-  for (size_t i = 0; i < estimate.size(); ++i) {
-    const Eigen::Vector2d e = estimate[i] - mean_e, t = truth[i] - mean_t;
-    cos_sum += e.dot(t);
-    sin_sum += e.x() * t.y() - e.y() * t.x();
-  }
-  const double theta_rad = std::atan2(sin_sum, cos_sum);
-  const Se2 rotation(0.0, 0.0, theta_rad);
-  return Se2(mean_t - rotation.rotation() * mean_e, theta_rad);
-}
 
 PdrError TracePdrError(const Trajectory& odometry, const std::vector<Waypoint>& waypoints) {
   std::vector<Eigen::Vector2d> estimate, truth;

@@ -35,11 +35,6 @@ struct PdrError {
   double truth_length_m = 0.0;  // Path length of the waypoints.
 };
 
-// Rigid alignment (rotation + translation, Kabsch) of `estimate` onto `truth` positions;
-// returns truth_from_estimate. Needs at least 2 pairs (else identity).
-Se2 AlignRigid(const std::vector<Eigen::Vector2d>& estimate,
-               const std::vector<Eigen::Vector2d>& truth);
-
 // Error of one trace's odometry against its waypoints, each trace aligned on its own.
 PdrError TracePdrError(const Trajectory& odometry, const std::vector<Waypoint>& waypoints);
 

@@ -117,16 +117,6 @@ TEST(IlcCampaign, ChainAndFirstWaypointAnchoring) {
   EXPECT_NEAR(anchored.odometry_per_trace[1].back().world_from_robot.theta(), kPi / 2, 1e-6);
 }
 
-TEST(Pdr, AlignRigidRecoversATransform) {
-  const Se2 truth_from_estimate(3.0, -2.0, 0.8);
-  std::vector<Eigen::Vector2d> e = {{0, 0}, {1, 0}, {1, 2}, {-3, 1}}, t;
-  for (const auto& p : e) t.push_back(truth_from_estimate * p);
-  const Se2 fit = AlignRigid(e, t);
-  EXPECT_NEAR(fit.x(), 3.0, 1e-9);
-  EXPECT_NEAR(fit.y(), -2.0, 1e-9);
-  EXPECT_NEAR(fit.theta(), 0.8, 1e-9);
-}
-
 // PDR error against the waypoints of the shared floor (measured with the defaults:
 // per-trace mean 1.39 m, rmse 1.56 m; chained campaign mean 54.4 m; first-waypoint campaign
 // mean 3.85 m).
