@@ -79,6 +79,59 @@ std::vector<std::string> Args::GetAll(const std::string& name) const {
   return out;
 }
 
+FlagSpec TechnologyFlag(const std::string& help) { return {"technology", help}; }
+
+Technology GetTechnology(const Args& args) {
+  Technology tech;
+  if (!ParseTechnology(args.Get("technology"), &tech)) {
+    throw InputError("--technology", 0, "'" + args.Get("technology") + "' is not wifi or lte");
+  }
+  return tech;
+}
+
+namespace {
+
+bool IsNamedPathFlag(const FlagSpec& f) { return f.help.rfind("NAME=", 0) == 0; }
+
+bool IsValueFlag(const FlagSpec& f) {
+  return f.name == "technology" || f.name == "section" || f.name == "help";
+}
+
+// NAME=PATH of flag f (the expected form is the first word of its help).
+std::pair<std::string, std::string> SplitNamedPath(const FlagSpec& f, const std::string& text) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
+    throw InputError("--" + f.name, 0,
+                     "'" + text + "': expected " + f.help.substr(0, f.help.find_first_of(" ,")));
+  }
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> GetNamedPaths(const StageSpec& spec,
+                                                               const Args& args,
+                                                               const std::string& flag) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const FlagSpec& f : spec.flags) {
+    if (f.name != flag) continue;
+    for (const std::string& value : args.GetAll(f.name)) out.push_back(SplitNamedPath(f, value));
+  }
+  return out;
+}
+
+std::vector<std::string> StageInputFiles(const StageSpec& spec, const Args& args) {
+  std::vector<std::string> files;
+  for (const FlagSpec& f : spec.flags) {
+    if (f.is_output || IsValueFlag(f)) continue;
+    for (const std::string& value : args.GetAll(f.name)) {
+      if (value.empty()) continue;
+      files.push_back(IsNamedPathFlag(f) ? SplitNamedPath(f, value).second : value);
+    }
+  }
+  return files;
+}
+
 namespace {
 
 // What a flag's value is, for --help: a path unless the flag names a section, a technology
@@ -87,7 +140,7 @@ std::string ValueName(const FlagSpec& f) {
   if (f.name == "help") return "";
   if (f.name == "section") return "SECTION";
   if (f.name == "technology") return "TECH";
-  if (f.help.rfind("NAME=", 0) == 0) return "NAME=PATH";
+  if (IsNamedPathFlag(f)) return "NAME=PATH";
   return "PATH";
 }
 

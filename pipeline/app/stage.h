@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/core/types.h"
 #include "pipeline/io/config.h"
 #include "pipeline/io/provenance.h"
 
@@ -60,6 +61,23 @@ Options LoadStageOptions(const StageSpec& spec, const Args& args) {
 // variable RS_PROVENANCE_ROOT (the Makefile sets it to OUT) when the path lies below it,
 // otherwise as given. A campaign reprocessed into another OUT then gives identical bytes.
 std::string ProvenancePath(const std::string& path);
+
+// --technology: its flag and its value (InputError naming the flag unless wifi or lte).
+FlagSpec TechnologyFlag(const std::string& help = "wifi or lte");
+Technology GetTechnology(const Args& args);
+
+// Every NAME=PATH given to the repeatable flag `flag` (its help starts "NAME=<form>", e.g.
+// --compare radio=traj.json), as {NAME, PATH}; InputError naming the flag and the expected
+// form when either part is empty.
+std::vector<std::pair<std::string, std::string>> GetNamedPaths(const StageSpec& spec,
+                                                               const Args& args,
+                                                               const std::string& flag);
+
+// The input files on the command line, for provenance and --depfile, in flag order: every
+// value given to a flag that is not an output, nor --technology / --section (values), with the
+// PATH of NAME=PATH flags (help starting "NAME="). Files a stage finds itself (beside a
+// campaign) are the stage's to add.
+std::vector<std::string> StageInputFiles(const StageSpec& spec, const Args& args);
 
 // Remembers the files a stage read, for --depfile (written by RunStage after the body).
 void NoteStageInputs(const std::vector<std::string>& inputs);

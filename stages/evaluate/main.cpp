@@ -25,13 +25,11 @@ int main(int argc, char** argv) {
     auto options = rs::LoadStageOptions<rs::EvaluateOptions>(spec, args);
     rs::EvaluateInputs in{
         args.Get("ground-truth"), args.Get("campaign-summary"), {}, args.Get("walls")};
-    std::vector<std::string> files = {in.ground_truth_path, in.campaign_summary_path};
     for (const std::string& t : args.GetAll("trajectory")) {
       in.trajectories.push_back(rs::ParseNamedPath(t));
-      files.push_back(in.trajectories.back().second);
     }
-    if (!in.walls_path.empty()) files.push_back(in.walls_path);
-    rs::RunEvaluate(in, options, rs::StageProvenance(spec, args, options, files),
+    rs::RunEvaluate(in, options,
+                    rs::StageProvenance(spec, args, options, rs::StageInputFiles(spec, args)),
                     {args.Get("out-metrics"), args.Get("out-table"), args.Get("out-plot")});
     std::fprintf(stderr, "rs-evaluate: %zu trajectories -> %s\n", in.trajectories.size(),
                  args.Get("out-metrics").c_str());

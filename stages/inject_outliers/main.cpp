@@ -29,8 +29,8 @@ int main(int argc, char** argv) {
     }
     const auto closures = rs::ReadConstraintsJson(args.Get("constraints"));
     const auto truth = rs::ReadTrajectoryJson(args.Get("ground-truth"));
-    const rs::Provenance provenance = rs::StageProvenance(
-        spec, args, options, {args.Get("constraints"), args.Get("ground-truth")});
+    const rs::Provenance provenance =
+        rs::StageProvenance(spec, args, options, rs::StageInputFiles(spec, args));
     if (args.Has("out")) {
       if (options.rate > 0.0 && closures.empty()) {
         throw rs::InputError(args.Get("constraints"), 0, "constraints: no closure to copy");

@@ -31,9 +31,7 @@ int main(int argc, char** argv) {
         rs::RunLidarLoops(scans, keyframes, scan_prep, radio, odometry, options);
     rs::WriteConstraintsJson(
         args.Get("out"), result.constraints,
-        rs::StageProvenance(spec, args, options,
-                            {args.Get("scans"), args.Get("points"), args.Get("keyframes"),
-                             args.Get("trajectory"), args.Get("odometry")}),
+        rs::StageProvenance(spec, args, options, rs::StageInputFiles(spec, args)),
         rs::LidarLoopsStatsJson(result));
     std::fprintf(stderr,
                  "rs-lidar-loops: %d candidates, %d pass fitness/inlier rule (%d fail "

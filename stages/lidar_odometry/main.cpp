@@ -30,8 +30,8 @@ int main(int argc, char** argv) {
     }
     const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"));
     const rs::LidarOdometryResult result = rs::RunLidarOdometry(scans, odometry, options);
-    const rs::Provenance provenance = rs::StageProvenance(
-        spec, args, options, {args.Get("scans"), args.Get("points"), args.Get("odometry")});
+    const rs::Provenance provenance =
+        rs::StageProvenance(spec, args, options, rs::StageInputFiles(spec, args));
     rs::WriteConstraintsJson(args.Get("out-constraints"), result.constraints, provenance,
                              rs::LidarOdometryStatsJson(result));
     rs::WriteKeyframesJson(args.Get("out-keyframes"), result.keyframes, options.scan_prep,

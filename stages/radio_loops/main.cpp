@@ -18,15 +18,11 @@ int main(int argc, char** argv) {
       {{"fingerprints", "radio scans (radioslam.fingerprints JSON)"},
        {"odometry", "odometry trajectory (radioslam.trajectory JSON)"},
        {"model", "distance model (radioslam.radio_model JSON from rs-train)"},
-       {"technology", "wifi or lte (must match the model)"},
+       rs::TechnologyFlag("wifi or lte (must match the model)"),
        {"out", "constraints JSON to write", true, true}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     auto options = rs::LoadStageOptions<rs::radio::RadioLoopOptions>(spec, args);
-    rs::Technology tech;
-    if (!rs::ParseTechnology(args.Get("technology"), &tech)) {
-      throw rs::InputError("--technology", 0,
-                           "'" + args.Get("technology") + "' is not wifi or lte");
-    }
+    const rs::Technology tech = rs::GetTechnology(args);
     const auto model = rs::radio::ReadRadioModelJson(args.Get("model"));
     if (model.technology != tech) {
       throw rs::InputError(args.Get("model"), 0,
@@ -46,9 +42,7 @@ int main(int argc, char** argv) {
     extra["consistency"] = rs::Json::parse(rs::radio::ConsistencyStatsJson(consistency));
     rs::WriteConstraintsJson(
         args.Get("out"), loops,
-        rs::StageProvenance(spec, args, options,
-                            {args.Get("fingerprints"), args.Get("odometry"), args.Get("model")}),
-        extra.dump());
+        rs::StageProvenance(spec, args, options, rs::StageInputFiles(spec, args)), extra.dump());
     std::fprintf(stderr,
                  "rs-radio-loops: %d fingerprints, %lld examined, %lld accepted, %lld "
                  "inconsistent -> %s\n",

@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
     auto options = rs::LoadStageOptions<rs::SimulateOptions>(spec, args);
     const rs::World world = rs::LoadWorld(args.Get("world"));
     // The native format has no provenance slot; the world and options fully determine it.
-    const rs::Provenance provenance = rs::StageProvenance(spec, args, options, {args.Get("world")});
+    const rs::Provenance provenance =
+        rs::StageProvenance(spec, args, options, rs::StageInputFiles(spec, args));
     const rs::Campaign campaign = rs::Simulate(world, options);
     rs::WriteNativeCampaign(args.Get("out"), campaign);
     std::fprintf(stderr,

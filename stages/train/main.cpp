@@ -2,7 +2,6 @@
 #include <cstdio>
 
 #include "pipeline/app/stage.h"
-#include "pipeline/core/error.h"
 #include "pipeline/io/formats.h"
 #include "pipeline/radio/model.h"
 
@@ -16,16 +15,12 @@ int main(int argc, char** argv) {
       "train",
       {{"fingerprints", "radio scans (radioslam.fingerprints JSON)"},
        {"odometry", "odometry trajectory (radioslam.trajectory JSON)"},
-       {"technology", "wifi or lte"},
+       rs::TechnologyFlag(),
        {"out", "model JSON to write", true, true},
        {"plot", "model PNG to write", false, true}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     auto options = rs::LoadStageOptions<rs::radio::TrainOptions>(spec, args);
-    rs::Technology tech;
-    if (!rs::ParseTechnology(args.Get("technology"), &tech)) {
-      throw rs::InputError("--technology", 0,
-                           "'" + args.Get("technology") + "' is not wifi or lte");
-    }
+    const rs::Technology tech = rs::GetTechnology(args);
     const auto scans = rs::ReadRadioScansJson(args.Get("fingerprints"));
     std::vector<double> segment_starts_s;  // Pairs across them have no odometry label.
     const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"), &segment_starts_s);
@@ -33,7 +28,7 @@ int main(int argc, char** argv) {
                                                   args.Get("fingerprints"), segment_starts_s);
     rs::radio::WriteRadioModelJson(
         args.Get("out"), model,
-        rs::StageProvenance(spec, args, options, {args.Get("fingerprints"), args.Get("odometry")}));
+        rs::StageProvenance(spec, args, options, rs::StageInputFiles(spec, args)));
     if (args.Has("plot") && !args.Get("plot").empty()) {
       rs::radio::SaveModelPlot(args.Get("plot"), model);
     }
