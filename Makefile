@@ -272,11 +272,12 @@ $(call OPTIMIZE_FILES,fused) $(D)/optimize_fused.d &: $(P)/odometry.json $(R)/lo
 	  --out-closures $(R)/closures_fused.json --depfile $(D)/optimize_fused.d
 
 $(R)/radio_map_%.json $(R)/radio_map_%.csv $(D)/radio_map_%.d: $(P)/fingerprints.json \
-    $(R)/traj_%.json $(C)/radio_map.yaml $(BIN)/rs-radio-map
+    $(R)/traj_%.json $(R)/model_%.json $(C)/radio_map.yaml $(BIN)/rs-radio-map
 	$(call CLEAN_TMP,$(R)/radio_map_$*.json $(R)/radio_map_$*.csv $(R)/radio_map_$*/*)
 	$(BIN)/rs-radio-map --fingerprints $(P)/fingerprints.json --trajectory $(R)/traj_$*.json \
-	  --technology $* --config $(C)/radio_map.yaml --out-json $(R)/radio_map_$*.json \
-	  --out-csv $(R)/radio_map_$*.csv --plot-dir $(R)/radio_map_$* --depfile $(D)/radio_map_$*.d
+	  --model $(R)/model_$*.json --technology $* --config $(C)/radio_map.yaml \
+	  --out-json $(R)/radio_map_$*.json --out-csv $(R)/radio_map_$*.csv \
+	  --plot-dir $(R)/radio_map_$* --depfile $(D)/radio_map_$*.d
 
 # Radio+LiDAR SLAM, seeded by the WiFi SLAM trajectory (RADIO=0: by the ICP chain). The
 # radio maps are placed again with the final trajectory (map/radio_map_<tech>.*); the
@@ -354,11 +355,12 @@ $(MAP_FILES) $(D)/rasterize.d &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.j
 
 # The radio maps placed with the Radio+LiDAR trajectory (when LiDAR ran).
 $(M)/radio_map_%.json $(M)/radio_map_%.csv $(D)/map_radio_map_%.d: $(P)/fingerprints.json \
-    $(L)/traj_lidar.json $(C)/radio_map.yaml $(BIN)/rs-radio-map
+    $(L)/traj_lidar.json $(R)/model_%.json $(C)/radio_map.yaml $(BIN)/rs-radio-map
 	$(call CLEAN_TMP,$(M)/radio_map_$*.json $(M)/radio_map_$*.csv $(M)/radio_map_$*/*)
 	$(BIN)/rs-radio-map --fingerprints $(P)/fingerprints.json --trajectory $(L)/traj_lidar.json \
-	  --technology $* --config $(C)/radio_map.yaml --out-json $(M)/radio_map_$*.json \
-	  --out-csv $(M)/radio_map_$*.csv --plot-dir $(M)/radio_map_$* \
+	  --model $(R)/model_$*.json --technology $* --config $(C)/radio_map.yaml \
+	  --out-json $(M)/radio_map_$*.json --out-csv $(M)/radio_map_$*.csv \
+	  --plot-dir $(M)/radio_map_$* \
 	  --depfile $(D)/map_radio_map_$*.d
 
 # Evaluation against ground truth. Without ground truth the stamp says so (and old results

@@ -265,10 +265,6 @@ optimize:
 
 # rs-radio-map: fingerprints at optimized poses
 radio_map:
-  # scans within this window (s) form one fingerprint (use the training value)
-  merge_window_s: 2.5
-  # transmitter seen twice in a window: mean | max (of dBm)
-  merge_rule: mean
   # heatmaps of the most seen transmitters to write
   num_heatmaps: 4
   # heatmap cell size (m)
@@ -573,12 +569,6 @@ rasterize:
     max_cells: 16000000
   # integrate only keyframe scans (false: every scan the trajectory covers)
   keyframes_only: true
-  # returns closer are not integrated (m)
-  range_min_m: 0.1
-  # returns farther are not integrated (m)
-  range_max_m: 20
-  # sensor mounting [x_m, y_m, theta_rad]; empty = from the scan metadata
-  robot_from_sensor: []
   # map quality: cells / wall samples within this of a true wall count (m)
   wall_tolerance_m: 0.1
   # map quality: sampling step along true walls (m)

@@ -12,9 +12,6 @@
 namespace rs::radio {
 
 void RadioMapOptions::Visit(FieldVisitor& v) {
-  v.Field("merge_window_s", &merge_window_s,
-          "scans within this window (s) form one fingerprint (use the training value)");
-  v.Field("merge_rule", &merge_rule, "transmitter seen twice in a window: mean | max (of dBm)");
   v.Field("num_heatmaps", &num_heatmaps, "heatmaps of the most seen transmitters to write");
   v.Field("cell_m", &cell_m, "heatmap cell size (m)");
   v.Field("kernel_sigma_m", &kernel_sigma_m, "Gaussian kernel sigma of RSS interpolation (m)");
@@ -25,9 +22,6 @@ void RadioMapOptions::Visit(FieldVisitor& v) {
 }
 
 void RadioMapOptions::Check() const {
-  Require(std::isfinite(merge_window_s) && merge_window_s >= 0.0 && merge_window_s <= 60.0,
-          "merge_window_s", "must be in [0, 60]");
-  Require(merge_rule == "mean" || merge_rule == "max", "merge_rule", "must be 'mean' or 'max'");
   Require(num_heatmaps >= 0 && num_heatmaps <= 100, "num_heatmaps", "must be in [0, 100]");
   Require(cell_m >= 0.05 && cell_m <= 100.0, "cell_m", "must be in [0.05, 100]");
   Require(kernel_sigma_m > 0.0 && kernel_sigma_m <= 100.0, "kernel_sigma_m", "must be in (0, 100]");

@@ -14,11 +14,8 @@ namespace rs::radio {
 
 // Options of rs-radio-map (config section "radio_map").
 struct RadioMapOptions {
-  // Fingerprint merging, as in FingerprintOptions (use the values the model was trained with
-  // so the map's entries are the pose-graph nodes).
-  double merge_window_s = 2.5;
-  // "mean" or "max" of a transmitter's dBm within a window.
-  std::string merge_rule = "mean";
+  // Fingerprints are merged as the model recorded (rs-radio-map --model, train.fingerprint),
+  // so the map's entries are the pose-graph nodes.
   // Number of transmitter heatmaps written (the most seen; ties: stronger mean RSS, then name).
   int num_heatmaps = 4;
   // Heatmap grid cell size (m).

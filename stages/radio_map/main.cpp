@@ -34,42 +34,32 @@ void RemoveOldPlots(const std::string& dir, const std::vector<std::string>& writ
 int main(int argc, char** argv) {
   const rs::StageSpec spec{
       "rs-radio-map",
-      "Merges the scans of one technology into fingerprints (radio_map.merge_window_s), places\n"
-      "each at the --trajectory pose interpolated at its time, and writes the radio map as\n"
+      "Merges the scans of one technology into fingerprints as --model records them (the\n"
+      "pose-graph nodes of Radio SLAM), places each at the --trajectory pose interpolated at\n"
+      "its time, and writes the radio map as\n"
       "radioslam.radio_map JSON, CSV (t_s,x_m,y_m,technology,transmitter,rss_dbm) and, with\n"
       "--plot-dir, RSS heatmaps of the most seen transmitters and a coverage plot.",
       "radio_map",
       {{"fingerprints", "radio scans (radioslam.fingerprints JSON)"},
        {"trajectory", "optimized trajectory (radioslam.trajectory JSON)"},
-       {"model", "distance model: use its fingerprint options instead of radio_map's", false},
-       {"technology", "wifi or lte"},
+       {"model", "distance model of rs-train: its fingerprint options merge the scans"},
+       rs::TechnologyFlag(),
        {"out-json", "radio map JSON to write", true, true},
        {"out-csv", "radio map CSV to write", true, true},
        {"plot-dir", "directory for the PNG plots", false, true}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     auto options = rs::LoadStageOptions<rs::radio::RadioMapOptions>(spec, args);
-    rs::Technology tech;
-    if (!rs::ParseTechnology(args.Get("technology"), &tech)) {
-      throw rs::InputError("--technology", 0,
-                           "'" + args.Get("technology") + "' is not wifi or lte");
+    const rs::Technology tech = rs::GetTechnology(args);
+    const auto model = rs::radio::ReadRadioModelJson(args.Get("model"));
+    if (model.technology != tech) {
+      throw rs::InputError(args.Get("model"), 0, "technology: model is not for --technology");
     }
-    rs::radio::FingerprintOptions fp;
-    fp.merge_window_s = options.merge_window_s;
-    fp.merge_rule = options.merge_rule;
-    if (!args.Get("model").empty()) {  // The model's fingerprint options win: same nodes.
-      const auto model = rs::radio::ReadRadioModelJson(args.Get("model"));
-      if (model.technology != tech) {
-        throw rs::InputError(args.Get("model"), 0, "technology: model is not for --technology");
-      }
-      fp = model.fingerprint;
-    }
-    std::vector<std::string> inputs = {args.Get("fingerprints"), args.Get("trajectory")};
-    if (!args.Get("model").empty()) inputs.push_back(args.Get("model"));
-    const auto set =
-        rs::radio::BuildFingerprints(rs::ReadRadioScansJson(args.Get("fingerprints")), tech, fp);
+    const auto set = rs::radio::BuildFingerprints(rs::ReadRadioScansJson(args.Get("fingerprints")),
+                                                  tech, model.fingerprint);
     const auto map = rs::radio::BuildRadioMap(set, rs::ReadTrajectoryJson(args.Get("trajectory")));
-    rs::radio::WriteRadioMapJson(args.Get("out-json"), map,
-                                 rs::StageProvenance(spec, args, options, inputs));
+    rs::radio::WriteRadioMapJson(
+        args.Get("out-json"), map,
+        rs::StageProvenance(spec, args, options, rs::StageInputFiles(spec, args)));
     rs::radio::WriteRadioMapCsv(args.Get("out-csv"), map);
     size_t plots = 0;
     if (!args.Get("plot-dir").empty()) {

@@ -1,1 +1,1 @@
-rs_stage(rasterize DEPS rs_map)
+rs_stage(rasterize DEPS rs_map rs_eval)

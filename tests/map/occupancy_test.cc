@@ -9,7 +9,6 @@
 #include <sstream>
 
 #include "pipeline/io/formats.h"
-#include "pipeline/map/map_quality.h"
 #include "pipeline/map/rasterize.h"
 #include "tests/io/test_util.h"
 #include "tests/lidar/synthetic_scans.h"
@@ -42,26 +41,15 @@ std::string ReadAll(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-TEST(OccupancyTest, SquareRoomAtExactPosesMatchesWalls) {
+TEST(OccupancyTest, SquareRoomAtExactPosesIsFreeInsideUnknownOutside) {
   const OccupancyOptions o;
   const OccupancyGrid g = BuildOccupancyGrid(RoomScans(), o);
-  const MapQuality q = EvaluateMapQuality(g, SquareRoom(), o.occupied_thresh);
-  EXPECT_GT(q.occupied_cells, 400);
-  EXPECT_GE(q.occupied_near_wall_share, 0.90);
-  EXPECT_GE(q.observed_wall_share, 0.95);
-  EXPECT_NEAR(q.wall_length_m, 24.0, 1e-9);
-  // The room's centre is free, far outside is unknown.
+  // The room's centre is free, far outside is unknown (the walls: eval/map_quality_test.cc).
   int c = 0, r = 0;
   ASSERT_TRUE(g.CellOf(Eigen::Vector2d(3.0, 3.0), &c, &r));
   EXPECT_LT(g.Probability(c, r), o.free_thresh);
   ASSERT_TRUE(g.CellOf(Eigen::Vector2d(-0.8, -0.8), &c, &r));
   EXPECT_FALSE(g.observed[r * g.cols + c]);
-  // A map from wrong poses (rotated by 5 deg about the centre) scores worse.
-  auto wrong = RoomScans();
-  for (auto& s : wrong)
-    s.world_from_sensor = Se2(3, 3, 0.09) * Se2(-3, -3, 0) * s.world_from_sensor;
-  const MapQuality bad = EvaluateMapQuality(BuildOccupancyGrid(wrong, o), SquareRoom(), 0.65);
-  EXPECT_LT(bad.occupied_near_wall_share, 0.6);
 }
 
 TEST(OccupancyTest, MapServerPgmAndYamlConventions) {
@@ -104,7 +92,7 @@ TEST(OccupancyTest, MapServerPgmAndYamlConventions) {
   EXPECT_EQ(r, 0);
 }
 
-TEST(RasterizeTest, WritesMapsCloudQualityAndComparison) {
+TEST(RasterizeTest, WritesMapsCloudAndComparison) {
   const std::string dir = TestDir();
   std::mt19937 rng(4);
   std::vector<ScanPoints> scans;
@@ -118,22 +106,37 @@ TEST(RasterizeTest, WritesMapsCloudQualityAndComparison) {
     truth.push_back({10.0 + k, pose});
     shifted.push_back({10.0 + k, Se2(0.0, 0.3 * k, 0.05 * k) * truth.back().world_from_robot});
   }
+  truth.pop_back();  // The last scan lies outside this trajectory: skipped.
   RasterizeOptions o;
-  Provenance prov;
-  prov.tool = "test";
-  const RasterizeSummary s =
-      RunRasterize(scans, keyframes, truth, {{"drifted", shifted}}, SquareRoom(), o, dir, prov);
-  ASSERT_EQ(s.maps.size(), 2u);
-  EXPECT_EQ(s.maps[0].scans_used, 8);
-  EXPECT_GE(s.maps[0].quality.occupied_near_wall_share, 0.9);
-  EXPECT_LT(s.maps[1].quality.occupied_near_wall_share, s.maps[0].quality.occupied_near_wall_share);
-  for (const char* f :
-       {"map.pgm", "map.yaml", "map.png", "map_cloud.ply", "map_quality.json", "map_compare.png"}) {
+  const RasterizeResult r =
+      RunRasterize(scans, keyframes, ScanPrepOptions(), truth, {{"drifted", shifted}}, o);
+  ASSERT_EQ(r.maps.size(), 2u);
+  EXPECT_EQ(r.maps[0].name, o.label);
+  EXPECT_EQ(r.maps[0].scans_used, 7);
+  EXPECT_EQ(r.maps[0].scans_skipped, 1);
+  EXPECT_EQ(r.maps[1].name, "drifted");
+  EXPECT_EQ(r.maps[1].scans_used, 8);
+  // Comparison maps share one grid; the main map's own grid covers its scans only.
+  EXPECT_EQ(r.maps[0].grid.cols, r.maps[1].grid.cols);
+  EXPECT_EQ(r.maps[0].grid.origin_m, r.maps[1].grid.origin_m);
+  EXPECT_LE(r.main_grid.cols * r.main_grid.rows, r.maps[0].grid.cols * r.maps[0].grid.rows);
+  // A tighter range limit (the keyframes' scan_prep) integrates fewer points.
+  ScanPrepOptions near;
+  near.range_max_m = 2.0;
+  const RasterizeResult short_range = RunRasterize(scans, keyframes, near, truth, {}, o);
+  EXPECT_LT(short_range.cloud_in_world.size(), r.cloud_in_world.size());
+  for (const Eigen::Vector2f& p : r.cloud_in_world) {
+    ASSERT_TRUE(p.x() > -0.1 && p.x() < 6.1 && p.y() > -0.1 && p.y() < 6.1) << p.transpose();
+  }
+  WriteRasterizeOutputs(dir, r, o.grid);
+  for (const char* f : {"map.pgm", "map.yaml", "map.png", "map_cloud.ply", "map_compare.png",
+                        "map_compare_0.png", "map_compare_main.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
   }
   // The merged cloud parses as PLY with one vertex per integrated point.
   size_t points = 0;
-  for (const auto& sc : scans) points += sc.p_in_sensor.size();
+  for (size_t k = 0; k + 1 < scans.size(); ++k) points += scans[k].p_in_sensor.size();
+  EXPECT_EQ(r.cloud_in_world.size(), points);
   const std::string ply = ReadAll(dir + "/map_cloud.ply");
   const size_t end = ply.find("end_header\n");
   ASSERT_NE(end, std::string::npos);
@@ -142,7 +145,8 @@ TEST(RasterizeTest, WritesMapsCloudQualityAndComparison) {
   float x = 0, y = 0;
   std::memcpy(&x, ply.data() + end + 11, 4);
   std::memcpy(&y, ply.data() + end + 15, 4);
-  EXPECT_TRUE(x > -0.1 && x < 6.1 && y > -0.1 && y < 6.1);
+  EXPECT_FLOAT_EQ(x, r.cloud_in_world[0].x());
+  EXPECT_FLOAT_EQ(y, r.cloud_in_world[0].y());
 }
 
 }  // namespace

@@ -225,7 +225,7 @@ const std::string kEvaluate =
     "--out-table {o}/table.md --out-plot {o}/overlay.png";
 const std::string kRadioMap =
     "--fingerprints {d}/parsed/fingerprints.json --trajectory {d}/parsed/ground_truth.json "
-    "--technology wifi --out-json {o}/map.json --out-csv {o}/map.csv";
+    "--model {d}/model.json --technology wifi --out-json {o}/map.json --out-csv {o}/map.csv";
 const std::string kSimulate = "--world {d}/world.yaml --out {o}";
 const std::string kSynthesize = "--parsed-in {d}/parsed --out {o}";
 

@@ -1,0 +1,90 @@
+#include "pipeline/eval/map_quality.h"
+
+#include <gtest/gtest.h>
+
+#include "pipeline/io/json_util.h"
+#include "tests/io/test_util.h"
+#include "tests/lidar/synthetic_scans.h"
+
+namespace rs {
+namespace {
+
+std::vector<Segment> SquareRoom() {
+  auto s = [](double x0, double y0, double x1, double y1) {
+    return Segment{Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y1)};
+  };
+  return {s(0, 0, 6, 0), s(6, 0, 6, 6), s(6, 6, 0, 6), s(0, 6, 0, 0)};
+}
+
+// Scans of the square room from a loop of exact poses.
+std::vector<PosedScan> RoomScans() {
+  std::mt19937 rng(9);
+  std::vector<PosedScan> out;
+  for (int k = 0; k < 12; ++k) {
+    const double a = 2 * kPi * k / 12;
+    const Se2 world_from_robot(3 + 1.5 * std::cos(a), 3 + 1.5 * std::sin(a), a + kPi / 2);
+    const ScanPoints s = test::CastScan(SquareRoom(), world_from_robot, Se2(), 0.01, &rng);
+    out.push_back({world_from_robot, test::ToDouble(s)});
+  }
+  return out;
+}
+
+TEST(MapQuality, SquareRoomAtExactPosesMatchesWalls) {
+  const OccupancyOptions o;
+  const OccupancyGrid g = BuildOccupancyGrid(RoomScans(), o);
+  const MapQuality q = EvaluateMapQuality(g, SquareRoom(), o.occupied_thresh);
+  EXPECT_GT(q.occupied_cells, 400);
+  EXPECT_GE(q.occupied_near_wall_share, 0.90);
+  EXPECT_GE(q.observed_wall_share, 0.95);
+  EXPECT_NEAR(q.wall_length_m, 24.0, 1e-9);
+  // A map from wrong poses (rotated by 5 deg about the centre) scores worse.
+  auto wrong = RoomScans();
+  for (auto& s : wrong)
+    s.world_from_sensor = Se2(3, 3, 0.09) * Se2(-3, -3, 0) * s.world_from_sensor;
+  const MapQuality bad = EvaluateMapQuality(BuildOccupancyGrid(wrong, o), SquareRoom(), 0.65);
+  EXPECT_LT(bad.occupied_near_wall_share, 0.6);
+}
+
+// Every map of a rasterize run scored, the main map on its own grid; the JSON carries them.
+TEST(MapQuality, ScoresEveryRasterizedMapAndWritesThem) {
+  std::mt19937 rng(4);
+  std::vector<ScanPoints> scans;
+  std::vector<Keyframe> keyframes;
+  Trajectory truth, shifted;
+  for (int k = 0; k < 8; ++k) {
+    const Se2 pose(1.5 + 0.4 * k, 2.0 + 0.2 * k, 0.3 * k);
+    scans.push_back(
+        test::CastScan(SquareRoom(), pose, Se2(0.1, 0.0, 0.0), 0.01, &rng, 541, 10.0 + k));
+    keyframes.push_back({10.0 + k, k, 0});
+    truth.push_back({10.0 + k, pose});
+    shifted.push_back({10.0 + k, Se2(0.0, 0.3 * k, 0.05 * k) * truth.back().world_from_robot});
+  }
+  RasterizeOptions o;
+  const RasterizeResult r =
+      RunRasterize(scans, keyframes, ScanPrepOptions(), truth, {{"drifted", shifted}}, o);
+  const std::vector<NamedMapQuality> q = EvaluateMaps(r, SquareRoom(), o);
+  ASSERT_EQ(q.size(), 2u);
+  EXPECT_EQ(q[0].name, o.label);
+  EXPECT_EQ(q[0].scans_used, 8);
+  EXPECT_GE(q[0].quality.occupied_near_wall_share, 0.9);
+  EXPECT_EQ(q[0].quality.occupied_cells,
+            EvaluateMapQuality(r.main_grid, SquareRoom(), o.grid.occupied_thresh).occupied_cells);
+  EXPECT_EQ(q[1].name, "drifted");
+  EXPECT_LT(q[1].quality.occupied_near_wall_share, q[0].quality.occupied_near_wall_share);
+
+  const std::string path = TestDir() + "/map_quality.json";
+  Provenance prov;
+  prov.tool = "test";
+  WriteMapQualityJson(path, q, o, prov);
+  const Json doc = ReadJsonFile(path);
+  CheckSchema(doc, path, "radioslam.map_quality", 1);
+  EXPECT_EQ(doc["tolerance_m"].get<double>(), o.wall_tolerance_m);
+  ASSERT_EQ(doc["maps"].size(), 2u);
+  EXPECT_EQ(doc["maps"][1]["name"], "drifted");
+  EXPECT_EQ(doc["maps"][0]["occupied_cells"].get<int>(), q[0].quality.occupied_cells);
+  EXPECT_DOUBLE_EQ(doc["maps"][1]["observed_wall_share"].get<double>(),
+                   q[1].quality.observed_wall_share);
+}
+
+}  // namespace
+}  // namespace rs
