@@ -133,21 +133,31 @@ void Figure::SetYRange(double lo, double hi) {
   y_hi_ = hi;
 }
 
-void Figure::SavePng(const std::string& path) const {
-  // Data bounds.
+namespace {
+
+using SegmentSets = std::vector<Figure::SegmentSet>;
+
+// The data bounds [x_lo, x_hi] x [y_lo, y_hi] of a figure.
+struct Range {
+  double x_lo = 0, x_hi = 1, y_lo = 0, y_hi = 1;
+};
+
+// Bounds of every finite point, error bar end and segment end, with a margin (3 % in x,
+// 5 % in y); a unit box without data, a unit span for a flat axis.
+Range DataRange(const std::vector<Series>& series, const SegmentSets& sets) {
   double xl = std::numeric_limits<double>::infinity(), xh = -xl, yl = xl, yh = -xl;
   auto grow = [&](double x, double y) {
     if (!std::isfinite(x) || !std::isfinite(y)) return;
     xl = std::min(xl, x), xh = std::max(xh, x), yl = std::min(yl, y), yh = std::max(yh, y);
   };
-  for (const Series& s : series_) {
+  for (const Series& s : series) {
     for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
       const double e = i < s.y_err.size() ? s.y_err[i] : 0.0;
       grow(s.x[i], s.y[i] - e);
       grow(s.x[i], s.y[i] + e);
     }
   }
-  for (const SegmentSet& set : segment_sets_) {
+  for (const Figure::SegmentSet& set : sets) {
     for (const auto& seg : set.segments) {
       grow(seg[0], seg[1]);
       grow(seg[2], seg[3]);
@@ -157,78 +167,103 @@ void Figure::SavePng(const std::string& path) const {
   if (xh - xl < 1e-9) xl -= 0.5, xh += 0.5;
   if (yh - yl < 1e-9) yl -= 0.5, yh += 0.5;
   const double mx = 0.03 * (xh - xl), my = 0.05 * (yh - yl);
-  double x_lo = fixed_x_ ? x_lo_ : xl - mx, x_hi = fixed_x_ ? x_hi_ : xh + mx;
-  double y_lo = fixed_y_ ? y_lo_ : yl - my, y_hi = fixed_y_ ? y_hi_ : yh + my;
+  return {xl - mx, xh + mx, yl - my, yh + my};
+}
 
-  // The legend sits right of the frame, never over the data.
+// Width of the legend right of the frame (0 without labels).
+int LegendWidth(const std::vector<Series>& series, const SegmentSets& sets) {
   int legend_w = 0;
   auto widen = [&](const std::string& label) {
     if (label.empty()) return;
     int baseline = 0;
     legend_w = std::max(legend_w, 40 + cv::getTextSize(label, kFont, 0.45, 1, &baseline).width);
   };
-  for (const SegmentSet& set : segment_sets_) widen(set.label);
-  for (const Series& s : series_) widen(s.label);
-  const int left = 80, right = 20 + legend_w, top = 50, bottom = 60;
-  const int pw = width_px_ - left - right, ph = height_px_ - top - bottom;
-  if (equal_aspect_) {
-    // Expand the tighter axis so one metre is the same number of pixels on both.
-    const double sx = (x_hi - x_lo) / pw, sy = (y_hi - y_lo) / ph;
+  for (const Figure::SegmentSet& set : sets) widen(set.label);
+  for (const Series& s : series) widen(s.label);
+  return legend_w;
+}
+
+// The plot rectangle in pixels and the data range it shows.
+struct Frame {
+  static constexpr int kShift = 4;  // Sub-pixel drawing.
+  Range range;
+  int left = 80, top = 50, pw = 0, ph = 0;
+
+  cv::Point2d ToPx(double x, double y) const {
+    return cv::Point2d(left + (x - range.x_lo) / (range.x_hi - range.x_lo) * pw,
+                       top + (range.y_hi - y) / (range.y_hi - range.y_lo) * ph);
+  }
+  // A point of the plot rectangle's sub-image, in fixed point (kShift bits).
+  cv::Point InPlot(double x, double y) const {
+    const cv::Point2d p = ToPx(x, y);
+    return cv::Point(static_cast<int>(std::lround(p.x * (1 << kShift))),
+                     static_cast<int>(std::lround(p.y * (1 << kShift)))) -
+           cv::Point(left << kShift, top << kShift);
+  }
+};
+
+// The frame of a width x height image with a legend `legend_w` wide; with equal_aspect the
+// tighter axis grows so that one unit is the same number of pixels on both.
+Frame MakeFrame(int width_px, int height_px, int legend_w, Range range, bool equal_aspect) {
+  Frame f;
+  const int right = 20 + legend_w, bottom = 60;
+  f.pw = width_px - f.left - right;
+  f.ph = height_px - f.top - bottom;
+  if (equal_aspect) {
+    const double sx = (range.x_hi - range.x_lo) / f.pw, sy = (range.y_hi - range.y_lo) / f.ph;
     if (sx > sy) {
-      const double c = 0.5 * (y_lo + y_hi), h = 0.5 * sx * ph;
-      y_lo = c - h, y_hi = c + h;
+      const double c = 0.5 * (range.y_lo + range.y_hi), h = 0.5 * sx * f.ph;
+      range.y_lo = c - h, range.y_hi = c + h;
     } else {
-      const double c = 0.5 * (x_lo + x_hi), h = 0.5 * sy * pw;
-      x_lo = c - h, x_hi = c + h;
+      const double c = 0.5 * (range.x_lo + range.x_hi), h = 0.5 * sy * f.pw;
+      range.x_lo = c - h, range.x_hi = c + h;
     }
   }
-  auto to_px = [&](double x, double y) {
-    return cv::Point2d(left + (x - x_lo) / (x_hi - x_lo) * pw,
-                       top + (y_hi - y) / (y_hi - y_lo) * ph);
-  };
-  const int kShift = 4;  // Sub-pixel drawing.
-  auto fixed = [&](cv::Point2d p) {
-    return cv::Point(static_cast<int>(std::lround(p.x * (1 << kShift))),
-                     static_cast<int>(std::lround(p.y * (1 << kShift))));
-  };
+  f.range = range;
+  return f;
+}
 
-  cv::Mat img(height_px_, width_px_, CV_8UC3, kWhite);
-  // Grid and ticks.
-  const double xs = TickStep(x_hi - x_lo, 8), ys = TickStep(y_hi - y_lo, 6);
-  for (double x = std::ceil(x_lo / xs) * xs; x <= x_hi + 1e-9; x += xs) {
-    const cv::Point2d p = to_px(x, y_lo);
-    cv::line(img, cv::Point(p.x, top), cv::Point(p.x, top + ph), kGray, 1);
-    PutTextCentered(img, FormatTick(x, xs), cv::Point(p.x, top + ph + 15), 0.4);
+// Grid lines at "nice" ticks, tick labels and the frame.
+void DrawGrid(cv::Mat& img, const Frame& f) {
+  const Range& r = f.range;
+  const double xs = TickStep(r.x_hi - r.x_lo, 8), ys = TickStep(r.y_hi - r.y_lo, 6);
+  for (double x = std::ceil(r.x_lo / xs) * xs; x <= r.x_hi + 1e-9; x += xs) {
+    const cv::Point2d p = f.ToPx(x, r.y_lo);
+    cv::line(img, cv::Point(p.x, f.top), cv::Point(p.x, f.top + f.ph), kGray, 1);
+    PutTextCentered(img, FormatTick(x, xs), cv::Point(p.x, f.top + f.ph + 15), 0.4);
   }
-  for (double y = std::ceil(y_lo / ys) * ys; y <= y_hi + 1e-9; y += ys) {
-    const cv::Point2d p = to_px(x_lo, y);
-    cv::line(img, cv::Point(left, p.y), cv::Point(left + pw, p.y), kGray, 1);
+  for (double y = std::ceil(r.y_lo / ys) * ys; y <= r.y_hi + 1e-9; y += ys) {
+    const cv::Point2d p = f.ToPx(r.x_lo, y);
+    cv::line(img, cv::Point(f.left, p.y), cv::Point(f.left + f.pw, p.y), kGray, 1);
     const std::string t = FormatTick(y, ys);
     int baseline = 0;
     const cv::Size size = cv::getTextSize(t, kFont, 0.4, 1, &baseline);
-    cv::putText(img, t, cv::Point(left - 6 - size.width, p.y + size.height / 2), kFont, 0.4, kBlack,
-                1, cv::LINE_AA);
+    cv::putText(img, t, cv::Point(f.left - 6 - size.width, p.y + size.height / 2), kFont, 0.4,
+                kBlack, 1, cv::LINE_AA);
   }
-  cv::rectangle(img, cv::Rect(left, top, pw, ph), kBlack, 1);
+  cv::rectangle(img, cv::Rect(f.left, f.top, f.pw, f.ph), kBlack, 1);
+}
 
-  cv::Mat plot = img(cv::Rect(left, top, pw, ph));
-  const cv::Point offset(left << kShift, top << kShift);
-  for (const SegmentSet& set : segment_sets_) {
+// Segments, then series, clipped to the plot rectangle `plot`.
+void DrawData(cv::Mat& plot, const Frame& f, const std::vector<Series>& series,
+              const SegmentSets& sets) {
+  constexpr int kShift = Frame::kShift;
+  for (const Figure::SegmentSet& set : sets) {
     for (const auto& seg : set.segments) {
-      cv::line(plot, fixed(to_px(seg[0], seg[1])) - offset, fixed(to_px(seg[2], seg[3])) - offset,
-               Bgr(set.color), std::max(1, static_cast<int>(set.width_px)), cv::LINE_AA, kShift);
+      cv::line(plot, f.InPlot(seg[0], seg[1]), f.InPlot(seg[2], seg[3]), Bgr(set.color),
+               std::max(1, static_cast<int>(set.width_px)), cv::LINE_AA, kShift);
     }
   }
-  for (const Series& s : series_) {
+  for (const Series& s : series) {
     const int w = std::max(1, static_cast<int>(std::lround(s.width_px)));
     const size_t n = std::min(s.x.size(), s.y.size());
     for (size_t i = 0; i < n; ++i) {
-      const cv::Point p = fixed(to_px(s.x[i], s.y[i])) - offset;
+      const cv::Point p = f.InPlot(s.x[i], s.y[i]);
       switch (s.style) {
         case Series::Style::kLine:
           if (i > 0) {
-            cv::line(plot, fixed(to_px(s.x[i - 1], s.y[i - 1])) - offset, p, Bgr(s.color), w,
-                     cv::LINE_AA, kShift);
+            cv::line(plot, f.InPlot(s.x[i - 1], s.y[i - 1]), p, Bgr(s.color), w, cv::LINE_AA,
+                     kShift);
           }
           break;
         case Series::Style::kPoints:
@@ -236,40 +271,63 @@ void Figure::SavePng(const std::string& path) const {
           break;
         case Series::Style::kErrorBars: {
           const double e = i < s.y_err.size() ? s.y_err[i] : 0.0;
-          cv::line(plot, fixed(to_px(s.x[i], s.y[i] - e)) - offset,
-                   fixed(to_px(s.x[i], s.y[i] + e)) - offset, Bgr(s.color), 1, cv::LINE_AA, kShift);
+          cv::line(plot, f.InPlot(s.x[i], s.y[i] - e), f.InPlot(s.x[i], s.y[i] + e), Bgr(s.color),
+                   1, cv::LINE_AA, kShift);
           cv::circle(plot, p, (w + 1) << kShift, Bgr(s.color), cv::FILLED, cv::LINE_AA, kShift);
           break;
         }
       }
     }
   }
+}
 
-  // Title, labels, legend.
-  PutTextCentered(img, title_, cv::Point(width_px_ / 2, 22), 0.6, 1);
-  PutTextCentered(img, x_label_, cv::Point(left + pw / 2, height_px_ - 18), 0.5);
-  {
-    int baseline = 0;
-    const cv::Size size = cv::getTextSize(y_label_, kFont, 0.5, 1, &baseline);
-    cv::Mat label(size.height + 8, size.width + 4, CV_8UC3, kWhite);
-    cv::putText(label, y_label_, cv::Point(2, size.height + 2), kFont, 0.5, kBlack, 1, cv::LINE_AA);
-    cv::Mat rotated;
-    cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
-    const int y0 = std::max(0, top + ph / 2 - rotated.rows / 2);
-    if (y0 + rotated.rows <= img.rows && rotated.cols + 4 <= left) {
-      rotated.copyTo(img(cv::Rect(4, y0, rotated.cols, rotated.rows)));
-    }
+// Title above, x label below, y label rotated left of the frame.
+void DrawLabels(cv::Mat& img, const Frame& f, const std::string& title, const std::string& x_label,
+                const std::string& y_label) {
+  PutTextCentered(img, title, cv::Point(img.cols / 2, 22), 0.6, 1);
+  PutTextCentered(img, x_label, cv::Point(f.left + f.pw / 2, img.rows - 18), 0.5);
+  int baseline = 0;
+  const cv::Size size = cv::getTextSize(y_label, kFont, 0.5, 1, &baseline);
+  cv::Mat label(size.height + 8, size.width + 4, CV_8UC3, kWhite);
+  cv::putText(label, y_label, cv::Point(2, size.height + 2), kFont, 0.5, kBlack, 1, cv::LINE_AA);
+  cv::Mat rotated;
+  cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+  const int y0 = std::max(0, f.top + f.ph / 2 - rotated.rows / 2);
+  if (y0 + rotated.rows <= img.rows && rotated.cols + 4 <= f.left) {
+    rotated.copyTo(img(cv::Rect(4, y0, rotated.cols, rotated.rows)));
   }
-  int ly = top + 16;
+}
+
+// One legend line per labelled segment set, then per labelled series, right of the frame.
+void DrawLegend(cv::Mat& img, const Frame& f, const std::vector<Series>& series,
+                const SegmentSets& sets) {
+  int ly = f.top + 16;
+  const int x = f.left + f.pw;
   auto legend = [&](const std::string& label, const Color& color) {
     if (label.empty()) return;
-    cv::line(img, cv::Point(left + pw + 12, ly - 4), cv::Point(left + pw + 37, ly - 4), Bgr(color),
-             3, cv::LINE_AA);
-    cv::putText(img, label, cv::Point(left + pw + 44, ly), kFont, 0.45, kBlack, 1, cv::LINE_AA);
+    cv::line(img, cv::Point(x + 12, ly - 4), cv::Point(x + 37, ly - 4), Bgr(color), 3, cv::LINE_AA);
+    cv::putText(img, label, cv::Point(x + 44, ly), kFont, 0.45, kBlack, 1, cv::LINE_AA);
     ly += 18;
   };
-  for (const SegmentSet& set : segment_sets_) legend(set.label, set.color);
-  for (const Series& s : series_) legend(s.label, s.color);
+  for (const Figure::SegmentSet& set : sets) legend(set.label, set.color);
+  for (const Series& s : series) legend(s.label, s.color);
+}
+
+}  // namespace
+
+void Figure::SavePng(const std::string& path) const {
+  Range range = DataRange(series_, segment_sets_);
+  if (fixed_x_) range.x_lo = x_lo_, range.x_hi = x_hi_;
+  if (fixed_y_) range.y_lo = y_lo_, range.y_hi = y_hi_;
+  // The legend sits right of the frame, never over the data.
+  const Frame f =
+      MakeFrame(width_px_, height_px_, LegendWidth(series_, segment_sets_), range, equal_aspect_);
+  cv::Mat img(height_px_, width_px_, CV_8UC3, kWhite);
+  DrawGrid(img, f);
+  cv::Mat plot = img(cv::Rect(f.left, f.top, f.pw, f.ph));
+  DrawData(plot, f, series_, segment_sets_);
+  DrawLabels(img, f, title_, x_label_, y_label_);
+  DrawLegend(img, f, series_, segment_sets_);
   WritePng(path, img);
 }
 

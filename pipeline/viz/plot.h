@@ -41,13 +41,14 @@ class Figure {
   // Renders and writes a PNG atomically.
   void SavePng(const std::string& path) const;
 
- private:
-  struct SegmentSet {
+  struct SegmentSet {  // One AddSegments call.
     std::vector<std::array<double, 4>> segments;
     Color color;
     double width_px;
     std::string label;
   };
+
+ private:
   int width_px_, height_px_;
   std::string title_, x_label_, y_label_;
   std::vector<Series> series_;
