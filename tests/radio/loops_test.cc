@@ -55,8 +55,7 @@ TEST(InvertedIndex, CandidatesEqualBruteForce) {
   const RandomCase c = MakeRandomCase(400, 30, 3);
   ASSERT_EQ(c.set.fingerprints.size(), 400u);
   RadioLoopOptions o;
-  o.min_similarity = 0.7;  // Paper settings, no thinning (tests set their own).
-  o.thin_cluster_m = 0.0;
+  o.thin_cluster_m = 0.0;  // No thinning: every pair above the threshold.
   o.max_per_node = 0;
   o.min_travel_m = 25.5;
   o.min_similarity = 0.6;
@@ -90,7 +89,7 @@ TEST(InvertedIndex, CandidatesEqualBruteForce) {
 TEST(RadioLoops, ConstraintsCarryModelValues) {
   const RandomCase c = MakeRandomCase(200, 20, 11);
   RadioLoopOptions o;
-  o.min_similarity = 0.7;  // Paper settings, no thinning (tests set their own).
+  o.min_similarity = 0.7;  // The paper's threshold, no thinning.
   o.thin_cluster_m = 0.0;
   o.max_per_node = 0;
   o.min_travel_m = 10.0;
@@ -117,8 +116,7 @@ TEST(RadioLoops, ConstraintsCarryModelValues) {
 TEST(RadioLoops, ThinningKeepsTheBest) {
   const RandomCase c = MakeRandomCase(300, 15, 5);
   RadioLoopOptions o;
-  o.min_similarity = 0.7;  // Paper settings, no thinning (tests set their own).
-  o.thin_cluster_m = 0.0;
+  o.thin_cluster_m = 0.0;  // No thinning first: every pair above the threshold.
   o.max_per_node = 0;
   o.min_travel_m = 5.0;
   o.min_similarity = 0.5;
@@ -158,8 +156,7 @@ TEST(RadioLoops, SyntheticWorldClosuresAreTrue) {
   const RadioModel model = TrainRadioModel(w.scans, w.ground_truth, Technology::kWifi, t, "syn");
   const FingerprintSet set = BuildFingerprints(w.scans, Technology::kWifi, model.fingerprint);
   RadioLoopOptions o;
-  o.min_similarity = 0.7;  // Paper settings, no thinning (tests set their own).
-  o.thin_cluster_m = 0.0;
+  o.thin_cluster_m = 0.0;  // No thinning: every pair above the threshold.
   o.max_per_node = 0;
   o.min_similarity = 0.9;
   RadioLoopStats stats;

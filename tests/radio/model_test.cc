@@ -108,7 +108,6 @@ TEST(Model, SyntheticWorldGivesDistanceFallingWithSimilarity) {
   const SyntheticWorld w = MakeSyntheticWorld(3, 40, 3.0, 42);
   TrainOptions o;
   o.fingerprint.transform = "offset";
-  o.max_path_separation_m = 15.0;
   o.max_path_separation_m = 20.0;
   const RadioModel m = TrainRadioModel(w.scans, w.ground_truth, Technology::kWifi, o, "synthetic");
   EXPECT_GT(m.num_fingerprints, 100);
@@ -149,7 +148,6 @@ TEST(ModelIo, RoundTripAndRejection) {
   SyntheticWorld w = MakeSyntheticWorld(2, 20, 3.0, 5);
   for (RadioScan& s : w.scans) s.technology = Technology::kLte;
   TrainOptions o;
-  o.fingerprint.transform = "offset";
   o.max_path_separation_m = 15.0;
   o.fingerprint.transform = "linear";
   o.fingerprint.merge_window_s = 1.0;

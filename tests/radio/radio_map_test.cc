@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -76,6 +77,58 @@ TEST(RadioMap, WritesHeatmapsAndCoverage) {
   char resolution[64];
   std::snprintf(resolution, sizeof(resolution), "resolution: %.6f", o.cell_m);
   EXPECT_NE(text.find(resolution), std::string::npos) << text;
+}
+
+// The heatmap grid holds the Gaussian-kernel regression of the transmitter's dBm: two
+// observations 4 m apart (-50 and -70 dBm), a cell between them read back from the PGM with
+// the YAML's value range equals the kernel-weighted mean; cells beyond max_range_m hold no data.
+TEST(RadioMap, HeatmapGridHoldsTheKernelRegression) {
+  RadioMap map;
+  map.transmitters.names = {"a"};
+  map.entries = {{1.0, Se2(0, 0, 0), {0}, {-50.0}}, {2.0, Se2(4, 0, 0), {0}, {-70.0}}};
+  RadioMapOptions o;
+  o.num_heatmaps = 1;
+  o.cell_m = 0.5;
+  o.kernel_sigma_m = 2.0;
+  o.max_range_m = 5.0;
+  o.margin_m = 6.0;  // Grid [-6, 10] x [-6, 6]: 32 x 24 cells, corners beyond max_range_m.
+  const std::string dir = TestDir() + "/grid";
+  SaveRadioMapPlots(dir, map, o);
+  std::ifstream pgm(dir + "/heatmap_0_wifi.pgm", std::ios::binary);
+  std::string magic;
+  int cols = 0, rows = 0, max_value = 0;
+  pgm >> magic >> cols >> rows >> max_value;
+  pgm.get();
+  const std::string pixels((std::istreambuf_iterator<char>(pgm)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(cols, 32);
+  ASSERT_EQ(rows, 24);
+  ASSERT_EQ(pixels.size(), 32u * 24u);
+  const std::string yaml = ReadFileToString(dir + "/heatmap_0_wifi.yaml");
+  double lo = 0.0, hi = 0.0;
+  ASSERT_EQ(std::sscanf(yaml.c_str() + yaml.find("value_min:"), "value_min: %lf", &lo), 1);
+  ASSERT_EQ(std::sscanf(yaml.c_str() + yaml.find("value_max:"), "value_max: %lf", &hi), 1);
+  EXPECT_NE(yaml.find("origin: [-6.000000, -6.000000, 0.0]"), std::string::npos) << yaml;
+  // The range: cells within max_range_m of one observation only hold its value.
+  EXPECT_NEAR(lo, -70.0, 1e-3);
+  EXPECT_NEAR(hi, -50.0, 1e-3);
+  // Cell (col, row) from the bottom-left; PGM row 0 is the top.
+  auto value = [&](int c, int r) {
+    const int p = static_cast<unsigned char>(pixels[static_cast<size_t>(rows - 1 - r) * cols + c]);
+    return p == 0 ? std::nan("") : lo + (p - 1) * (hi - lo) / 254.0;
+  };
+  const double quantum = (hi - lo) / 254.0;
+  // Cell 15 / row 11: centre (1.75, -0.25), 1.77 m from the first, 2.26 m from the second.
+  const double w0 = std::exp(-(1.75 * 1.75 + 0.0625) / 8.0);
+  const double w1 = std::exp(-(2.25 * 2.25 + 0.0625) / 8.0);
+  EXPECT_NEAR(value(15, 11), (-50.0 * w0 - 70.0 * w1) / (w0 + w1), quantum);
+  // Symmetric about x = 2: cells 15 and 16 average to -60 dBm.
+  EXPECT_NEAR(value(15, 11) + value(16, 11), -120.0, 2 * quantum);
+  // At an observation the map leans to it.
+  EXPECT_GT(value(12, 12), -55.0);  // Centre (0.25, 0.25), by the -50 dBm observation.
+  EXPECT_LT(value(19, 12), -65.0);  // Centre (3.75, 0.25), by the -70 dBm observation.
+  // A corner, more than 5 m from both: no data.
+  EXPECT_TRUE(std::isnan(value(0, 0)));
+  EXPECT_TRUE(std::isnan(value(31, 23)));
 }
 
 }  // namespace

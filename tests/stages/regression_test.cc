@@ -3,6 +3,7 @@
 // thresholds are the acceptance criteria of Radio SLAM and Radio+LiDAR SLAM.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "pipeline/core/trajectory.h"
@@ -48,21 +49,26 @@ TEST_P(Pipeline, OccupiedCellsLieOnTrueWalls) {
   EXPECT_GE(final_map["occupied_near_wall_share"].get<double>(), 0.90);
 }
 
-// Every accepted LiDAR loop closure agrees with the final trajectory within 0.3 m.
-TEST_P(Pipeline, NoAcceptedLidarLoopContradictsTheFinalTrajectory) {
+// Every accepted LiDAR loop closure agrees with the ground truth (the relative pose of the
+// true poses at its two scan times) within 0.2 m and 0.02 rad. Checked against the truth, not
+// against the trajectory optimised from these same closures.
+TEST_P(Pipeline, EveryAcceptedLidarLoopAgreesWithTheTruth) {
   const std::vector<Constraint> loops =
       ReadConstraintsJson(Out(GetParam()) + "/lidar/loops_lidar.json");
-  const Trajectory final_traj = ReadTrajectoryJson(Out(GetParam()) + "/lidar/traj_lidar.json");
+  const Trajectory truth = ReadTrajectoryJson(Out(GetParam()) + "/parsed/ground_truth.json");
   ASSERT_FALSE(loops.empty());
-  double worst_m = 0.0;
+  double worst_m = 0.0, worst_rad = 0.0;
   for (const Constraint& c : loops) {
-    const auto world_from_i = InterpolateAt(final_traj, c.t_i_s);
-    const auto world_from_j = InterpolateAt(final_traj, c.t_j_s);
+    const auto world_from_i = InterpolateAt(truth, c.t_i_s);
+    const auto world_from_j = InterpolateAt(truth, c.t_j_s);
     ASSERT_TRUE(world_from_i && world_from_j);
     const Se2 error = c.i_from_j.Inverse() * Between(*world_from_i, *world_from_j);
     worst_m = std::max(worst_m, error.translation().norm());
+    worst_rad = std::max(worst_rad, std::abs(error.theta()));
   }
-  EXPECT_LE(worst_m, 0.3) << loops.size() << " loops";
+  RecordProperty("worst_lidar_loop_error_m", std::to_string(worst_m));
+  EXPECT_LE(worst_m, 0.2) << loops.size() << " loops";
+  EXPECT_LE(worst_rad, 0.02) << loops.size() << " loops";
 }
 
 INSTANTIATE_TEST_SUITE_P(SampleWorlds, Pipeline, ::testing::Values("small", "building"));
