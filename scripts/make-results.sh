@@ -67,6 +67,8 @@ CARMEN=../shared/datasets/carmen-corrected
 # The longest runs first.
 spawn run building building
 spawn run building-paper building configs/paper.yaml
+# Held out (issue 14): a world and seed no default was tuned on, reported beside the tuned runs.
+spawn run building-heldout building-heldout configs/heldout.yaml
 spawn run small small
 [ -d "$ILC" ] && spawn ilc20
 for log in intel aces; do
@@ -178,6 +180,11 @@ print(f"| WiFi+LTE SLAM (one graph) mean error | {ate(b, 'fused'):.2f} m | |")
 print(f"| Radio+LiDAR SLAM mean error | {x:.3f} m | 0.84 m (GMapping 4.31 m) |")
 pw, po = ate(b + "-paper", "wifi"), ate(b + "-paper", "odometry")
 print(f"| WiFi SLAM with the paper's settings | {pw:.2f} m (odometry {po:.2f} m) | |")
+h = b + "-heldout"
+ho, hw, hx = (ate(h, n) for n in ("odometry", "wifi", "lidar"))
+print(f"| Held-out world (building-heldout, seed 7): WiFi SLAM / Radio+LiDAR SLAM mean error "
+      f"| {hw:.2f} m ({100 * (1 - hw / ho):.0f} % better than odometry, {ho:.2f} m) / "
+      f"{hx:.3f} m | |")
 if os.path.exists(f"{root}/ilc20/eval/metrics.json"):
     i_w, i_o = ate("ilc20", "wifi", "rmse"), ate("ilc20", "odometry", "rmse")
     print(f"| Real ILC 2.0 floor: WiFi SLAM vs PDR (rmse) | {i_w:.1f} m vs {i_o:.1f} m | |")
@@ -242,12 +249,19 @@ PY
   echo "radio setting because its second LiDAR loop search is seeded by the first"
   echo "Radio+LiDAR trajectory. Its ICP chain carries skip edges (keyframe n against n - 2,"
   echo "4, 8, 16), which bound the heading drift between loop closures."
-  for name in small building building-paper; do
+  for name in small building building-paper building-heldout; do
     echo
     case $name in
       small) echo "## Sample world \`small\` (defaults)";;
       building) echo "## Building-scale world \`building\` (defaults)";;
       building-paper) echo "## Building-scale world with the paper's settings (configs/paper.yaml)";;
+      building-heldout)
+        echo "## Held-out world \`building-heldout\` (defaults, simulate.seed 7)"
+        echo
+        echo "Every default was chosen on the small and building worlds at seed 1. This world"
+        echo "(data/worlds/building-heldout.yaml: the building route driven backwards, other"
+        echo "odometry errors, more WiFi shadowing, a quarter of the access points removed) and"
+        echo "seed (configs/heldout.yaml) were used for none of them.";;
     esac
     echo
     cat "$OUTROOT/$name/eval/table.md"
