@@ -1,7 +1,9 @@
-#include "pipeline/map/map_quality.h"
+#include "pipeline/eval/map_quality.h"
 
 #include <algorithm>
 #include <cmath>
+
+#include "pipeline/io/json_util.h"
 
 namespace rs {
 namespace {
@@ -61,6 +63,40 @@ MapQuality EvaluateMapQuality(const OccupancyGrid& g, const std::vector<Segment>
   }
   q.observed_wall_share = samples > 0 ? double(seen) / samples : 0.0;
   return q;
+}
+
+std::vector<NamedMapQuality> EvaluateMaps(const RasterizeResult& result,
+                                          const std::vector<Segment>& walls,
+                                          const RasterizeOptions& options) {
+  std::vector<NamedMapQuality> out;
+  for (size_t m = 0; m < result.maps.size(); ++m) {
+    const RasterizedMap& map = result.maps[m];
+    out.push_back({map.name, map.scans_used, map.scans_skipped,
+                   EvaluateMapQuality(m == 0 ? result.main_grid : map.grid, walls,
+                                      options.grid.occupied_thresh, options.wall_tolerance_m,
+                                      options.wall_sample_m)});
+  }
+  return out;
+}
+
+void WriteMapQualityJson(const std::string& path, const std::vector<NamedMapQuality>& maps,
+                         const RasterizeOptions& options, const Provenance& provenance) {
+  Json list = Json::array();
+  for (const NamedMapQuality& m : maps) {
+    list.push_back({{"name", m.name},
+                    {"scans_used", m.scans_used},
+                    {"scans_skipped", m.scans_skipped},
+                    {"occupied_cells", m.quality.occupied_cells},
+                    {"occupied_near_wall_share", m.quality.occupied_near_wall_share},
+                    {"wall_length_m", m.quality.wall_length_m},
+                    {"observed_wall_share", m.quality.observed_wall_share}});
+  }
+  Json doc = NewDocument("radioslam.map_quality", 1, provenance);
+  doc["tolerance_m"] = options.wall_tolerance_m;
+  doc["sample_step_m"] = options.wall_sample_m;
+  doc["resolution_m"] = options.grid.resolution_m;
+  doc["maps"] = std::move(list);
+  WriteJsonFile(path, doc, true);
 }
 
 }  // namespace rs
