@@ -179,7 +179,7 @@ radio_loops:
   thin_cluster_m: 5
   # at most this many closures per fingerprint; 0 = off
   max_per_node: 3
-  # closure likelihood: gaussian (z = mu(d|s), the paper's) or within (at most the within_quantile quantile of d|s apart, no cost inside)
+  # closure likelihood: gaussian (about mu(d|s)) | within (at most a quantile apart)
   likelihood: gaussian
   # quantile level of d|s bounding a within closure, in (0, 1)
   within_quantile: 0.9
