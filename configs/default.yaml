@@ -179,10 +179,10 @@ radio_loops:
   thin_cluster_m: 5
   # at most this many closures per fingerprint; 0 = off
   max_per_node: 3
-  # place search: members of a place have at least this similarity to its first fingerprint; 0 = off (every pair sharing a transmitter is examined)
-  place_similarity: 0.95
-  # place search: the first this many fingerprints of a place are anchors; every pair examined has an anchor
-  max_anchors_per_place: 32
+  # closure likelihood: gaussian (about mu(d|s)) | within (at most a quantile apart)
+  likelihood: gaussian
+  # quantile level of d|s bounding a within closure, in (0, 1)
+  within_quantile: 0.9
   # consistency pass over the accepted closures
   consistency:
     # none | sequence: keep only closures corroborated by nearby consistent closures
@@ -269,6 +269,10 @@ optimize:
 
 # rs-radio-map: fingerprints at optimized poses
 radio_map:
+  # scans within this window (s) form one fingerprint (use the training value)
+  merge_window_s: 2.5
+  # transmitter seen twice in a window: mean | max (of dBm)
+  merge_rule: mean
   # heatmaps of the most seen transmitters to write
   num_heatmaps: 4
   # heatmap cell size (m)
@@ -573,6 +577,12 @@ rasterize:
     max_cells: 16000000
   # integrate only keyframe scans (false: every scan the trajectory covers)
   keyframes_only: true
+  # returns closer are not integrated (m)
+  range_min_m: 0.1
+  # returns farther are not integrated (m)
+  range_max_m: 20
+  # sensor mounting [x_m, y_m, theta_rad]; empty = from the scan metadata
+  robot_from_sensor: []
   # map quality: cells / wall samples within this of a true wall count (m)
   wall_tolerance_m: 0.1
   # map quality: sampling step along true walls (m)
