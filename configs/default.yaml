@@ -173,6 +173,8 @@ train:
 radio_loops:
   # candidates must be more than this far apart along the odometry path (m)
   min_travel_m: 100
+  # session: min_travel_m only within a session (pairs across sessions always are candidates); campaign: for every pair
+  min_travel_scope: session
   # candidates must have similarity above this
   min_similarity: 0.9
   # keep the best partner per cluster of partners closer than this along the path (m); 0 = off

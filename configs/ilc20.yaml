@@ -5,9 +5,16 @@ parse:
   format: ilc20
 radio_loops:
   min_similarity: 0.85
+  # Sessions (traces) linked as before issue 10's placement: on this floor the closures at
+  # s > 0.85 split the 106 traces into 25 unconnected components, and the joint solve under
+  # the Gaussian distance likelihood spoils the placed ones (placement alone: 5.96 m rmse over
+  # the 23 placed traces, joint: 14.97 m; campaign 47.1 m against 40.1 m with the gap edges).
+  min_travel_scope: campaign
 optimize:
+  graph:
+    session_link: gap
   # The traces' PDR headings are compass-referenced (pipeline/pdr/ilc_campaign.h): sessions
-  # share one heading frame, placement estimates their positions only.
+  # share one heading frame, placement (session_link none) estimates their positions only.
   placement:
     model: translation
 evaluate:

@@ -14,6 +14,9 @@ namespace rs::radio {
 void RadioLoopOptions::Visit(FieldVisitor& v) {
   v.Field("min_travel_m", &min_travel_m,
           "candidates must be more than this far apart along the odometry path (m)");
+  v.Field("min_travel_scope", &min_travel_scope,
+          "session: min_travel_m only within a session (pairs across sessions always are "
+          "candidates); campaign: for every pair");
   v.Field("min_similarity", &min_similarity, "candidates must have similarity above this");
   v.Field("thin_cluster_m", &thin_cluster_m,
           "keep the best partner per cluster of partners closer than this along the path (m); "
@@ -24,6 +27,8 @@ void RadioLoopOptions::Visit(FieldVisitor& v) {
 
 void RadioLoopOptions::Check() const {
   Require(std::isfinite(min_travel_m) && min_travel_m >= 0.0, "min_travel_m", "must be >= 0");
+  Require(min_travel_scope == "session" || min_travel_scope == "campaign", "min_travel_scope",
+          "must be session or campaign");
   Require(min_similarity >= 0.0 && min_similarity < 1.0, "min_similarity", "must be in [0, 1)");
   Require(std::isfinite(thin_cluster_m) && thin_cluster_m >= 0.0, "thin_cluster_m", "must be >= 0");
   Require(max_per_node >= 0, "max_per_node", "must be >= 0");
@@ -106,7 +111,9 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
   const auto next_session_begin = [&](int i) {
     const auto start =
         std::upper_bound(segment_starts_s.begin(), segment_starts_s.end(), fps[i].t_s);
-    if (start == segment_starts_s.end()) return static_cast<int>(fps.size());
+    if (start == segment_starts_s.end() || options.min_travel_scope == "campaign") {
+      return static_cast<int>(fps.size());
+    }
     return static_cast<int>(
         std::lower_bound(fps.begin(), fps.end(), *start,
                          [](const Fingerprint& f, double t) { return f.t_s < t; }) -

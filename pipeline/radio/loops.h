@@ -18,6 +18,9 @@ struct RadioLoopOptions {
   // Candidates in the same session must be more than this far apart in travelled odometry
   // distance (m); pairs in different sessions (the odometry's segment starts) always are.
   double min_travel_m = 100.0;
+  // "session": min_travel_m applies within a session only; "campaign": to every pair, as
+  // along one odometry (the rule before sessions).
+  std::string min_travel_scope = "session";
   // Candidates must have an Eq. 2 similarity above this. The paper uses 0.7 (configs/paper.yaml);
   // on the sample worlds 0.7 admits tens of thousands of closures between places 20+ m apart
   // and WiFi SLAM ends worse than odometry, while 0.9 with thinning and the linear transform

@@ -117,6 +117,12 @@ TEST(RadioLoops, MinTravelAppliesOnlyWithinASession) {
     EXPECT_EQ(loops[k].t_i_s, expected[k].first);
     EXPECT_EQ(loops[k].t_j_s, expected[k].second);
   }
+  // Scope "campaign": the rule of one odometry, sessions or not.
+  o.min_travel_scope = "campaign";
+  EXPECT_EQ(DetectRadioLoops(c.set, c.odometry, SimpleModel(), o, nullptr, starts).size(),
+            DetectRadioLoops(c.set, c.odometry, SimpleModel(), o, nullptr).size());
+  EXPECT_LT(DetectRadioLoops(c.set, c.odometry, SimpleModel(), o, nullptr, starts).size(),
+            loops.size());
 }
 
 TEST(RadioLoops, ConstraintsCarryModelValues) {
