@@ -15,6 +15,9 @@ namespace rs::radio {
 void RadioLoopOptions::Visit(FieldVisitor& v) {
   v.Field("min_travel_m", &min_travel_m,
           "candidates must be more than this far apart along the odometry path (m)");
+  v.Field("min_travel_scope", &min_travel_scope,
+          "session: min_travel_m only within a session (pairs across sessions always are "
+          "candidates); campaign: for every pair");
   v.Field("min_similarity", &min_similarity, "candidates must have similarity above this");
   v.Field("thin_cluster_m", &thin_cluster_m,
           "keep the best partner per cluster of partners closer than this along the path (m); "
@@ -36,6 +39,8 @@ void RadioLoopOptions::Visit(FieldVisitor& v) {
 
 void RadioLoopOptions::Check() const {
   Require(std::isfinite(min_travel_m) && min_travel_m >= 0.0, "min_travel_m", "must be >= 0");
+  Require(min_travel_scope == "session" || min_travel_scope == "campaign", "min_travel_scope",
+          "must be session or campaign");
   Require(min_similarity >= 0.0 && min_similarity < 1.0, "min_similarity", "must be in [0, 1)");
   Require(std::isfinite(thin_cluster_m) && thin_cluster_m >= 0.0, "thin_cluster_m", "must be >= 0");
   Require(max_per_node >= 0, "max_per_node", "must be >= 0");
@@ -150,14 +155,17 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
     fps.push_back(set.fingerprints[n]);
     travel_m.push_back(located[n]->travelled_m);
   }
-  // The search coordinate: travelled distance, plus a jump larger than min_travel_m and
-  // thin_cluster_m at every session start, so min_travel_m applies only within a session (pairs
-  // in different sessions are always candidates) and thinning never clusters across sessions.
-  // Closures record the true travelled separation.
-  const double session_jump_m = options.min_travel_m + options.thin_cluster_m + 1.0;
+  // The search coordinate: travelled distance, plus (min_travel_scope "session") a jump larger
+  // than min_travel_m and thin_cluster_m at every session start, so min_travel_m applies only
+  // within a session (pairs in different sessions are always candidates) and thinning never
+  // clusters across sessions. Closures record the true travelled separation.
+  const double session_jump_m = options.min_travel_scope == "session"
+                                    ? options.min_travel_m + options.thin_cluster_m + 1.0
+                                    : 0.0;
   std::vector<double> search_m(travel_m);
   for (size_t n = 0; n < fps.size(); ++n) {
-    const auto later = std::upper_bound(segment_starts_s.begin(), segment_starts_s.end(), fps[n].t_s);
+    const auto later =
+        std::upper_bound(segment_starts_s.begin(), segment_starts_s.end(), fps[n].t_s);
     search_m[n] += session_jump_m * static_cast<double>(later - segment_starts_s.begin());
   }
   std::vector<Constraint> out;
