@@ -84,7 +84,7 @@ void BM_LoopSearch(benchmark::State& state) {
   const auto set =
       rs::radio::BuildFingerprints(scans, rs::Technology::kWifi, rs::radio::FingerprintOptions());
   rs::radio::RadioModel model;
-  model.lookup = {{0.0, 10, 12.0, 9.0}, {1.0, 10, 2.0, 1.0}};
+  model.lookup = {{0.0, 10, 12.0, 9.0, {}}, {1.0, 10, 2.0, 1.0, {}}};
   rs::radio::RadioLoopOptions options;
   if (state.range(1) == 0) options.place_similarity = 0.0;
   rs::radio::RadioLoopStats stats;

@@ -15,6 +15,10 @@ simulate:
   wifi: true
   # simulate LTE scans
   lte: true
+  # split into this many sessions with unknown start poses
+  sessions: 1
+  # session start positions uniform in +-this (m), headings uniform
+  session_start_spread_m: 50
 
 # rs-synthesize: simulated odometry / radio on a real campaign's ground truth
 synthesize:
@@ -185,6 +189,10 @@ radio_loops:
   likelihood: gaussian
   # quantile level of d|s bounding a within closure, in (0, 1)
   within_quantile: 0.9
+  # place search: members of a place have at least this similarity to its first fingerprint; 0 = off (every pair sharing a transmitter is examined)
+  place_similarity: 0.95
+  # place search: the first this many fingerprints of a place are anchors; every pair examined has an anchor
+  max_anchors_per_place: 32
   # consistency pass over the accepted closures
   consistency:
     # none | sequence: keep only closures corroborated by nearby consistent closures
@@ -197,6 +205,10 @@ radio_loops:
     tolerance_sigma: 2
     # odometry displacement error per m of path (m/m)
     drift_per_m: 0.05
+  # closures between the same two stretches merged into one
+  merge:
+    # closures whose ends share a cell this long on both passes become one (combined information) (m); 0 = off
+    cell_m: 0
 
 # rs-optimize: Radio SLAM pose graph
 optimize:
@@ -224,10 +236,32 @@ optimize:
       theta_rad_per_sqrt_rad: 0.05
       # heading sigma added to every step (rad)
       theta_floor_rad: 0.002
-    # odometry edges across a segment start (unmeasured motion): translation std (m)
+    # link between consecutive sessions (segment starts): none = each session free, no invented edge; gap = weak odometry-gap edge
+    session_link: none
+    # session_link gap: edge across a segment start (unmeasured motion), translation std (m)
     segment_gap_sigma_xy_m: 30
     # ... and rotation std (rad)
     segment_gap_sigma_theta_rad: 0.5
+  # placement of the sessions from their radio closures
+  placement:
+    # place the sessions of a multi-session graph (session_link none) from their radio closures before the joint solve
+    enabled: true
+    # se2 (each session's heading unknown) | translation (headings share a frame, e.g. compass PDR)
+    model: se2
+    # inlier threshold on |p_a - T p_b| / sqrt(mean^2 + sigma^2) of a closure (sigmas)
+    inlier_sigma: 2
+    # inlier closures needed to merge two components of sessions
+    min_inliers: 4
+    # share of the closures between two components that must be inliers to merge them
+    min_inlier_share: 0.3
+    # se2: skip samples whose two closures are closer than this many noise scales
+    min_baseline_sigma: 2
+    # RANSAC hypotheses per registration
+    max_hypotheses: 500
+    # RANSAC sampling seed (se2)
+    seed: 1
+    # truncated least-squares refinement rounds
+    max_refinements: 20
   # per family 'source:none|huber|cauchy[:scale]' ('*' = any other source); scale in sigmas
   robust_losses: ["odometry:none", "icp:none", "wifi:gnc:3", "lte:gnc:3", "*:cauchy:2"]
   # graduated non-convexity of the 'gnc' families
@@ -242,6 +276,8 @@ optimize:
     initial_cauchy_scale: 0
     # Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none
     final_cauchy_scale: 1
+    # least_squares (Yang et al.) | initial (TLS decision at the initial estimate, once) | auto (initial with --initial)
+    start: auto
   # warn when more than warn_share of a family's kept edges end beyond this many sigmas
   warn_sigma: 5
   # share of a family's kept edges (see warn_sigma)
@@ -271,10 +307,6 @@ optimize:
 
 # rs-radio-map: fingerprints at optimized poses
 radio_map:
-  # scans within this window (s) form one fingerprint (use the training value)
-  merge_window_s: 2.5
-  # transmitter seen twice in a window: mean | max (of dBm)
-  merge_rule: mean
   # heatmaps of the most seen transmitters to write
   num_heatmaps: 4
   # heatmap cell size (m)
@@ -358,6 +390,8 @@ lidar_odometry:
   max_odometry_deviation_rad: 0.3
   # a failed pair is retried against a submap of this many recent keyframes (0 = off)
   submap_keyframes: 5
+  # register each keyframe first against this many recent keyframes (0 = off)
+  local_map_keyframes: 5
   # correlative search against the submap, around odometry
   fallback_search:
     # translation search half-width around the guess (m)
@@ -396,6 +430,10 @@ lidar_odometry:
   skip_max_deviation_m: 0.1
   # reject a skip edge departing from the composed chain by more (rad)
   skip_max_deviation_rad: 0.02
+  # same bound for a skip edge spanning an odometry fallback (m)
+  skip_fallback_max_deviation_m: 0.5
+  # same bound for a skip edge spanning an odometry fallback (rad)
+  skip_fallback_max_deviation_rad: 0.3
 
 # rs-lidar-loops: LiDAR loop closures seeded by the Radio SLAM trajectory
 lidar_loops:
@@ -510,10 +548,32 @@ optimize_lidar:
       theta_rad_per_sqrt_rad: 0.05
       # heading sigma added to every step (rad)
       theta_floor_rad: 0.002
-    # odometry edges across a segment start (unmeasured motion): translation std (m)
+    # link between consecutive sessions (segment starts): none = each session free, no invented edge; gap = weak odometry-gap edge
+    session_link: none
+    # session_link gap: edge across a segment start (unmeasured motion), translation std (m)
     segment_gap_sigma_xy_m: 30
     # ... and rotation std (rad)
     segment_gap_sigma_theta_rad: 0.5
+  # placement of the sessions from their radio closures
+  placement:
+    # place the sessions of a multi-session graph (session_link none) from their radio closures before the joint solve
+    enabled: true
+    # se2 (each session's heading unknown) | translation (headings share a frame, e.g. compass PDR)
+    model: se2
+    # inlier threshold on |p_a - T p_b| / sqrt(mean^2 + sigma^2) of a closure (sigmas)
+    inlier_sigma: 2
+    # inlier closures needed to merge two components of sessions
+    min_inliers: 4
+    # share of the closures between two components that must be inliers to merge them
+    min_inlier_share: 0.3
+    # se2: skip samples whose two closures are closer than this many noise scales
+    min_baseline_sigma: 2
+    # RANSAC hypotheses per registration
+    max_hypotheses: 500
+    # RANSAC sampling seed (se2)
+    seed: 1
+    # truncated least-squares refinement rounds
+    max_refinements: 20
   # per family 'source:none|huber|cauchy[:scale]' ('*' = any other source); scale in sigmas
   robust_losses: ["odometry:none", "icp:none", "wifi:gnc:3", "lte:gnc:3", "*:cauchy:2"]
   # graduated non-convexity of the 'gnc' families
@@ -528,6 +588,8 @@ optimize_lidar:
     initial_cauchy_scale: 0
     # Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none
     final_cauchy_scale: 1
+    # least_squares (Yang et al.) | initial (TLS decision at the initial estimate, once) | auto (initial with --initial)
+    start: auto
   # warn when more than warn_share of a family's kept edges end beyond this many sigmas
   warn_sigma: 5
   # share of a family's kept edges (see warn_sigma)
@@ -579,12 +641,6 @@ rasterize:
     max_cells: 16000000
   # integrate only keyframe scans (false: every scan the trajectory covers)
   keyframes_only: true
-  # returns closer are not integrated (m)
-  range_min_m: 0.1
-  # returns farther are not integrated (m)
-  range_max_m: 20
-  # sensor mounting [x_m, y_m, theta_rad]; empty = from the scan metadata
-  robot_from_sensor: []
   # map quality: cells / wall samples within this of a true wall count (m)
   wall_tolerance_m: 0.1
   # map quality: sampling step along true walls (m)
@@ -604,6 +660,8 @@ evaluate:
   rpe_delta_unit: m
   # ATE statistic in the table: rmse|mean|median
   table_statistic: rmse
+  # a session is within this of the truth when its mean position error is (m)
+  session_within_m: 10
   # overlay PNG width (px)
   plot_width_px: 1000
   # overlay PNG height (px)

@@ -137,11 +137,6 @@ int Root(std::vector<int>& parent, int a) {
 
 }  // namespace
 
-int SessionOf(const std::vector<double>& segment_starts_s, double t_s) {
-  return static_cast<int>(std::upper_bound(segment_starts_s.begin(), segment_starts_s.end(), t_s) -
-                          segment_starts_s.begin());
-}
-
 std::vector<int> SessionComponents(const PoseGraph& graph, int num_sessions) {
   const size_t n = graph.world_from_node.size();
   const auto session = [&](int k) { return graph.session.empty() ? 0 : graph.session[k]; };

@@ -15,6 +15,7 @@
 #include "pipeline/core/options.h"
 #include "pipeline/core/types.h"
 #include "pipeline/graph/pose_graph.h"
+#include "pipeline/io/formats.h"
 
 namespace rs {
 
@@ -79,8 +80,7 @@ struct BuildInfo {
   int num_sessions = 1;           // 1 + the odometry's segment starts.
 };
 
-// Session index of time t_s: the number of segment starts <= t_s (sorted starts).
-int SessionOf(const std::vector<double>& segment_starts_s, double t_s);
+// Session index of a time: SessionOf (pipeline/io/formats.h).
 
 // Per node, its session's connected component in the graph of sessions joined by edges
 // (odometry edges join only within a session, "gap" edges join consecutive ones): components

@@ -53,7 +53,7 @@ class EvaluateTest : public ::testing::Test {
                {ParseNamedPath("wifi=" + dir_ + "/wifi.json"),
                 ParseNamedPath("odometry=" + dir_ + "/odo.json")},
                dir_ + "/walls.csv"};
-    outputs_ = {dir_ + "/metrics.json", dir_ + "/table.md", dir_ + "/overlay.png"};
+    outputs_ = {dir_ + "/metrics.json", dir_ + "/table.md", dir_ + "/overlay.png", ""};
   }
   std::string dir_;
   EvaluateInputs inputs_;

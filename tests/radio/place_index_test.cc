@@ -26,7 +26,7 @@ FingerprintSet WorldFingerprints(int loops, unsigned seed, Trajectory* truth) {
 
 RadioModel SimpleModel() {
   RadioModel m;
-  m.lookup = {{0.0, 10, 12.0, 9.0}, {1.0, 10, 2.0, 1.0}};
+  m.lookup = {{0.0, 10, 12.0, 9.0, {}}, {1.0, 10, 2.0, 1.0, {}}};
   return m;
 }
 
