@@ -5,29 +5,13 @@
 #include "pipeline/io/json_util.h"
 #include "tests/io/test_util.h"
 #include "tests/lidar/synthetic_scans.h"
+#include "tests/map/square_room.h"
 
 namespace rs {
 namespace {
 
-std::vector<Segment> SquareRoom() {
-  auto s = [](double x0, double y0, double x1, double y1) {
-    return Segment{Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y1)};
-  };
-  return {s(0, 0, 6, 0), s(6, 0, 6, 6), s(6, 6, 0, 6), s(0, 6, 0, 0)};
-}
-
-// Scans of the square room from a loop of exact poses.
-std::vector<PosedScan> RoomScans() {
-  std::mt19937 rng(9);
-  std::vector<PosedScan> out;
-  for (int k = 0; k < 12; ++k) {
-    const double a = 2 * kPi * k / 12;
-    const Se2 world_from_robot(3 + 1.5 * std::cos(a), 3 + 1.5 * std::sin(a), a + kPi / 2);
-    const ScanPoints s = test::CastScan(SquareRoom(), world_from_robot, Se2(), 0.01, &rng);
-    out.push_back({world_from_robot, test::ToDouble(s)});
-  }
-  return out;
-}
+using test::RoomScans;
+using test::SquareRoom;
 
 TEST(MapQuality, SquareRoomAtExactPosesMatchesWalls) {
   const OccupancyOptions o;
