@@ -164,20 +164,13 @@ std::vector<int> GaugeNodes(const PoseGraph& graph, int num_sessions) {
   return fixed;
 }
 
-PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry_path,
-                         const std::vector<ConstraintFile>& files, const Trajectory* initial,
-                         const GraphOptions& options, BuildInfo* info,
-                         const std::vector<double>& segment_starts_s) {
-  if (odometry.size() < 2) throw InputError(odometry_path, 0, "poses: need at least 2");
-  if (!IsTimeSorted(odometry)) throw InputError(odometry_path, 0, "poses: times not increasing");
-  if (initial != nullptr && initial->empty()) {
-    throw InputError("initial trajectory", 0, "poses: empty");
-  }
-  const double t_first = odometry.front().t_s, t_last = odometry.back().t_s;
-  const double tol = std::max(options.node_time_tolerance_s, 1e-9);
+namespace {
 
-  // Constraint endpoint times, validated.
-  std::vector<double> constraint_times;
+// Every constraint endpoint time, validated against the odometry span and clamped into it,
+// sorted; SE2 informations must be PSD.
+std::vector<double> ConstraintTimes(const std::vector<ConstraintFile>& files, double t_first,
+                                    double t_last, double tol) {
+  std::vector<double> times;
   for (const ConstraintFile& f : files) {
     for (size_t k = 0; k < f.constraints.size(); ++k) {
       const Constraint& c = f.constraints[k];
@@ -190,24 +183,35 @@ PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry
                         t_first, t_last);
           throw InputError(f.path, 0, where + msg);
         }
-        constraint_times.push_back(std::clamp(t, t_first, t_last));
+        times.push_back(std::clamp(t, t_first, t_last));
       }
       if (c.type == Constraint::Type::kSe2 && !IsPsd(c.information)) {
         throw InputError(f.path, 0, where + ".information: not symmetric positive semi-definite");
       }
     }
   }
-  std::sort(constraint_times.begin(), constraint_times.end());
+  std::sort(times.begin(), times.end());
+  return times;
+}
 
-  // Node times: constraint times plus subsampled odometry poses (spacing counted from the
-  // previous node of either kind).
-  const std::vector<double> path_m = CumulativeDistance(odometry);
+// Accumulated absolute heading change along the odometry (rad), per pose.
+std::vector<double> CumulativeTurn(const Trajectory& odometry) {
   std::vector<double> turn_rad(odometry.size(), 0.0);
   for (size_t k = 1; k < odometry.size(); ++k) {
     turn_rad[k] =
         turn_rad[k - 1] + std::abs(NormalizeAngle(odometry[k].world_from_robot.theta() -
                                                   odometry[k - 1].world_from_robot.theta()));
   }
+  return turn_rad;
+}
+
+// Node times: constraint times plus subsampled odometry poses (spacing counted from the
+// previous node of either kind). `num_constraint_nodes`: nodes that carry a constraint end.
+std::vector<double> NodeTimes(const Trajectory& odometry, const std::vector<double>& path_m,
+                              const std::vector<double>& turn_rad,
+                              const std::vector<double>& constraint_times,
+                              const GraphOptions& options, double tol,
+                              int* num_constraint_nodes) {
   std::vector<double> times;
   std::set<double> constraint_nodes;
   double last_path = 0.0, last_turn = 0.0;
@@ -234,33 +238,24 @@ PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry
       add_node(t, false);
     }
   }
+  *num_constraint_nodes = static_cast<int>(constraint_nodes.size());
+  return times;
+}
 
-  PoseGraph graph;
-  graph.times_s = times;
-  const int num_sessions = static_cast<int>(segment_starts_s.size()) + 1;
-  if (num_sessions > 1) {
-    for (double t : times) graph.session.push_back(SessionOf(segment_starts_s, t));
-  }
-  for (double t : times) {
-    graph.world_from_node.push_back(initial ? InitialAt(*initial, odometry, t)
-                                            : OdometryAt(odometry, t));
-  }
-  BuildInfo bi;
-  bi.num_nodes = static_cast<int>(times.size());
-  bi.num_constraint_nodes = static_cast<int>(constraint_nodes.size());
-
-  // Constraint edges.
-  std::set<std::pair<int, int>> linked;  // SE2-linked node pairs (lower, higher).
-  std::set<int> se2_nodes;
+// The constraint families' edges (SE2 and distance) on the nodes; `linked` gets the SE2-linked
+// node pairs (lower, higher) and `se2_nodes` their nodes.
+void AddConstraintEdges(const std::vector<ConstraintFile>& files, double t_first, double t_last,
+                        PoseGraph* graph, std::set<std::pair<int, int>>* linked,
+                        std::set<int>* se2_nodes, BuildInfo* bi) {
   int constraint_index = 0;
   for (const ConstraintFile& f : files) {
     for (const Constraint& c : f.constraints) {
       GraphEdge e;
       e.constraint_index = constraint_index++;
-      e.i = NodeOf(times, std::clamp(c.t_i_s, t_first, t_last));
-      e.j = NodeOf(times, std::clamp(c.t_j_s, t_first, t_last));
+      e.i = NodeOf(graph->times_s, std::clamp(c.t_i_s, t_first, t_last));
+      e.j = NodeOf(graph->times_s, std::clamp(c.t_j_s, t_first, t_last));
       if (e.i == e.j) {
-        ++bi.num_skipped_same_node;
+        ++bi->num_skipped_same_node;
         continue;
       }
       e.family = c.source.empty() ? "unnamed" : c.source;
@@ -268,35 +263,47 @@ PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry
         e.type = GraphEdge::Type::kSe2;
         e.i_from_j = c.i_from_j;
         e.information = c.information;
-        linked.insert({std::min(e.i, e.j), std::max(e.i, e.j)});
-        se2_nodes.insert(e.i);
-        se2_nodes.insert(e.j);
-        ++bi.num_se2_edges;
+        linked->insert({std::min(e.i, e.j), std::max(e.i, e.j)});
+        se2_nodes->insert(e.i);
+        se2_nodes->insert(e.j);
+        ++bi->num_se2_edges;
       } else {
         e.type = GraphEdge::Type::kDistance;
         e.distance_m = c.distance_m;
         e.sigma_m = c.sigma_m;
         e.form = c.form;
-        ++bi.num_distance_edges;
+        ++bi->num_distance_edges;
       }
-      graph.edges.push_back(e);
+      graph->edges.push_back(e);
     }
   }
+}
 
-  // Odometry edges between consecutive nodes.
+// odometry_edges "gaps": true when SE2 constraints already link nodes k and k + 1, directly or
+// as the closing end of a parallel path.
+bool LinkedBySe2(int k, const std::set<std::pair<int, int>>& linked,
+                 const std::vector<int>& s_nodes) {
+  if (linked.count({k, k + 1})) return true;
+  // Enclosing SE2 endpoints s <= k < k + 1 <= s'.
+  auto hi = std::lower_bound(s_nodes.begin(), s_nodes.end(), k + 1);
+  auto lo = std::upper_bound(s_nodes.begin(), s_nodes.end(), k);
+  if (hi == s_nodes.end() || lo == s_nodes.begin()) return false;
+  const int s = *(lo - 1), s_next = *hi;
+  return linked.count({s, s_next}) && s_next == k + 1;  // Would close a parallel path.
+}
+
+// Odometry edges between consecutive nodes; across a session start (segment start) a weak
+// odometry-gap edge (session_link gap) or none.
+void AddOdometryEdges(const Trajectory& odometry, const std::vector<double>& path_m,
+                      const std::vector<double>& turn_rad,
+                      const std::vector<double>& segment_starts_s,
+                      const std::set<std::pair<int, int>>& linked, const std::set<int>& se2_nodes,
+                      const GraphOptions& options, PoseGraph* graph, BuildInfo* bi) {
+  const std::vector<double>& times = graph->times_s;
   const bool gaps = options.odometry_edges == "gaps";
   const std::vector<int> s_nodes(se2_nodes.begin(), se2_nodes.end());
   for (int k = 0; k + 1 < static_cast<int>(times.size()); ++k) {
-    if (gaps) {
-      if (linked.count({k, k + 1})) continue;
-      // Enclosing SE2 endpoints s <= k < k + 1 <= s'.
-      auto hi = std::lower_bound(s_nodes.begin(), s_nodes.end(), k + 1);
-      auto lo = std::upper_bound(s_nodes.begin(), s_nodes.end(), k);
-      if (hi != s_nodes.end() && lo != s_nodes.begin()) {
-        const int s = *(lo - 1), s_next = *hi;
-        if (linked.count({s, s_next}) && s_next == k + 1) continue;  // Would close a parallel path.
-      }
-    }
+    if (gaps && LinkedBySe2(k, linked, s_nodes)) continue;
     GraphEdge e;
     e.type = GraphEdge::Type::kSe2;
     e.i = k;
@@ -312,7 +319,7 @@ PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry
       const double s_th = options.segment_gap_sigma_theta_rad;
       e.information =
           Eigen::Vector3d(1 / (s_xy * s_xy), 1 / (s_xy * s_xy), 1 / (s_th * s_th)).asDiagonal();
-      ++bi.num_segment_gap_edges;
+      ++bi->num_segment_gap_edges;
     } else {
       const double d = InterpolateScalar(odometry, path_m, times[k + 1]) -
                        InterpolateScalar(odometry, path_m, times[k]);
@@ -320,9 +327,47 @@ PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry
                        InterpolateScalar(odometry, turn_rad, times[k]);
       e.information = options.odometry_noise.Information(d, r);
     }
-    graph.edges.push_back(e);
-    ++bi.num_odometry_edges;
+    graph->edges.push_back(e);
+    ++bi->num_odometry_edges;
   }
+}
+
+}  // namespace
+
+PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry_path,
+                         const std::vector<ConstraintFile>& files, const Trajectory* initial,
+                         const GraphOptions& options, BuildInfo* info,
+                         const std::vector<double>& segment_starts_s) {
+  if (odometry.size() < 2) throw InputError(odometry_path, 0, "poses: need at least 2");
+  if (!IsTimeSorted(odometry)) throw InputError(odometry_path, 0, "poses: times not increasing");
+  if (initial != nullptr && initial->empty()) {
+    throw InputError("initial trajectory", 0, "poses: empty");
+  }
+  const double t_first = odometry.front().t_s, t_last = odometry.back().t_s;
+  const double tol = std::max(options.node_time_tolerance_s, 1e-9);
+  const std::vector<double> constraint_times = ConstraintTimes(files, t_first, t_last, tol);
+  const std::vector<double> path_m = CumulativeDistance(odometry);
+  const std::vector<double> turn_rad = CumulativeTurn(odometry);
+
+  BuildInfo bi;
+  PoseGraph graph;
+  graph.times_s = NodeTimes(odometry, path_m, turn_rad, constraint_times, options, tol,
+                            &bi.num_constraint_nodes);
+  const int num_sessions = static_cast<int>(segment_starts_s.size()) + 1;
+  if (num_sessions > 1) {
+    for (double t : graph.times_s) graph.session.push_back(SessionOf(segment_starts_s, t));
+  }
+  for (double t : graph.times_s) {
+    graph.world_from_node.push_back(initial ? InitialAt(*initial, odometry, t)
+                                            : OdometryAt(odometry, t));
+  }
+  bi.num_nodes = static_cast<int>(graph.times_s.size());
+
+  std::set<std::pair<int, int>> linked;  // SE2-linked node pairs (lower, higher).
+  std::set<int> se2_nodes;
+  AddConstraintEdges(files, t_first, t_last, &graph, &linked, &se2_nodes, &bi);
+  AddOdometryEdges(odometry, path_m, turn_rad, segment_starts_s, linked, se2_nodes, options,
+                   &graph, &bi);
   bi.num_sessions = num_sessions;
   graph.fixed_nodes = GaugeNodes(graph, num_sessions);
   if (info) *info = bi;
