@@ -210,8 +210,7 @@ std::vector<double> CumulativeTurn(const Trajectory& odometry) {
 std::vector<double> NodeTimes(const Trajectory& odometry, const std::vector<double>& path_m,
                               const std::vector<double>& turn_rad,
                               const std::vector<double>& constraint_times,
-                              const GraphOptions& options, double tol,
-                              int* num_constraint_nodes) {
+                              const GraphOptions& options, double tol, int* num_constraint_nodes) {
   std::vector<double> times;
   std::set<double> constraint_nodes;
   double last_path = 0.0, last_turn = 0.0;
@@ -366,8 +365,8 @@ PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry
   std::set<std::pair<int, int>> linked;  // SE2-linked node pairs (lower, higher).
   std::set<int> se2_nodes;
   AddConstraintEdges(files, t_first, t_last, &graph, &linked, &se2_nodes, &bi);
-  AddOdometryEdges(odometry, path_m, turn_rad, segment_starts_s, linked, se2_nodes, options,
-                   &graph, &bi);
+  AddOdometryEdges(odometry, path_m, turn_rad, segment_starts_s, linked, se2_nodes, options, &graph,
+                   &bi);
   bi.num_sessions = num_sessions;
   graph.fixed_nodes = GaugeNodes(graph, num_sessions);
   if (info) *info = bi;

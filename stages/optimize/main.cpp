@@ -2,6 +2,8 @@
 // a standard g2o pose graph -> the optimized g2o graph.
 #include <cstdio>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
@@ -15,6 +17,70 @@ void Require(const rs::Args& args, const char* flag, const char* mode) {
   if (!args.Has(flag)) {
     throw rs::InputError(std::string("--") + flag, 0, std::string("required ") + mode);
   }
+}
+
+void Warn(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings)
+    std::fprintf(stderr, "rs-optimize: warning: %s\n", w.c_str());
+}
+
+// --g2o FILE --out-g2o OUT: a standard g2o graph solved and written back.
+rs::OptimizeResult SolveG2o(const rs::StageSpec& spec, const rs::Args& args,
+                            rs::OptimizeOptions& options) {
+  Require(args, "out-g2o", "with --g2o");
+  for (const char* f :
+       {"odometry", "constraints", "initial", "out-g2o-optimized", "out-closures"}) {
+    if (args.Has(f)) throw rs::InputError(std::string("--") + f, 0, "not allowed with --g2o");
+  }
+  rs::OptimizeResult result = rs::RunOptimizeG2o(args.Get("g2o"), options);
+  const std::string failure = rs::OptimizeFailure(result);
+  if (!failure.empty()) throw std::runtime_error("optimization failed: " + failure);
+  Warn(result.warnings);
+  rs::Provenance provenance = rs::StageProvenance(spec, args, options, {args.Get("g2o")});
+  const std::string summary = rs::OptimizeSummaryJson(result);
+  provenance.extra_json.emplace_back("optimization", summary);
+  if (args.Has("out")) rs::WriteTrajectoryJson(args.Get("out"), result.trajectory, provenance);
+  if (args.Has("out-tum")) rs::WriteTrajectoryTum(args.Get("out-tum"), result.trajectory);
+  rs::WriteG2o(args.Get("out-g2o"), result.solved_graph, rs::G2oIds::kTimes,
+               "optimized by rs-optimize from " + args.Get("g2o") + "\noptimization " + summary);
+  return result;
+}
+
+// Odometry + constraint files: the pose graph built, solved and written.
+rs::OptimizeResult SolveCampaign(const rs::StageSpec& spec, const rs::Args& args,
+                                 rs::OptimizeOptions& options) {
+  Require(args, "odometry", "without --g2o");
+  Require(args, "out", "without --g2o");
+  const std::vector<std::string> constraints = args.GetAll("constraints");
+  std::vector<rs::Constraint> used;
+  rs::OptimizeResult result =
+      rs::RunOptimize(args.Get("odometry"), constraints, args.Get("initial"), options, &used);
+  const std::string failure = rs::OptimizeFailure(result);
+  if (!failure.empty()) throw std::runtime_error("optimization failed: " + failure);
+  Warn(result.warnings);
+  rs::Provenance provenance =
+      rs::StageProvenance(spec, args, options, rs::StageInputFiles(spec, args));
+  const std::string summary = rs::OptimizeSummaryJson(result);
+  provenance.extra_json.emplace_back("optimization", summary);
+  // The trajectory keeps the odometry's sessions (each pose labelled by time).
+  std::vector<double> odometry_starts;
+  std::vector<std::string> odometry_names, names;
+  rs::ReadTrajectoryJson(args.Get("odometry"), &odometry_starts, &odometry_names);
+  const std::vector<double> starts =
+      rs::SessionStartsOn(result.trajectory, odometry_starts, odometry_names, &names);
+  rs::WriteTrajectoryJson(args.Get("out"), result.trajectory, provenance, starts, names);
+  if (args.Has("out-tum")) rs::WriteTrajectoryTum(args.Get("out-tum"), result.trajectory);
+  if (args.Has("out-g2o")) rs::WriteG2o(args.Get("out-g2o"), result.initial_graph);
+  if (args.Has("out-g2o-optimized")) {
+    rs::WriteG2o(args.Get("out-g2o-optimized"), result.solved_graph, rs::G2oIds::kNodeIndex,
+                 "optimized estimates; optimization " + summary);
+  }
+  if (args.Has("out-closures")) {
+    rs::WriteConstraintsJson(args.Get("out-closures"),
+                             rs::ClosureDecisions(result, used, options.distance_epsilon_m),
+                             provenance);
+  }
+  return result;
 }
 
 }  // namespace
@@ -56,68 +122,9 @@ int main(int argc, char** argv) {
     rs::OptimizeOptions options =
         section == "optimize" ? rs::LoadOptions<rs::OptimizeOptions>(args.config(), section)
                               : rs::LoadOptions<rs::OptimizeLidarOptions>(args.config(), section);
-    const bool g2o_mode = args.Has("g2o");
-    std::vector<std::string> inputs;
-    std::vector<rs::Constraint> used;
-    rs::OptimizeResult result;
-    if (g2o_mode) {
-      Require(args, "out-g2o", "with --g2o");
-      for (const char* f :
-           {"odometry", "constraints", "initial", "out-g2o-optimized", "out-closures"}) {
-        if (args.Has(f)) throw rs::InputError(std::string("--") + f, 0, "not allowed with --g2o");
-      }
-      inputs = {args.Get("g2o")};
-      result = rs::RunOptimizeG2o(args.Get("g2o"), options);
-    } else {
-      Require(args, "odometry", "without --g2o");
-      Require(args, "out", "without --g2o");
-      const std::vector<std::string> constraints = args.GetAll("constraints");
-      result =
-          rs::RunOptimize(args.Get("odometry"), constraints, args.Get("initial"), options, &used);
-      inputs = {args.Get("odometry")};
-      inputs.insert(inputs.end(), constraints.begin(), constraints.end());
-      if (args.Has("initial")) inputs.push_back(args.Get("initial"));
-    }
-    const std::string failure = rs::OptimizeFailure(result);
-    if (!failure.empty()) throw std::runtime_error("optimization failed: " + failure);
-    for (const std::string& w : result.warnings) {
-      std::fprintf(stderr, "rs-optimize: warning: %s\n", w.c_str());
-    }
-    rs::Provenance provenance = rs::StageProvenance(spec, args, options, inputs);
-    const std::string summary = rs::OptimizeSummaryJson(result);
-    provenance.extra_json.emplace_back("optimization", summary);
-    // The trajectory keeps the odometry's sessions (each pose labelled by time).
-    std::vector<double> starts;
-    std::vector<std::string> names;
-    if (!g2o_mode) {
-      std::vector<double> odometry_starts;
-      std::vector<std::string> odometry_names;
-      rs::ReadTrajectoryJson(args.Get("odometry"), &odometry_starts, &odometry_names);
-      starts = rs::SessionStartsOn(result.trajectory, odometry_starts, odometry_names, &names);
-    }
-    if (args.Has("out")) {
-      rs::WriteTrajectoryJson(args.Get("out"), result.trajectory, provenance, starts, names);
-    }
-    if (args.Has("out-tum")) rs::WriteTrajectoryTum(args.Get("out-tum"), result.trajectory);
-    if (g2o_mode) {
-      rs::WriteG2o(
-          args.Get("out-g2o"), result.solved_graph, rs::G2oIds::kTimes,
-          "optimized by rs-optimize from " + args.Get("g2o") + "\noptimization " + summary);
-    } else {
-      if (args.Has("out-g2o")) rs::WriteG2o(args.Get("out-g2o"), result.initial_graph);
-      if (args.Has("out-g2o-optimized")) {
-        rs::WriteG2o(args.Get("out-g2o-optimized"), result.solved_graph, rs::G2oIds::kNodeIndex,
-                     "optimized estimates; optimization " + summary);
-      }
-      if (args.Has("out-closures")) {
-        rs::WriteConstraintsJson(args.Get("out-closures"),
-                                 rs::ClosureDecisions(result, used, options.distance_epsilon_m),
-                                 provenance);
-      }
-    }
-    for (const std::string& w : result.summary.warnings) {
-      std::fprintf(stderr, "rs-optimize: warning: %s\n", w.c_str());
-    }
+    const rs::OptimizeResult result =
+        args.Has("g2o") ? SolveG2o(spec, args, options) : SolveCampaign(spec, args, options);
+    Warn(result.summary.warnings);
     std::fprintf(stderr,
                  "rs-optimize: %d nodes, %d edges, cost %.6g -> %.6g in %d iterations (%s, %s "
                  "initial estimate, %s)\n",
