@@ -1,5 +1,6 @@
 #include "pipeline/lidar/lidar_odometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -171,8 +172,8 @@ int RegisterSubmap(const std::vector<ScanPoints>& scans, const std::vector<Prepa
 // Appends the skip edges n - h -> n (options.skip_hops), seeded by the chain composed from
 // the consecutive constraints already in result->constraints.
 void AddSkipEdges(const std::vector<ScanPoints>& scans, const std::vector<PreparedScan>& prepared,
-                  const std::vector<int>& selected, const LidarOdometryOptions& options,
-                  LidarOdometryResult* result) {
+                  const std::vector<int>& selected, const std::vector<int>& session,
+                  const LidarOdometryOptions& options, LidarOdometryResult* result) {
   std::vector<Se2> chain(selected.size());         // chain[n] = keyframe 0 from keyframe n.
   std::vector<int> fallbacks(selected.size(), 0);  // Odometry fallbacks in the chain up to n.
   for (size_t n = 1; n < selected.size(); ++n) {
@@ -183,7 +184,7 @@ void AddSkipEdges(const std::vector<ScanPoints>& scans, const std::vector<Prepar
   for (size_t n = 1; n < selected.size(); ++n) {
     for (double hop : options.skip_hops) {
       const int h = static_cast<int>(hop);
-      if (static_cast<size_t>(h) > n) continue;
+      if (static_cast<size_t>(h) > n || session[n - h] != session[n]) continue;
       const int a = selected[n - h], b = selected[n];
       const Se2 guess = Between(chain[n - h], chain[n]);
       Constraint c;
@@ -215,7 +216,8 @@ void AddSkipEdges(const std::vector<ScanPoints>& scans, const std::vector<Prepar
 
 LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
                                      const Trajectory& odometry,
-                                     const LidarOdometryOptions& options) {
+                                     const LidarOdometryOptions& options,
+                                     const std::vector<double>& session_starts_s) {
   LidarOdometryResult result;
   std::vector<double> times_s(scans.size());
   std::vector<Se2> odom(scans.size());
@@ -235,6 +237,16 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
     result.keyframes.push_back({scans[k].t_s, k, static_cast<int>(prepared[k].p_in_robot.size())});
   }
 
+  // Per keyframe, its session; session_first[n]: the session's first keyframe.
+  std::vector<int> session(selected.size(), 0);
+  std::vector<size_t> session_first(selected.size(), 0);
+  for (size_t n = 0; n < selected.size(); ++n) {
+    session[n] = static_cast<int>(
+        std::upper_bound(session_starts_s.begin(), session_starts_s.end(), scans[selected[n]].t_s) -
+        session_starts_s.begin());
+    session_first[n] = n > 0 && session[n] == session[n - 1] ? session_first[n - 1] : n;
+  }
+
   Progress progress("rs-lidar-odometry: ICP", selected.size());
   double fitness_sum = 0.0;
   std::vector<Se2> chain(selected.size());  // chain[n] = keyframe 0 from keyframe n.
@@ -242,9 +254,21 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
     const int a = selected[n - 1], b = selected[n];
     const Se2 guess = Between(odom[a], odom[b]);
     Constraint c;
+    if (session_first[n] == n) {
+      // A session start: the motion from keyframe n - 1 is unknown. A placeholder keeps one
+      // entry per consecutive pair (the chain indexing); it is removed before returning.
+      c.source = "session-start";
+      c.i_from_j = guess;
+      chain[n] = chain[n - 1] * guess;
+      result.constraints.push_back(std::move(c));
+      ++result.num_session_starts;
+      progress.Update(n + 1);
+      continue;
+    }
     double fitness_m2 = 0.0;
-    const size_t local_first =
-        n > static_cast<size_t>(options.local_map_keyframes) ? n - options.local_map_keyframes : 0;
+    const size_t local_first = std::max(
+        session_first[n],
+        n > static_cast<size_t>(options.local_map_keyframes) ? n - options.local_map_keyframes : 0);
     const bool local_ok = options.local_map_keyframes > 0 && local_first + 1 < n &&
                           RegisterSubmap(scans, prepared, selected, chain, local_first, n, guess,
                                          options, false, &c) > 0;
@@ -262,7 +286,7 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
     // The submap is only as good as the chain that placed it: the keyframes joined to n - 1
     // by ICP, at most submap_keyframes of them, and at least two.
     size_t first = n - 1;
-    while (first > 0 && n - first < static_cast<size_t>(options.submap_keyframes) &&
+    while (first > session_first[n] && n - first < static_cast<size_t>(options.submap_keyframes) &&
            result.constraints[first - 1].source == "icp") {
       --first;
     }
@@ -282,6 +306,10 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
       c.source = "odometry-fallback";
       c.i_from_j = guess;
       c.information = OdometryInformation(guess, options.odometry_noise);
+      // A failed match may have no inliers (fitness 0/0): its non-finite attributes go.
+      c.attributes.erase(std::remove_if(c.attributes.begin(), c.attributes.end(),
+                                        [](const auto& kv) { return !std::isfinite(kv.second); }),
+                         c.attributes.end());
       ++result.num_fallback;
     }
     chain[n] = chain[n - 1] * c.i_from_j;
@@ -291,7 +319,11 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
   progress.Done();
   result.mean_fitness_m2 = result.num_icp > 0 ? fitness_sum / result.num_icp : 0.0;
 
-  AddSkipEdges(scans, prepared, selected, options, &result);
+  AddSkipEdges(scans, prepared, selected, session, options, &result);
+  result.constraints.erase(
+      std::remove_if(result.constraints.begin(), result.constraints.end(),
+                     [](const Constraint& c) { return c.source == "session-start"; }),
+      result.constraints.end());
   return result;
 }
 
@@ -300,6 +332,7 @@ std::string LidarOdometryStatsJson(const LidarOdometryResult& r) {
   out.precision(17);
   out << "{\"statistics\": {\"num_keyframes\": " << r.keyframes.size()
       << ", \"num_icp\": " << r.num_icp << ", \"num_fallback\": " << r.num_fallback
+      << ", \"num_session_starts\": " << r.num_session_starts
       << ", \"num_local_map\": " << r.num_local_map << ", \"num_submap\": " << r.num_submap
       << ", \"num_correlative\": " << r.num_correlative
       << ", \"num_rejected_fitness\": " << r.num_rejected_fitness

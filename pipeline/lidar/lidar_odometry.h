@@ -99,6 +99,7 @@ struct LidarOdometryResult {
   std::vector<Constraint> constraints;  // One per consecutive pair, then the skip edges.
   int num_icp = 0;
   int num_fallback = 0;
+  int num_session_starts = 0;    // Consecutive keyframe pairs across a session start (no edge).
   int num_local_map = 0;         // Consecutive pairs registered against the local map.
   int num_submap = 0;            // Consecutive pairs rescued by the submap ICP ...
   int num_correlative = 0;       // ... or by a correlative seed against the submap.
@@ -109,9 +110,13 @@ struct LidarOdometryResult {
   double mean_fitness_m2 = 0.0;  // Over accepted ICP matches.
 };
 
+// `session_starts_s`: the odometry's session boundaries (segment_starts_s, formats.md). The
+// motion across a session start is unknown, so no chain, skip or local-map edge crosses one;
+// the sessions are joined later by loop closures.
 LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
                                      const Trajectory& odometry,
-                                     const LidarOdometryOptions& options);
+                                     const LidarOdometryOptions& options,
+                                     const std::vector<double>& session_starts_s = {});
 
 // Statistics as a JSON object text, for the constraints file's top level.
 std::string LidarOdometryStatsJson(const LidarOdometryResult& result);

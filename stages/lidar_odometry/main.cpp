@@ -28,8 +28,10 @@ int main(int argc, char** argv) {
       throw rs::InputError(args.Get("scans"), 0,
                            "scans: empty list (a campaign without LiDAR runs with LIDAR=0)");
     }
-    const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"));
-    const rs::LidarOdometryResult result = rs::RunLidarOdometry(scans, odometry, options);
+    std::vector<double> session_starts_s;
+    const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"), &session_starts_s);
+    const rs::LidarOdometryResult result =
+        rs::RunLidarOdometry(scans, odometry, options, session_starts_s);
     const rs::Provenance provenance =
         rs::StageProvenance(spec, args, options, rs::StageInputFiles(spec, args));
     rs::WriteConstraintsJson(args.Get("out-constraints"), result.constraints, provenance,

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "pipeline/core/trajectory.h"
 #include "pipeline/io/campaign.h"
@@ -205,6 +206,38 @@ TEST(LidarOdometryTest, SkipEdgesBeatTheComposedChain) {
   std::printf("hop 4 heading error median: skip edge %.5f rad, composed chain %.5f rad\n",
               skip_median, chain_median);
   EXPECT_LT(skip_median, 0.85 * chain_median);
+}
+
+}  // namespace
+}  // namespace rs
+
+namespace rs {
+namespace {
+
+// Two sessions: the odometry of the second restarts at a far pose (as a merged campaign's
+// would). No edge may cross the session start, and every attribute stays finite.
+TEST(LidarOdometryTest, NoEdgeCrossesASessionStart) {
+  const test::SimRun& r = test::TheRun();
+  const double start_s = r.odometry[r.odometry.size() / 2].t_s;
+  Trajectory odometry = r.odometry;
+  const Se2 jump(40.0, -25.0, 2.4);
+  const Se2 first_of_second = odometry[odometry.size() / 2].world_from_robot;
+  for (size_t k = odometry.size() / 2; k < odometry.size(); ++k) {
+    odometry[k].world_from_robot = jump * Between(first_of_second, odometry[k].world_from_robot);
+  }
+  const LidarOdometryOptions options;
+  const LidarOdometryResult one = RunLidarOdometry(r.scans, r.odometry, options);
+  const LidarOdometryResult two = RunLidarOdometry(r.scans, odometry, options, {start_s});
+  EXPECT_EQ(two.num_session_starts, 1);
+  EXPECT_EQ(one.num_session_starts, 0);
+  int num_consecutive = 0;
+  for (const Constraint& c : two.constraints) {
+    EXPECT_EQ(c.t_i_s < start_s, c.t_j_s < start_s) << c.source << " " << c.t_i_s;
+    for (const auto& [key, value] : c.attributes) EXPECT_TRUE(std::isfinite(value)) << key;
+    num_consecutive += c.source != "icp-skip" ? 1 : 0;
+  }
+  EXPECT_EQ(num_consecutive, static_cast<int>(two.keyframes.size()) - 2);
+  EXPECT_LE(two.num_fallback, one.num_fallback + 1);
 }
 
 }  // namespace
