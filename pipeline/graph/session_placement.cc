@@ -249,6 +249,7 @@ class Placer {
     }
     CountPerSession();
     Relabel();
+    AnchorAtFirstSession();
     return out_;
   }
 
@@ -314,6 +315,20 @@ class Placer {
         ++out_.num_closures[s];
         out_.num_inliers[s] += out_.inlier[k];
       }
+    }
+  }
+
+  // Each component's frame becomes the odometry frame of its first (lowest-index) session,
+  // whichever session the merges started from: a merged campaign's world frame is its first
+  // session's, as a single session's is its odometry frame.
+  void AnchorAtFirstSession() {
+    std::vector<int> first(n_, -1);  // Per component, its lowest-index session.
+    for (int s = 0; s < n_; ++s) {
+      if (first[out_.component[s]] < 0) first[out_.component[s]] = s;
+    }
+    const std::vector<Se2> before = out_.world_from_session;
+    for (int s = 0; s < n_; ++s) {
+      out_.world_from_session[s] = before[first[out_.component[s]]].Inverse() * before[s];
     }
   }
 

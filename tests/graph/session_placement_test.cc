@@ -112,6 +112,24 @@ TEST(PlaceSessions, RecoversUnknownSe2Offsets) {
   EXPECT_LT(max_rad, 0.05);
 }
 
+// The placed frame is the first session's odometry frame, whichever session the merges
+// started from (a merged campaign's world frame, as a single session's).
+TEST(PlaceSessions, TheFirstSessionDefinesTheWorldFrame) {
+  Scene s = MakeScene(5, 400, true, 11);
+  // Session 0 the smallest (150 nodes), so the merges start from another session.
+  s.nodes.erase(s.nodes.begin() + 150, s.nodes.begin() + 400);
+  s.p_in_world.erase(s.p_in_world.begin() + 150, s.p_in_world.begin() + 400);
+  const SessionPlacement p =
+      PlaceSessions(5, s.nodes, Closures(s, 0, 1), SessionPlacementOptions());
+  ASSERT_TRUE(p.placed[0]);
+  double max_m, max_rad;
+  OffsetErrors(s, p, &max_m, &max_rad);
+  EXPECT_LT(max_m, 1.0);
+  EXPECT_NEAR(p.world_from_session[0].x(), 0.0, 1e-9);
+  EXPECT_NEAR(p.world_from_session[0].y(), 0.0, 1e-9);
+  EXPECT_NEAR(p.world_from_session[0].theta(), 0.0, 1e-9);
+}
+
 TEST(PlaceSessions, RobustToInjectedFalseClosures) {
   const Scene s = MakeScene(5, 400, true, 12);
   std::vector<PlacementClosure> closures = Closures(s, 0, 2);
