@@ -53,4 +53,9 @@ bool IsTimeSorted(const Trajectory& trajectory) {
   return true;
 }
 
+int SessionOf(const std::vector<double>& segment_starts_s, double t_s) {
+  return static_cast<int>(std::upper_bound(segment_starts_s.begin(), segment_starts_s.end(), t_s) -
+                          segment_starts_s.begin());
+}
+
 }  // namespace rs

@@ -24,4 +24,8 @@ double PathLength(const Trajectory& trajectory);
 // True when times strictly increase.
 bool IsTimeSorted(const Trajectory& trajectory);
 
+// Session index (0-based) of time t_s given the sorted session (segment) starts: the number of
+// starts <= t_s.
+int SessionOf(const std::vector<double>& segment_starts_s, double t_s);
+
 }  // namespace rs

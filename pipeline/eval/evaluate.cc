@@ -311,16 +311,18 @@ void RunEvaluate(const EvaluateInputs& inputs, const EvaluateOptions& options,
   if (!outputs.table_path.empty()) {
     WriteTextAtomically(outputs.table_path, TableMarkdown(summary, results, options));
   }
+  // The floor plan under the plots, read once.
+  const bool session_plot = !outputs.session_plot_path.empty() && !tracks.empty();
+  std::vector<Segment> walls;
+  if ((!outputs.plot_path.empty() || session_plot) && !inputs.walls_path.empty()) {
+    walls = ReadWallsCsv(inputs.walls_path);
+  }
   if (!outputs.plot_path.empty()) {
-    std::vector<Segment> walls;
-    if (!inputs.walls_path.empty()) walls = ReadWallsCsv(inputs.walls_path);
     SaveOverlayPng(outputs.plot_path, gt, tracks, walls,
                    "Trajectories" + (summary.name.empty() ? "" : ": " + summary.name),
                    options.plot_width_px, options.plot_height_px);
   }
-  if (!outputs.session_plot_path.empty() && !tracks.empty()) {
-    std::vector<Segment> walls;
-    if (!inputs.walls_path.empty()) walls = ReadWallsCsv(inputs.walls_path);
+  if (session_plot) {
     // The last trajectory of the fixed order: the final estimate of the run.
     const OverlayTrack& last = tracks.back();
     SaveSessionOverlayPng(

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 
+#include "pipeline/core/trajectory.h"
 #include "pipeline/viz/plot.h"
 
 namespace rs {
@@ -60,9 +61,7 @@ void SaveSessionOverlayPng(const std::string& path, const Trajectory& ground_tru
   AddWalls(walls, &figure);
   std::vector<Trajectory> parts(session_starts_s.size() + 1);
   for (const StampedPose& p : estimate) {
-    parts[std::upper_bound(session_starts_s.begin(), session_starts_s.end(), p.t_s) -
-          session_starts_s.begin()]
-        .push_back(p);
+    parts[SessionOf(session_starts_s, p.t_s)].push_back(p);
   }
   for (size_t k = 0; k < parts.size(); ++k) {
     if (parts[k].empty()) continue;

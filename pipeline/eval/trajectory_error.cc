@@ -124,9 +124,7 @@ std::vector<SessionError> SessionErrors(const Trajectory& reference, const Traje
                                         const std::vector<double>& session_starts_s,
                                         const std::vector<std::string>& names, double max_dt_s) {
   auto session_of = [&](double t_s) {
-    return static_cast<size_t>(
-        std::upper_bound(session_starts_s.begin(), session_starts_s.end(), t_s) -
-        session_starts_s.begin());
+    return static_cast<size_t>(SessionOf(session_starts_s, t_s));
   };
   std::vector<SessionError> out(session_starts_s.size() + 1);
   std::vector<Trajectory> parts(out.size());

@@ -295,7 +295,6 @@ bool LinkedBySe2(int k, const std::set<std::pair<int, int>>& linked,
 // odometry-gap edge (session_link gap) or none.
 void AddOdometryEdges(const Trajectory& odometry, const std::vector<double>& path_m,
                       const std::vector<double>& turn_rad,
-                      const std::vector<double>& segment_starts_s,
                       const std::set<std::pair<int, int>>& linked, const std::set<int>& se2_nodes,
                       const GraphOptions& options, PoseGraph* graph, BuildInfo* bi) {
   const std::vector<double>& times = graph->times_s;
@@ -309,9 +308,9 @@ void AddOdometryEdges(const Trajectory& odometry, const std::vector<double>& pat
     e.j = k + 1;
     e.family = "odometry";
     e.i_from_j = Between(OdometryAt(odometry, times[k]), OdometryAt(odometry, times[k + 1]));
-    // A segment start s with times[k] < s <= times[k + 1]: the motion was not measured.
-    const auto start = std::upper_bound(segment_starts_s.begin(), segment_starts_s.end(), times[k]);
-    if (start != segment_starts_s.end() && *start <= times[k + 1]) {
+    // Nodes k and k + 1 in different sessions (a session start s with times[k] < s <=
+    // times[k + 1]): the motion was not measured.
+    if (!graph->session.empty() && graph->session[k] != graph->session[k + 1]) {
       if (options.session_link == "none") continue;  // No invented edge between sessions.
       e.family = "odometry-gap";
       const double s_xy = options.segment_gap_sigma_xy_m;
@@ -365,8 +364,7 @@ PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry
   std::set<std::pair<int, int>> linked;  // SE2-linked node pairs (lower, higher).
   std::set<int> se2_nodes;
   AddConstraintEdges(files, t_first, t_last, &graph, &linked, &se2_nodes, &bi);
-  AddOdometryEdges(odometry, path_m, turn_rad, segment_starts_s, linked, se2_nodes, options, &graph,
-                   &bi);
+  AddOdometryEdges(odometry, path_m, turn_rad, linked, se2_nodes, options, &graph, &bi);
   bi.num_sessions = num_sessions;
   graph.fixed_nodes = GaugeNodes(graph, num_sessions);
   if (info) *info = bi;

@@ -80,7 +80,7 @@ struct BuildInfo {
   int num_sessions = 1;           // 1 + the odometry's segment starts.
 };
 
-// Session index of a time: SessionOf (pipeline/io/formats.h).
+// Session index of a time: SessionOf (pipeline/core/trajectory.h).
 
 // Per node, its session's connected component in the graph of sessions joined by edges
 // (odometry edges join only within a session, "gap" edges join consecutive ones): components

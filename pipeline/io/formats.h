@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/core/trajectory.h"
 #include "pipeline/core/types.h"
 #include "pipeline/io/provenance.h"
 
@@ -26,8 +27,7 @@ Trajectory ReadTrajectoryJson(const std::string& path,
                               std::vector<double>* segment_starts_s = nullptr,
                               std::vector<std::string>* session_names = nullptr);
 
-// Session index (0-based) of time t_s given the segment starts: the number of starts <= t_s.
-int SessionOf(const std::vector<double>& segment_starts_s, double t_s);
+// SessionOf (the session of a time): pipeline/core/trajectory.h.
 
 // The segment starts of `trajectory` (sessions given by `segment_starts_s` of another
 // trajectory on the same clock, e.g. the odometry): the first pose time of each session after

@@ -65,11 +65,6 @@ std::vector<std::string> ReadSessionNames(const Json& doc, const std::string& pa
 
 }  // namespace
 
-int SessionOf(const std::vector<double>& segment_starts_s, double t_s) {
-  return static_cast<int>(std::upper_bound(segment_starts_s.begin(), segment_starts_s.end(), t_s) -
-                          segment_starts_s.begin());
-}
-
 std::vector<double> SessionStartsOn(const Trajectory& trajectory,
                                     const std::vector<double>& segment_starts_s,
                                     const std::vector<std::string>& names,

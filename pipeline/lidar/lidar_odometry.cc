@@ -241,9 +241,7 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
   std::vector<int> session(selected.size(), 0);
   std::vector<size_t> session_first(selected.size(), 0);
   for (size_t n = 0; n < selected.size(); ++n) {
-    session[n] = static_cast<int>(
-        std::upper_bound(session_starts_s.begin(), session_starts_s.end(), scans[selected[n]].t_s) -
-        session_starts_s.begin());
+    session[n] = SessionOf(session_starts_s, scans[selected[n]].t_s);
     session_first[n] = n > 0 && session[n] == session[n - 1] ? session_first[n - 1] : n;
   }
 

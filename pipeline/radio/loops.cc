@@ -7,6 +7,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/progress.h"
+#include "pipeline/core/trajectory.h"
 #include "pipeline/radio/place_index.h"
 #include "pipeline/radio/similarity.h"
 
@@ -164,9 +165,7 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
                                     : 0.0;
   std::vector<double> search_m(travel_m);
   for (size_t n = 0; n < fps.size(); ++n) {
-    const auto later =
-        std::upper_bound(segment_starts_s.begin(), segment_starts_s.end(), fps[n].t_s);
-    search_m[n] += session_jump_m * static_cast<double>(later - segment_starts_s.begin());
+    search_m[n] += session_jump_m * SessionOf(segment_starts_s, fps[n].t_s);
   }
   std::vector<Constraint> out;
   // Thins the partners of one fingerprint and appends their closures (earlier node first).

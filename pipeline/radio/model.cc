@@ -152,9 +152,7 @@ std::vector<TrainingPair> TrainingPairs(const std::vector<Fingerprint>& fingerpr
   for (size_t n = 0; n < located.size(); ++n) {
     if (!located[n]) continue;
     inside.push_back(static_cast<int>(n));
-    segment.push_back(
-        std::upper_bound(segment_starts_s.begin(), segment_starts_s.end(), fingerprints[n].t_s) -
-        segment_starts_s.begin());
+    segment.push_back(SessionOf(segment_starts_s, fingerprints[n].t_s));
   }
   std::vector<TrainingPair> pairs;
   for (size_t a = 0; a < inside.size(); ++a) {

@@ -54,6 +54,8 @@ PlaceIndex::PlaceIndex(const std::vector<Fingerprint>& fingerprints, double plac
     const double reach = radius + theta_s_rad_;
     min_leader_similarity_.push_back(reach >= AngleRad(0.0) ? -1.0 : std::cos(reach));
   }
+  every_place_in_reach_ = std::any_of(min_leader_similarity_.begin(), min_leader_similarity_.end(),
+                                      [](double s) { return s <= 0.0; });
 }
 
 void PlaceIndex::AddLeader(int n) {
@@ -92,8 +94,7 @@ std::vector<int> PlaceIndex::CandidateAnchors(int i) const {
   std::vector<double> sim;
   std::vector<int> places;
   LeaderSimilarities(fingerprints_[i], &sim, &places);
-  if (std::any_of(min_leader_similarity_.begin(), min_leader_similarity_.end(),
-                  [](double s) { return s <= 0.0; })) {
+  if (every_place_in_reach_) {
     places.resize(leaders_.size());  // Even places sharing no transmitter are in reach.
     for (int p = 0; p < num_places(); ++p) places[p] = p;
   }

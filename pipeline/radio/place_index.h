@@ -54,11 +54,14 @@ class PlaceIndex {
     double feature;
   };
   const std::vector<Fingerprint>& fingerprints_;
-  double theta_s_rad_;                          // Angle of min_similarity, with slack.
-  std::vector<int> leaders_;                    // Place -> fingerprint index of its leader.
-  std::vector<std::vector<int>> anchors_;       // Place -> its anchors, increasing.
-  std::vector<double> anchor_radius_rad_;       // Place -> max angle(anchor, leader).
-  std::vector<double> min_leader_similarity_;   // Place -> cos(radius + theta_s).
+  double theta_s_rad_;                         // Angle of min_similarity, with slack.
+  std::vector<int> leaders_;                   // Place -> fingerprint index of its leader.
+  std::vector<std::vector<int>> anchors_;      // Place -> its anchors, increasing.
+  std::vector<double> anchor_radius_rad_;      // Place -> max angle(anchor, leader).
+  std::vector<double> min_leader_similarity_;  // Place -> cos(radius + theta_s).
+  // Some place reaches similarity <= 0, so every place is a candidate of every query (places
+  // sharing no transmitter have similarity 0).
+  bool every_place_in_reach_ = false;
   std::vector<std::vector<Posting>> postings_;  // Transmitter -> leaders that saw it.
   std::vector<int> place_;                      // Fingerprint -> place.
   std::vector<int> anchor_rank_;                // Fingerprint -> rank in its place, or -1.
