@@ -6,9 +6,9 @@ parse:
 radio_loops:
   min_similarity: 0.85
   # Sessions (traces) linked as before issue 10's placement: on this floor the closures at
-  # s > 0.85 split the 106 traces into 25 unconnected components, and the joint solve under
-  # the Gaussian distance likelihood spoils the placed ones (placement alone: 5.96 m rmse over
-  # the 23 placed traces, joint: 14.97 m; campaign 47.1 m against 40.1 m with the gap edges).
+  # s > 0.85 leave most traces in small unconnected components, and the joint solve under
+  # the Gaussian distance likelihood spoils the placed ones (measured by hand, not yet by
+  # make results: with session_link none the campaign ends worse than with the gap edges).
   min_travel_scope: campaign
 optimize:
   graph:

@@ -8,14 +8,15 @@
 # - closures whose ends share a 10 m x 10 m cell of (travel at one end, travel at the other)
 #   are merged into one with their combined information (radio_loops.merge.cell_m; no closure
 #   is dropped, the least-squares weight of each place pair is kept). Without it the building
-#   world's 74,188 closures make one GNC solve take minutes; merged they are 2,043;
+#   world's closures make one GNC solve take minutes (docs/results.md: counts before and after
+#   merging);
 # - the distance model is trained on pairs less than max_path_separation_m apart along the
 #   odometry, and the pose graph has nodes at closure times plus odometry subsampled every
 #   optimize.graph.node_spacing_m.
 # GNC does not rescue these settings on the building world: many false closures come in runs
-# along both passes (the model, trained on pairs < 15 m apart, gives 11.8 +- 2.0 m at
-# similarity 0.72 where the pairs are often 30 m apart), so they are as consistent with each
-# other as the true ones.
+# along both passes (the model, trained on pairs < 15 m apart, cannot see the far pairs that
+# pass 0.7: docs/results.md gives the accepted closures' true distances), so they are as
+# consistent with each other as the true ones.
 train:
   max_path_separation_m: 15
   fingerprint:
