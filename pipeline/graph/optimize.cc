@@ -171,8 +171,9 @@ void SummarizeSessions(const PoseGraph& graph, const std::vector<double>& starts
   }
   if (!unplaced.empty()) {
     result->warnings.push_back("sessions " + unplaced + " (of " + std::to_string(n) +
-                               ") have no radio tie to the largest component: kept at their "
-                               "odometry guess, placed: false");
+                               ") have no tie to " +
+                               (p ? "the largest component" : "session 0's component") +
+                               ": kept at their odometry guess, placed: false");
   }
 }
 

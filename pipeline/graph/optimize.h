@@ -67,7 +67,9 @@ struct SessionSummary {
   int index = 0;
   double start_s = 0.0;  // Time of its first odometry pose (0 = the odometry's start).
   int num_nodes = 0;
-  bool placed = true;  // In the largest component of the session graph.
+  // In component 0 of the session graph: the largest one when placement ran, else the one
+  // holding session 0.
+  bool placed = true;
   int component = 0;
   int parent = -1;         // Session it was registered against first (-1: seed or not placed).
   int num_closures = 0;    // Radio closures used to register it ...

@@ -173,7 +173,10 @@ double Similarity(const Constraint& c) {
   return 0.0;
 }
 
-// The combined closure of one cell's members (indices into `closures`, in input order).
+// The combined closure of one cell's members (indices into `closures`, in input order): the
+// information-weighted distance and the summed information (1/sigma^2). For "within" closures
+// the combined bound is exact where the poses are beyond every member's bound (the hinge costs
+// sum to one quadratic there) and looser between the smallest and the largest bound.
 Constraint Combine(const std::vector<Constraint>& closures, const std::vector<int>& members) {
   int best = members.front();
   double info = 0.0, weighted = 0.0;
