@@ -31,18 +31,11 @@ TEST(MapQuality, SquareRoomAtExactPosesMatchesWalls) {
 
 // Every map of a rasterize run scored, the main map on its own grid; the JSON carries them.
 TEST(MapQuality, ScoresEveryRasterizedMapAndWritesThem) {
-  std::mt19937 rng(4);
-  std::vector<ScanPoints> scans;
-  std::vector<Keyframe> keyframes;
-  Trajectory truth, shifted;
-  for (int k = 0; k < 8; ++k) {
-    const Se2 pose(1.5 + 0.4 * k, 2.0 + 0.2 * k, 0.3 * k);
-    scans.push_back(
-        test::CastScan(SquareRoom(), pose, Se2(0.1, 0.0, 0.0), 0.01, &rng, 541, 10.0 + k));
-    keyframes.push_back({10.0 + k, k, 0});
-    truth.push_back({10.0 + k, pose});
-    shifted.push_back({10.0 + k, Se2(0.0, 0.3 * k, 0.05 * k) * truth.back().world_from_robot});
-  }
+  test::RoomRun run;
+  std::vector<ScanPoints>& scans = run.scans;
+  std::vector<Keyframe>& keyframes = run.keyframes;
+  Trajectory& truth = run.truth;
+  Trajectory& shifted = run.shifted;
   RasterizeOptions o;
   const RasterizeResult r =
       RunRasterize(scans, keyframes, ScanPrepOptions(), truth, {{"drifted", shifted}}, o);

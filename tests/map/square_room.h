@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "pipeline/core/se2.h"
+#include "pipeline/core/trajectory.h"
+#include "pipeline/lidar/keyframes_io.h"
 #include "pipeline/map/occupancy.h"
 #include "tests/lidar/synthetic_scans.h"
 
@@ -31,5 +33,23 @@ inline std::vector<PosedScan> RoomScans() {
   }
   return out;
 }
+
+// Eight scans of the square room along a short curve (seeded), their keyframes, the true
+// poses and a drifted copy of them: the input of a rasterize run with a comparison map.
+struct RoomRun {
+  std::vector<ScanPoints> scans;
+  std::vector<Keyframe> keyframes;
+  Trajectory truth, shifted;
+  RoomRun() {
+    std::mt19937 rng(4);
+    for (int k = 0; k < 8; ++k) {
+      const Se2 pose(1.5 + 0.4 * k, 2.0 + 0.2 * k, 0.3 * k);
+      scans.push_back(CastScan(SquareRoom(), pose, Se2(0.1, 0.0, 0.0), 0.01, &rng, 541, 10.0 + k));
+      keyframes.push_back({10.0 + k, k, 0});
+      truth.push_back({10.0 + k, pose});
+      shifted.push_back({10.0 + k, Se2(0.0, 0.3 * k, 0.05 * k) * truth.back().world_from_robot});
+    }
+  }
+};
 
 }  // namespace rs::test
