@@ -184,7 +184,8 @@ OptimizeResult RunOptimize(const std::string& odometry_path,
                            const std::string& initial_path, const OptimizeOptions& options,
                            std::vector<Constraint>* used) {
   std::vector<double> segment_starts_s;
-  const Trajectory odometry = ReadTrajectoryJson(odometry_path, &segment_starts_s);
+  std::vector<std::string> session_names;
+  const Trajectory odometry = ReadTrajectoryJson(odometry_path, &segment_starts_s, &session_names);
   std::vector<ConstraintFile> files;
   for (const std::string& p : constraint_paths) {
     std::vector<Constraint> constraints = ReadConstraintsJson(p);
@@ -224,6 +225,8 @@ OptimizeResult RunOptimize(const std::string& odometry_path,
   if (gnc.start == "auto") gnc.start = initial_path.empty() ? "least_squares" : "initial";
   result.summary = SolveRobust(graph, solver, gnc, &result.robust);
   result.trajectory = NodeTrajectory(graph);
+  result.trajectory_session_starts_s = SessionStartsOn(
+      result.trajectory, segment_starts_s, session_names, &result.trajectory_session_names);
   CheckResiduals(graph, solver.distance_epsilon_m, options, &result);
   result.solved_graph = std::move(graph);
   return result;

@@ -81,6 +81,10 @@ struct OptimizeResult {
   PoseGraph initial_graph;  // As built, with initial estimates (for g2o export).
   PoseGraph solved_graph;   // The same graph with the optimized estimates.
   Trajectory trajectory;    // Optimized poses at node times.
+  // The odometry's sessions on `trajectory` (SessionStartsOn): the starts after its first pose
+  // and the names of the sessions it holds (empty for one unnamed session).
+  std::vector<double> trajectory_session_starts_s;
+  std::vector<std::string> trajectory_session_names;
   BuildInfo build;
   SolveSummary summary;
   RobustReport robust;  // GNC weights per edge of initial_graph and kept / rejected counts.

@@ -63,12 +63,8 @@ rs::OptimizeResult SolveCampaign(const rs::StageSpec& spec, const rs::Args& args
   const std::string summary = rs::OptimizeSummaryJson(result);
   provenance.extra_json.emplace_back("optimization", summary);
   // The trajectory keeps the odometry's sessions (each pose labelled by time).
-  std::vector<double> odometry_starts;
-  std::vector<std::string> odometry_names, names;
-  rs::ReadTrajectoryJson(args.Get("odometry"), &odometry_starts, &odometry_names);
-  const std::vector<double> starts =
-      rs::SessionStartsOn(result.trajectory, odometry_starts, odometry_names, &names);
-  rs::WriteTrajectoryJson(args.Get("out"), result.trajectory, provenance, starts, names);
+  rs::WriteTrajectoryJson(args.Get("out"), result.trajectory, provenance,
+                          result.trajectory_session_starts_s, result.trajectory_session_names);
   if (args.Has("out-tum")) rs::WriteTrajectoryTum(args.Get("out-tum"), result.trajectory);
   if (args.Has("out-g2o")) rs::WriteG2o(args.Get("out-g2o"), result.initial_graph);
   if (args.Has("out-g2o-optimized")) {
