@@ -41,6 +41,9 @@ ilc20() {  # WiFi SLAM on the ILC floor, and the same model trained on true dist
     --odometry "$OUTROOT/ilc20/parsed/ground_truth.json" --technology wifi \
     --config "$OUTROOT/ilc20/config/train.yaml" --out "$OUTROOT/ilc20/radio/model_wifi_true.json" \
     --plot "$OUTROOT/ilc20/radio/model_wifi_true.png" >>"$OUTROOT/ilc20.log" 2>&1
+  # Session placement (session_link none) per likelihood and similarity threshold.
+  scripts/ilc-placement.sh "$BUILD" "$OUTROOT/ilc20" >"$OUTROOT/ilc20-placement.md" \
+    2>>"$OUTROOT/ilc20.log"
 }
 likelihood() {  # likelihood NAME BASE_CONFIG LIKELIHOOD MAKE-ARGS...: WiFi SLAM, one likelihood
   local name="lik-$1-$3" base=$2 l=$3
@@ -409,6 +412,14 @@ for x, y in zip(a, b):
                    if z["count"] else "–")
     print(f"| {x['s_lo']:.2f}–{x['s_hi']:.2f} | {f(x)} | {f(y)} |")
 PY
+    echo
+    echo "Session placement instead of the gap edges (scripts/ilc-placement.sh: session_link"
+    echo "none, closures recomputed per likelihood and radio_loops.min_similarity): the largest"
+    echo "placement component alone, SE2-aligned on its own poses, after placement (the joint"
+    echo "solve's initial estimate) and after the joint solve; traces within 10 m by mean error."
+    echo "The other traces have no radio tie to it."
+    echo
+    cat "$OUTROOT/ilc20-placement.md"
   fi
   echo
   echo "## Multi-session campaigns"
