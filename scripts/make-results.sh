@@ -108,6 +108,12 @@ done
 # The radio closure likelihoods side by side (issue 10): WiFi only, no LiDAR.
 ROBOT=../shared/datasets/robot-wifi-miyagusuku
 printf 'evaluate:\n  align: se2\n' >"$OUTROOT/robot-se2.yaml"
+# The oracle anchor with the closures truncated at the anchored estimate (GNC-TLS decided once
+# there, at 1 sigma): does radio still hurt a well-placed campaign?
+sed '/^optimize:/a\  robust_losses: [odometry:none, "wifi:gnc:1"]\n  gnc:\n    start: initial' \
+  configs/ilc20.yaml >"$OUTROOT/ilc20-truncated.yaml"
+[ -d "$ILC" ] && spawn likelihood ilc20-oracle-truncated "$OUTROOT/ilc20-truncated.yaml" within \
+  CAMPAIGN="$ILC"
 for l in gaussian within; do
   spawn likelihood building "" "$l" WORLD=data/worlds/building.yaml
   spawn likelihood small "" "$l" WORLD=data/worlds/small.yaml
@@ -508,6 +514,12 @@ for key, label in rows:
     rmse = lambda t, n: f"{t[n]['ate_m']['rmse']:.2f}"
     print(f"| {label} | {rmse(cells['gaussian'], 'odometry')} | {rmse(cells['gaussian'], 'wifi')} "
           f"| {rmse(cells['within'], 'wifi')} |")
+f = f"{root}/lik-ilc20-oracle-truncated-within/eval/metrics.json"
+if os.path.exists(f):
+    t = json.load(open(f))["trajectories"]
+    print(f"\nILC oracle anchor, within, closures truncated at the anchored estimate (GNC-TLS at "
+          f"1 sigma, gnc.start initial): WiFi SLAM {t['wifi']['ate_m']['rmse']:.2f} m, odometry "
+          f"{t['odometry']['ate_m']['rmse']:.2f} m.")
 PY
   echo
   echo "## Fixed cost per run"
