@@ -7,8 +7,9 @@ radio_loops:
   min_similarity: 0.85
   # Sessions (traces) linked as before issue 10's placement: on this floor the closures at
   # s > 0.85 leave most traces in small unconnected components, and the joint solve under
-  # the Gaussian distance likelihood spoils the placed ones (measured by hand, not yet by
-  # make results: with session_link none the campaign ends worse than with the gap edges).
+  # the Gaussian distance likelihood spoils the placed ones (docs/results.md, the ILC
+  # session placement study of scripts/ilc-placement.sh; the unplaced traces keep their
+  # odometry guess, so with session_link none the campaign ends worse than with the gaps).
   min_travel_scope: campaign
 optimize:
   graph:
