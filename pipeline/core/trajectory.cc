@@ -21,6 +21,25 @@ std::optional<Se2> InterpolateAt(const Trajectory& trajectory, double t_s, doubl
   return Interpolate(a.world_from_robot, b.world_from_robot, alpha);
 }
 
+bool BetweenSessions(const Trajectory& trajectory, const std::vector<double>& segment_starts_s,
+                     double t_s, double tolerance_s) {
+  if (segment_starts_s.empty() || trajectory.empty()) return false;
+  auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t_s,
+                             [](const StampedPose& p, double t) { return p.t_s < t; });
+  if (it == trajectory.begin() || it == trajectory.end()) return false;
+  const StampedPose& b = *it;
+  const StampedPose& a = *(it - 1);
+  if (t_s - a.t_s <= tolerance_s || b.t_s - t_s <= tolerance_s) return false;
+  return SessionOf(segment_starts_s, a.t_s) != SessionOf(segment_starts_s, b.t_s);
+}
+
+std::optional<Se2> InterpolateInSession(const Trajectory& trajectory, double t_s,
+                                        const std::vector<double>& segment_starts_s,
+                                        double tolerance_s) {
+  if (BetweenSessions(trajectory, segment_starts_s, t_s, tolerance_s)) return std::nullopt;
+  return InterpolateAt(trajectory, t_s, tolerance_s);
+}
+
 int NearestIndex(const Trajectory& trajectory, double t_s) {
   if (trajectory.empty()) return -1;
   auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t_s,

@@ -12,6 +12,19 @@ namespace rs {
 std::optional<Se2> InterpolateAt(const Trajectory& trajectory, double t_s,
                                  double tolerance_s = 1e-6);
 
+// True when t_s lies between the last pose of one session and the first pose of the next
+// (more than tolerance_s from both; `segment_starts_s` as SessionOf): the motion there was not
+// measured, so no pose may be interpolated there.
+bool BetweenSessions(const Trajectory& trajectory, const std::vector<double>& segment_starts_s,
+                     double t_s, double tolerance_s = 1e-6);
+
+// InterpolateAt that never interpolates across a session start: nullopt also when
+// BetweenSessions (a record of a session taken before its first odometry pose, or after the
+// previous session's last one).
+std::optional<Se2> InterpolateInSession(const Trajectory& trajectory, double t_s,
+                                        const std::vector<double>& segment_starts_s,
+                                        double tolerance_s = 1e-6);
+
 // Index of the pose whose time is nearest to t_s; -1 for an empty trajectory.
 int NearestIndex(const Trajectory& trajectory, double t_s);
 

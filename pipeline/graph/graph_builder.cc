@@ -166,10 +166,13 @@ std::vector<int> GaugeNodes(const PoseGraph& graph, int num_sessions) {
 
 namespace {
 
-// Every constraint endpoint time, validated against the odometry span and clamped into it,
-// sorted; SE2 informations must be PSD.
-std::vector<double> ConstraintTimes(const std::vector<ConstraintFile>& files, double t_first,
-                                    double t_last, double tol) {
+// Every constraint endpoint time, validated against the odometry span (and never between two
+// sessions, where no odometry pose can be interpolated) and clamped into it, sorted; SE2
+// informations must be PSD.
+std::vector<double> ConstraintTimes(const std::vector<ConstraintFile>& files,
+                                    const Trajectory& odometry,
+                                    const std::vector<double>& segment_starts_s, double tol) {
+  const double t_first = odometry.front().t_s, t_last = odometry.back().t_s;
   std::vector<double> times;
   for (const ConstraintFile& f : files) {
     for (size_t k = 0; k < f.constraints.size(); ++k) {
@@ -181,6 +184,14 @@ std::vector<double> ConstraintTimes(const std::vector<ConstraintFile>& files, do
           std::snprintf(msg, sizeof(msg),
                         ": time %.6f s is outside the odometry time span [%.6f, %.6f] s", t,
                         t_first, t_last);
+          throw InputError(f.path, 0, where + msg);
+        }
+        if (BetweenSessions(odometry, segment_starts_s, t, tol)) {
+          char msg[256];
+          std::snprintf(msg, sizeof(msg),
+                        ": time %.6f s falls between two sessions (after the last odometry pose "
+                        "of session %d, before the first of the next)",
+                        t, SessionOf(segment_starts_s, t));
           throw InputError(f.path, 0, where + msg);
         }
         times.push_back(std::clamp(t, t_first, t_last));
@@ -343,7 +354,8 @@ PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry
   }
   const double t_first = odometry.front().t_s, t_last = odometry.back().t_s;
   const double tol = std::max(options.node_time_tolerance_s, 1e-9);
-  const std::vector<double> constraint_times = ConstraintTimes(files, t_first, t_last, tol);
+  const std::vector<double> constraint_times =
+      ConstraintTimes(files, odometry, segment_starts_s, tol);
   const std::vector<double> path_m = CumulativeDistance(odometry);
   const std::vector<double> turn_rad = CumulativeTurn(odometry);
 

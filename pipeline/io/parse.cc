@@ -70,10 +70,36 @@ std::string UniqueName(const std::string& name, const std::vector<std::string>& 
   return out;
 }
 
+// Drops the radio and LiDAR scans of `c` that no odometry pose of their session brackets
+// (before its first pose, after its last, between two of its sessions): merged, they would be
+// interpolated across the gap to the neighbouring campaign. Reported in `counts`.
+void DropRecordsOutsideSessions(Campaign* c, ParseCounts* counts) {
+  const auto outside = [&](double t_s) {
+    return t_s < c->odometry.front().t_s - 1e-6 || t_s > c->odometry.back().t_s + 1e-6 ||
+           BetweenSessions(c->odometry, c->odometry_segment_starts_s, t_s);
+  };
+  const size_t radio = c->radio.size(), scans = c->scans.size();
+  c->radio.erase(std::remove_if(c->radio.begin(), c->radio.end(),
+                                [&](const RadioScan& s) { return outside(s.t_s); }),
+                 c->radio.end());
+  c->scans.erase(std::remove_if(c->scans.begin(), c->scans.end(),
+                                [&](const LaserScan& s) { return outside(s.t_s); }),
+                 c->scans.end());
+  const long long dropped_radio = static_cast<long long>(radio - c->radio.size());
+  const long long dropped_scans = static_cast<long long>(scans - c->scans.size());
+  if (counts == nullptr || dropped_radio + dropped_scans == 0) return;
+  (*counts)["merge.radio_scans_outside_sessions"] += dropped_radio;
+  (*counts)["merge.lidar_scans_outside_sessions"] += dropped_scans;
+  (*counts)[std::string(kWarningPrefix) + c->name + ": " + std::to_string(dropped_radio) +
+            " radio and " + std::to_string(dropped_scans) +
+            " LiDAR scans outside its sessions' odometry time spans dropped (no pose to "
+            "interpolate them at)"] = 1;
+}
+
 }  // namespace
 
 Campaign MergeCampaigns(std::vector<Campaign> campaigns, const std::vector<std::string>& names,
-                        double gap_s) {
+                        double gap_s, ParseCounts* counts) {
   if (campaigns.empty()) throw std::invalid_argument("MergeCampaigns: no campaign");
   if (!names.empty() && names.size() != campaigns.size()) {
     throw std::invalid_argument("MergeCampaigns: one name per campaign");
@@ -90,6 +116,7 @@ Campaign MergeCampaigns(std::vector<Campaign> campaigns, const std::vector<std::
   bool have_scans = false;
   for (size_t idx : order) {
     Campaign& c = campaigns[idx];
+    DropRecordsOutsideSessions(&c, counts);
     out.name += (out.name.empty() ? "" : "+") + c.name;
     double offset_s = 0.0;
     const double start_s = EarliestTime(c);

@@ -117,9 +117,13 @@ std::vector<SessionStats> CampaignSessionStats(const Campaign& campaign);
 // recorded in session_time_offsets_s. Odometry frames are kept as recorded: no motion is
 // invented between sessions. Ground truth, radio and LiDAR scans are shifted alike; the
 // LiDAR mounts must agree (InputError on `names`), walls come from the first campaign with
-// any. One campaign is returned as is.
+// any. Radio and LiDAR scans that no odometry pose of their session brackets (before a
+// campaign's first odometry pose, after its last, between its sessions) are dropped: merged,
+// they would be interpolated across the gap to the neighbouring campaign; `counts` (may be
+// null) gets "merge.radio_scans_outside_sessions", "merge.lidar_scans_outside_sessions" and a
+// warning per campaign. One campaign is returned as is.
 Campaign MergeCampaigns(std::vector<Campaign> campaigns, const std::vector<std::string>& names,
-                        double gap_s = 1.0);
+                        double gap_s = 1.0, ParseCounts* counts = nullptr);
 
 // Writes the intermediate files into `out_dir`:
 //   odometry.json/.tum, ground_truth.json/.tum (when known), fingerprints.json,

@@ -145,7 +145,7 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
   RadioLoopStats local;
   local.num_fingerprints = static_cast<int>(set.fingerprints.size());
   // Keep the fingerprints inside the odometry span, with their travelled distance.
-  const auto located = LocateOnOdometry(set.fingerprints, odometry);
+  const auto located = LocateOnOdometry(set.fingerprints, odometry, segment_starts_s);
   std::vector<Fingerprint> fps;
   std::vector<double> travel_m;
   for (size_t n = 0; n < located.size(); ++n) {

@@ -66,7 +66,7 @@ struct RadioLoopOptions {
 
 struct RadioLoopStats {
   int num_fingerprints = 0;      // Fingerprints built from the scans.
-  int num_outside_odometry = 0;  // Of those, outside the odometry time span (unused).
+  int num_outside_odometry = 0;  // Of those, outside the odometry span or between sessions.
   int num_places = 0;            // Places of the place search (0 when it is off).
   int num_anchors = 0;           // Anchors of the place search (0 when it is off).
   // Pairs beyond min_travel_m (or in different sessions) examined: sharing a transmitter (place

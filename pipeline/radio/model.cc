@@ -117,13 +117,15 @@ double RadioModel::Quantile(double s, double level) const {
 }
 
 std::vector<std::optional<OdometryAtFingerprint>> LocateOnOdometry(
-    const std::vector<Fingerprint>& fingerprints, const Trajectory& odometry) {
+    const std::vector<Fingerprint>& fingerprints, const Trajectory& odometry,
+    const std::vector<double>& segment_starts_s) {
   const std::vector<double> travelled = CumulativeDistance(odometry);
   std::vector<std::optional<OdometryAtFingerprint>> out(fingerprints.size());
   if (odometry.empty()) return out;
   for (size_t n = 0; n < fingerprints.size(); ++n) {
     const double t = fingerprints[n].t_s;
     if (t < odometry.front().t_s || t > odometry.back().t_s) continue;
+    if (BetweenSessions(odometry, segment_starts_s, t, 0.0)) continue;
     auto it = std::lower_bound(odometry.begin(), odometry.end(), t,
                                [](const StampedPose& p, double v) { return p.t_s < v; });
     const size_t b = static_cast<size_t>(it - odometry.begin());
@@ -146,7 +148,7 @@ std::vector<std::optional<OdometryAtFingerprint>> LocateOnOdometry(
 std::vector<TrainingPair> TrainingPairs(const std::vector<Fingerprint>& fingerprints,
                                         const Trajectory& odometry, double max_path_separation_m,
                                         const std::vector<double>& segment_starts_s) {
-  const auto located = LocateOnOdometry(fingerprints, odometry);
+  const auto located = LocateOnOdometry(fingerprints, odometry, segment_starts_s);
   std::vector<int> inside;
   std::vector<long> segment;  // Per inside fingerprint: the segment starts at or before it.
   for (size_t n = 0; n < located.size(); ++n) {
@@ -344,7 +346,9 @@ RadioModel TrainRadioModel(const std::vector<RadioScan>& scans, const Trajectory
       TrainingPairs(set.fingerprints, odometry, options.max_path_separation_m, segment_starts_s);
   RadioModel model = FitRadioModel(pairs, options, technology, input_name);
   int inside = 0;
-  for (const auto& at : LocateOnOdometry(set.fingerprints, odometry)) inside += at ? 1 : 0;
+  for (const auto& at : LocateOnOdometry(set.fingerprints, odometry, segment_starts_s)) {
+    inside += at ? 1 : 0;
+  }
   model.num_fingerprints = inside;
   return model;
 }

@@ -87,13 +87,15 @@ struct RadioModel {
 };
 
 // Per fingerprint: travelled distance along odometry at its time (m) and its odometry pose;
-// nullopt when the time lies outside the odometry.
+// nullopt when the time lies outside the odometry or between two of its sessions
+// (`segment_starts_s`, BetweenSessions: never interpolated across a session start).
 struct OdometryAtFingerprint {
   double travelled_m = 0.0;
   Se2 world_from_robot;
 };
 std::vector<std::optional<OdometryAtFingerprint>> LocateOnOdometry(
-    const std::vector<Fingerprint>& fingerprints, const Trajectory& odometry);
+    const std::vector<Fingerprint>& fingerprints, const Trajectory& odometry,
+    const std::vector<double>& segment_starts_s = {});
 
 // A labelled training pair.
 struct TrainingPair {

@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
       names.push_back(NameOf(input, campaigns.back()));
       for (const std::string& f : rs::CampaignInputFiles(input, options)) files.push_back(f);
     }
-    const rs::Campaign campaign = rs::MergeCampaigns(std::move(campaigns), names);
+    const rs::Campaign campaign = rs::MergeCampaigns(std::move(campaigns), names, 1.0, &counts);
     rs::WriteIntermediate(args.Get("out"), campaign,
                           rs::StageProvenance(spec, args, options, files));
     RemoveStaleOptionalOutputs(args.Get("out"), campaign);

@@ -20,6 +20,22 @@ TEST(Trajectory, InterpolatesBetweenPoses) {
   EXPECT_TRUE(InterpolateAt(Line(), 10.0).has_value());
 }
 
+TEST(Trajectory, NeverInterpolatesAcrossASessionStart) {
+  // Session 1 starts at the pose of t = 6 s; poses at 5 and 6 s lie in different frames.
+  Trajectory t = Line();
+  t.erase(t.begin() + 5);  // Session 0 ends at 4 s (a gap before 6 s).
+  const std::vector<double> starts = {6.0};
+  EXPECT_TRUE(InterpolateAt(t, 5.0).has_value());  // The plain lookup bridges the gap ...
+  EXPECT_FALSE(InterpolateInSession(t, 5.0, starts).has_value());  // ... this one does not.
+  EXPECT_TRUE(BetweenSessions(t, starts, 4.5));
+  EXPECT_FALSE(BetweenSessions(t, starts, 4.0));  // A pose of session 0 ...
+  EXPECT_FALSE(BetweenSessions(t, starts, 6.0));  // ... and session 1's first pose.
+  EXPECT_FALSE(BetweenSessions(t, starts, 3.5));
+  EXPECT_FALSE(BetweenSessions(t, {}, 4.5));
+  EXPECT_NEAR(InterpolateInSession(t, 6.5, starts)->x(), 3.25, 1e-12);
+  EXPECT_NEAR(InterpolateInSession(t, 6.0, starts)->x(), 3.0, 1e-12);
+}
+
 TEST(Trajectory, NearestIndexPicksClosestTime) {
   EXPECT_EQ(NearestIndex(Line(), 2.4), 2);
   EXPECT_EQ(NearestIndex(Line(), 2.6), 3);

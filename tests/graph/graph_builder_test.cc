@@ -246,6 +246,29 @@ TEST(BuildPoseGraph, ConstraintOutsideOdometryIsInputError) {
   EXPECT_THROW(BuildPoseGraph({odo[0]}, "odo.json", {}, nullptr, GraphOptions{}), InputError);
 }
 
+TEST(BuildPoseGraph, ConstraintBetweenTwoSessionsIsInputError) {
+  // Session 0 ends at 2 s, session 1 starts at 10 s: a radio closure at 5 s has no odometry
+  // pose (interpolating would put it between the two frames).
+  const Trajectory odo = {
+      {0.0, Se2()}, {2.0, Se2(2, 0, 0)}, {10.0, Se2(50, 30, 1)}, {12.0, Se2(52, 30, 1)}};
+  Constraint c;
+  c.type = Constraint::Type::kDistance;
+  c.t_i_s = 1.0;
+  c.t_j_s = 5.0;
+  c.source = "wifi";
+  EXPECT_NO_THROW(BuildPoseGraph(odo, "o.json", {{"c.json", {c}}}, nullptr, GraphOptions{}));
+  try {
+    BuildPoseGraph(odo, "o.json", {{"c.json", {c}}}, nullptr, GraphOptions{}, nullptr, {10.0});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "c.json");
+    EXPECT_NE(std::string(e.what()).find("between two sessions"), std::string::npos) << e.what();
+  }
+  c.t_j_s = 10.5;  // In session 1: fine.
+  EXPECT_NO_THROW(
+      BuildPoseGraph(odo, "o.json", {{"c.json", {c}}}, nullptr, GraphOptions{}, nullptr, {10.0}));
+}
+
 TEST(BuildPoseGraph, GapsModeOnlyBridgesTheChain) {
   Trajectory odo;
   for (int k = 0; k <= 100; ++k) odo.push_back({0.1 * k, Se2(0.1 * k, 0.0, 0.0)});

@@ -5,6 +5,7 @@
 #include <cctype>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/trajectory.h"
 #include "pipeline/io/formats.h"
 #include "pipeline/io/json_util.h"
 #include "pipeline/io/parse.h"
@@ -129,6 +130,42 @@ TEST(MergeCampaigns, SessionsInStartOrderShiftedWhenOverlapping) {
   EXPECT_EQ(named.session_names, (std::vector<std::string>{"run", "run-2"}));
   // One campaign is returned as is: no sessions invented.
   EXPECT_TRUE(MergeCampaigns({a}, {}).odometry_segment_starts_s.empty());
+}
+
+TEST(MergeCampaigns, DropsAndReportsRecordsOutsideTheirSessionsOdometry) {
+  // b's phone and LiDAR start before its odometry (and record after it): merged after a, those
+  // records would be interpolated between a's last pose and b's first.
+  Campaign a = TinyAt("a", 10.0), b = TinyAt("b", 100.0);
+  b.radio.insert(b.radio.begin(),
+                 {99.5, Technology::kWifi, "phone0", {{"aa:00:00:00:00:01", -60.0}}});
+  b.radio.push_back({102.5, Technology::kWifi, "phone0", {{"aa:00:00:00:00:01", -61.0}}});
+  LaserScan early = b.scans[0];
+  early.t_s = 99.8;
+  b.scans.insert(b.scans.begin(), early);
+  ParseCounts counts;
+  const Campaign m = MergeCampaigns({a, b}, {}, 1.0, &counts);
+  ASSERT_EQ(m.odometry_segment_starts_s.size(), 1u);
+  EXPECT_EQ(m.radio.size(), 4u);  // Two of a, two of b: the early and the late one dropped.
+  EXPECT_EQ(m.scans.size(), 2u);
+  for (const RadioScan& s : m.radio) {
+    EXPECT_FALSE(BetweenSessions(m.odometry, m.odometry_segment_starts_s, s.t_s)) << s.t_s;
+    EXPECT_LE(s.t_s, m.odometry.back().t_s);
+  }
+  for (const LaserScan& s : m.scans) {
+    EXPECT_FALSE(BetweenSessions(m.odometry, m.odometry_segment_starts_s, s.t_s)) << s.t_s;
+  }
+  EXPECT_EQ(counts["merge.radio_scans_outside_sessions"], 2);
+  EXPECT_EQ(counts["merge.lidar_scans_outside_sessions"], 1);
+  int warnings = 0;
+  for (const auto& [key, n] : counts) {
+    if (key.rfind(kWarningPrefix, 0) == 0) {
+      ++warnings;
+      EXPECT_NE(key.find("b: 2 radio and 1 LiDAR"), std::string::npos) << key;
+    }
+  }
+  EXPECT_EQ(warnings, 1);
+  // A campaign alone keeps its records (nothing to interpolate across).
+  EXPECT_EQ(MergeCampaigns({b}, {}, 1.0, &counts).radio.size(), b.radio.size());
 }
 
 TEST(MergeCampaigns, RejectsDifferentLidarMounts) {

@@ -114,26 +114,52 @@ TEST(Model, TrainingPairsFollowOdometryBand) {
     EXPECT_LT(p.i, p.j);
     EXPECT_LE(p.distance_m, 10.0 + 1e-9);  // Euclidean <= path length.
   }
-  // A segment start (unmeasured motion) in the middle: no pair straddles it.
+  // A segment start (unmeasured motion) in the middle: no pair straddles it, and no
+  // fingerprint between the last pose before it and the start is located (never interpolated
+  // across a session start).
   const double t_cut = set.fingerprints[set.fingerprints.size() / 2].t_s;
   const Trajectory& odo = w.ground_truth;
-  const double cut =
+  const auto at_cut =
       std::lower_bound(odo.begin(), odo.end(), t_cut, [](const StampedPose& p, double t) {
         return p.t_s < t;
-      })->t_s;
+      });
+  const double cut = at_cut->t_s, before_cut = (at_cut - 1)->t_s;
+  const auto in_gap = [&](int n) {
+    return set.fingerprints[n].t_s > before_cut && set.fingerprints[n].t_s < cut;
+  };
   const auto split = TrainingPairs(set.fingerprints, w.ground_truth, 10.0, {cut});
-  long long straddling = 0;
+  long long dropped = 0;
   for (const TrainingPair& p : pairs) {
     const bool before_i = set.fingerprints[p.i].t_s < cut,
                before_j = set.fingerprints[p.j].t_s < cut;
-    straddling += before_i != before_j ? 1 : 0;
+    dropped += before_i != before_j || in_gap(p.i) || in_gap(p.j) ? 1 : 0;
   }
-  EXPECT_GT(straddling, 0);
-  EXPECT_EQ(static_cast<long long>(split.size()),
-            static_cast<long long>(pairs.size()) - straddling);
+  EXPECT_GT(dropped, 0);
+  EXPECT_EQ(static_cast<long long>(split.size()), static_cast<long long>(pairs.size()) - dropped);
   for (const TrainingPair& p : split) {
     EXPECT_EQ(set.fingerprints[p.i].t_s < cut, set.fingerprints[p.j].t_s < cut);
+    EXPECT_FALSE(in_gap(p.i) || in_gap(p.j));
   }
+}
+
+TEST(Model, LocateOnOdometryNeverInterpolatesAcrossASessionStart) {
+  // Session 0 ends at 2 s at x = 2 m; session 1 starts at 10 s at x = 50 m in its own frame.
+  const Trajectory odo = {
+      {0.0, Se2()}, {2.0, Se2(2, 0, 0)}, {10.0, Se2(50, 0, 0)}, {12.0, Se2(52, 0, 0)}};
+  std::vector<Fingerprint> fps(4);
+  fps[0].t_s = 1.0;
+  fps[1].t_s = 6.0;  // Taken before session 1's odometry started.
+  fps[2].t_s = 10.0;
+  fps[3].t_s = 11.0;
+  const auto plain = LocateOnOdometry(fps, odo);
+  ASSERT_TRUE(plain[1].has_value());  // One odometry: interpolated, x = 26 m.
+  EXPECT_NEAR(plain[1]->world_from_robot.x(), 26.0, 1e-9);
+  const auto at = LocateOnOdometry(fps, odo, {10.0});
+  EXPECT_FALSE(at[1].has_value());
+  ASSERT_TRUE(at[0] && at[2] && at[3]);
+  EXPECT_NEAR(at[0]->world_from_robot.x(), 1.0, 1e-9);
+  EXPECT_NEAR(at[2]->world_from_robot.x(), 50.0, 1e-9);
+  EXPECT_NEAR(at[3]->world_from_robot.x(), 51.0, 1e-9);
 }
 
 TEST(Model, SyntheticWorldGivesDistanceFallingWithSimilarity) {
