@@ -185,8 +185,16 @@ Registration Refine(const Matches& m, Registration r, const SessionPlacementOpti
 class Placer {
  public:
   Placer(int num_sessions, const std::vector<PlacementNode>& nodes,
-         const std::vector<PlacementClosure>& closures, const SessionPlacementOptions& options)
-      : n_(num_sessions), nodes_(nodes), options_(options), rng_(options.seed) {
+         const std::vector<PlacementClosure>& closures, const SessionPlacementOptions& options,
+         const std::vector<PlacementTie>& ties)
+      : n_(num_sessions), nodes_(nodes), ties_(ties), options_(options), rng_(options.seed) {
+    for (const PlacementTie& t : ties) {
+      for (int v : {t.i, t.j}) {
+        if (v < 0 || v >= static_cast<int>(nodes.size())) {
+          throw std::invalid_argument("PlaceSessions: tie node index out of range");
+        }
+      }
+    }
     for (size_t k = 0; k < closures.size(); ++k) {
       const PlacementClosure& c = closures[k];
       for (int v : {c.i, c.j}) {
@@ -208,6 +216,7 @@ class Placer {
     out_.num_closures.assign(n_, 0);
     out_.num_inliers.assign(n_, 0);
     out_.inlier.assign(closures.size(), false);
+    out_.num_ties.assign(n_, 0);
   }
 
   // Agglomerative placement (see the header): merges the pair of components with the most
@@ -216,6 +225,7 @@ class Placer {
     for (int k = 0; k < n_; ++k) out_.component[k] = k;
     std::vector<int> size(n_, 0);
     for (const PlacementNode& node : nodes_) ++size[node.session];
+    MergeByTies(&size);
     std::map<std::pair<int, int>, int> failed_at;  // Component pair -> closures when it failed.
     for (;;) {
       std::map<std::pair<int, int>, int> count;
@@ -255,6 +265,73 @@ class Placer {
 
  private:
   int SessionOfNode(int k) const { return nodes_[k].session; }
+
+  // Current pose of node k (its session moved by the placement so far).
+  Se2 Placed(int k) const {
+    return out_.world_from_session[SessionOfNode(k)] * nodes_[k].session_from_node;
+  }
+
+  // The ties between components: the pair with most ties (lowest pair on equal counts) is
+  // merged, the smaller moving, by the tie hypothesis of lowest MSAC score over those ties;
+  // until no two components are tied.
+  void MergeByTies(std::vector<int>* size) {
+    const double c = options_.inlier_sigma;
+    for (;;) {
+      std::map<std::pair<int, int>, std::vector<int>> between;
+      for (size_t k = 0; k < ties_.size(); ++k) {
+        const int a = out_.component[SessionOfNode(ties_[k].i)];
+        const int b = out_.component[SessionOfNode(ties_[k].j)];
+        if (a != b) between[{std::min(a, b), std::max(a, b)}].push_back(static_cast<int>(k));
+      }
+      if (between.empty()) return;
+      auto best = between.begin();
+      for (auto it = between.begin(); it != between.end(); ++it) {
+        if (it->second.size() > best->second.size()) best = it;
+      }
+      const auto [first, second] = best->first;
+      const int moving = (*size)[first] < (*size)[second] ? first : second;
+      const int fixed = moving == first ? second : first;
+      // Per tie: the moving node's pose the tie predicts (fixed end * its measurement), the
+      // moving node's current pose, and its information in the moving node's frame.
+      std::vector<Se2> predicted, current;
+      for (int k : best->second) {
+        const PlacementTie& t = ties_[k];
+        const bool i_moves = out_.component[SessionOfNode(t.i)] == moving;
+        predicted.push_back(i_moves ? Placed(t.j) * t.i_from_j.Inverse()
+                                    : Placed(t.i) * t.i_from_j);
+        current.push_back(Placed(i_moves ? t.i : t.j));
+      }
+      const auto error = [&](size_t k, const Se2& world_from_moving) {
+        const Se2 e = Between(predicted[k], world_from_moving * current[k]);
+        const Eigen::Vector3d v(e.x(), e.y(), e.theta());
+        return std::sqrt(std::max(0.0, v.dot(ties_[best->second[k]].information * v)));
+      };
+      Se2 best_t;
+      double best_score = std::numeric_limits<double>::infinity();
+      for (size_t h = 0; h < predicted.size(); ++h) {
+        const Se2 t = predicted[h] * current[h].Inverse();
+        double score = 0.0;
+        for (size_t k = 0; k < predicted.size(); ++k)
+          score += std::min(std::pow(error(k, t), 2), c * c);
+        if (score < best_score) best_score = score, best_t = t;
+      }
+      std::vector<int> per_other(n_, 0);
+      for (int k : best->second) {
+        const PlacementTie& t = ties_[k];
+        const bool i_moves = out_.component[SessionOfNode(t.i)] == moving;
+        ++per_other[SessionOfNode(i_moves ? t.j : t.i)];
+      }
+      const int parent = static_cast<int>(std::max_element(per_other.begin(), per_other.end()) -
+                                          per_other.begin());
+      for (int s = 0; s < n_; ++s) {
+        if (out_.component[s] != moving) continue;
+        out_.world_from_session[s] = best_t * out_.world_from_session[s];
+        out_.component[s] = fixed;
+        if (s == moving) out_.parent[s] = parent;
+      }
+      (*size)[fixed] += (*size)[moving];
+    }
+  }
 
   // Closures between component `fixed` (a, world frame) and `moving` (b, its current frame).
   Matches MatchesOf(int fixed, int moving) const {
@@ -306,8 +383,14 @@ class Placer {
     return true;
   }
 
-  // Per session: its closures to other sessions of its component, and their inliers.
+  // Per session: its closures to other sessions of its component, and their inliers; its ties.
   void CountPerSession() {
+    for (const PlacementTie& t : ties_) {
+      const int a = SessionOfNode(t.i), b = SessionOfNode(t.j);
+      if (a == b || out_.component[a] != out_.component[b]) continue;
+      ++out_.num_ties[a];
+      ++out_.num_ties[b];
+    }
     for (int k : cross_) {
       const int a = SessionOfNode((*closures_)[k].i), b = SessionOfNode((*closures_)[k].j);
       if (out_.component[a] != out_.component[b]) continue;
@@ -357,6 +440,7 @@ class Placer {
 
   int n_;
   const std::vector<PlacementNode>& nodes_;
+  const std::vector<PlacementTie>& ties_;
   const std::vector<PlacementClosure>* closures_ = nullptr;
   const SessionPlacementOptions& options_;
   std::mt19937 rng_;
@@ -368,9 +452,10 @@ class Placer {
 
 SessionPlacement PlaceSessions(int num_sessions, const std::vector<PlacementNode>& nodes,
                                const std::vector<PlacementClosure>& closures,
-                               const SessionPlacementOptions& options) {
+                               const SessionPlacementOptions& options,
+                               const std::vector<PlacementTie>& ties) {
   if (num_sessions < 1) throw std::invalid_argument("PlaceSessions: need at least one session");
-  return Placer(num_sessions, nodes, closures, options).Run();
+  return Placer(num_sessions, nodes, closures, options, ties).Run();
 }
 
 SessionPlacement PlaceGraphSessions(PoseGraph& graph, int num_sessions,
@@ -387,7 +472,13 @@ SessionPlacement PlaceGraphSessions(PoseGraph& graph, int num_sessions,
     const double s = k < edge_similarity.size() ? edge_similarity[k] : 0.0;
     closures.push_back({e.i, e.j, e.distance_m, e.sigma_m, s});
   }
-  const SessionPlacement p = PlaceSessions(num_sessions, nodes, closures, options);
+  std::vector<PlacementTie> ties;  // SE2 edges between sessions (LiDAR loops, ...).
+  for (const GraphEdge& e : graph.edges) {
+    if (e.type != GraphEdge::Type::kSe2 || session(e.i) == session(e.j)) continue;
+    if (e.family == "odometry-gap") continue;  // session_link gap: not a measurement.
+    ties.push_back({e.i, e.j, e.i_from_j, e.information});
+  }
+  const SessionPlacement p = PlaceSessions(num_sessions, nodes, closures, options, ties);
   for (size_t k = 0; k < n; ++k) {
     graph.world_from_node[k] = p.world_from_session[session(k)] * graph.world_from_node[k];
   }

@@ -71,6 +71,17 @@ struct PlacementClosure {
   double similarity = 0.0;  // orders the translation hypotheses (most similar first)
 };
 
+// An SE2 constraint between nodes of two sessions (e.g. a LiDAR loop closure between sessions
+// in optimize_lidar): node j's pose in node i's frame with its information. One tie fixes the
+// two sessions' relative pose by itself; the joint solve links them whatever placement does,
+// so ties always merge (before any radio closure; the hypothesis of the tie that agrees
+// best with the others, MSAC over their whitened SE2 errors sqrt(e' information e)).
+struct PlacementTie {
+  int i = 0, j = 0;
+  Se2 i_from_j;
+  Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
+};
+
 struct SessionPlacement {
   std::vector<Se2> world_from_session;  // One per session.
   std::vector<int> component;           // Per session; 0 = the placed (largest) component.
@@ -81,19 +92,23 @@ struct SessionPlacement {
   std::vector<int> num_closures;  // Per session: closures to other sessions of its component ...
   std::vector<int> num_inliers;   // ... and how many were inliers of a merge.
   std::vector<bool> inlier;       // Per closure: an inlier of the merge that joined its ends.
+  std::vector<int> num_ties;      // Per session: ties to other sessions of its component.
   int num_components = 0;
   int num_registrations = 0;  // Registrations tried (accepted or not).
 };
 
-// Places `num_sessions` sessions (node sessions must be in [0, num_sessions)).
-// Throws std::invalid_argument for node or closure indices out of range.
+// Places `num_sessions` sessions (node sessions must be in [0, num_sessions)): first the
+// components joined by `ties` (in the agglomerative order above, by tie counts), then by the
+// radio closures. Throws std::invalid_argument for node, closure or tie indices out of range.
 SessionPlacement PlaceSessions(int num_sessions, const std::vector<PlacementNode>& nodes,
                                const std::vector<PlacementClosure>& closures,
-                               const SessionPlacementOptions& options);
+                               const SessionPlacementOptions& options,
+                               const std::vector<PlacementTie>& ties = {});
 
 // Placement of a built pose graph's sessions (graph.session; RunOptimize, before the joint
 // solve): closures are its distance edges between sessions, with the model's mean / sigma
-// (edge.distance_m / sigma_m) and edge_similarity[k] of edge k (0 when shorter). Moves every
+// (edge.distance_m / sigma_m) and edge_similarity[k] of edge k (0 when shorter); ties its SE2
+// edges between sessions (but "odometry-gap" ones). Moves every
 // node of session s by world_from_session[s], removes the distance edges between sessions of
 // different components (nothing ties those components: such an edge would only pull two
 // separately fixed frames), and fixes one node per remaining component (GaugeNodes).

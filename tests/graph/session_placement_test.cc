@@ -192,6 +192,62 @@ TEST(PlaceSessions, TooFewInliersLeaveASessionUnplaced) {
   EXPECT_EQ(q.num_components, 1);
 }
 
+// A tie between nodes i and j of the scene: their true relative pose.
+PlacementTie TrueTie(const Scene& s, int i, int j) {
+  const auto world = [&](int k) {
+    return s.world_from_session[s.nodes[k].session] * s.nodes[k].session_from_node;
+  };
+  return {i, j, Between(world(i), world(j)), Eigen::Vector3d(400.0, 400.0, 1000.0).asDiagonal()};
+}
+
+// SE2 ties between sessions (LiDAR loop closures) place them without any radio closure; a
+// false tie among true ones is outvoted.
+TEST(PlaceSessions, SessionsTiedBySe2ConstraintsArePlacedByThem) {
+  const Scene s = MakeScene(3, 200, true, 21);
+  std::vector<PlacementTie> ties = {TrueTie(s, 10, 250), TrueTie(s, 420, 300),
+                                    TrueTie(s, 150, 399)};
+  PlacementTie wrong = TrueTie(s, 60, 210);
+  wrong.i_from_j = Se2(20.0, -5.0, 1.0) * wrong.i_from_j;
+  ties.push_back(wrong);
+  const SessionPlacementOptions options;
+  const SessionPlacement without = PlaceSessions(3, s.nodes, {}, options);
+  EXPECT_EQ(without.num_components, 3);  // Radio closures only: nothing ties the sessions.
+  const SessionPlacement p = PlaceSessions(3, s.nodes, {}, options, ties);
+  EXPECT_EQ(p.num_components, 1);
+  for (int k = 0; k < 3; ++k) EXPECT_TRUE(p.placed[k]) << "session " << k;
+  double max_m, max_rad;
+  OffsetErrors(s, p, &max_m, &max_rad);
+  EXPECT_LT(max_m, 1e-6);
+  EXPECT_LT(max_rad, 1e-9);
+  EXPECT_EQ(p.num_ties, (std::vector<int>{3, 4, 1}));
+  PlacementTie out_of_range;
+  out_of_range.j = 900;
+  EXPECT_THROW(PlaceSessions(3, s.nodes, {}, options, {out_of_range}), std::invalid_argument);
+}
+
+// In a built graph, an SE2 edge between sessions (optimize_lidar's LiDAR loops) places them.
+TEST(PlaceGraphSessions, UsesSe2EdgesBetweenSessions) {
+  const Scene s = MakeScene(2, 100, true, 22);
+  PoseGraph g;
+  for (size_t k = 0; k < s.nodes.size(); ++k) {
+    g.times_s.push_back(static_cast<double>(k));
+    g.world_from_node.push_back(s.nodes[k].session_from_node);
+    g.session.push_back(s.nodes[k].session);
+  }
+  GraphEdge loop;
+  const PlacementTie t = TrueTie(s, 30, 170);
+  loop.i = t.i, loop.j = t.j, loop.i_from_j = t.i_from_j, loop.information = t.information;
+  loop.family = "lidar-loop";
+  g.edges.push_back(loop);
+  const SessionPlacement p = PlaceGraphSessions(g, 2, {}, SessionPlacementOptions());
+  EXPECT_TRUE(p.placed[0] && p.placed[1]);
+  const Se2 solved = Between(g.world_from_node[30], g.world_from_node[170]);
+  EXPECT_NEAR(solved.x(), t.i_from_j.x(), 1e-9);
+  EXPECT_NEAR(solved.y(), t.i_from_j.y(), 1e-9);
+  EXPECT_NEAR(NormalizeAngle(solved.theta() - t.i_from_j.theta()), 0.0, 1e-9);
+  EXPECT_EQ(g.fixed_nodes.size(), 1u);
+}
+
 TEST(PlaceSessions, RejectsBadIndices) {
   SessionPlacementOptions options;
   EXPECT_THROW(PlaceSessions(1, {{2, Se2()}}, {}, options), std::invalid_argument);
