@@ -6,6 +6,7 @@
 #include <map>
 
 #include "pipeline/core/error.h"
+#include "pipeline/graph/densify.h"
 #include "pipeline/graph/g2o.h"
 #include "pipeline/io/formats.h"
 #include "pipeline/io/json_util.h"
@@ -224,7 +225,7 @@ OptimizeResult RunOptimize(const std::string& odometry_path,
   GncOptions gnc = options.gnc;
   if (gnc.start == "auto") gnc.start = initial_path.empty() ? "least_squares" : "initial";
   result.summary = SolveRobust(graph, solver, gnc, &result.robust);
-  result.trajectory = NodeTrajectory(graph);
+  result.trajectory = DensifyByOdometry(NodeTrajectory(graph), odometry, segment_starts_s);
   result.trajectory_session_starts_s = SessionStartsOn(
       result.trajectory, segment_starts_s, session_names, &result.trajectory_session_names);
   CheckResiduals(graph, solver.distance_epsilon_m, options, &result);

@@ -80,7 +80,7 @@ struct SessionSummary {
 struct OptimizeResult {
   PoseGraph initial_graph;  // As built, with initial estimates (for g2o export).
   PoseGraph solved_graph;   // The same graph with the optimized estimates.
-  Trajectory trajectory;    // Optimized poses at node times.
+  Trajectory trajectory;    // Optimized poses at node times and odometry poses (densify.h).
   // The odometry's sessions on `trajectory` (SessionStartsOn): the starts after its first pose
   // and the names of the sessions it holds (empty for one unnamed session).
   std::vector<double> trajectory_session_starts_s;
