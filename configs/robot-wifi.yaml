@@ -7,3 +7,10 @@
 #     CONFIG=configs/robot-wifi.yaml LIDAR=0 TECHS=wifi OUT=out/b14-merged
 evaluate:
   align: se2
+# The runs are 96-142 m long (campaign.json), so the paper's 100 m separation (set for long
+# routes) leaves no closure within b14test2 and b14test3: their WiFi SLAM is their odometry.
+# 30 m, about a quarter of the shortest run and beyond the model's 25 m training band
+# (train.max_path_separation_m), keeps closures from being neighbours along the path. Judged
+# on all three runs, alone and merged (make results: docs/results.md, the robot's runs).
+radio_loops:
+  min_travel_m: 30
