@@ -185,6 +185,8 @@ radio_loops:
   thin_cluster_m: 5
   # at most this many closures per fingerprint; 0 = off
   max_per_node: 3
+  # closures only where the model's sd(d|s) is at most this (m); 0 = off
+  max_model_sigma_m: 5
   # closure likelihood: gaussian (about mu(d|s)) | within (at most a quantile apart)
   likelihood: gaussian
   # quantile level of d|s bounding a within closure, in (0, 1)

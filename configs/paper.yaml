@@ -27,5 +27,6 @@ radio_loops:
   min_similarity: 0.7
   thin_cluster_m: 0
   max_per_node: 0
+  max_model_sigma_m: 0  # no model-spread gate (radio_loops.max_model_sigma_m; not in the paper)
   merge:
     cell_m: 10

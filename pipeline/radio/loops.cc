@@ -24,6 +24,8 @@ void RadioLoopOptions::Visit(FieldVisitor& v) {
           "keep the best partner per cluster of partners closer than this along the path (m); "
           "0 = off");
   v.Field("max_per_node", &max_per_node, "at most this many closures per fingerprint; 0 = off");
+  v.Field("max_model_sigma_m", &max_model_sigma_m,
+          "closures only where the model's sd(d|s) is at most this (m); 0 = off");
   v.Field("likelihood", &likelihood,
           "closure likelihood: gaussian (about mu(d|s)) | within (at most a quantile apart)");
   v.Field("within_quantile", &within_quantile,
@@ -45,6 +47,8 @@ void RadioLoopOptions::Check() const {
   Require(min_similarity >= 0.0 && min_similarity < 1.0, "min_similarity", "must be in [0, 1)");
   Require(std::isfinite(thin_cluster_m) && thin_cluster_m >= 0.0, "thin_cluster_m", "must be >= 0");
   Require(max_per_node >= 0, "max_per_node", "must be >= 0");
+  Require(std::isfinite(max_model_sigma_m) && max_model_sigma_m >= 0.0, "max_model_sigma_m",
+          "must be >= 0");
   DistanceForm form;
   Require(ParseDistanceForm(likelihood, &form), "likelihood", "must be gaussian or within");
   Require(within_quantile > 0.0 && within_quantile < 1.0, "within_quantile", "must be in (0, 1)");
@@ -173,8 +177,13 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
     local.above_similarity += static_cast<long long>(pairs.size());
     for (const SimilarPair& p : Thin(std::move(pairs), search_m, options)) {
       const int lo = std::min(p.i, p.j), hi = std::max(p.i, p.j);
-      out.push_back(MakeRadioClosure(fps[lo].t_s, fps[hi].t_s, p.similarity, p.num_common,
-                                     travel_m[hi] - travel_m[lo], model, options));
+      Constraint c = MakeRadioClosure(fps[lo].t_s, fps[hi].t_s, p.similarity, p.num_common,
+                                      travel_m[hi] - travel_m[lo], model, options);
+      if (options.max_model_sigma_m > 0.0 && c.sigma_m > options.max_model_sigma_m) {
+        ++local.too_broad;
+        continue;
+      }
+      out.push_back(std::move(c));
     }
   };
   Progress progress("radio loops", fps.size());
@@ -214,7 +223,8 @@ std::string RadioLoopStatsJson(const RadioLoopStats& s) {
   o << "{\"stats\":{\"num_fingerprints\":" << s.num_fingerprints
     << ",\"num_outside_odometry\":" << s.num_outside_odometry << ",\"num_places\":" << s.num_places
     << ",\"num_anchors\":" << s.num_anchors << ",\"candidates_examined\":" << s.candidates_examined
-    << ",\"above_similarity\":" << s.above_similarity << ",\"accepted\":" << s.accepted << "}}";
+    << ",\"above_similarity\":" << s.above_similarity << ",\"too_broad\":" << s.too_broad
+    << ",\"accepted\":" << s.accepted << "}}";
   return o.str();
 }
 

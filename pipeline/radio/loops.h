@@ -35,6 +35,12 @@ struct RadioLoopOptions {
   double thin_cluster_m = 5.0;
   // Thinning 2 (0 = off): at most this many closures per fingerprint i (the most similar).
   int max_per_node = 3;
+  // A closure is made only where the model's spread sd(d|s) is at most this (m; 0 = off),
+  // checked after thinning: a similarity whose distance is this uncertain does not locate a
+  // place, so the acceptance threshold of each technology comes from its own model. LTE cells
+  // are few and broad: on CARMEN aces most accepted LTE closures join places more than 15 m
+  // apart (docs/results.md), and they are the ones of the model's broad bins.
+  double max_model_sigma_m = 5.0;
   // Likelihood of a closure (DistanceForm, core/types.h). "gaussian": the paper's Eq. 5,
   // z = mu(d|s) with sigma = sd(d|s). "within": the poses are at most z = the
   // within_quantile quantile of d|s apart, no cost inside, quadratic beyond with sigma =
@@ -73,6 +79,7 @@ struct RadioLoopStats {
   // search off) or within the triangle-inequality bounds of the place search.
   long long candidates_examined = 0;
   long long above_similarity = 0;  // Of those, with similarity > min_similarity.
+  long long too_broad = 0;         // After thinning, dropped: sd(d|s) > max_model_sigma_m.
   long long accepted = 0;          // Closures after thinning (before consistency).
 };
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <random>
+#include <stdexcept>
 #include <tuple>
 
 #include "pipeline/core/trajectory.h"
@@ -51,6 +52,37 @@ RadioModel SimpleModel() {
   m.quantile_levels = {0.5, 0.9};
   m.lookup = {{0.0, 10, 12.0, 9.0, {10.0, 20.0}}, {1.0, 10, 2.0, 1.0, {1.0, 4.0}}};
   return m;
+}
+
+// max_model_sigma_m drops exactly the closures whose model spread sd(d|s) exceeds it (after
+// thinning) and counts them; 0 keeps all.
+TEST(DetectRadioLoops, BroadModelSpreadRejected) {
+  const RandomCase c = MakeRandomCase(400, 30, 5);
+  RadioLoopOptions o;
+  o.min_travel_m = 25.5;
+  o.min_similarity = 0.6;  // SimpleModel: sd(d|s) from 2.05 m at s = 0.6 to 1 m at s = 1.
+  o.max_model_sigma_m = 0.0;
+  RadioLoopStats all_stats, gated_stats;
+  const auto all = DetectRadioLoops(c.set, c.odometry, SimpleModel(), o, &all_stats);
+  o.max_model_sigma_m = 1.5;
+  const auto gated = DetectRadioLoops(c.set, c.odometry, SimpleModel(), o, &gated_stats);
+  std::vector<Constraint> expected;
+  for (const Constraint& k : all) {
+    if (k.sigma_m <= 1.5) expected.push_back(k);
+  }
+  ASSERT_GT(expected.size(), 10u);
+  ASSERT_GT(all.size(), expected.size() + 10);
+  ASSERT_EQ(gated.size(), expected.size());
+  for (size_t k = 0; k < gated.size(); ++k) {
+    EXPECT_EQ(gated[k].t_i_s, expected[k].t_i_s);
+    EXPECT_EQ(gated[k].t_j_s, expected[k].t_j_s);
+    EXPECT_LE(gated[k].sigma_m, 1.5);
+  }
+  EXPECT_EQ(all_stats.too_broad, 0);
+  EXPECT_EQ(gated_stats.too_broad, static_cast<long long>(all.size() - gated.size()));
+  EXPECT_EQ(gated_stats.accepted, static_cast<long long>(gated.size()));
+  o.max_model_sigma_m = -1.0;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
 }
 
 TEST(InvertedIndex, CandidatesEqualBruteForce) {
