@@ -80,7 +80,7 @@ struct RadioLoopStats {
   long long candidates_examined = 0;
   long long above_similarity = 0;  // Of those, with similarity > min_similarity.
   long long too_broad = 0;         // After thinning, dropped: sd(d|s) > max_model_sigma_m.
-  long long accepted = 0;          // Closures after thinning (before consistency).
+  long long accepted = 0;          // Closures after thinning and the spread gate.
 };
 
 // Finds closures with the place search, or with the inverted index when it is off (never an
