@@ -193,6 +193,8 @@ radio_loops:
   place_similarity: 0.95
   # place search: the first this many fingerprints of a place are anchors; every pair examined has an anchor
   max_anchors_per_place: 32
+  # place search: at most this many closures between the same two places (the most similar); 0 = off
+  max_per_place_pair: 0
   # consistency pass over the accepted closures
   consistency:
     # none | sequence: keep only closures corroborated by nearby consistent closures

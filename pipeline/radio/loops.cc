@@ -34,6 +34,9 @@ void RadioLoopOptions::Visit(FieldVisitor& v) {
   v.Field("max_anchors_per_place", &max_anchors_per_place,
           "place search: the first this many fingerprints of a place are anchors; every pair "
           "examined has an anchor");
+  v.Field("max_per_place_pair", &max_per_place_pair,
+          "place search: at most this many closures between the same two places (the most "
+          "similar); 0 = off");
   VisitGroup(v, "consistency", "consistency pass over the accepted closures", &consistency);
   VisitGroup(v, "merge", "closures between the same two stretches merged into one", &merge);
 }
@@ -51,6 +54,7 @@ void RadioLoopOptions::Check() const {
   Require(place_similarity >= 0.0 && place_similarity < 1.0, "place_similarity",
           "must be in [0, 1)");
   Require(max_anchors_per_place >= 1, "max_anchors_per_place", "must be >= 1");
+  Require(max_per_place_pair >= 0, "max_per_place_pair", "must be >= 0");
   CheckGroup("consistency", consistency);
   CheckGroup("merge", merge);
 }
@@ -133,6 +137,32 @@ std::vector<SimilarPair> PlacePartners(const std::vector<Fingerprint>& fps,
   return out;
 }
 
+// Keeps at most max_per_pair closures per unordered pair of places (place[k] is the pair of
+// closure k's ends): the most similar, the earlier closure on ties; the order of `closures` is
+// kept. Returns the number dropped.
+long long BoundPerPlacePair(std::vector<Constraint>* closures,
+                            const std::vector<std::pair<int, int>>& places,
+                            const std::vector<double>& similarity, int max_per_pair) {
+  std::vector<size_t> order(closures->size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return places[a] != places[b] ? places[a] < places[b] : similarity[a] > similarity[b];
+  });
+  std::vector<bool> keep(order.size(), false);
+  int run = 0;
+  for (size_t r = 0; r < order.size(); ++r) {
+    run = r > 0 && places[order[r]] == places[order[r - 1]] ? run + 1 : 0;
+    keep[order[r]] = run < max_per_pair;
+  }
+  std::vector<Constraint> kept;
+  for (size_t k = 0; k < closures->size(); ++k) {
+    if (keep[k]) kept.push_back(std::move((*closures)[k]));
+  }
+  const long long dropped = static_cast<long long>(closures->size() - kept.size());
+  *closures = std::move(kept);
+  return dropped;
+}
+
 }  // namespace
 
 std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajectory& odometry,
@@ -168,6 +198,10 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
     search_m[n] += session_jump_m * SessionOf(segment_starts_s, fps[n].t_s);
   }
   std::vector<Constraint> out;
+  // Per closure in out: its ends' places (smaller first; place search only) and similarity.
+  std::vector<std::pair<int, int>> out_places;
+  std::vector<double> out_similarity;
+  const PlaceIndex* place_index = nullptr;
   // Thins the partners of one fingerprint and appends their closures (earlier node first).
   auto emit = [&](std::vector<SimilarPair> pairs) {
     local.above_similarity += static_cast<long long>(pairs.size());
@@ -175,6 +209,11 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
       const int lo = std::min(p.i, p.j), hi = std::max(p.i, p.j);
       out.push_back(MakeRadioClosure(fps[lo].t_s, fps[hi].t_s, p.similarity, p.num_common,
                                      travel_m[hi] - travel_m[lo], model, options));
+      if (place_index != nullptr) {
+        const int a = place_index->PlaceOf(lo), b = place_index->PlaceOf(hi);
+        out_places.emplace_back(std::min(a, b), std::max(a, b));
+        out_similarity.push_back(p.similarity);
+      }
     }
   };
   Progress progress("radio loops", fps.size());
@@ -183,9 +222,15 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
                             options.min_similarity);
     local.num_places = places.num_places();
     local.num_anchors = places.num_anchors();
+    place_index = &places;
     for (int i = 0; i < static_cast<int>(fps.size()); ++i) {
       emit(PlacePartners(fps, search_m, places, i, options, &local.candidates_examined));
       progress.Update(i + 1);
+    }
+    place_index = nullptr;
+    if (options.max_per_place_pair > 0) {
+      local.place_pair_dropped =
+          BoundPerPlacePair(&out, out_places, out_similarity, options.max_per_place_pair);
     }
   } else {
     const InvertedIndex index(fps);
@@ -214,7 +259,8 @@ std::string RadioLoopStatsJson(const RadioLoopStats& s) {
   o << "{\"stats\":{\"num_fingerprints\":" << s.num_fingerprints
     << ",\"num_outside_odometry\":" << s.num_outside_odometry << ",\"num_places\":" << s.num_places
     << ",\"num_anchors\":" << s.num_anchors << ",\"candidates_examined\":" << s.candidates_examined
-    << ",\"above_similarity\":" << s.above_similarity << ",\"accepted\":" << s.accepted << "}}";
+    << ",\"above_similarity\":" << s.above_similarity << ",\"accepted\":" << s.accepted
+    << ",\"place_pair_dropped\":" << s.place_pair_dropped << "}}";
   return o.str();
 }
 

@@ -55,6 +55,12 @@ struct RadioLoopOptions {
   // search is exact (the same closures as place_similarity 0): on the building and small worlds
   // (one pass of the route) 32 is exact and 16 is not (largest place 17..32 members).
   int max_anchors_per_place = 32;
+  // With the place search, at most this many closures between the same two places (unordered;
+  // the most similar, earlier emitted first on ties; 0 = off). Revisits add closures between
+  // the same places without bound, and each pass pair's closures carry nearly the same
+  // information; bounding them keeps the pose graph's closure count proportional to the area
+  // covered, so the solve does not grow with the time spent (docs/scale.md).
+  int max_per_place_pair = 0;
   // Consistency pass over the accepted closures (consistency.h), run by rs-radio-loops.
   ConsistencyOptions consistency;
   // Merging of the consistent closures per pair of route stretches (consistency.h).
@@ -74,6 +80,8 @@ struct RadioLoopStats {
   long long candidates_examined = 0;
   long long above_similarity = 0;  // Of those, with similarity > min_similarity.
   long long accepted = 0;          // Closures after thinning (before consistency).
+  // Closures dropped by max_per_place_pair (already left out of accepted).
+  long long place_pair_dropped = 0;
 };
 
 // Finds closures with the place search, or with the inverted index when it is off (never an

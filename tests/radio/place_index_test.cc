@@ -160,6 +160,50 @@ TEST(PlaceSearch, WorkGrowsLinearlyWithRevisits) {
   EXPECT_LT(closures[1], 6 * closures[0]);
 }
 
+TEST(PlaceSearch, ClosuresPerPlacePairBounded) {
+  // 16 rounds of the rectangle: without the bound the closures between two places grow with the
+  // pass pairs; with max_per_place_pair k each place pair keeps at most k, the most similar ones,
+  // a subset of the unbounded closures in the same order.
+  Trajectory truth;
+  const FingerprintSet set = WorldFingerprints(16, 5, &truth);
+  const RadioModel model = SimpleModel();
+  RadioLoopOptions o;
+  o.min_travel_m = 30.0;
+  o.max_anchors_per_place = 3;
+  RadioLoopStats s_all, s_bound;
+  const auto all = DetectRadioLoops(set, truth, model, o, &s_all);
+  o.max_per_place_pair = 4;
+  const auto bound = DetectRadioLoops(set, truth, model, o, &s_bound);
+  const PlaceIndex places(set.fingerprints, o.place_similarity, o.max_anchors_per_place,
+                          o.min_similarity);
+  std::map<double, int> index_at;  // Fingerprint time -> index (all inside the odometry here).
+  for (int n = 0; n < static_cast<int>(set.fingerprints.size()); ++n) {
+    index_at[set.fingerprints[n].t_s] = n;
+  }
+  const auto place_pair = [&](const Constraint& c) {
+    const int a = places.PlaceOf(index_at.at(c.t_i_s)), b = places.PlaceOf(index_at.at(c.t_j_s));
+    return std::make_pair(std::min(a, b), std::max(a, b));
+  };
+  std::map<std::pair<int, int>, int> count_all, count_bound;
+  for (const Constraint& c : all) ++count_all[place_pair(c)];
+  for (const Constraint& c : bound) ++count_bound[place_pair(c)];
+  int over = 0;
+  for (const auto& [pair, n] : count_all) {
+    over += n > 4;
+    EXPECT_EQ(count_bound[pair], std::min(n, 4));
+  }
+  EXPECT_GT(over, 10);  // The bound binds on many pairs.
+  EXPECT_EQ(s_bound.place_pair_dropped, static_cast<long long>(all.size() - bound.size()));
+  EXPECT_EQ(s_bound.accepted, static_cast<long long>(bound.size()));
+  EXPECT_EQ(s_all.place_pair_dropped, 0);
+  EXPECT_LT(bound.size(), all.size() / 2);
+  size_t k = 0;  // A subsequence of the unbounded closures.
+  for (const Constraint& c : all) {
+    if (k < bound.size() && c.t_i_s == bound[k].t_i_s && c.t_j_s == bound[k].t_j_s) ++k;
+  }
+  EXPECT_EQ(k, bound.size());
+}
+
 TEST(PlaceSearch, OptionsChecked) {
   RadioLoopOptions o;
   o.place_similarity = 1.0;
@@ -169,6 +213,9 @@ TEST(PlaceSearch, OptionsChecked) {
   o.place_similarity = 0.0;
   EXPECT_NO_THROW(o.Check());
   o.max_anchors_per_place = 0;
+  EXPECT_ANY_THROW(o.Check());
+  o.max_anchors_per_place = 1;
+  o.max_per_place_pair = -1;
   EXPECT_ANY_THROW(o.Check());
 }
 
