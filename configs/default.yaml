@@ -272,6 +272,8 @@ optimize:
     mu_step: 1.4
     # bound on GNC re-weighting steps
     max_outer_iterations: 60
+    # minimizer iterations per re-weighting step; 0 = max_iterations
+    max_inner_iterations: 0
     # stop when sum w (1 - w) over the GNC edges is below this
     binary_tolerance: 0.001
     # Cauchy kernel (sigmas) of the GNC edges in the first solve; 0 = least squares
@@ -584,6 +586,8 @@ optimize_lidar:
     mu_step: 1.4
     # bound on GNC re-weighting steps
     max_outer_iterations: 60
+    # minimizer iterations per re-weighting step; 0 = max_iterations
+    max_inner_iterations: 0
     # stop when sum w (1 - w) over the GNC edges is below this
     binary_tolerance: 0.001
     # Cauchy kernel (sigmas) of the GNC edges in the first solve; 0 = least squares

@@ -54,6 +54,8 @@ void DecideAtInitial(PoseGraph& graph, const std::vector<double>& threshold, dou
 void GncOptions::Visit(FieldVisitor& v) {
   v.Field("mu_step", &mu_step, "GNC control parameter growth per outer iteration (> 1)");
   v.Field("max_outer_iterations", &max_outer_iterations, "bound on GNC re-weighting steps");
+  v.Field("max_inner_iterations", &max_inner_iterations,
+          "minimizer iterations per re-weighting step; 0 = max_iterations");
   v.Field("binary_tolerance", &binary_tolerance,
           "stop when sum w (1 - w) over the GNC edges is below this");
   v.Field("initial_cauchy_scale", &initial_cauchy_scale,
@@ -70,6 +72,7 @@ void GncOptions::Check() const {
           "must be in (1, 100]");
   Require(max_outer_iterations >= 1 && max_outer_iterations <= 1000, "max_outer_iterations",
           "must be in [1, 1000]");
+  Require(max_inner_iterations >= 0, "max_inner_iterations", "must be >= 0");
   Require(std::isfinite(initial_cauchy_scale) && initial_cauchy_scale >= 0.0,
           "initial_cauchy_scale", "must be >= 0");
   Require(std::isfinite(final_cauchy_scale) && final_cauchy_scale >= 0.0, "final_cauchy_scale",
@@ -120,6 +123,7 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
   // initial guess (SolverOptions::initialization) inside the loop.
   SolverOptions warm = options;
   warm.initialization = "given";
+  if (gnc.max_inner_iterations > 0) warm.max_iterations = gnc.max_inner_iterations;
   const bool from_initial = any && gnc.start == "initial";
   SolveSummary total;
   if (from_initial) {

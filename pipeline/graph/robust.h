@@ -16,6 +16,15 @@ namespace rs {
 struct GncOptions {
   double mu_step = 1.4;           // mu <- mu * mu_step per outer iteration (Yang et al.: 1.4)
   int max_outer_iterations = 60;  // bound on the re-weighting steps
+  // Minimizer iterations per re-weighting step (0 = the solver's max_iterations). Each step
+  // only moves the estimate towards the next weights' minimum, and the final solves on the
+  // binarised weights run to convergence, so the steps need not converge: on the building
+  // route driven 4 times, some steps take 60-100 iterations to reach function_tolerance.
+  // Too small a cap lets the weights run ahead of the estimate: with 2, GNC on the two-lap
+  // false-closure graph of tests/graph/robust_test.cc keeps false closures; 10 keeps the
+  // same inliers there and changes nothing on the building, small and building-heldout worlds
+  // (WiFi mean ATE equal to 1e-5 m). Off by default until judged on the real logs.
+  int max_inner_iterations = 0;
   // Stop when sum w (1 - w) over the GNC edges falls below this (weights are binary).
   double binary_tolerance = 1e-3;
   // The final solve keeps the kept GNC edges under a Cauchy kernel of this scale (sigmas;

@@ -159,6 +159,31 @@ TEST(SolveRobust, GncRejectsFalseClosuresThatLeastSquaresFollows) {
   }
 }
 
+TEST(SolveRobust, CappedReweightingStepsReachTheSameInliers) {
+  // gnc.max_inner_iterations bounds each re-weighting solve; the final solves still converge, so
+  // the kept closures and the estimate match the uncapped GNC on the false-closure graph.
+  GncOptions uncapped, capped;
+  uncapped.final_cauchy_scale = capped.final_cauchy_scale = 0.0;
+  capped.max_inner_iterations = 10;
+  for (unsigned seed : {1u, 2u}) {
+    Scenario base = TwoLaps(0.5, seed);
+    PoseGraph a = base.graph, b = base.graph;
+    RobustReport ra, rb;
+    const SolveSummary sa = SolveRobust(a, Losses("wifi:gnc:3"), uncapped, &ra);
+    const SolveSummary sb = SolveRobust(b, Losses("wifi:gnc:3"), capped, &rb);
+    ASSERT_TRUE(sa.usable && sb.usable);
+    EXPECT_EQ(sb.termination, "CONVERGENCE") << "seed " << seed;
+    EXPECT_LT(sb.iterations, sa.iterations) << "seed " << seed;  // The cap binds.
+    int differ = 0;
+    for (size_t k = 0; k < ra.weights.size(); ++k) differ += ra.weights[k] != rb.weights[k];
+    EXPECT_LE(differ, 2) << "seed " << seed;
+    EXPECT_NEAR(MeanError(b, base.truth), MeanError(a, base.truth), 0.05) << "seed " << seed;
+  }
+  GncOptions bad;
+  bad.max_inner_iterations = -1;
+  EXPECT_ANY_THROW(bad.Check());
+}
+
 TEST(SolveRobust, StartAtInitialKeepsTheTrustedEstimate) {
   // The clean graph's least-squares solution is the trusted estimate (as WiFi SLAM seeds the
   // fused graph). The graph to solve adds an alias: every second-lap node also "matches" the
