@@ -195,6 +195,8 @@ radio_loops:
   place_similarity: 0.95
   # place search: the first this many fingerprints of a place are anchors; every pair examined has an anchor
   max_anchors_per_place: 32
+  # place search: at most this many closures between the same two places (the most similar); 0 = off
+  max_per_place_pair: 0
   # consistency pass over the accepted closures
   consistency:
     # none | sequence: keep only closures corroborated by nearby consistent closures
@@ -272,6 +274,8 @@ optimize:
     mu_step: 1.4
     # bound on GNC re-weighting steps
     max_outer_iterations: 60
+    # minimizer iterations per re-weighting step; 0 = max_iterations
+    max_inner_iterations: 0
     # stop when sum w (1 - w) over the GNC edges is below this
     binary_tolerance: 0.001
     # Cauchy kernel (sigmas) of the GNC edges in the first solve; 0 = least squares
@@ -584,6 +588,8 @@ optimize_lidar:
     mu_step: 1.4
     # bound on GNC re-weighting steps
     max_outer_iterations: 60
+    # minimizer iterations per re-weighting step; 0 = max_iterations
+    max_inner_iterations: 0
     # stop when sum w (1 - w) over the GNC edges is below this
     binary_tolerance: 0.001
     # Cauchy kernel (sigmas) of the GNC edges in the first solve; 0 = least squares
