@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <optional>
+#include <utility>
 
 #include "pipeline/core/trajectory.h"
 
@@ -9,16 +10,23 @@ namespace rs {
 
 namespace {
 
-// The node that carries odometry time t_s in session `session`: the last node at or before
-// t_s of that session, else its first node after t_s; -1 when the session has none.
-int CarrierNode(const Trajectory& nodes, const std::vector<int>& node_session, int session,
-                double t_s) {
+// The nodes that bracket odometry time t_s in session `session`: the last node at or before
+// t_s and the first one after it, each -1 when the session has none on that side.
+std::pair<int, int> BracketNodes(const Trajectory& nodes, const std::vector<int>& node_session,
+                                 int session, double t_s) {
   const auto after = std::upper_bound(nodes.begin(), nodes.end(), t_s,
                                       [](double t, const StampedPose& p) { return t < p.t_s; });
   const int next = static_cast<int>(after - nodes.begin());
-  if (next > 0 && node_session[next - 1] == session) return next - 1;
-  if (next < static_cast<int>(nodes.size()) && node_session[next] == session) return next;
-  return -1;
+  const int before = next > 0 && node_session[next - 1] == session ? next - 1 : -1;
+  const int later =
+      next < static_cast<int>(nodes.size()) && node_session[next] == session ? next : -1;
+  return {before, later};
+}
+
+// world_from_robot at odometry pose p carried by node k: the node composed with the odometry
+// increment from it.
+Se2 Carried(const StampedPose& node, const Se2& odom_from_node, const Se2& odom_from_robot) {
+  return node.world_from_robot * Between(odom_from_node, odom_from_robot);
 }
 
 }  // namespace
@@ -39,10 +47,23 @@ Trajectory DensifyByOdometry(const Trajectory& nodes, const Trajectory& odometry
       out.push_back(nodes[next_node++]);
     }
     if (next_node < nodes.size() && nodes[next_node].t_s <= p.t_s + tolerance_s) continue;
-    const int k = CarrierNode(nodes, node_session, SessionOf(segment_starts_s, p.t_s), p.t_s);
-    if (k < 0 || !odom_from_node[k]) continue;
-    out.push_back(
-        {p.t_s, nodes[k].world_from_robot * Between(*odom_from_node[k], p.world_from_robot)});
+    auto [a, b] = BracketNodes(nodes, node_session, SessionOf(segment_starts_s, p.t_s), p.t_s);
+    if (a >= 0 && !odom_from_node[a]) a = -1;
+    if (b >= 0 && !odom_from_node[b]) b = -1;
+    if (a < 0 && b < 0) continue;
+    if (a < 0 || b < 0) {
+      const int k = a >= 0 ? a : b;
+      out.push_back({p.t_s, Carried(nodes[k], *odom_from_node[k], p.world_from_robot)});
+      continue;
+    }
+    // Between two nodes: carried from the earlier one, with the misclosure at the later one
+    // (where the carried pose and the node disagree) spread linearly in time, so that the
+    // dense trajectory is continuous and passes through every node.
+    const Se2 carried = Carried(nodes[a], *odom_from_node[a], p.world_from_robot);
+    const Se2 misclosure = Between(
+        Carried(nodes[a], *odom_from_node[a], *odom_from_node[b]), nodes[b].world_from_robot);
+    const double alpha = (p.t_s - nodes[a].t_s) / (nodes[b].t_s - nodes[a].t_s);
+    out.push_back({p.t_s, carried * Interpolate(Se2::Identity(), misclosure, alpha)});
   }
   while (next_node < nodes.size()) out.push_back(nodes[next_node++]);
   return out;

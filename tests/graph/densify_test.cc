@@ -1,5 +1,5 @@
 // DensifyByOdometry: the optimized node poses carried to every odometry pose by the odometry
-// increments, session by session.
+// increments, with each misclosure spread between nodes, session by session.
 #include "pipeline/graph/densify.h"
 
 #include <gtest/gtest.h>
@@ -53,13 +53,16 @@ TEST(DensifyByOdometry, EachSessionFollowsItsNodesWithItsOwnOdometryIncrements) 
   for (const StampedPose& p : dense) {
     ExpectNear(p.world_from_robot, (p.t_s < 10.0 ? moved0 : moved1) * *InterpolateAt(odo, p.t_s));
   }
-  // A node moved on its own drags the poses it carries, not those of the next node.
+  // A node moved on its own bends the poses between its neighbours, linearly in time from
+  // them (the misclosure spread), and no others.
   nodes[1].world_from_robot = Se2(1.0, 0.0, 0.0) * nodes[1].world_from_robot;
   const Trajectory bent = DensifyByOdometry(nodes, odo, starts);
   for (size_t k = 0; k < bent.size(); ++k) {
+    const double t = bent[k].t_s;
     const double dx = bent[k].world_from_robot.x() - dense[k].world_from_robot.x();
-    const bool carried = bent[k].t_s >= 5.0 - 1e-9 && bent[k].t_s < 9.0 - 1e-9;
-    EXPECT_NEAR(dx, carried ? 1.0 : 0.0, 1e-9) << "t " << bent[k].t_s;
+    const double expected = t < 5.0 ? t / 5.0 : t < 9.0 ? 1.0 - (t - 5.0) / 4.0 : 0.0;
+    EXPECT_NEAR(dx, expected, 1e-9) << "t " << t;
+    EXPECT_NEAR(bent[k].world_from_robot.y(), dense[k].world_from_robot.y(), 1e-9) << "t " << t;
   }
 }
 
