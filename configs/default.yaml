@@ -276,6 +276,8 @@ optimize:
     initial_cauchy_scale: 0
     # Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none
     final_cauchy_scale: 1
+    # admit radio closures in similarity bands this wide, most similar first (start least_squares); 0 = all at once
+    admission_step: 0
     # least_squares (Yang et al.) | initial (TLS decision at the initial estimate, once) | auto (initial with --initial)
     start: auto
   # warn when more than warn_share of a family's kept edges end beyond this many sigmas
@@ -588,6 +590,8 @@ optimize_lidar:
     initial_cauchy_scale: 0
     # Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none
     final_cauchy_scale: 1
+    # admit radio closures in similarity bands this wide, most similar first (start least_squares); 0 = all at once
+    admission_step: 0
     # least_squares (Yang et al.) | initial (TLS decision at the initial estimate, once) | auto (initial with --initial)
     start: auto
   # warn when more than warn_share of a family's kept edges end beyond this many sigmas

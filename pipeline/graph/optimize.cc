@@ -223,7 +223,7 @@ OptimizeResult RunOptimize(const std::string& odometry_path,
   const SolverOptions solver = options.Solver();
   GncOptions gnc = options.gnc;
   if (gnc.start == "auto") gnc.start = initial_path.empty() ? "least_squares" : "initial";
-  result.summary = SolveRobust(graph, solver, gnc, &result.robust);
+  result.summary = SolveRobust(graph, solver, gnc, &result.robust, EdgeSimilarity(graph, files));
   result.trajectory = NodeTrajectory(graph);
   result.trajectory_session_starts_s = SessionStartsOn(
       result.trajectory, segment_starts_s, session_names, &result.trajectory_session_names);

@@ -60,6 +60,9 @@ void GncOptions::Visit(FieldVisitor& v) {
           "Cauchy kernel (sigmas) of the GNC edges in the first solve; 0 = least squares");
   v.Field("final_cauchy_scale", &final_cauchy_scale,
           "Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none");
+  v.Field("admission_step", &admission_step,
+          "admit radio closures in similarity bands this wide, most similar first (start "
+          "least_squares); 0 = all at once");
   v.Field("start", &start,
           "least_squares (Yang et al.) | initial (TLS decision at the initial estimate, once) "
           "| auto (initial with --initial)");
@@ -76,6 +79,8 @@ void GncOptions::Check() const {
           "must be >= 0");
   Require(std::isfinite(binary_tolerance) && binary_tolerance > 0.0, "binary_tolerance",
           "must be > 0");
+  Require(admission_step == 0.0 || (admission_step >= 0.01 && admission_step <= 1.0),
+          "admission_step", "must be 0 or in [0.01, 1]");
   Require(start == "least_squares" || start == "initial" || start == "auto", "start",
           "must be least_squares, initial or auto");
 }
@@ -101,8 +106,67 @@ double TlsInitialMu(double r_max, double c) {
   return std::max(c * c / denominator, 1e-6);
 }
 
+namespace {
+
+// Similarity levels of graduated admission: 1 - step, 1 - 2 step, ... from the highest that
+// admits a GNC edge down to the first that admits them all; empty when admission is off.
+std::vector<double> AdmissionLevels(const std::vector<double>& threshold,
+                                    const std::vector<double>& similarity, double step) {
+  if (step <= 0.0 || similarity.size() != threshold.size()) return {};
+  double lo = 2.0, hi = -1.0;
+  for (size_t k = 0; k < threshold.size(); ++k) {
+    if (threshold[k] <= 0.0) continue;
+    lo = std::min(lo, similarity[k]);
+    hi = std::max(hi, similarity[k]);
+  }
+  std::vector<double> levels;
+  if (hi < lo) return levels;
+  for (int n = 1;; ++n) {
+    const double level = 1.0 - n * step;
+    if (level > hi) continue;
+    levels.push_back(level);
+    if (level <= lo) break;
+  }
+  return levels;
+}
+
+// Least-squares (or Cauchy) solve, then the GNC-TLS graduation over the edges with
+// threshold > 0 (Yang et al. 2020); the other edges keep their weights.
+void Graduate(PoseGraph& graph, const SolverOptions& options, const GncOptions& gnc,
+              const std::vector<double>& threshold, SolveSummary* total, RobustReport* local) {
+  SolverOptions warm = options;
+  warm.initialization = "given";
+  // First estimate: least squares (Yang et al.) or, with initial_cauchy_scale, a Cauchy kernel.
+  *total = SolvePoseGraph(graph, WithCauchy(options, graph, threshold, gnc.initial_cauchy_scale));
+  if (!total->usable) return;
+  // mu_0 from the largest GNC residual of the least-squares solution.
+  double mu = 1e6;
+  for (size_t k = 0; k < graph.edges.size(); ++k) {
+    if (threshold[k] <= 0.0) continue;
+    const double r = EdgeWhitenedNorm(graph, graph.edges[k], options.distance_epsilon_m);
+    mu = std::min(mu, TlsInitialMu(r, threshold[k]));
+  }
+  for (int it = 0; it < gnc.max_outer_iterations; ++it) {
+    double non_binary = 0.0;
+    for (size_t k = 0; k < graph.edges.size(); ++k) {
+      if (threshold[k] <= 0.0) continue;
+      const double r = EdgeWhitenedNorm(graph, graph.edges[k], options.distance_epsilon_m);
+      const double w = TlsWeight(r, threshold[k], mu);
+      graph.edges[k].weight = w;
+      non_binary += w * (1.0 - w);
+    }
+    Accumulate(total, SolvePoseGraph(graph, warm));
+    ++local->outer_iterations;
+    if (!total->usable) return;
+    if (non_binary < gnc.binary_tolerance) return;
+    mu *= gnc.mu_step;
+  }
+}
+
+}  // namespace
+
 SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const GncOptions& gnc,
-                         RobustReport* report) {
+                         RobustReport* report, const std::vector<double>& similarity) {
   // Threshold per edge (sigmas); 0 = not a GNC edge.
   std::vector<double> threshold(graph.edges.size(), 0.0);
   bool any = false;
@@ -121,39 +185,38 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
   SolverOptions warm = options;
   warm.initialization = "given";
   const bool from_initial = any && gnc.start == "initial";
+  const std::vector<double> levels =
+      from_initial ? std::vector<double>{}
+                   : AdmissionLevels(threshold, similarity, gnc.admission_step);
   SolveSummary total;
   if (from_initial) {
     DecideAtInitial(graph, threshold, options.distance_epsilon_m);
     total = SolvePoseGraph(graph, warm);
     ++local.outer_iterations;
+  } else if (!any) {
+    total = SolvePoseGraph(graph, options);
+  } else if (levels.empty()) {
+    Graduate(graph, options, gnc, threshold, &total, &local);
   } else {
-    // First estimate: least squares (Yang et al.) or, with initial_cauchy_scale, a Cauchy
-    // kernel.
-    total = SolvePoseGraph(
-        graph, any ? WithCauchy(options, graph, threshold, gnc.initial_cauchy_scale) : options);
-  }
-  if (any && total.usable && !from_initial) {
-    // mu_0 from the largest GNC residual of the least-squares solution.
-    double mu = 1e6;
-    for (size_t k = 0; k < graph.edges.size(); ++k) {
-      if (threshold[k] <= 0.0) continue;
-      const double r = EdgeWhitenedNorm(graph, graph.edges[k], options.distance_epsilon_m);
-      mu = std::min(mu, TlsInitialMu(r, threshold[k]));
+    // Graduated admission: GNC on the first band alone (the others weigh 0), then each lower
+    // band joins, every admitted edge decided once at the current estimate.
+    const auto admitted = [&](size_t k, double level) {
+      return threshold[k] > 0.0 && similarity[k] >= level - 1e-12;
+    };
+    std::vector<double> first(threshold.size(), 0.0);
+    for (size_t k = 0; k < threshold.size(); ++k) {
+      if (admitted(k, levels.front())) first[k] = threshold[k];
+      if (threshold[k] > 0.0 && first[k] <= 0.0) graph.edges[k].weight = 0.0;
     }
-    for (int it = 0; it < gnc.max_outer_iterations; ++it) {
-      double non_binary = 0.0;
-      for (size_t k = 0; k < graph.edges.size(); ++k) {
-        if (threshold[k] <= 0.0) continue;
-        const double r = EdgeWhitenedNorm(graph, graph.edges[k], options.distance_epsilon_m);
-        const double w = TlsWeight(r, threshold[k], mu);
-        graph.edges[k].weight = w;
-        non_binary += w * (1.0 - w);
+    Graduate(graph, options, gnc, first, &total, &local);
+    for (size_t n = 1; n < levels.size() && total.usable; ++n) {
+      for (size_t k = 0; k < threshold.size(); ++k) {
+        if (!admitted(k, levels[n])) continue;
+        graph.edges[k].weight =
+            EdgeWhitenedNorm(graph, graph.edges[k], options.distance_epsilon_m) <= threshold[k];
       }
       Accumulate(&total, SolvePoseGraph(graph, warm));
       ++local.outer_iterations;
-      if (!total.usable) break;
-      if (non_binary < gnc.binary_tolerance) break;
-      mu *= gnc.mu_step;
     }
   }
   if (any && total.usable) {

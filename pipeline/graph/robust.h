@@ -34,6 +34,14 @@ struct GncOptions {
   // the estimate first.
   // "auto": "initial" when rs-optimize is given --initial, else "least_squares".
   std::string start = "auto";
+  // Graduated admission by similarity (start least_squares; 0 = off). Radio closures are
+  // admitted in bands of this width, most similar first: GNC solves the band with the highest
+  // similarity alone, then each lower band joins at the estimate of the bands above it, where
+  // every admitted closure is decided by TLS once (kept when |r| <= c) and the graph solved
+  // again. A false closure of a low band then meets an estimate the true closures of the high
+  // bands have already corrected, not the least-squares solution its like distort. Edges
+  // without a similarity (odometry, g2o input) are unaffected.
+  double admission_step = 0.0;
 
   void Visit(FieldVisitor& v);
   void Check() const;
@@ -68,11 +76,14 @@ double EdgeWhitenedNorm(const PoseGraph& graph, const GraphEdge& e, double epsil
 // in sigmas) are re-weighted by GNC-TLS; the first solve is least squares on them (or
 // under initial_cauchy_scale), or with gnc.start "initial" the TLS re-weighting starts at the
 // graph's initial estimate ("auto" is taken as "least_squares" here; RunOptimize resolves it).
-// The final solve uses binarised weights (rejected edges weigh 0, kept ones 1 under
+// With gnc.admission_step > 0 the GNC edges are admitted in similarity bands (see
+// GncOptions). The final solve uses binarised weights (rejected edges weigh 0, kept ones 1 under
 // final_cauchy_scale), from the GNC estimate and from the initial values; the lower cost
 // wins. Without a GNC family this is one SolvePoseGraph. Iteration counts of the returned
 // summary add up over all solves.
+// similarity: per graph edge, the closure's similarity (used by admission_step; empty = none
+// known, admission off).
 SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const GncOptions& gnc,
-                         RobustReport* report);
+                         RobustReport* report, const std::vector<double>& similarity = {});
 
 }  // namespace rs

@@ -202,6 +202,51 @@ TEST(SolveRobust, StartAtInitialKeepsTheTrustedEstimate) {
   EXPECT_THROW(yang.Check(), OptionError);
 }
 
+TEST(SolveRobust, GraduatedAdmissionByBandsOutlastsAConsistentAlias) {
+  // The alias of the test above (consistent closures outnumbering the true ones 2:1), now
+  // less similar than the true closures (0.82 against 0.97), solved from the odometry.
+  Scenario base = TwoLaps(0.0, 1);
+  PoseGraph clean = base.graph;
+  SolvePoseGraph(clean, Losses("wifi:none"));
+  const double e_clean = MeanError(clean, base.truth);
+  std::vector<double> similarity;
+  for (const GraphEdge& e : base.graph.edges) similarity.push_back(e.family == "wifi" ? 0.97 : 0);
+  const int n_lap = static_cast<int>(base.truth.size()) / 2;
+  for (int shift : {8, 9}) {
+    for (int k = n_lap; k < 2 * n_lap; k += 2) {
+      GraphEdge e;
+      e.type = GraphEdge::Type::kDistance;
+      e.i = (k - n_lap + shift) % n_lap;
+      e.j = k;
+      e.distance_m = 0.5;
+      e.sigma_m = 0.5;
+      e.family = "wifi";
+      base.graph.edges.push_back(e);
+      base.is_false.push_back(true);
+      similarity.push_back(0.82);
+    }
+  }
+  GncOptions bands;
+  bands.final_cauchy_scale = 0.0;
+  bands.start = "least_squares";
+  bands.admission_step = 0.05;
+  PoseGraph a = base.graph, b = base.graph;
+  RobustReport report;
+  EXPECT_TRUE(SolveRobust(a, Losses("wifi:gnc:3"), bands, &report, similarity).usable);
+  EXPECT_NEAR(MeanError(a, base.truth), e_clean, 0.05);
+  for (size_t k = 0; k < a.edges.size(); ++k) {
+    if (a.edges[k].family != "wifi") continue;
+    EXPECT_EQ(report.weights[k], base.is_false[k] ? 0.0 : 1.0) << "edge " << k;
+  }
+  // All at once (admission off, or no similarities known): the alias wins.
+  GncOptions at_once = bands;
+  at_once.admission_step = 0.0;
+  SolveRobust(b, Losses("wifi:gnc:3"), at_once, &report, similarity);
+  EXPECT_GT(MeanError(b, base.truth), e_clean + 0.5);
+  bands.admission_step = 0.001;
+  EXPECT_THROW(bands.Check(), OptionError);
+}
+
 TEST(SolveRobust, WithoutGncFamilyIsOneSolve) {
   Scenario base = TwoLaps(0.0, 1);
   PoseGraph a = base.graph, b = base.graph;
