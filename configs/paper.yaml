@@ -4,21 +4,21 @@
 # default.yaml are tuned instead. Use: make run CONFIG=configs/paper.yaml
 # Departures from the paper that remain here (defaults of every section not listed):
 # - the back-end rejects closures by GNC-TLS (optimize.robust_losses "wifi:gnc:3"; the paper
-#   uses plain Levenberg-Marquardt);
+#   uses plain Levenberg-Marquardt), and admits them by graduated admission in similarity
+#   bands of the model's bin width, 0.05 (optimize.gnc.admission_step): GNC on the closures
+#   above 0.95 first, each lower band decided once at the estimate of the bands above. Below
+#   0.9 most accepted closures are false and consistent with each other (they come in runs
+#   along both passes), so all at once they outvote the true ones;
 # - closures whose ends share a 10 m x 10 m cell of (travel at one end, travel at the other)
 #   are merged into one with their combined information (radio_loops.merge.cell_m; no closure
 #   is dropped, the least-squares weight of each place pair is kept). Without it the building
 #   world's closures make one GNC solve take minutes (docs/results.md: counts before and after
 #   merging);
 # - the distance model is trained on pairs less than max_path_separation_m apart along the
-#   odometry, and the pose graph has nodes at closure times plus odometry subsampled every
-#   optimize.graph.node_spacing_m.
-# GNC does not rescue these settings on the building world: many false closures come in runs
-# along both passes (the model, trained on pairs < 15 m apart, cannot see the far pairs that
-# pass 0.7: docs/results.md gives the accepted closures' true distances), so they are as
-# consistent with each other as the true ones.
+#   odometry (the default 25 m: trained on pairs < 15 m apart the model cannot see the far
+#   pairs that pass 0.7 and puts them too close), and the pose graph has nodes at closure
+#   times plus odometry subsampled every optimize.graph.node_spacing_m.
 train:
-  max_path_separation_m: 15
   fingerprint:
     transform: offset
     offset_dbm: 100
@@ -29,3 +29,6 @@ radio_loops:
   max_per_node: 0
   merge:
     cell_m: 10
+optimize:
+  gnc:
+    admission_step: 0.05
