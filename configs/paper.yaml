@@ -15,10 +15,12 @@
 #   world's closures make one GNC solve take minutes (docs/results.md: counts before and after
 #   merging);
 # - the distance model is trained on pairs less than max_path_separation_m apart along the
-#   odometry (the default 25 m: trained on pairs < 15 m apart the model cannot see the far
-#   pairs that pass 0.7 and puts them too close), and the pose graph has nodes at closure
-#   times plus odometry subsampled every optimize.graph.node_spacing_m.
+#   odometry, and the pose graph has nodes at closure times plus odometry subsampled every
+#   optimize.graph.node_spacing_m.
+# Many false closures remain: trained on pairs < 15 m apart, the model cannot see the far
+# pairs that pass 0.7 (docs/results.md gives the accepted closures' true distances).
 train:
+  max_path_separation_m: 15
   fingerprint:
     transform: offset
     offset_dbm: 100
