@@ -3,15 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <stdexcept>
 
 #include "pipeline/core/error.h"
-#include "pipeline/eval/overlay.h"
-#include "pipeline/eval/trajectory_error.h"
-#include "pipeline/io/atomic_file.h"
-#include "pipeline/io/campaign.h"
-#include "pipeline/io/formats.h"
 #include "pipeline/io/json_util.h"
 
 namespace rs {
@@ -63,14 +57,6 @@ std::pair<std::string, std::string> ParseNamedPath(const std::string& text) {
 
 namespace {
 
-struct Evaluated {
-  std::string name;
-  int num_poses = 0;
-  AteResult ate;
-  RpeResult rpe;
-  std::vector<SessionError> sessions;  // Empty for a single-session campaign.
-};
-
 Json StatsJson(const ErrorStats& s) {
   return {{"n", s.n},     {"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median},
           {"std", s.std}, {"min", s.min},   {"max", s.max}};
@@ -86,16 +72,8 @@ std::string Fmt(const char* format, double value) {
   return buf;
 }
 
-struct Summary {
-  std::string name;
-  double duration_s, gt_length_m, odo_length_m;
-  double tx_per_scan[2], tx_total[2];      // wifi, lte
-  std::vector<std::string> session_names;  // From "sessions" (optional); empty = one session.
-  std::vector<double> session_starts_s;    // t_start_s of each session after the first.
-};
-
 // The optional "sessions" list of a campaign summary: names and start times, increasing.
-void ReadSummarySessions(const Json& doc, const std::string& path, Summary* s) {
+void ReadSummarySessions(const Json& doc, const std::string& path, CampaignSummary* s) {
   if (!doc.contains("sessions")) return;
   const Json& list = GetArray(doc, "sessions", path, "");
   for (size_t k = 0; k < list.size(); ++k) {
@@ -112,31 +90,64 @@ void ReadSummarySessions(const Json& doc, const std::string& path, Summary* s) {
   }
 }
 
-Summary ReadSummary(const std::string& path) {
-  const Json doc = ReadJsonFile(path);
-  CheckSchema(doc, path, "radioslam.campaign_summary", 1);
-  Summary s;
-  s.name = doc.contains("name") && doc["name"].is_string() ? doc["name"].get<std::string>() : "";
-  s.duration_s = GetNumber(doc, "duration_s", path, "");
-  s.gt_length_m = GetNumber(doc, "ground_truth_length_m", path, "");
-  s.odo_length_m = GetNumber(doc, "odometry_length_m", path, "");
-  const char* techs[2] = {"wifi", "lte"};
-  for (int k = 0; k < 2; ++k) {
-    if (!doc.contains(techs[k]) || !doc[techs[k]].is_object()) {
-      throw InputError(path, 0, std::string(techs[k]) + ": missing object");
-    }
-    s.tx_per_scan[k] = GetNumber(doc[techs[k]], "transmitters_per_scan", path, techs[k]);
-    s.tx_total[k] = GetNumber(doc[techs[k]], "num_transmitters", path, techs[k]);
+// The estimate named `name`, or null; InputError when it is given twice.
+const NamedTrajectory* FindTrajectory(const EvaluateInputs& inputs, const std::string& name) {
+  const NamedTrajectory* found = nullptr;
+  for (const NamedTrajectory& t : inputs.trajectories) {
+    if (t.name != name) continue;
+    if (found) throw InputError("--trajectory", 0, "name '" + name + "' given twice");
+    found = &t;
   }
-  ReadSummarySessions(doc, path, &s);
-  return s;
+  return found;
 }
 
-std::string TableMarkdown(const Summary& c, const std::vector<Evaluated>& results,
-                          const EvaluateOptions& o) {
-  std::map<std::string, const Evaluated*> by_name;
-  for (const Evaluated& e : results) by_name[e.name] = &e;
-  const Evaluated* odo = by_name.count("odometry") ? by_name["odometry"] : nullptr;
+// A metric that is not finite would be written as null: an error, never a result.
+void RequireFinite(const TrajectoryEvaluation& e, const std::string& source) {
+  auto finite = [](const ErrorStats& s) {
+    return s.n == 0 || (std::isfinite(s.rmse) && std::isfinite(s.mean) && std::isfinite(s.median) &&
+                        std::isfinite(s.max));
+  };
+  if (!finite(e.ate.translation_m) || !finite(e.ate.rotation_rad) || !finite(e.rpe.translation_m) ||
+      !finite(e.rpe.rotation_rad)) {
+    throw std::runtime_error(source + ": trajectory error is not finite");
+  }
+}
+
+// ATE (with the alignment), then RPE and the per-session errors of the aligned estimate.
+TrajectoryEvaluation Evaluate(const Trajectory& gt, const CampaignSummary& summary,
+                              const NamedTrajectory& est, const EvaluateOptions& options) {
+  TrajectoryEvaluation e;
+  e.name = est.name;
+  e.num_poses = static_cast<int>(est.trajectory.size());
+  e.ate = ComputeAte(gt, est.trajectory, options.max_time_difference_s, options.align);
+  if (e.ate.num_matched == 0) {
+    throw InputError(est.source, 0, "no pose within max_time_difference_s of a ground-truth pose");
+  }
+  e.aligned = est.trajectory;
+  for (StampedPose& p : e.aligned) {
+    p.world_from_robot = e.ate.reference_from_estimate * p.world_from_robot;
+  }
+  e.rpe = ComputeRpe(gt, e.aligned, options.max_time_difference_s, options.rpe_delta,
+                     options.rpe_delta_unit);
+  RequireFinite(e, est.source);
+  if (!summary.session_starts_s.empty()) {
+    e.sessions = SessionErrors(gt, e.aligned, summary.session_starts_s, summary.session_names,
+                               options.max_time_difference_s);
+  }
+  return e;
+}
+
+const TrajectoryEvaluation* Find(const EvaluateResult& r, const std::string& name) {
+  for (const TrajectoryEvaluation& e : r.trajectories) {
+    if (e.name == name) return &e;
+  }
+  return nullptr;
+}
+
+// The campaign row of the table (Table I of the paper) with one column per trajectory.
+std::string CampaignTable(const EvaluateResult& r, const EvaluateOptions& o) {
+  const CampaignSummary& c = r.summary;
+  const TrajectoryEvaluation* odo = Find(r, "odometry");
   const std::pair<const char*, const char*> columns[5] = {{"odometry", "Odometry error (m)"},
                                                           {"wifi", "WiFi SLAM error (m)"},
                                                           {"lte", "LTE SLAM error (m)"},
@@ -146,16 +157,19 @@ std::string TableMarkdown(const Summary& c, const std::vector<Evaluated>& result
       "| Campaign | Length (m) | Duration (s) | WiFi APs per scan / total | "
       "LTE cells per scan / total |";
   std::string rule = "|---|---:|---:|---:|---:|";
-  const double length_m = c.gt_length_m > 0.0 ? c.gt_length_m : c.odo_length_m;
+  const double length_m =
+      c.ground_truth_length_m > 0.0 ? c.ground_truth_length_m : c.odometry_length_m;
   std::string row = "| " + (c.name.empty() ? "-" : c.name) + " | " + Fmt("%.1f", length_m) + " | " +
-                    Fmt("%.0f", c.duration_s) + " | " + Fmt("%.1f", c.tx_per_scan[0]) + " / " +
-                    Fmt("%.0f", c.tx_total[0]) + " | " + Fmt("%.1f", c.tx_per_scan[1]) + " / " +
-                    Fmt("%.0f", c.tx_total[1]) + " |";
+                    Fmt("%.0f", c.duration_s) + " | " + Fmt("%.1f", c.transmitters_per_scan[0]) +
+                    " / " + Fmt("%.0f", c.num_transmitters[0]) + " | " +
+                    Fmt("%.1f", c.transmitters_per_scan[1]) + " / " +
+                    Fmt("%.0f", c.num_transmitters[1]) + " |";
   for (const auto& [name, title] : columns) {
-    if (!by_name.count(name)) continue;
+    const TrajectoryEvaluation* e = Find(r, name);
+    if (!e) continue;
     header += std::string(" ") + title + " |";
     rule += "---:|";
-    const double err = Statistic(by_name[name]->ate.translation_m, o.table_statistic);
+    const double err = Statistic(e->ate.translation_m, o.table_statistic);
     row += " " + Fmt("%.2f", err);
     if (odo && std::string(name) != "odometry") {
       const double base = Statistic(odo->ate.translation_m, o.table_statistic);
@@ -163,16 +177,16 @@ std::string TableMarkdown(const Summary& c, const std::vector<Evaluated>& result
     }
     row += " |";
   }
-  std::string md = header + "\n" + rule + "\n" + row + "\n\n";
-  md += "Error: ATE " + o.table_statistic +
-        " of positions against ground truth (nearest timestamp within " +
-        Fmt("%g", o.max_time_difference_s) + " s, alignment " + o.align +
-        "); in parentheses the improvement over odometry. Length: ground-truth path.\n\n";
-  md +=
+  return header + "\n" + rule + "\n" + row + "\n\n";
+}
+
+// One row per trajectory: every ATE statistic and the RPE.
+std::string TrajectoryRows(const EvaluateResult& r) {
+  std::string md =
       "| Trajectory | poses | matched | ATE rmse (m) | mean | median | std | min | max | "
       "RPE trans rmse (m) | RPE rot rmse (deg) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|"
       "---:|---:|\n";
-  for (const Evaluated& e : results) {
+  for (const TrajectoryEvaluation& e : r.trajectories) {
     const ErrorStats& s = e.ate.translation_m;
     md += "| " + e.name + " | " + std::to_string(e.num_poses) + " | " +
           std::to_string(e.ate.num_matched) + " | " + Fmt("%.3f", s.rmse) + " | " +
@@ -181,19 +195,21 @@ std::string TableMarkdown(const Summary& c, const std::vector<Evaluated>& result
           Fmt("%.3f", e.rpe.translation_m.rmse) + " | " +
           Fmt("%.2f", e.rpe.rotation_rad.rmse * 180.0 / kPi) + " |\n";
   }
-  md += "\nRPE over " + Fmt("%g", o.rpe_delta) + " " + o.rpe_delta_unit + " pairs.\n";
-  if (!results.empty() && !results.front().sessions.empty()) {
-    md += "\nSessions within " + Fmt("%g", o.session_within_m) +
-          " m of the truth (mean position error after the campaign's alignment):";
-    for (const Evaluated& e : results) {
-      const SessionShare share = ShareWithin(e.sessions, o.session_within_m);
-      md += " " + e.name + " " + std::to_string(share.within) + " / " +
-            std::to_string(share.scored) + ";";
-    }
-    md.back() = '.';
-    md += "\n";
-  }
   return md;
+}
+
+// "Sessions within ... : name within / scored; ..." ("" for a single-session campaign).
+std::string SessionShareLine(const EvaluateResult& r, const EvaluateOptions& o) {
+  if (r.trajectories.empty() || r.trajectories.front().sessions.empty()) return "";
+  std::string md = "\nSessions within " + Fmt("%g", o.session_within_m) +
+                   " m of the truth (mean position error after the campaign's alignment):";
+  for (const TrajectoryEvaluation& e : r.trajectories) {
+    const SessionShare share = ShareWithin(e.sessions, o.session_within_m);
+    md += " " + e.name + " " + std::to_string(share.within) + " / " + std::to_string(share.scored) +
+          ";";
+  }
+  md.back() = '.';
+  return md + "\n";
 }
 
 Json SessionsJson(const std::vector<SessionError>& sessions, double within_m) {
@@ -213,124 +229,110 @@ Json SessionsJson(const std::vector<SessionError>& sessions, double within_m) {
       {"list", std::move(list)}};
 }
 
-// A metric that is not finite would be written as null: an error, never a result.
-void RequireFinite(const Evaluated& e, const std::string& path) {
-  auto finite = [](const ErrorStats& s) {
-    return s.n == 0 || (std::isfinite(s.rmse) && std::isfinite(s.mean) && std::isfinite(s.median) &&
-                        std::isfinite(s.max));
-  };
-  if (!finite(e.ate.translation_m) || !finite(e.ate.rotation_rad) || !finite(e.rpe.translation_m) ||
-      !finite(e.rpe.rotation_rad)) {
-    throw std::runtime_error(path + ": trajectory error is not finite");
+Json CampaignJson(const CampaignSummary& s) {
+  return {{"name", s.name},
+          {"duration_s", s.duration_s},
+          {"ground_truth_length_m", s.ground_truth_length_m},
+          {"odometry_length_m", s.odometry_length_m},
+          {"wifi",
+           {{"transmitters_per_scan", s.transmitters_per_scan[0]},
+            {"num_transmitters", s.num_transmitters[0]}}},
+          {"lte",
+           {{"transmitters_per_scan", s.transmitters_per_scan[1]},
+            {"num_transmitters", s.num_transmitters[1]}}},
+          {"num_sessions", s.session_starts_s.size() + 1}};
+}
+
+// One trajectory's entry of metrics.json (`odo`: the odometry's, for the improvement; may be
+// null or `e` itself).
+Json TrajectoryJson(const TrajectoryEvaluation& e, const TrajectoryEvaluation* odo,
+                    const EvaluateOptions& options) {
+  const Se2& t = e.ate.reference_from_estimate;
+  Json j = {{"num_poses", e.num_poses},
+            {"num_matched", e.ate.num_matched},
+            {"reference_from_estimate", {t.x(), t.y(), t.theta()}},
+            {"ate_m", StatsJson(e.ate.translation_m)},
+            {"ate_rotation_rad", StatsJson(e.ate.rotation_rad)},
+            {"rpe",
+             {{"delta", options.rpe_delta},
+              {"delta_unit", options.rpe_delta_unit},
+              {"num_pairs", e.rpe.num_pairs},
+              {"translation_m", StatsJson(e.rpe.translation_m)},
+              {"rotation_rad", StatsJson(e.rpe.rotation_rad)}}}};
+  if (!e.sessions.empty()) j["sessions"] = SessionsJson(e.sessions, options.session_within_m);
+  if (odo && &e != odo) {
+    const double base = Statistic(odo->ate.translation_m, options.table_statistic);
+    const double err = Statistic(e.ate.translation_m, options.table_statistic);
+    j["improvement_over_odometry_pct"] = base > 0.0 ? 100.0 * (base - err) / base : 0.0;
   }
+  return j;
 }
 
 }  // namespace
 
-void RunEvaluate(const EvaluateInputs& inputs, const EvaluateOptions& options,
-                 const Provenance& provenance, const EvaluateOutputs& outputs) {
-  const Trajectory gt = ReadTrajectoryJson(inputs.ground_truth_path);
-  if (gt.empty()) throw InputError(inputs.ground_truth_path, 0, "poses: empty");
-  const Summary summary = ReadSummary(inputs.campaign_summary_path);
-  std::vector<Evaluated> results;
-  std::vector<OverlayTrack> tracks;
-  for (const std::string& name : TrajectoryNames()) {  // Fixed order, whatever the flag order.
-    int count = 0;
-    for (const auto& [n, path] : inputs.trajectories) {
-      if (n != name) continue;
-      if (++count > 1) throw InputError("--trajectory", 0, "name '" + name + "' given twice");
-      const Trajectory est = ReadTrajectoryJson(path);
-      Evaluated e;
-      e.name = name;
-      e.num_poses = static_cast<int>(est.size());
-      e.ate = ComputeAte(gt, est, options.max_time_difference_s, options.align);
-      if (e.ate.num_matched == 0) {
-        throw InputError(path, 0, "no pose within max_time_difference_s of a ground-truth pose");
-      }
-      Trajectory aligned = est;
-      for (StampedPose& p : aligned) {
-        p.world_from_robot = e.ate.reference_from_estimate * p.world_from_robot;
-      }
-      e.rpe = ComputeRpe(gt, aligned, options.max_time_difference_s, options.rpe_delta,
-                         options.rpe_delta_unit);
-      RequireFinite(e, path);
-      if (!summary.session_starts_s.empty()) {
-        e.sessions = SessionErrors(gt, aligned, summary.session_starts_s, summary.session_names,
-                                   options.max_time_difference_s);
-      }
-      tracks.push_back({name, std::move(aligned)});
-      results.push_back(std::move(e));
+CampaignSummary ReadCampaignSummary(const std::string& path) {
+  const Json doc = ReadJsonFile(path);
+  CheckSchema(doc, path, "radioslam.campaign_summary", 1);
+  CampaignSummary s;
+  s.name = doc.contains("name") && doc["name"].is_string() ? doc["name"].get<std::string>() : "";
+  s.duration_s = GetNumber(doc, "duration_s", path, "");
+  s.ground_truth_length_m = GetNumber(doc, "ground_truth_length_m", path, "");
+  s.odometry_length_m = GetNumber(doc, "odometry_length_m", path, "");
+  const char* techs[2] = {"wifi", "lte"};
+  for (int k = 0; k < 2; ++k) {
+    if (!doc.contains(techs[k]) || !doc[techs[k]].is_object()) {
+      throw InputError(path, 0, std::string(techs[k]) + ": missing object");
     }
+    s.transmitters_per_scan[k] = GetNumber(doc[techs[k]], "transmitters_per_scan", path, techs[k]);
+    s.num_transmitters[k] = GetNumber(doc[techs[k]], "num_transmitters", path, techs[k]);
   }
+  ReadSummarySessions(doc, path, &s);
+  return s;
+}
 
-  if (!outputs.metrics_path.empty()) {
-    Json doc = NewDocument("radioslam.metrics", 1, provenance);
-    doc["campaign"] = {{"name", summary.name},
-                       {"duration_s", summary.duration_s},
-                       {"ground_truth_length_m", summary.gt_length_m},
-                       {"odometry_length_m", summary.odo_length_m},
-                       {"wifi",
-                        {{"transmitters_per_scan", summary.tx_per_scan[0]},
-                         {"num_transmitters", summary.tx_total[0]}}},
-                       {"lte",
-                        {{"transmitters_per_scan", summary.tx_per_scan[1]},
-                         {"num_transmitters", summary.tx_total[1]}}},
-                       {"num_sessions", summary.session_starts_s.size() + 1}};
-    doc["align"] = options.align;
-    doc["max_time_difference_s"] = options.max_time_difference_s;
-    doc["table_statistic"] = options.table_statistic;
-    Json list = Json::object();
-    const Evaluated* odo = nullptr;
-    for (const Evaluated& e : results) {
-      if (e.name == "odometry") odo = &e;
-    }
-    for (const Evaluated& e : results) {
-      const Se2& t = e.ate.reference_from_estimate;
-      Json j = {{"num_poses", e.num_poses},
-                {"num_matched", e.ate.num_matched},
-                {"reference_from_estimate", {t.x(), t.y(), t.theta()}},
-                {"ate_m", StatsJson(e.ate.translation_m)},
-                {"ate_rotation_rad", StatsJson(e.ate.rotation_rad)},
-                {"rpe",
-                 {{"delta", options.rpe_delta},
-                  {"delta_unit", options.rpe_delta_unit},
-                  {"num_pairs", e.rpe.num_pairs},
-                  {"translation_m", StatsJson(e.rpe.translation_m)},
-                  {"rotation_rad", StatsJson(e.rpe.rotation_rad)}}}};
-      if (!e.sessions.empty()) j["sessions"] = SessionsJson(e.sessions, options.session_within_m);
-      if (odo && &e != odo) {
-        const double base = Statistic(odo->ate.translation_m, options.table_statistic);
-        const double err = Statistic(e.ate.translation_m, options.table_statistic);
-        j["improvement_over_odometry_pct"] = base > 0.0 ? 100.0 * (base - err) / base : 0.0;
-      }
-      list[e.name] = std::move(j);
-    }
-    doc["trajectories"] = std::move(list);
-    WriteJsonFile(outputs.metrics_path, doc, true);
+EvaluateResult RunEvaluate(const EvaluateInputs& inputs, const EvaluateOptions& options) {
+  if (inputs.ground_truth.empty()) throw InputError(inputs.ground_truth_source, 0, "poses: empty");
+  EvaluateResult result;
+  result.summary = inputs.summary;
+  for (const std::string& name : TrajectoryNames()) {  // Fixed order, whatever the input order.
+    const NamedTrajectory* est = FindTrajectory(inputs, name);
+    if (est)
+      result.trajectories.push_back(Evaluate(inputs.ground_truth, inputs.summary, *est, options));
   }
-  if (!outputs.table_path.empty()) {
-    WriteTextAtomically(outputs.table_path, TableMarkdown(summary, results, options));
+  return result;
+}
+
+Json MetricsJson(const EvaluateResult& result, const EvaluateOptions& options,
+                 const Provenance& provenance) {
+  Json doc = NewDocument("radioslam.metrics", 1, provenance);
+  doc["campaign"] = CampaignJson(result.summary);
+  doc["align"] = options.align;
+  doc["max_time_difference_s"] = options.max_time_difference_s;
+  doc["table_statistic"] = options.table_statistic;
+  const TrajectoryEvaluation* odo = Find(result, "odometry");
+  Json list = Json::object();
+  for (const TrajectoryEvaluation& e : result.trajectories) {
+    list[e.name] = TrajectoryJson(e, odo, options);
   }
-  // The floor plan under the plots, read once.
-  const bool session_plot = !outputs.session_plot_path.empty() && !tracks.empty();
-  std::vector<Segment> walls;
-  if ((!outputs.plot_path.empty() || session_plot) && !inputs.walls_path.empty()) {
-    walls = ReadWallsCsv(inputs.walls_path);
-  }
-  if (!outputs.plot_path.empty()) {
-    SaveOverlayPng(outputs.plot_path, gt, tracks, walls,
-                   "Trajectories" + (summary.name.empty() ? "" : ": " + summary.name),
-                   options.plot_width_px, options.plot_height_px);
-  }
-  if (session_plot) {
-    // The last trajectory of the fixed order: the final estimate of the run.
-    const OverlayTrack& last = tracks.back();
-    SaveSessionOverlayPng(
-        outputs.session_plot_path, gt, last.trajectory, summary.session_starts_s,
-        summary.session_names, walls,
-        "Sessions of " + last.name + (summary.name.empty() ? "" : ": " + summary.name),
-        options.plot_width_px, options.plot_height_px);
-  }
+  doc["trajectories"] = std::move(list);
+  return doc;
+}
+
+std::string TableMarkdown(const EvaluateResult& result, const EvaluateOptions& o) {
+  std::string md = CampaignTable(result, o);
+  md += "Error: ATE " + o.table_statistic +
+        " of positions against ground truth (nearest timestamp within " +
+        Fmt("%g", o.max_time_difference_s) + " s, alignment " + o.align +
+        "); in parentheses the improvement over odometry. Length: ground-truth path.\n\n";
+  md += TrajectoryRows(result);
+  md += "\nRPE over " + Fmt("%g", o.rpe_delta) + " " + o.rpe_delta_unit + " pairs.\n";
+  return md + SessionShareLine(result, o);
+}
+
+std::vector<OverlayTrack> OverlayTracks(const EvaluateResult& result) {
+  std::vector<OverlayTrack> tracks;
+  for (const TrajectoryEvaluation& e : result.trajectories) tracks.push_back({e.name, e.aligned});
+  return tracks;
 }
 
 }  // namespace rs

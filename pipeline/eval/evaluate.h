@@ -1,5 +1,6 @@
-// The evaluate stage's library entry: trajectories vs ground truth -> metrics.json
-// (radioslam.metrics v1), a markdown table shaped like the paper's Table I, and an overlay PNG.
+// The evaluate stage's library entry: trajectories vs ground truth -> the errors, as
+// metrics.json (radioslam.metrics v1) and a markdown table shaped like the paper's Table I.
+// The stage main reads the inputs and writes those and the overlay PNGs (overlay.h).
 #pragma once
 
 #include <string>
@@ -7,6 +8,10 @@
 #include <vector>
 
 #include "pipeline/core/options.h"
+#include "pipeline/core/types.h"
+#include "pipeline/eval/overlay.h"
+#include "pipeline/eval/trajectory_error.h"
+#include "pipeline/io/json_util.h"
 #include "pipeline/io/provenance.h"
 
 namespace rs {
@@ -32,24 +37,65 @@ struct EvaluateOptions {
 // Trajectory names the table knows, in column order: odometry, wifi, lte, fused (WiFi+LTE), lidar.
 const std::vector<std::string>& TrajectoryNames();
 
-struct EvaluateInputs {
-  std::string ground_truth_path;      // radioslam.trajectory JSON
-  std::string campaign_summary_path;  // radioslam.campaign_summary JSON (rs-parse)
-  std::vector<std::pair<std::string, std::string>> trajectories;  // name, path
-  std::string walls_path;                                         // walls.csv, optional ("")
+// radioslam.campaign_summary v1 (rs-parse's campaign.json): what the table reports.
+struct CampaignSummary {
+  std::string name;  // "" when the summary has none
+  double duration_s = 0.0, ground_truth_length_m = 0.0, odometry_length_m = 0.0;
+  double transmitters_per_scan[2] = {0.0, 0.0};  // wifi, lte
+  double num_transmitters[2] = {0.0, 0.0};       // wifi, lte
+  std::vector<std::string> session_names;        // From "sessions" (optional); empty = one session.
+  std::vector<double> session_starts_s;          // t_start_s of each session after the first.
 };
 
-struct EvaluateOutputs {
-  std::string metrics_path, table_path, plot_path;  // "" = not written
-  std::string session_plot_path;  // the final estimate coloured by session; "" = not written
+// Reads and checks a campaign summary; InputError naming the file and the field.
+CampaignSummary ReadCampaignSummary(const std::string& path);
+
+// One estimate to evaluate: its table name (one of TrajectoryNames()), where it came from (a
+// path, named in errors) and its poses.
+struct NamedTrajectory {
+  std::string name;
+  std::string source;
+  Trajectory trajectory;
+};
+
+struct EvaluateInputs {
+  Trajectory ground_truth;
+  std::string ground_truth_source;  // named in errors
+  CampaignSummary summary;
+  std::vector<NamedTrajectory> trajectories;  // any order, each name once
+};
+
+// The errors of one estimate against the ground truth.
+struct TrajectoryEvaluation {
+  std::string name;
+  int num_poses = 0;
+  AteResult ate;
+  RpeResult rpe;
+  std::vector<SessionError> sessions;  // Empty for a single-session campaign.
+  Trajectory aligned;                  // The estimate in the ground truth's frame (ate's fit).
+};
+
+struct EvaluateResult {
+  CampaignSummary summary;
+  // In the order of TrajectoryNames(), whatever the input order.
+  std::vector<TrajectoryEvaluation> trajectories;
 };
 
 // Parses "name=path" (name one of TrajectoryNames()); throws InputError otherwise.
 std::pair<std::string, std::string> ParseNamedPath(const std::string& text);
 
-// Computes the metrics and writes the outputs. Throws InputError for bad inputs (unknown or
-// duplicate names, missing summary keys, no poses matched to the ground truth).
-void RunEvaluate(const EvaluateInputs& inputs, const EvaluateOptions& options,
-                 const Provenance& provenance, const EvaluateOutputs& outputs);
+// ATE, RPE and per-session errors of every estimate. Throws InputError for bad inputs (unknown
+// or duplicate names, an empty ground truth, no pose matched to the ground truth).
+EvaluateResult RunEvaluate(const EvaluateInputs& inputs, const EvaluateOptions& options);
+
+// radioslam.metrics v1 of a result, with its provenance.
+Json MetricsJson(const EvaluateResult& result, const EvaluateOptions& options,
+                 const Provenance& provenance);
+
+// The markdown table shaped like the paper's Table I, then one row per trajectory.
+std::string TableMarkdown(const EvaluateResult& result, const EvaluateOptions& options);
+
+// The overlay's tracks: the aligned estimates, in the result's order.
+std::vector<OverlayTrack> OverlayTracks(const EvaluateResult& result);
 
 }  // namespace rs

@@ -6,7 +6,6 @@
 #include <map>
 
 #include "pipeline/core/error.h"
-#include "pipeline/graph/g2o.h"
 #include "pipeline/io/formats.h"
 #include "pipeline/io/json_util.h"
 
@@ -179,37 +178,40 @@ void SummarizeSessions(const PoseGraph& graph, const std::vector<double>& starts
 
 }  // namespace
 
-OptimizeResult RunOptimize(const std::string& odometry_path,
-                           const std::vector<std::string>& constraint_paths,
-                           const std::string& initial_path, const OptimizeOptions& options,
-                           std::vector<Constraint>* used) {
-  std::vector<double> segment_starts_s;
-  std::vector<std::string> session_names;
-  const Trajectory odometry = ReadTrajectoryJson(odometry_path, &segment_starts_s, &session_names);
-  std::vector<ConstraintFile> files;
-  for (const std::string& p : constraint_paths) {
-    std::vector<Constraint> constraints = ReadConstraintsJson(p);
-    if (!options.sources.empty()) {
-      std::vector<Constraint> kept;
-      for (Constraint& c : constraints) {
-        if (std::find(options.sources.begin(), options.sources.end(), c.source) !=
-            options.sources.end()) {
-          kept.push_back(std::move(c));
-        }
-      }
-      constraints = std::move(kept);
-    }
-    if (used != nullptr) used->insert(used->end(), constraints.begin(), constraints.end());
-    files.push_back({p, std::move(constraints)});
-  }
-  Trajectory initial;
-  if (!initial_path.empty()) initial = ReadTrajectoryJson(initial_path);
-  if (!initial_path.empty() && initial.empty()) throw InputError(initial_path, 0, "poses: empty");
+namespace {
 
+// The constraints of `sources` (all when empty), file by file.
+std::vector<ConstraintFile> KeepSources(const std::vector<ConstraintFile>& files,
+                                        const std::vector<std::string>& sources) {
+  std::vector<ConstraintFile> kept;
+  for (const ConstraintFile& f : files) {
+    kept.push_back({f.path, {}});
+    for (const Constraint& c : f.constraints) {
+      if (sources.empty() || std::find(sources.begin(), sources.end(), c.source) != sources.end()) {
+        kept.back().constraints.push_back(c);
+      }
+    }
+  }
+  return kept;
+}
+
+}  // namespace
+
+OptimizeResult RunOptimize(const OptimizeInputs& inputs, const OptimizeOptions& options,
+                           std::vector<Constraint>* used) {
+  const std::vector<ConstraintFile> files = KeepSources(inputs.constraints, options.sources);
+  if (used != nullptr) {
+    for (const ConstraintFile& f : files) {
+      used->insert(used->end(), f.constraints.begin(), f.constraints.end());
+    }
+  }
+  const bool given = inputs.initial.has_value();
+  if (given && inputs.initial->empty()) throw InputError(inputs.initial_source, 0, "poses: empty");
+  const std::vector<double>& segment_starts_s = inputs.segment_starts_s;
   OptimizeResult result;
-  PoseGraph graph =
-      BuildPoseGraph(odometry, odometry_path, files, initial_path.empty() ? nullptr : &initial,
-                     options.graph, &result.build, segment_starts_s);
+  PoseGraph graph = BuildPoseGraph(inputs.odometry, inputs.odometry_source, files,
+                                   given ? &*inputs.initial : nullptr, options.graph, &result.build,
+                                   segment_starts_s);
   SessionPlacement placement;
   const bool place = options.graph.session_link == "none" && options.placement.enabled &&
                      result.build.num_sessions > 1;
@@ -222,19 +224,18 @@ OptimizeResult RunOptimize(const std::string& odometry_path,
   result.initial_graph = graph;
   const SolverOptions solver = options.Solver();
   GncOptions gnc = options.gnc;
-  if (gnc.start == "auto") gnc.start = initial_path.empty() ? "least_squares" : "initial";
+  if (gnc.start == "auto") gnc.start = given ? "initial" : "least_squares";
   result.summary = SolveRobust(graph, solver, gnc, &result.robust);
   result.trajectory = NodeTrajectory(graph);
   result.trajectory_session_starts_s = SessionStartsOn(
-      result.trajectory, segment_starts_s, session_names, &result.trajectory_session_names);
+      result.trajectory, segment_starts_s, inputs.session_names, &result.trajectory_session_names);
   CheckResiduals(graph, solver.distance_epsilon_m, options, &result);
   result.solved_graph = std::move(graph);
   return result;
 }
 
-OptimizeResult RunOptimizeG2o(const std::string& g2o_path, const OptimizeOptions& options) {
+OptimizeResult RunOptimizeG2o(PoseGraph graph, const OptimizeOptions& options) {
   OptimizeResult result;
-  PoseGraph graph = ReadG2o(g2o_path);
   result.initial_graph = graph;
   SolverOptions solver = options.Solver();
   std::vector<LossSpec> named;

@@ -1,7 +1,9 @@
 // The optimize stage's library entry (sections "optimize" and "optimize_lidar" of the config):
-// odometry + constraint files -> pose graph -> Ceres -> trajectory at node times.
+// odometry + constraints -> pose graph -> Ceres -> trajectory at node times. The stage main
+// reads and writes the files.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -108,18 +110,28 @@ std::vector<Constraint> ClosureDecisions(const OptimizeResult& result,
                                          const std::vector<Constraint>& constraints,
                                          double distance_epsilon_m);
 
-// Reads the odometry, every constraints file and the optional initial trajectory (empty path
-// = none), builds and solves the graph.
-// `used` (may be null) receives the constraints given to the graph, concatenated.
-OptimizeResult RunOptimize(const std::string& odometry_path,
-                           const std::vector<std::string>& constraint_paths,
-                           const std::string& initial_path, const OptimizeOptions& options,
+// What the optimize stage reads: the odometry with its sessions, the constraint files and an
+// optional initial trajectory. The sources (paths) are named in errors.
+struct OptimizeInputs {
+  Trajectory odometry;
+  std::string odometry_source;
+  std::vector<double> segment_starts_s;     // The odometry's sessions (ReadTrajectoryJson) ...
+  std::vector<std::string> session_names;   // ... and their names (may be empty).
+  std::vector<ConstraintFile> constraints;  // Every source, all of its constraints.
+  std::optional<Trajectory> initial;        // The initial estimate; none = from the odometry.
+  std::string initial_source;
+};
+
+// Keeps the constraints of options.sources (all when empty), builds and solves the graph.
+// `used` (may be null) receives the constraints given to the graph, concatenated (the indices
+// of GraphEdge::constraint_index, for ClosureDecisions).
+OptimizeResult RunOptimize(const OptimizeInputs& inputs, const OptimizeOptions& options,
                            std::vector<Constraint>* used = nullptr);
 
-// Solves a standard g2o file (ReadG2o): result.trajectory holds the vertex ids as times,
-// result.initial_graph the graph as read. Robust losses apply only to entries naming the g2o
+// Solves a standard g2o graph (ReadG2o): result.trajectory holds the vertex ids as times,
+// result.initial_graph the graph as given. Robust losses apply only to entries naming the g2o
 // families ("g2o", "g2o-distance"); "*" does not, so a benchmark's chi2 stays least squares.
-OptimizeResult RunOptimizeG2o(const std::string& g2o_path, const OptimizeOptions& options);
+OptimizeResult RunOptimizeG2o(PoseGraph graph, const OptimizeOptions& options);
 
 // Solver summary, build counts and per-family residual statistics as a JSON object text
 // (no wall-clock times, so outputs stay byte-identical).

@@ -32,7 +32,7 @@ rs::OptimizeResult SolveG2o(const rs::StageSpec& spec, const rs::Args& args,
        {"odometry", "constraints", "initial", "out-g2o-optimized", "out-closures"}) {
     if (args.Has(f)) throw rs::InputError(std::string("--") + f, 0, "not allowed with --g2o");
   }
-  rs::OptimizeResult result = rs::RunOptimizeG2o(args.Get("g2o"), options);
+  rs::OptimizeResult result = rs::RunOptimizeG2o(rs::ReadG2o(args.Get("g2o")), options);
   const std::string failure = rs::OptimizeFailure(result);
   if (!failure.empty()) throw std::runtime_error("optimization failed: " + failure);
   Warn(result.warnings);
@@ -46,15 +46,28 @@ rs::OptimizeResult SolveG2o(const rs::StageSpec& spec, const rs::Args& args,
   return result;
 }
 
+// --odometry, every --constraints file and the optional --initial.
+rs::OptimizeInputs ReadInputs(const rs::Args& args) {
+  rs::OptimizeInputs in;
+  in.odometry_source = args.Get("odometry");
+  in.odometry = rs::ReadTrajectoryJson(in.odometry_source, &in.segment_starts_s, &in.session_names);
+  for (const std::string& p : args.GetAll("constraints")) {
+    in.constraints.push_back({p, rs::ReadConstraintsJson(p)});
+  }
+  if (!args.Get("initial").empty()) {
+    in.initial_source = args.Get("initial");
+    in.initial = rs::ReadTrajectoryJson(in.initial_source);
+  }
+  return in;
+}
+
 // Odometry + constraint files: the pose graph built, solved and written.
 rs::OptimizeResult SolveCampaign(const rs::StageSpec& spec, const rs::Args& args,
                                  rs::OptimizeOptions& options) {
   Require(args, "odometry", "without --g2o");
   Require(args, "out", "without --g2o");
-  const std::vector<std::string> constraints = args.GetAll("constraints");
   std::vector<rs::Constraint> used;
-  rs::OptimizeResult result =
-      rs::RunOptimize(args.Get("odometry"), constraints, args.Get("initial"), options, &used);
+  rs::OptimizeResult result = rs::RunOptimize(ReadInputs(args), options, &used);
   const std::string failure = rs::OptimizeFailure(result);
   if (!failure.empty()) throw std::runtime_error("optimization failed: " + failure);
   Warn(result.warnings);

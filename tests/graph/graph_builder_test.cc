@@ -319,35 +319,38 @@ TEST(OptimizeOptions, ChecksLossSpecs) {
   EXPECT_THROW(o.Check(), OptionError);
 }
 
-TEST(RunOptimize, FilesInByteIdenticalTrajectoryOut) {
+TEST(RunOptimize, ValuesInByteIdenticalTrajectoryOut) {
   const std::string dir = TestDir();
   const Trajectory gt = Rectangle();
   Provenance p;
   p.tool = "test";
-  WriteTrajectoryJson(dir + "/odometry.json", Drift(gt, 7), p);
-  WriteConstraintsJson(dir + "/wifi.json", Distances(gt, 11), p);
+  OptimizeInputs in;
+  in.odometry = Drift(gt, 7);
+  in.odometry_source = "odometry.json";
+  in.constraints = {{"wifi.json", Distances(gt, 11)}};
   OptimizeOptions options;
   options.num_threads = 2;
   std::string bytes[2];
   for (int run = 0; run < 2; ++run) {
-    const OptimizeResult r = RunOptimize(dir + "/odometry.json", {dir + "/wifi.json"}, "", options);
+    const OptimizeResult r = RunOptimize(in, options);
     EXPECT_EQ(r.summary.termination, "CONVERGENCE");
     EXPECT_LT(r.summary.final_cost, 0.05 * r.summary.initial_cost);
     Provenance out = p;
     out.extra_json.emplace_back("optimization", OptimizeSummaryJson(r));
     const std::string path = dir + "/traj" + std::to_string(run) + ".json";
     WriteTrajectoryJson(path, r.trajectory, out);
-    std::ifstream in(path, std::ios::binary);
-    bytes[run].assign(std::istreambuf_iterator<char>(in), {});
+    std::ifstream file(path, std::ios::binary);
+    bytes[run].assign(std::istreambuf_iterator<char>(file), {});
     const Json summary = ReadJsonFile(path)["provenance"]["optimization"];
     EXPECT_EQ(summary["families"]["wifi"]["num_edges"], 150);
     EXPECT_EQ(summary["num_distance_edges"], 150);
   }
   EXPECT_EQ(bytes[0], bytes[1]);
   // Restarting from the optimized trajectory (--initial) stays at the solution.
-  const OptimizeResult again =
-      RunOptimize(dir + "/odometry.json", {dir + "/wifi.json"}, dir + "/traj0.json", options);
   const Trajectory first = ReadTrajectoryJson(dir + "/traj0.json");
+  OptimizeInputs restart = in;
+  restart.initial = first;
+  const OptimizeResult again = RunOptimize(restart, options);
   ASSERT_EQ(again.trajectory.size(), first.size());
   for (size_t k = 0; k < first.size(); ++k) {
     EXPECT_NEAR(again.trajectory[k].world_from_robot.x(), first[k].world_from_robot.x(), 1e-3);
@@ -356,23 +359,40 @@ TEST(RunOptimize, FilesInByteIdenticalTrajectoryOut) {
   // cost does not move either. (GNC's initial_cost is that of its least-squares first solve.)
   OptimizeOptions fixed = options;
   fixed.robust_losses = {"odometry:none", "*:cauchy:2"};
-  const OptimizeResult f = RunOptimize(dir + "/odometry.json", {dir + "/wifi.json"}, "", fixed);
-  WriteTrajectoryJson(dir + "/fixed.json", f.trajectory, p);
-  const OptimizeResult f_again =
-      RunOptimize(dir + "/odometry.json", {dir + "/wifi.json"}, dir + "/fixed.json", fixed);
+  restart.initial = RunOptimize(in, fixed).trajectory;
+  const OptimizeResult f_again = RunOptimize(restart, fixed);
   EXPECT_NEAR(f_again.summary.initial_cost, f_again.summary.final_cost,
               1e-3 * f_again.summary.final_cost);
+  // An empty initial trajectory names its source.
+  restart.initial = Trajectory();
+  restart.initial_source = "empty.json";
+  try {
+    RunOptimize(restart, options);
+    FAIL() << "accepted an empty initial trajectory";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "empty.json");
+  }
   // A constraint outside the odometry names the constraints file.
   std::vector<Constraint> late = Distances(gt, 11);
   late[3].t_j_s = gt.back().t_s + 5.0;
-  WriteConstraintsJson(dir + "/late.json", late, p);
+  OptimizeInputs with_late = in;
+  with_late.constraints.push_back({"late.json", late});
   try {
-    RunOptimize(dir + "/odometry.json", {dir + "/wifi.json", dir + "/late.json"}, "", options);
+    RunOptimize(with_late, options);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), dir + "/late.json");
+    EXPECT_EQ(e.file(), "late.json");
     EXPECT_NE(std::string(e.what()).find("constraints[3]"), std::string::npos);
   }
+  // Sources: only the named ones reach the graph; `used` lists them, concatenated.
+  OptimizeOptions icp_only = options;
+  icp_only.sources = {"icp"};
+  std::vector<Constraint> used;
+  const OptimizeResult none = RunOptimize(with_late, icp_only, &used);
+  EXPECT_TRUE(used.empty());
+  EXPECT_EQ(none.build.num_distance_edges, 0);
+  RunOptimize(in, options, &used);
+  EXPECT_EQ(used.size(), 150u);
 }
 
 }  // namespace

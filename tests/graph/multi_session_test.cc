@@ -33,7 +33,7 @@ double AlignedRmse(const Trajectory& estimate, const Trajectory& truth) {
   return std::sqrt(sum / std::max<size_t>(est.size(), 1));
 }
 
-// Runs loops + optimize on `odometry` (with session starts) through files, as the stages do.
+// Runs loops + optimize on `odometry` (with session starts), as the stages do.
 OptimizeResult Solve(const std::string& dir, const Campaign& c, const Trajectory& odometry,
                      const std::vector<double>& starts) {
   const radio::RadioModel model = radio::TrainRadioModel(c.radio, odometry, Technology::kWifi,
@@ -42,11 +42,12 @@ OptimizeResult Solve(const std::string& dir, const Campaign& c, const Trajectory
       radio::BuildFingerprints(c.radio, Technology::kWifi, model.fingerprint);
   const std::vector<Constraint> loops =
       radio::DetectRadioLoops(set, odometry, model, radio::RadioLoopOptions(), nullptr, starts);
-  Provenance p;
-  p.tool = "test";
-  WriteTrajectoryJson(dir + "/odometry.json", odometry, p, starts);
-  WriteConstraintsJson(dir + "/wifi.json", loops, p);
-  return RunOptimize(dir + "/odometry.json", {dir + "/wifi.json"}, "", OptimizeOptions());
+  OptimizeInputs in;
+  in.odometry = odometry;
+  in.odometry_source = dir + "/odometry.json";
+  in.segment_starts_s = starts;
+  in.constraints = {{dir + "/wifi.json", loops}};
+  return RunOptimize(in, OptimizeOptions());
 }
 
 TEST(MultiSession, SplitSmallWorldMergesWithinOnePointTwoOfOneSession) {
