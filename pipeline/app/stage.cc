@@ -79,7 +79,14 @@ std::vector<std::string> Args::GetAll(const std::string& name) const {
   return out;
 }
 
-FlagSpec TechnologyFlag(const std::string& help) { return {"technology", help}; }
+FlagSpec ValueFlag(const std::string& name, const std::string& value_name, const std::string& help,
+                   bool required) {
+  return {name, help, required, false, false, value_name};
+}
+
+FlagSpec TechnologyFlag(const std::string& help) {
+  return ValueFlag("technology", "TECH", help, true);
+}
 
 Technology GetTechnology(const Args& args) {
   Technology tech;
@@ -92,10 +99,6 @@ Technology GetTechnology(const Args& args) {
 namespace {
 
 bool IsNamedPathFlag(const FlagSpec& f) { return f.help.rfind("NAME=", 0) == 0; }
-
-bool IsValueFlag(const FlagSpec& f) {
-  return f.name == "technology" || f.name == "section" || f.name == "help";
-}
 
 // NAME=PATH of flag f (the expected form is the first word of its help).
 std::pair<std::string, std::string> SplitNamedPath(const FlagSpec& f, const std::string& text) {
@@ -123,7 +126,7 @@ std::vector<std::pair<std::string, std::string>> GetNamedPaths(const StageSpec& 
 std::vector<std::string> StageInputFiles(const StageSpec& spec, const Args& args) {
   std::vector<std::string> files;
   for (const FlagSpec& f : spec.flags) {
-    if (f.is_output || IsValueFlag(f)) continue;
+    if (f.is_output || !f.value_name.empty()) continue;
     for (const std::string& value : args.GetAll(f.name)) {
       if (value.empty()) continue;
       files.push_back(IsNamedPathFlag(f) ? SplitNamedPath(f, value).second : value);
@@ -134,12 +137,11 @@ std::vector<std::string> StageInputFiles(const StageSpec& spec, const Args& args
 
 namespace {
 
-// What a flag's value is, for --help: a path unless the flag names a section, a technology
-// or NAME=PATH pairs.
+// What a flag's value is, for --help: a path unless the flag declares a value name or takes
+// NAME=PATH pairs.
 std::string ValueName(const FlagSpec& f) {
   if (f.name == "help") return "";
-  if (f.name == "section") return "SECTION";
-  if (f.name == "technology") return "TECH";
+  if (!f.value_name.empty()) return f.value_name;
   if (IsNamedPathFlag(f)) return "NAME=PATH";
   return "PATH";
 }

@@ -25,6 +25,11 @@ struct FlagSpec {
   bool required = true;  // Optional flags default to "".
   bool is_output = false;
   bool repeatable = false;  // May be given several times (Args::GetAll); else once at most.
+  // "" = the value is a file path (an input of the stage unless is_output). Otherwise the
+  // flag takes a value that is no file (e.g. a section or technology name): what --help shows
+  // for it ("SECTION", "TECH"), and StageInputFiles leaves it out. Declare such flags with
+  // ValueFlag (or TechnologyFlag).
+  std::string value_name = "";
 };
 
 struct StageSpec {
@@ -62,6 +67,10 @@ Options LoadStageOptions(const StageSpec& spec, const Args& args) {
 // otherwise as given. A campaign reprocessed into another OUT then gives identical bytes.
 std::string ProvenancePath(const std::string& path);
 
+// A flag whose value is no file (see FlagSpec::value_name), optional unless `required`.
+FlagSpec ValueFlag(const std::string& name, const std::string& value_name, const std::string& help,
+                   bool required = false);
+
 // --technology: its flag and its value (InputError naming the flag unless wifi or lte).
 FlagSpec TechnologyFlag(const std::string& help = "wifi or lte");
 Technology GetTechnology(const Args& args);
@@ -74,8 +83,8 @@ std::vector<std::pair<std::string, std::string>> GetNamedPaths(const StageSpec& 
                                                                const std::string& flag);
 
 // The input files on the command line, for provenance and --depfile, in flag order: every
-// value given to a flag that is not an output, nor --technology / --section (values), with the
-// PATH of NAME=PATH flags (help starting "NAME="). Files a stage finds itself (beside a
+// value given to a flag that is neither an output nor declared a value (FlagSpec::value_name),
+// with the PATH of NAME=PATH flags (help starting "NAME="). Files a stage finds itself (beside a
 // campaign) are the stage's to add.
 std::vector<std::string> StageInputFiles(const StageSpec& spec, const Args& args);
 

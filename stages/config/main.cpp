@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
       "writes the documented default configuration.",
       "",
       {{"in", "config file (YAML, one section per stage)", false},
-       {"section", "section to extract, e.g. train", false},
+       rs::ValueFlag("section", "SECTION", "section to extract, e.g. train"),
        {"out", "one-section config file", false, true},
        {"out-dir", "directory for one <section>.yaml per registered section", false, true},
        {"write-defaults", "write the default configuration here", false, true}}};

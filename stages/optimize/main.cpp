@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
        {"constraints", "constraints JSON (repeatable)", false, false, true},
        {"initial", "initial trajectory JSON (default: odometry)", false},
        {"g2o", "solve this g2o pose graph instead of odometry + constraints", false},
-       {"section", "config section: optimize (default) or optimize_lidar", false},
+       rs::ValueFlag("section", "SECTION", "config section: optimize (default) or optimize_lidar"),
        {"out", "optimized trajectory JSON (required without --g2o)", false, true},
        {"out-tum", "optimized trajectory TUM", false, true},
        {"out-g2o", "pose graph in g2o: initial estimates; with --g2o the optimized graph", false,
