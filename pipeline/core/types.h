@@ -20,6 +20,12 @@ struct StampedPose {
 // Poses sorted by strictly increasing time.
 using Trajectory = std::vector<StampedPose>;
 
+// A trajectory with the name it is shown and reported by (e.g. "wifi", "Radio+LiDAR SLAM").
+struct NamedTrajectory {
+  std::string name;
+  Trajectory trajectory;
+};
+
 enum class Technology { kWifi, kLte };
 
 // "wifi" / "lte".

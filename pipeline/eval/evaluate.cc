@@ -91,9 +91,9 @@ void ReadSummarySessions(const Json& doc, const std::string& path, CampaignSumma
 }
 
 // The estimate named `name`, or null; InputError when it is given twice.
-const NamedTrajectory* FindTrajectory(const EvaluateInputs& inputs, const std::string& name) {
-  const NamedTrajectory* found = nullptr;
-  for (const NamedTrajectory& t : inputs.trajectories) {
+const EstimateInput* FindTrajectory(const EvaluateInputs& inputs, const std::string& name) {
+  const EstimateInput* found = nullptr;
+  for (const EstimateInput& t : inputs.trajectories) {
     if (t.name != name) continue;
     if (found) throw InputError("--trajectory", 0, "name '" + name + "' given twice");
     found = &t;
@@ -115,7 +115,7 @@ void RequireFinite(const TrajectoryEvaluation& e, const std::string& source) {
 
 // ATE (with the alignment), then RPE and the per-session errors of the aligned estimate.
 TrajectoryEvaluation Evaluate(const Trajectory& gt, const CampaignSummary& summary,
-                              const NamedTrajectory& est, const EvaluateOptions& options) {
+                              const EstimateInput& est, const EvaluateOptions& options) {
   TrajectoryEvaluation e;
   e.name = est.name;
   e.num_poses = static_cast<int>(est.trajectory.size());
@@ -295,7 +295,7 @@ EvaluateResult RunEvaluate(const EvaluateInputs& inputs, const EvaluateOptions& 
   EvaluateResult result;
   result.summary = inputs.summary;
   for (const std::string& name : TrajectoryNames()) {  // Fixed order, whatever the input order.
-    const NamedTrajectory* est = FindTrajectory(inputs, name);
+    const EstimateInput* est = FindTrajectory(inputs, name);
     if (est)
       result.trajectories.push_back(Evaluate(inputs.ground_truth, inputs.summary, *est, options));
   }

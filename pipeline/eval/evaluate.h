@@ -52,7 +52,7 @@ CampaignSummary ReadCampaignSummary(const std::string& path);
 
 // One estimate to evaluate: its table name (one of TrajectoryNames()), where it came from (a
 // path, named in errors) and its poses.
-struct NamedTrajectory {
+struct EstimateInput {
   std::string name;
   std::string source;
   Trajectory trajectory;
@@ -62,7 +62,7 @@ struct EvaluateInputs {
   Trajectory ground_truth;
   std::string ground_truth_source;  // named in errors
   CampaignSummary summary;
-  std::vector<NamedTrajectory> trajectories;  // any order, each name once
+  std::vector<EstimateInput> trajectories;  // any order, each name once
 };
 
 // The errors of one estimate against the ground truth.

@@ -8,10 +8,8 @@
 
 namespace rs {
 
-struct OverlayTrack {
-  std::string name;  // odometry | wifi | lte | lidar (sets legend text and color)
-  Trajectory trajectory;
-};
+// name: odometry | wifi | lte | fused | lidar (sets legend text and color).
+using OverlayTrack = NamedTrajectory;
 
 // Writes a PNG atomically.
 void SaveOverlayPng(const std::string& path, const Trajectory& ground_truth,

@@ -31,11 +31,6 @@ struct RasterizeOptions {
   void Check() const;
 };
 
-struct NamedTrajectory {
-  std::string name;
-  Trajectory trajectory;
-};
-
 // Scans (keyframes only, or all) posed by interpolating `trajectory` at their times; scans
 // outside its time range are skipped (counted in *skipped). Range limits and the mounting
 // come from `scan_prep` (the keyframes' preparation, lidar_odometry.scan_prep): a return is
