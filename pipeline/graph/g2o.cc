@@ -43,68 +43,86 @@ long long Id(const std::string& token, const std::string& path, int line) {
   return id;
 }
 
-}  // namespace
+// The records of a g2o file, by vertex id.
+struct G2oRecords {
+  std::map<long long, Se2> vertices;  // VERTEX_SE2 estimates.
+  std::set<long long> ids, fixed;     // Every id of a vertex or an edge; FIX ids.
+  std::vector<RawEdge> raw;
+};
 
-PoseGraph ReadG2o(const std::string& path) {
+// EDGE_SE2 (relative pose, upper-triangular information) or EDGE_SE2_DISTANCE[_WITHIN]
+// (distance, information), fields `f` of line `line`.
+RawEdge ParseEdge(const std::vector<std::string>& f, const std::string& path, int line) {
+  const bool se2 = f[0] == "EDGE_SE2";
+  if (f.size() < 3) throw InputError(path, line, f[0] + ": missing vertex ids");
+  RawEdge r{Id(f[1], path, line), Id(f[2], path, line), {}};
+  if (r.i == r.j) throw InputError(path, line, f[0] + ": edge from a vertex to itself");
+  const std::vector<double> v = Numbers(f, 3, se2 ? 9 : 2, path, line);
+  if (se2) {
+    r.edge.type = GraphEdge::Type::kSe2;
+    r.edge.i_from_j = Se2(v[0], v[1], v[2]);
+    Eigen::Matrix3d& m = r.edge.information;
+    m << v[3], v[4], v[5], v[4], v[6], v[7], v[5], v[7], v[8];
+    r.edge.family = "g2o";
+    return r;
+  }
+  if (!(v[0] >= 0.0) || !(v[1] > 0.0)) {
+    throw InputError(path, line, f[0] + ": need distance >= 0 and info > 0");
+  }
+  r.edge.type = GraphEdge::Type::kDistance;
+  if (f[0] == "EDGE_SE2_DISTANCE_WITHIN") r.edge.form = DistanceForm::kWithin;
+  r.edge.distance_m = v[0];
+  r.edge.sigma_m = 1.0 / std::sqrt(v[1]);
+  r.edge.family = "g2o-distance";
+  return r;
+}
+
+// One non-comment line's record into `g`.
+void ParseRecord(const std::vector<std::string>& f, const std::string& path, int line,
+                 G2oRecords* g) {
+  if (f[0] == "VERTEX_SE2") {
+    const long long id = Id(f.size() > 1 ? f[1] : "", path, line);
+    const std::vector<double> v = Numbers(f, 2, 3, path, line);
+    if (g->vertices.count(id)) throw InputError(path, line, "duplicate VERTEX_SE2 " + f[1]);
+    g->vertices[id] = Se2(v[0], v[1], v[2]);
+    g->ids.insert(id);
+  } else if (f[0] == "EDGE_SE2" || f[0] == "EDGE_SE2_DISTANCE" ||
+             f[0] == "EDGE_SE2_DISTANCE_WITHIN") {
+    g->raw.push_back(ParseEdge(f, path, line));
+    g->ids.insert(g->raw.back().i);
+    g->ids.insert(g->raw.back().j);
+  } else if (f[0] == "FIX") {
+    if (f.size() != 2) throw InputError(path, line, "FIX: expected one vertex id");
+    g->fixed.insert(Id(f[1], path, line));
+  } else {
+    throw InputError(path, line, "unsupported record '" + f[0] + "'");
+  }
+}
+
+G2oRecords ReadRecords(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "cannot open file");
-  std::map<long long, Se2> vertices;
-  std::set<long long> ids, fixed;
-  std::vector<RawEdge> raw;
+  G2oRecords g;
   std::string text;
   int line = 0;
   while (std::getline(in, text)) {
     ++line;
     const std::vector<std::string> f = SplitWhitespace(text);
-    if (f.empty() || f[0][0] == '#') continue;
-    if (f[0] == "VERTEX_SE2") {
-      const long long id = Id(f.size() > 1 ? f[1] : "", path, line);
-      const std::vector<double> v = Numbers(f, 2, 3, path, line);
-      if (vertices.count(id)) throw InputError(path, line, "duplicate VERTEX_SE2 " + f[1]);
-      vertices[id] = Se2(v[0], v[1], v[2]);
-      ids.insert(id);
-    } else if (f[0] == "EDGE_SE2" || f[0] == "EDGE_SE2_DISTANCE" ||
-               f[0] == "EDGE_SE2_DISTANCE_WITHIN") {
-      const bool se2 = f[0] == "EDGE_SE2";
-      if (f.size() < 3) throw InputError(path, line, f[0] + ": missing vertex ids");
-      RawEdge r{Id(f[1], path, line), Id(f[2], path, line), {}};
-      if (r.i == r.j) throw InputError(path, line, f[0] + ": edge from a vertex to itself");
-      const std::vector<double> v = Numbers(f, 3, se2 ? 9 : 2, path, line);
-      if (se2) {
-        r.edge.type = GraphEdge::Type::kSe2;
-        r.edge.i_from_j = Se2(v[0], v[1], v[2]);
-        Eigen::Matrix3d& m = r.edge.information;
-        m << v[3], v[4], v[5], v[4], v[6], v[7], v[5], v[7], v[8];
-        r.edge.family = "g2o";
-      } else {
-        if (!(v[0] >= 0.0) || !(v[1] > 0.0)) {
-          throw InputError(path, line, f[0] + ": need distance >= 0 and info > 0");
-        }
-        r.edge.type = GraphEdge::Type::kDistance;
-        if (f[0] == "EDGE_SE2_DISTANCE_WITHIN") r.edge.form = DistanceForm::kWithin;
-        r.edge.distance_m = v[0];
-        r.edge.sigma_m = 1.0 / std::sqrt(v[1]);
-        r.edge.family = "g2o-distance";
-      }
-      ids.insert(r.i);
-      ids.insert(r.j);
-      raw.push_back(r);
-    } else if (f[0] == "FIX") {
-      if (f.size() != 2) throw InputError(path, line, "FIX: expected one vertex id");
-      fixed.insert(Id(f[1], path, line));
-    } else {
-      throw InputError(path, line, "unsupported record '" + f[0] + "'");
-    }
+    if (!f.empty() && f[0][0] != '#') ParseRecord(f, path, line, &g);
   }
-  if (ids.empty()) throw InputError(path, 0, "no vertices or edges");
+  if (g.ids.empty()) throw InputError(path, 0, "no vertices or edges");
+  return g;
+}
 
-  // Vertices missing an estimate: compose the edge from the nearest lower id with one.
+// Vertices missing an estimate: compose the edge from the nearest lower id with one.
+void FillMissingVertices(const std::string& path, G2oRecords* g) {
   std::map<long long, std::vector<const RawEdge*>> edges_to;
-  for (const RawEdge& r : raw) {
+  for (const RawEdge& r : g->raw) {
     edges_to[r.j].push_back(&r);
     edges_to[r.i].push_back(&r);
   }
-  for (long long id : ids) {
+  auto& vertices = g->vertices;
+  for (long long id : g->ids) {
     if (vertices.count(id)) continue;
     const RawEdge* best = nullptr;
     long long best_from = -1;
@@ -117,7 +135,7 @@ PoseGraph ReadG2o(const std::string& path) {
       }
     }
     if (best == nullptr) {
-      if (id == *ids.begin()) {
+      if (id == *g->ids.begin()) {
         vertices[id] = Se2::Identity();
         continue;
       }
@@ -128,27 +146,39 @@ PoseGraph ReadG2o(const std::string& path) {
     vertices[id] = best->i == best_from ? vertices[best_from] * best->edge.i_from_j
                                         : vertices[best_from] * best->edge.i_from_j.Inverse();
   }
+}
 
+// The graph: nodes in id order (times = ids), edges in file order, the FIX nodes (node 0
+// without any).
+PoseGraph AssembleGraph(const G2oRecords& g, const std::string& path) {
   PoseGraph graph;
   std::map<long long, int> index;
-  for (long long id : ids) {
+  for (long long id : g.ids) {
     index[id] = static_cast<int>(graph.times_s.size());
     graph.times_s.push_back(static_cast<double>(id));
-    graph.world_from_node.push_back(vertices[id]);
+    graph.world_from_node.push_back(g.vertices.at(id));
   }
-  for (const RawEdge& r : raw) {
+  for (const RawEdge& r : g.raw) {
     GraphEdge e = r.edge;
     e.i = index[r.i];
     e.j = index[r.j];
     graph.edges.push_back(e);
   }
   graph.fixed_nodes.clear();
-  for (long long id : fixed) {
+  for (long long id : g.fixed) {
     if (!index.count(id)) throw InputError(path, 0, "FIX of unknown vertex " + std::to_string(id));
     graph.fixed_nodes.push_back(index[id]);
   }
   if (graph.fixed_nodes.empty()) graph.fixed_nodes.push_back(0);
   return graph;
+}
+
+}  // namespace
+
+PoseGraph ReadG2o(const std::string& path) {
+  G2oRecords records = ReadRecords(path);
+  FillMissingVertices(path, &records);
+  return AssembleGraph(records, path);
 }
 
 void WriteG2o(const std::string& path, const PoseGraph& graph, G2oIds ids,

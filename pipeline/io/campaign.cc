@@ -264,123 +264,144 @@ void WriteNativeCampaign(const std::string& dir, const Campaign& c) {
   });
 }
 
-Campaign ReadNativeCampaign(const std::string& dir) {
-  Campaign c;
-  const std::string meta_path = dir + "/campaign.yaml";
-  if (!fs::exists(meta_path)) throw InputError(meta_path, 0, "missing (not a campaign directory)");
+namespace {
+
+// campaign.yaml: format, name, the LiDAR mount into `c`; returns the declared sessions.
+std::vector<SessionDecl> ReadCampaignMeta(const std::string& meta_path, Campaign* c) {
   StrictMap meta(LoadStrictYamlFile(meta_path), meta_path, "");
   if (meta.String("format", "") != "radioslam.campaign") {
     meta.Fail("format", "expected 'radioslam.campaign'");
   }
   if (meta.Int("format_version", 0) != 1)
     meta.Fail("format_version", "only version 1 is supported");
-  c.name = meta.String("name", "");
+  c->name = meta.String("name", "");
   StrictMap lidar = meta.Map("lidar");
   if (lidar.Has("robot_from_sensor")) {
     const std::vector<double> m =
         ToNumbers(lidar.Child("robot_from_sensor"), meta_path, "lidar.robot_from_sensor", 3);
-    c.robot_from_lidar = Se2(m[0], m[1], m[2]);
+    c->robot_from_lidar = Se2(m[0], m[1], m[2]);
   }
   lidar.Finish();
   const std::vector<SessionDecl> sessions = ReadSessions(meta.Child("sessions"), meta_path);
   meta.Finish();
+  return sessions;
+}
 
+// wifi.csv (kWifiHeader; BSSIDs lower-cased).
+void ReadWifiCsv(const std::string& path, std::vector<RadioScan>* radio) {
+  ReadCsv(path, kWifiHeader, [&](const std::vector<std::string>& f, int line_no) {
+    const double t = Number(f, 0, kWifiHeader, path, line_no);
+    if (f[1].empty()) throw InputError(path, line_no, "field 'device': empty");
+    if (f[2].empty()) throw InputError(path, line_no, "field 'bssid': empty");
+    const double rss = Number(f, 4, kWifiHeader, path, line_no);
+    CheckRss(rss, "rssi_dbm", path, line_no);
+    Number(f, 5, kWifiHeader, path, line_no);
+    std::string bssid = f[2];
+    std::transform(bssid.begin(), bssid.end(), bssid.begin(), ::tolower);
+    AppendReading(radio, t, Technology::kWifi, f[1], {bssid, rss});
+  });
+}
+
+// lte.csv (kLteHeader; cells named by LteCellId).
+void ReadLteCsv(const std::string& path, std::vector<RadioScan>* radio) {
+  ReadCsv(path, kLteHeader, [&](const std::vector<std::string>& f, int line_no) {
+    const double t = Number(f, 0, kLteHeader, path, line_no);
+    if (f[1].empty()) throw InputError(path, line_no, "field 'device': empty");
+    long long earfcn, pci;
+    if (!ParseInt(f[2], &earfcn) || earfcn < 0) {
+      throw InputError(path, line_no, "field 'earfcn': '" + f[2] + "' is not a channel number");
+    }
+    if (!ParseInt(f[3], &pci) || pci < 0 || pci > 503) {
+      throw InputError(path, line_no, "field 'pci': '" + f[3] + "' is not in 0..503");
+    }
+    const double rss = Number(f, 4, kLteHeader, path, line_no);
+    CheckRss(rss, "rsrp_dbm", path, line_no);
+    AppendReading(radio, t, Technology::kLte, f[1],
+                  {LteCellId(static_cast<int>(earfcn), static_cast<int>(pci)), rss});
+  });
+}
+
+// One lidar.txt line: t_s angle_min_rad angle_increment_rad range_min_m range_max_m n r_1..r_n.
+LaserScan ParseLidarLine(const std::vector<std::string>& f, const std::string& path, int line_no,
+                         const Se2& robot_from_lidar) {
+  if (f.size() < 6) throw InputError(path, line_no, "expected at least 6 fields");
+  double v[5];
+  const char* names[5] = {"t_s", "angle_min_rad", "angle_increment_rad", "range_min_m",
+                          "range_max_m"};
+  for (int k = 0; k < 5; ++k) {
+    if (!ParseDouble(f[k], &v[k])) {
+      throw InputError(path, line_no, std::string("field '") + names[k] + "': not a number");
+    }
+  }
+  long long n;
+  if (!ParseInt(f[5], &n) || n < 1 || n > 65535) {
+    throw InputError(path, line_no, "field 'n': '" + f[5] + "' is not a beam count");
+  }
+  if (f.size() != static_cast<size_t>(6 + n)) {
+    throw InputError(
+        path, line_no,
+        "expected " + std::to_string(n) + " ranges, found " + std::to_string(f.size() - 6));
+  }
+  if (!(v[4] > v[3]) || v[3] < 0.0) {
+    throw InputError(path, line_no, "range limits: need 0 <= range_min_m < range_max_m");
+  }
+  LaserScan s;
+  s.t_s = v[0];
+  s.angle_min_rad = v[1];
+  s.angle_increment_rad = v[2];
+  s.range_min_m = v[3];
+  s.range_max_m = v[4];
+  s.robot_from_sensor = robot_from_lidar;
+  s.ranges_m.resize(n);
+  for (long long k = 0; k < n; ++k) {
+    double r;
+    if (!ParseDouble(f[6 + k], &r) || r < 0.0) {
+      throw InputError(
+          path, line_no,
+          "range " + std::to_string(k) + ": '" + f[6 + k] + "' is not a non-negative number");
+    }
+    s.ranges_m[k] = static_cast<float>(r);
+  }
+  return s;
+}
+
+// lidar.txt: one scan per line, times increasing.
+void ReadLidarTxt(const std::string& path, const Se2& robot_from_lidar,
+                  std::vector<LaserScan>* scans) {
+  std::ifstream in(path);
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    CheckUtf8(line, path, line_no);
+    if (line.empty() || line[0] == '#') continue;
+    LaserScan s = ParseLidarLine(SplitWhitespace(line), path, line_no, robot_from_lidar);
+    if (!scans->empty() && !(s.t_s > scans->back().t_s)) {
+      throw InputError(path, line_no, "field 't_s': time does not increase");
+    }
+    scans->push_back(std::move(s));
+  }
+}
+
+}  // namespace
+
+Campaign ReadNativeCampaign(const std::string& dir) {
+  Campaign c;
+  const std::string meta_path = dir + "/campaign.yaml";
+  if (!fs::exists(meta_path)) throw InputError(meta_path, 0, "missing (not a campaign directory)");
+  const std::vector<SessionDecl> sessions = ReadCampaignMeta(meta_path, &c);
   c.odometry = ReadPoseCsv(dir + "/odometry.csv");
   if (c.odometry.empty()) throw InputError(dir + "/odometry.csv", 0, "no poses (only a header?)");
   ApplySessions(sessions, meta_path, &c);
   if (fs::exists(dir + "/ground_truth.csv"))
     c.ground_truth = ReadPoseCsv(dir + "/ground_truth.csv");
   if (fs::exists(dir + "/walls.csv")) c.walls = ReadWallsCsv(dir + "/walls.csv");
-
-  if (fs::exists(dir + "/wifi.csv")) {
-    const std::string path = dir + "/wifi.csv";
-    ReadCsv(path, kWifiHeader, [&](const std::vector<std::string>& f, int line_no) {
-      const double t = Number(f, 0, kWifiHeader, path, line_no);
-      if (f[1].empty()) throw InputError(path, line_no, "field 'device': empty");
-      if (f[2].empty()) throw InputError(path, line_no, "field 'bssid': empty");
-      const double rss = Number(f, 4, kWifiHeader, path, line_no);
-      CheckRss(rss, "rssi_dbm", path, line_no);
-      Number(f, 5, kWifiHeader, path, line_no);
-      std::string bssid = f[2];
-      std::transform(bssid.begin(), bssid.end(), bssid.begin(), ::tolower);
-      AppendReading(&c.radio, t, Technology::kWifi, f[1], {bssid, rss});
-    });
-  }
-  if (fs::exists(dir + "/lte.csv")) {
-    const std::string path = dir + "/lte.csv";
-    ReadCsv(path, kLteHeader, [&](const std::vector<std::string>& f, int line_no) {
-      const double t = Number(f, 0, kLteHeader, path, line_no);
-      if (f[1].empty()) throw InputError(path, line_no, "field 'device': empty");
-      long long earfcn, pci;
-      if (!ParseInt(f[2], &earfcn) || earfcn < 0) {
-        throw InputError(path, line_no, "field 'earfcn': '" + f[2] + "' is not a channel number");
-      }
-      if (!ParseInt(f[3], &pci) || pci < 0 || pci > 503) {
-        throw InputError(path, line_no, "field 'pci': '" + f[3] + "' is not in 0..503");
-      }
-      const double rss = Number(f, 4, kLteHeader, path, line_no);
-      CheckRss(rss, "rsrp_dbm", path, line_no);
-      AppendReading(&c.radio, t, Technology::kLte, f[1],
-                    {LteCellId(static_cast<int>(earfcn), static_cast<int>(pci)), rss});
-    });
-  }
+  if (fs::exists(dir + "/wifi.csv")) ReadWifiCsv(dir + "/wifi.csv", &c.radio);
+  if (fs::exists(dir + "/lte.csv")) ReadLteCsv(dir + "/lte.csv", &c.radio);
   std::stable_sort(c.radio.begin(), c.radio.end(),
                    [](const RadioScan& a, const RadioScan& b) { return a.t_s < b.t_s; });
-
-  if (fs::exists(dir + "/lidar.txt")) {
-    const std::string path = dir + "/lidar.txt";
-    std::ifstream in(path);
-    std::string line;
-    int line_no = 0;
-    while (std::getline(in, line)) {
-      ++line_no;
-      CheckUtf8(line, path, line_no);
-      if (line.empty() || line[0] == '#') continue;
-      const std::vector<std::string> f = SplitWhitespace(line);
-      if (f.size() < 6) throw InputError(path, line_no, "expected at least 6 fields");
-      double v[5];
-      const char* names[5] = {"t_s", "angle_min_rad", "angle_increment_rad", "range_min_m",
-                              "range_max_m"};
-      for (int k = 0; k < 5; ++k) {
-        if (!ParseDouble(f[k], &v[k])) {
-          throw InputError(path, line_no, std::string("field '") + names[k] + "': not a number");
-        }
-      }
-      long long n;
-      if (!ParseInt(f[5], &n) || n < 1 || n > 65535) {
-        throw InputError(path, line_no, "field 'n': '" + f[5] + "' is not a beam count");
-      }
-      if (f.size() != static_cast<size_t>(6 + n)) {
-        throw InputError(
-            path, line_no,
-            "expected " + std::to_string(n) + " ranges, found " + std::to_string(f.size() - 6));
-      }
-      if (!(v[4] > v[3]) || v[3] < 0.0) {
-        throw InputError(path, line_no, "range limits: need 0 <= range_min_m < range_max_m");
-      }
-      LaserScan s;
-      s.t_s = v[0];
-      s.angle_min_rad = v[1];
-      s.angle_increment_rad = v[2];
-      s.range_min_m = v[3];
-      s.range_max_m = v[4];
-      s.robot_from_sensor = c.robot_from_lidar;
-      s.ranges_m.resize(n);
-      for (long long k = 0; k < n; ++k) {
-        double r;
-        if (!ParseDouble(f[6 + k], &r) || r < 0.0) {
-          throw InputError(
-              path, line_no,
-              "range " + std::to_string(k) + ": '" + f[6 + k] + "' is not a non-negative number");
-        }
-        s.ranges_m[k] = static_cast<float>(r);
-      }
-      if (!c.scans.empty() && !(s.t_s > c.scans.back().t_s)) {
-        throw InputError(path, line_no, "field 't_s': time does not increase");
-      }
-      c.scans.push_back(std::move(s));
-    }
-  }
+  if (fs::exists(dir + "/lidar.txt"))
+    ReadLidarTxt(dir + "/lidar.txt", c.robot_from_lidar, &c.scans);
   return c;
 }
 

@@ -312,12 +312,110 @@ void CarmenOptions::Check() const {
           "ground_truth", "must be 'laser', 'odom' or 'none'");
 }
 
-CarmenLog ReadCarmenLog(const std::string& path, const CarmenOptions& options) {
-  CarmenLog log;
-  bool mount_from_options = options.robot_from_laser.size() == 3;
-  bool mount_known = mount_from_options;
-  if (mount_from_options) {
-    log.robot_from_laser =
+namespace {
+
+// The laser mount as the log reads it: from the options, the first FLASER (the mount then
+// stays log.robot_from_laser) or ROBOTLASER1, or a robot_frontlaser_offset PARAM.
+struct MountState {
+  bool from_options = false;
+  bool known = false;
+};
+
+// ODOM x y theta tv rv accel ts.
+Record ParseOdom(const Tokens& tok) {
+  Record r;
+  tok.Need(8, "x y theta tv rv accel ts");
+  r.laser = false;
+  r.odom_from_robot = Se2(tok.Num(1, "x"), tok.Num(2, "y"), tok.Num(3, "theta"));
+  for (size_t k = 4; k <= 6; ++k) tok.Num(k, k == 4 ? "tv" : k == 5 ? "rv" : "accel");
+  r.log_t_s = tok.Time(7, &r.garbage_time);
+  return r;
+}
+
+// FLASER n ranges x y theta odom_x odom_y odom_theta ts ...: fills the scan and poses of `r`
+// (the laser pose through log->robot_from_laser); returns the index of the ts field.
+size_t ParseFlaser(const Tokens& tok, const CarmenOptions& options, const CarmenLog& log,
+                   MountState* mount, Record* r) {
+  LaserScan& scan = r->scan;
+  tok.Need(2, "n");
+  const int n = tok.Count(1, "n", 65535);
+  tok.Need(2 + n + 7, "n ranges x y theta odom_x odom_y odom_theta ts");
+  scan.ranges_m = tok.Ranges(2, n);
+  const double fov_rad = options.flaser_fov_deg * kDegToRad;
+  const bool inclusive = options.flaser_beam_spacing == "inclusive" ||
+                         (options.flaser_beam_spacing == "auto" && n % 2 == 1);
+  const int intervals = inclusive ? n - 1 : n;
+  scan.angle_min_rad = -0.5 * fov_rad;
+  scan.angle_increment_rad = intervals > 0 ? fov_rad / intervals : 0.0;
+  scan.range_max_m = options.range_max_m;
+  const size_t k = 2 + n;
+  const Se2 world_from_laser = Se2(tok.Num(k, "x"), tok.Num(k + 1, "y"), tok.Num(k + 2, "theta"));
+  r->world_from_robot = world_from_laser * log.robot_from_laser.Inverse();
+  r->odom_from_robot =
+      Se2(tok.Num(k + 3, "odom_x"), tok.Num(k + 4, "odom_y"), tok.Num(k + 5, "odom_theta"));
+  mount->known = true;
+  scan.robot_from_sensor = log.robot_from_laser;
+  return k + 6;
+}
+
+// ROBOTLASER1 type start_angle fov resolution max_range accuracy remission_mode n ranges
+// m remissions laser_pose robot_pose tv rv safety turn_axis ts ...: fills `r`; the first one
+// sets the mount when nothing else did. Returns the index of the ts field.
+size_t ParseRobotLaser1(const Tokens& tok, const CarmenOptions& options, CarmenLog* log,
+                        MountState* mount, Record* r) {
+  LaserScan& scan = r->scan;
+  tok.Need(9, "type start_angle fov resolution max_range accuracy remission_mode n");
+  scan.angle_min_rad = tok.Num(2, "start_angle");
+  const double fov_rad = tok.Num(3, "fov");
+  scan.angle_increment_rad = tok.Num(4, "resolution");
+  const double max_range_m = tok.Num(5, "max_range");
+  const int n = tok.Count(8, "num_readings", 65535);
+  tok.Need(9 + n + 1, "num_remissions");
+  scan.ranges_m = tok.Ranges(9, n);
+  const int m = tok.Count(9 + n, "num_remissions", 65535);
+  const size_t k = 10 + n + m;
+  tok.Need(k + 12, "laser pose, robot pose, tv rv safety turn_axis ts");
+  for (int i = 0; i < m; ++i) tok.Num(10 + n + i, "remission");
+  if (!(scan.angle_increment_rad > 0.0) || !(fov_rad > 0.0)) {
+    throw InputError(tok.path, tok.line_no,
+                     "ROBOTLASER1 fields 'fov'/'resolution': must be positive");
+  }
+  scan.range_max_m =
+      max_range_m > 0.0 ? std::min(max_range_m, options.range_max_m) : options.range_max_m;
+  const Se2 world_from_laser =
+      Se2(tok.Num(k, "laser_x"), tok.Num(k + 1, "laser_y"), tok.Num(k + 2, "laser_theta"));
+  r->world_from_robot =
+      Se2(tok.Num(k + 3, "robot_x"), tok.Num(k + 4, "robot_y"), tok.Num(k + 5, "robot_theta"));
+  r->odom_from_robot = r->world_from_robot;
+  for (size_t i = k + 6; i < k + 11; ++i) tok.Num(i, "tv/rv/safety/turn_axis");
+  if (!mount->known) {
+    log->robot_from_laser = Between(r->world_from_robot, world_from_laser);
+    mount->known = true;
+  }
+  scan.robot_from_sensor =
+      mount->from_options ? log->robot_from_laser : Between(r->world_from_robot, world_from_laser);
+  return k + 11;
+}
+
+// A FLASER or ROBOTLASER1 message (t[0]).
+Record ParseLaser(const Tokens& tok, const CarmenOptions& options, CarmenLog* log,
+                  MountState* mount) {
+  Record r;
+  const size_t ts = tok.t[0] == "FLASER" ? ParseFlaser(tok, options, *log, mount, &r)
+                                         : ParseRobotLaser1(tok, options, log, mount, &r);
+  r.laser = true;
+  r.log_t_s = tok.Time(ts, &r.garbage_time);
+  r.scan.range_min_m = options.range_min_m;
+  return r;
+}
+
+// The records in log order (laser and ODOM messages); PARAM and other messages are counted.
+std::vector<Record> ReadRecords(const std::string& path, const CarmenOptions& options,
+                                CarmenLog* log) {
+  MountState mount;
+  mount.from_options = mount.known = options.robot_from_laser.size() == 3;
+  if (mount.from_options) {
+    log->robot_from_laser =
         Se2(options.robot_from_laser[0], options.robot_from_laser[1], options.robot_from_laser[2]);
   }
   std::vector<Record> records;
@@ -328,103 +426,52 @@ CarmenLog ReadCarmenLog(const std::string& path, const CarmenOptions& options) {
     if (t.empty() || t[0][0] == '#') continue;
     const Tokens tok{t, path, reader.line_no()};
     const std::string& type = t[0];
-    Record r;
-    r.type = type;
-    r.line = reader.line_no();
-    if (type == "ODOM") {
-      tok.Need(8, "x y theta tv rv accel ts");
-      r.laser = false;
-      r.odom_from_robot = Se2(tok.Num(1, "x"), tok.Num(2, "y"), tok.Num(3, "theta"));
-      for (size_t k = 4; k <= 6; ++k) tok.Num(k, k == 4 ? "tv" : k == 5 ? "rv" : "accel");
-      r.log_t_s = tok.Time(7, &r.garbage_time);
-      records.push_back(std::move(r));
-    } else if (type == "FLASER" || type == "ROBOTLASER1") {
-      LaserScan& scan = r.scan;
-      size_t k;  // Index of the first pose field.
-      Se2 world_from_laser;
-      if (type == "FLASER") {
-        tok.Need(2, "n");
-        const int n = tok.Count(1, "n", 65535);
-        tok.Need(2 + n + 7, "n ranges x y theta odom_x odom_y odom_theta ts");
-        scan.ranges_m = tok.Ranges(2, n);
-        const double fov_rad = options.flaser_fov_deg * kDegToRad;
-        const bool inclusive = options.flaser_beam_spacing == "inclusive" ||
-                               (options.flaser_beam_spacing == "auto" && n % 2 == 1);
-        const int intervals = inclusive ? n - 1 : n;
-        scan.angle_min_rad = -0.5 * fov_rad;
-        scan.angle_increment_rad = intervals > 0 ? fov_rad / intervals : 0.0;
-        scan.range_max_m = options.range_max_m;
-        k = 2 + n;
-        world_from_laser = Se2(tok.Num(k, "x"), tok.Num(k + 1, "y"), tok.Num(k + 2, "theta"));
-        r.world_from_robot = world_from_laser * log.robot_from_laser.Inverse();
-        r.odom_from_robot =
-            Se2(tok.Num(k + 3, "odom_x"), tok.Num(k + 4, "odom_y"), tok.Num(k + 5, "odom_theta"));
-        k += 6;
-        mount_known = true;
-      } else {
-        tok.Need(9, "type start_angle fov resolution max_range accuracy remission_mode n");
-        scan.angle_min_rad = tok.Num(2, "start_angle");
-        const double fov_rad = tok.Num(3, "fov");
-        scan.angle_increment_rad = tok.Num(4, "resolution");
-        const double max_range_m = tok.Num(5, "max_range");
-        const int n = tok.Count(8, "num_readings", 65535);
-        tok.Need(9 + n + 1, "num_remissions");
-        scan.ranges_m = tok.Ranges(9, n);
-        const int m = tok.Count(9 + n, "num_remissions", 65535);
-        k = 10 + n + m;
-        tok.Need(k + 12, "laser pose, robot pose, tv rv safety turn_axis ts");
-        for (int i = 0; i < m; ++i) tok.Num(10 + n + i, "remission");
-        if (!(scan.angle_increment_rad > 0.0) || !(fov_rad > 0.0)) {
-          throw InputError(path, reader.line_no(),
-                           "ROBOTLASER1 fields 'fov'/'resolution': must be positive");
-        }
-        scan.range_max_m =
-            max_range_m > 0.0 ? std::min(max_range_m, options.range_max_m) : options.range_max_m;
-        world_from_laser =
-            Se2(tok.Num(k, "laser_x"), tok.Num(k + 1, "laser_y"), tok.Num(k + 2, "laser_theta"));
-        r.world_from_robot = Se2(tok.Num(k + 3, "robot_x"), tok.Num(k + 4, "robot_y"),
-                                 tok.Num(k + 5, "robot_theta"));
-        r.odom_from_robot = r.world_from_robot;
-        for (size_t i = k + 6; i < k + 11; ++i) tok.Num(i, "tv/rv/safety/turn_axis");
-        k += 11;
-        if (!mount_known) {
-          log.robot_from_laser = Between(r.world_from_robot, world_from_laser);
-          mount_known = true;
-        }
-      }
-      r.laser = true;
-      r.log_t_s = tok.Time(k, &r.garbage_time);
-      scan.range_min_m = options.range_min_m;
-      scan.robot_from_sensor = type == "FLASER" || mount_from_options
-                                   ? log.robot_from_laser
-                                   : Between(r.world_from_robot, world_from_laser);
+    if (type == "ODOM" || type == "FLASER" || type == "ROBOTLASER1") {
+      Record r = type == "ODOM" ? ParseOdom(tok) : ParseLaser(tok, options, log, &mount);
+      r.type = type;
+      r.line = reader.line_no();
       records.push_back(std::move(r));
     } else if (type == "PARAM") {
-      ++log.counts["PARAM"];
-      if (t.size() >= 3 && t[1] == "robot_frontlaser_offset" && !mount_known) {
-        log.robot_from_laser = Se2(tok.Num(2, "param_value"), 0.0, 0.0);
+      ++log->counts["PARAM"];
+      if (t.size() >= 3 && t[1] == "robot_frontlaser_offset" && !mount.known) {
+        log->robot_from_laser = Se2(tok.Num(2, "param_value"), 0.0, 0.0);
       }
     } else {
-      ++log.counts["skipped:" + type];
+      ++log->counts["skipped:" + type];
     }
   }
-  ChooseClock(path, options, &records, &log);
-  for (Record& r : records) {
+  return records;
+}
+
+// The records, on the chosen clock, into the log's trajectories and scans (out-of-order
+// ones counted and dropped).
+void AppendRecords(const std::string& path, std::vector<Record>* records, CarmenLog* log) {
+  for (Record& r : *records) {
     if (!r.laser) {
-      ++log.counts[AppendPose(&log.odom, r.t_s, r.odom_from_robot) ? "ODOM" : "out_of_order:ODOM"];
+      ++log->counts[AppendPose(&log->odom, r.t_s, r.odom_from_robot) ? "ODOM"
+                                                                     : "out_of_order:ODOM"];
       continue;
     }
-    if (!AppendPose(&log.laser_robot, r.t_s, r.world_from_robot)) {
-      ++log.counts["out_of_order:" + r.type];
+    if (!AppendPose(&log->laser_robot, r.t_s, r.world_from_robot)) {
+      ++log->counts["out_of_order:" + r.type];
       continue;
     }
-    if (!AppendPose(&log.laser_odom, r.t_s, r.odom_from_robot)) {
+    if (!AppendPose(&log->laser_odom, r.t_s, r.odom_from_robot)) {
       throw InputError(path, r.line, "internal: laser odometry out of order");
     }
     r.scan.t_s = r.t_s;
-    log.scans.push_back(std::move(r.scan));
-    ++log.counts[r.type];
+    log->scans.push_back(std::move(r.scan));
+    ++log->counts[r.type];
   }
+}
+
+}  // namespace
+
+CarmenLog ReadCarmenLog(const std::string& path, const CarmenOptions& options) {
+  CarmenLog log;
+  std::vector<Record> records = ReadRecords(path, options, &log);
+  ChooseClock(path, options, &records, &log);
+  AppendRecords(path, &records, &log);
   CheckDroppedShare(path, options, log);
   FlagNoReturnCode(options, &log);
   return log;

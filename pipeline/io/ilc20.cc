@@ -115,6 +115,112 @@ long long Ilc20StartTime(const std::string& path) {
   throw InputError(path, 0, "no '#\\tstartTime:<ms>' header in the first 64 lines");
 }
 
+namespace {
+
+// A data line: its tab-separated fields, file and line number; its time in seconds after
+// the campaign origin.
+struct TraceLine {
+  const std::vector<std::string>& f;
+  const std::string& path;
+  int no;
+  double t_s;
+};
+
+// TYPE_WIFI t ssid bssid rssi frequency last_seen: the reading into the scan of its time
+// (`scans`, by ms; a repeated BSSID keeps the stronger). False when it is stale.
+bool ParseWifi(const TraceLine& l, long long t_ms, const Ilc20Options& options,
+               std::map<long long, RadioScan>* scans, Ilc20Trace* trace) {
+  const std::vector<std::string>& f = l.f;
+  NeedFields(f, 7, 7, l.path, l.no);
+  std::string bssid = f[3];
+  if (!ValidBssid(&bssid)) {
+    throw InputError(l.path, l.no, "TYPE_WIFI field 'bssid': '" + f[3] + "' is not a MAC address");
+  }
+  const double rssi_dbm = Number(f, 4, "rssi", l.path, l.no);
+  if (rssi_dbm < -160.0 || rssi_dbm > 0.0) {
+    throw InputError(l.path, l.no, "TYPE_WIFI field 'rssi': " + f[4] + " dBm is outside [-160, 0]");
+  }
+  const double freq_mhz = Number(f, 5, "frequency", l.path, l.no);
+  if (freq_mhz <= 0.0) {
+    throw InputError(l.path, l.no, "TYPE_WIFI field 'frequency': must be positive");
+  }
+  const long long seen_ms = Millis(f, 6, "last_seen", l.path, l.no);
+  ++trace->counts["TYPE_WIFI"];
+  if ((t_ms - seen_ms) * 1e-3 > options.wifi_max_age_s) {
+    ++trace->counts["wifi_stale"];
+    return false;
+  }
+  RadioScan& scan = (*scans)[t_ms];
+  scan.t_s = l.t_s;
+  auto same = std::find_if(scan.readings.begin(), scan.readings.end(),
+                           [&](const RssReading& r) { return r.transmitter_id == bssid; });
+  if (same != scan.readings.end()) {
+    ++trace->counts["wifi_duplicate"];
+    same->rss_dbm = std::max(same->rss_dbm, rssi_dbm);
+  } else {
+    scan.readings.push_back({bssid, rssi_dbm});
+  }
+  return true;
+}
+
+// TYPE_ACCELEROMETER / TYPE_GYROSCOPE t x y z accuracy.
+Vec3Sample ParseVec3(const TraceLine& l) {
+  NeedFields(l.f, 6, 6, l.path, l.no);
+  Vec3Sample s{l.t_s,
+               Eigen::Vector3d(Number(l.f, 2, "x", l.path, l.no), Number(l.f, 3, "y", l.path, l.no),
+                               Number(l.f, 4, "z", l.path, l.no))};
+  Number(l.f, 5, "accuracy", l.path, l.no);
+  return s;
+}
+
+// TYPE_ROTATION_VECTOR t x y z [w] accuracy: w from the unit norm when absent.
+QuatSample ParseRotationVector(const TraceLine& l) {
+  const std::vector<std::string>& f = l.f;
+  NeedFields(f, 6, 7, l.path, l.no);
+  const double x = Number(f, 2, "x", l.path, l.no), y = Number(f, 3, "y", l.path, l.no),
+               z = Number(f, 4, "z", l.path, l.no);
+  const double n2 = x * x + y * y + z * z;
+  if (n2 > 1.0 + 1e-3) {
+    throw InputError(l.path, l.no, "TYPE_ROTATION_VECTOR: |(x, y, z)| exceeds 1");
+  }
+  const double w =
+      f.size() == 7 ? Number(f, 5, "w", l.path, l.no) : std::sqrt(std::max(0.0, 1.0 - n2));
+  Number(f, f.size() - 1, "accuracy", l.path, l.no);
+  Eigen::Quaterniond q(w, x, y, z);
+  if (q.norm() < 0.5) throw InputError(l.path, l.no, "TYPE_ROTATION_VECTOR: not a rotation");
+  return {l.t_s, q.normalized()};
+}
+
+// One data line into `trace` (`scans`: the WiFi scans by time, ms).
+void ParseTraceLine(const std::string& line, const std::string& path, int line_no,
+                    long long origin_ms, const Ilc20Options& options,
+                    std::map<long long, RadioScan>* scans, Ilc20Trace* trace) {
+  const std::vector<std::string> f = SplitFields(line, '\t');
+  if (f.size() < 2) throw InputError(path, line_no, "expected '<unix_ms>\\tTYPE_...'");
+  const long long t_ms = Millis(f, 0, "timestamp", path, line_no);
+  const TraceLine l{f, path, line_no, (t_ms - origin_ms) * 1e-3};
+  const std::string& type = f[1];
+  if (type == "TYPE_WAYPOINT") {
+    NeedFields(f, 4, 4, path, line_no);
+    trace->waypoints.push_back({l.t_s, Eigen::Vector2d(Number(f, 2, "x", path, line_no),
+                                                       Number(f, 3, "y", path, line_no))});
+  } else if (type == "TYPE_WIFI") {
+    if (!ParseWifi(l, t_ms, options, scans, trace)) return;
+  } else if (type == "TYPE_ACCELEROMETER" || type == "TYPE_GYROSCOPE") {
+    (type == "TYPE_GYROSCOPE" ? trace->gyroscope : trace->accelerometer).push_back(ParseVec3(l));
+  } else if (type == "TYPE_ROTATION_VECTOR") {
+    trace->rotation.push_back(ParseRotationVector(l));
+  } else if (type.rfind("TYPE_", 0) == 0) {
+    ++trace->counts["skipped:" + type];
+    return;
+  } else {
+    throw InputError(path, line_no, "unknown record '" + type + "' (expected TYPE_...)");
+  }
+  ++trace->counts[type == "TYPE_WIFI" ? "wifi_kept" : type];
+}
+
+}  // namespace
+
 Ilc20Trace ReadIlc20Trace(const std::string& path, long long origin_ms,
                           const Ilc20Options& options) {
   std::ifstream in(path);
@@ -122,7 +228,6 @@ Ilc20Trace ReadIlc20Trace(const std::string& path, long long origin_ms,
   Ilc20Trace trace;
   trace.name = fs::path(path).stem().string();
   std::map<long long, RadioScan> scans;  // By scan time (ms).
-  const auto seconds = [&](long long ms) { return (ms - origin_ms) * 1e-3; };
   std::string line;
   int line_no = 0;
   bool has_start = false;
@@ -136,74 +241,7 @@ Ilc20Trace ReadIlc20Trace(const std::string& path, long long origin_ms,
       HeaderValue(line, "endTime", &trace.end_ms);
       continue;
     }
-    const std::vector<std::string> f = SplitFields(line, '\t');
-    if (f.size() < 2) throw InputError(path, line_no, "expected '<unix_ms>\\tTYPE_...'");
-    const long long t_ms = Millis(f, 0, "timestamp", path, line_no);
-    const std::string& type = f[1];
-    if (type == "TYPE_WAYPOINT") {
-      NeedFields(f, 4, 4, path, line_no);
-      trace.waypoints.push_back({seconds(t_ms), Eigen::Vector2d(Number(f, 2, "x", path, line_no),
-                                                                Number(f, 3, "y", path, line_no))});
-    } else if (type == "TYPE_WIFI") {
-      NeedFields(f, 7, 7, path, line_no);
-      std::string bssid = f[3];
-      if (!ValidBssid(&bssid)) {
-        throw InputError(path, line_no,
-                         "TYPE_WIFI field 'bssid': '" + f[3] + "' is not a MAC address");
-      }
-      const double rssi_dbm = Number(f, 4, "rssi", path, line_no);
-      if (rssi_dbm < -160.0 || rssi_dbm > 0.0) {
-        throw InputError(path, line_no,
-                         "TYPE_WIFI field 'rssi': " + f[4] + " dBm is outside [-160, 0]");
-      }
-      const double freq_mhz = Number(f, 5, "frequency", path, line_no);
-      if (freq_mhz <= 0.0) {
-        throw InputError(path, line_no, "TYPE_WIFI field 'frequency': must be positive");
-      }
-      const long long seen_ms = Millis(f, 6, "last_seen", path, line_no);
-      ++trace.counts["TYPE_WIFI"];
-      if ((t_ms - seen_ms) * 1e-3 > options.wifi_max_age_s) {
-        ++trace.counts["wifi_stale"];
-        continue;
-      }
-      RadioScan& scan = scans[t_ms];
-      scan.t_s = seconds(t_ms);
-      auto same = std::find_if(scan.readings.begin(), scan.readings.end(),
-                               [&](const RssReading& r) { return r.transmitter_id == bssid; });
-      if (same != scan.readings.end()) {
-        ++trace.counts["wifi_duplicate"];
-        same->rss_dbm = std::max(same->rss_dbm, rssi_dbm);
-      } else {
-        scan.readings.push_back({bssid, rssi_dbm});
-      }
-    } else if (type == "TYPE_ACCELEROMETER" || type == "TYPE_GYROSCOPE") {
-      NeedFields(f, 6, 6, path, line_no);
-      Vec3Sample s{seconds(t_ms), Eigen::Vector3d(Number(f, 2, "x", path, line_no),
-                                                  Number(f, 3, "y", path, line_no),
-                                                  Number(f, 4, "z", path, line_no))};
-      Number(f, 5, "accuracy", path, line_no);
-      (type == "TYPE_GYROSCOPE" ? trace.gyroscope : trace.accelerometer).push_back(s);
-    } else if (type == "TYPE_ROTATION_VECTOR") {
-      NeedFields(f, 6, 7, path, line_no);
-      const double x = Number(f, 2, "x", path, line_no), y = Number(f, 3, "y", path, line_no),
-                   z = Number(f, 4, "z", path, line_no);
-      const double n2 = x * x + y * y + z * z;
-      if (n2 > 1.0 + 1e-3) {
-        throw InputError(path, line_no, "TYPE_ROTATION_VECTOR: |(x, y, z)| exceeds 1");
-      }
-      const double w =
-          f.size() == 7 ? Number(f, 5, "w", path, line_no) : std::sqrt(std::max(0.0, 1.0 - n2));
-      Number(f, f.size() - 1, "accuracy", path, line_no);
-      Eigen::Quaterniond q(w, x, y, z);
-      if (q.norm() < 0.5) throw InputError(path, line_no, "TYPE_ROTATION_VECTOR: not a rotation");
-      trace.rotation.push_back({seconds(t_ms), q.normalized()});
-    } else if (type.rfind("TYPE_", 0) == 0) {
-      ++trace.counts["skipped:" + type];
-      continue;
-    } else {
-      throw InputError(path, line_no, "unknown record '" + type + "' (expected TYPE_...)");
-    }
-    ++trace.counts[type == "TYPE_WIFI" ? "wifi_kept" : type];
+    ParseTraceLine(line, path, line_no, origin_ms, options, &scans, &trace);
   }
   if (!has_start) throw InputError(path, 0, "no '#\\tstartTime:<ms>' header");
   for (auto& [t_ms, scan] : scans) {
