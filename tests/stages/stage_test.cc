@@ -10,8 +10,8 @@ namespace rs {
 namespace {
 
 // Runs RunStage on `argv` (after the tool name); `body` sees the parsed arguments.
-int Run(const StageSpec& spec, std::vector<std::string> argv,
-        const std::function<void(const Args&)>& body) {
+int RunArgs(const StageSpec& spec, std::vector<std::string> argv,
+            const std::function<void(const Args&)>& body) {
   argv.insert(argv.begin(), spec.tool);
   std::vector<char*> ptrs;
   for (std::string& a : argv) ptrs.push_back(a.data());
@@ -30,11 +30,11 @@ const StageSpec kSpec{"rs-test",
 
 TEST(StageInputFiles, ListsInputFilesNotValuesNorOutputs) {
   std::vector<std::string> files;
-  const int rc =
-      Run(kSpec,
-          {"--odometry", "odo.json", "--technology", "wifi", "--constraints", "a.json", "--mode",
-           "fast", "--compare", "radio=traj.json", "--constraints", "b.json", "--out", "o.json"},
-          [&](const Args& args) { files = StageInputFiles(kSpec, args); });
+  const int rc = RunArgs(
+      kSpec,
+      {"--odometry", "odo.json", "--technology", "wifi", "--constraints", "a.json", "--mode",
+       "fast", "--compare", "radio=traj.json", "--constraints", "b.json", "--out", "o.json"},
+      [&](const Args& args) { files = StageInputFiles(kSpec, args); });
   EXPECT_EQ(rc, 0);
   EXPECT_EQ(files, (std::vector<std::string>{"odo.json", "a.json", "b.json", "traj.json"}));
 }
@@ -47,22 +47,22 @@ TEST(StageInputFiles, ValueFlagsAreDeclaredNotGuessedByName) {
                        {{"section", "a file that happens to be called section"},
                         ValueFlag("layout", "LAYOUT", "a layout name", true)}};
   std::vector<std::string> files;
-  EXPECT_EQ(Run(spec, {"--section", "s.yaml", "--layout", "grid"},
-                [&](const Args& args) { files = StageInputFiles(spec, args); }),
+  EXPECT_EQ(RunArgs(spec, {"--section", "s.yaml", "--layout", "grid"},
+                    [&](const Args& args) { files = StageInputFiles(spec, args); }),
             0);
   EXPECT_EQ(files, std::vector<std::string>{"s.yaml"});
   // A required value flag is still required.
-  EXPECT_EQ(Run(spec, {"--section", "s.yaml"}, [](const Args&) {}), 2);
+  EXPECT_EQ(RunArgs(spec, {"--section", "s.yaml"}, [](const Args&) {}), 2);
 }
 
 TEST(TechnologyFlag, RequiredAndChecked) {
-  EXPECT_EQ(Run(kSpec, {"--odometry", "o", "--out", "x"}, [](const Args&) {}), 2);
-  EXPECT_EQ(Run(kSpec, {"--odometry", "o", "--out", "x", "--technology", "radar"},
-                [](const Args& args) { GetTechnology(args); }),
+  EXPECT_EQ(RunArgs(kSpec, {"--odometry", "o", "--out", "x"}, [](const Args&) {}), 2);
+  EXPECT_EQ(RunArgs(kSpec, {"--odometry", "o", "--out", "x", "--technology", "radar"},
+                    [](const Args& args) { GetTechnology(args); }),
             2);
   Technology tech = Technology::kWifi;
-  EXPECT_EQ(Run(kSpec, {"--odometry", "o", "--out", "x", "--technology", "lte"},
-                [&](const Args& args) { tech = GetTechnology(args); }),
+  EXPECT_EQ(RunArgs(kSpec, {"--odometry", "o", "--out", "x", "--technology", "lte"},
+                    [&](const Args& args) { tech = GetTechnology(args); }),
             0);
   EXPECT_EQ(tech, Technology::kLte);
 }
