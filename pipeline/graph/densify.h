@@ -12,16 +12,14 @@
 namespace rs {
 
 // `nodes` (the optimized node poses, by time) densified by `odometry`: every node, and every
-// odometry pose not within tolerance_s of a node time. A pose at t after node a is carried by
-// the odometry increment from it,
-//   carried(t) = world_from_node(a) * odom_from_robot(t_a)^-1 * odom_from_robot(t),
-// and where a later node b of the same session exists, the misclosure
-// E = carried(t_b)^-1 * world_from_node(b) is spread linearly in time:
-//   world_from_robot(t) = carried(t) * Interpolate(I, E, (t - t_a) / (t_b - t_a)),
-// so the result is continuous and passes through every node. Before a session's first node
-// the pose is carried backwards from it; odometry poses of a session without nodes are left
-// out (SessionOf on `segment_starts_s`). Without closures the result is the odometry (rigidly
-// moved per session). Node odometry poses are interpolated (InterpolateAt).
+// odometry pose not within tolerance_s of a node time. Each node k has a correction
+// C_k = world_from_node(k) * odom_from_robot(t_k)^-1. A pose at t between nodes a and b of its
+// session is
+//   world_from_robot(t) = Interpolate(C_a, C_b, (t - t_a) / (t_b - t_a)) * odom_from_robot(t),
+// continuous and through every node; before a session's first node or after its last, the
+// nearest node's correction carries the odometry. Odometry poses of a session without nodes are
+// left out (SessionOf on `segment_starts_s`). Without closures the result is the odometry
+// (rigidly moved per session). Node odometry poses are interpolated (InterpolateAt).
 Trajectory DensifyByOdometry(const Trajectory& nodes, const Trajectory& odometry,
                              const std::vector<double>& segment_starts_s,
                              double tolerance_s = 1e-6);
