@@ -18,4 +18,7 @@ if(RADIOSLAM_WITH_LIDAR AND TARGET rs_lidar)
   target_compile_options(scan_match_benchmark PRIVATE -Wno-array-bounds)
   target_link_libraries(scan_match_benchmark PRIVATE rs_lidar benchmark::benchmark
                         ${PCL_LIBRARIES})
+  # Branch-and-bound global loop search (pipeline/lidar/branch_bound.h).
+  add_executable(global_search_benchmark global_search_benchmark.cc)
+  target_link_libraries(global_search_benchmark PRIVATE rs_lidar benchmark::benchmark)
 endif()

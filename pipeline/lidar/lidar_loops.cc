@@ -23,6 +23,15 @@ void LidarLoopsOptions::Visit(FieldVisitor& v) {
           "candidate distance and search window grow by this per metre of route separation");
   v.Field("max_window_growth_m", &max_window_growth_m, "... by at most this (m)");
   VisitGroup(v, "search", "correlative coarse search around the radio guess", &search);
+  v.Field("global_stride", &global_stride,
+          "global branch-and-bound search from every n-th keyframe (0 = off)");
+  v.Field("global_max_candidates", &global_max_candidates, "submaps searched per keyframe");
+  v.Field("global_submap_keyframes", &global_submap_keyframes,
+          "a submap: the keyframes this many either side of its centre");
+  v.Field("global_growth_per_m", &global_growth_per_m,
+          "global window grows by this per metre of route separation (m/m)");
+  v.Field("global_max_growth_m", &global_max_growth_m, "... by at most this (m)");
+  VisitGroup(v, "global_search", "branch-and-bound search over a submap", &global_search);
   VisitGroup(v, "icp", "fine ICP from each coarse result", &icp);
   v.Field("max_fitness_m2", &max_fitness_m2, "accept: fitness below this (m^2) (paper: 0.1)");
   v.Field("min_matched_ratio", &min_matched_ratio,
@@ -47,6 +56,12 @@ void LidarLoopsOptions::Visit(FieldVisitor& v) {
 void LidarLoopsOptions::Check() const {
   CheckGroup("search", search);
   CheckGroup("icp", icp);
+  CheckGroup("global_search", global_search);
+  Require(global_stride >= 0, "global_stride", "must be >= 0");
+  Require(global_max_candidates >= 1, "global_max_candidates", "must be >= 1");
+  Require(global_submap_keyframes >= 0, "global_submap_keyframes", "must be >= 0");
+  Require(global_growth_per_m >= 0.0, "global_growth_per_m", "must be >= 0");
+  Require(global_max_growth_m >= 0.0, "global_max_growth_m", "must be >= 0");
   Require(max_candidate_distance_m > 0.0, "max_candidate_distance_m", "must be > 0");
   Require(min_route_separation_m >= 0.0, "min_route_separation_m", "must be >= 0");
   Require(max_candidates_per_keyframe >= 1, "max_candidates_per_keyframe", "must be >= 1");
@@ -72,37 +87,83 @@ double WindowGrowth(double route_separation_m, const LidarLoopsOptions& options)
                   options.window_growth_per_m * std::max(0.0, route_separation_m));
 }
 
-std::vector<std::pair<int, int>> FindLoopCandidates(const std::vector<std::optional<Se2>>& radio,
-                                                    const std::vector<double>& route_m,
-                                                    const LidarLoopsOptions& options) {
+namespace {
+
+// For every stride-th j, the earlier keyframes i nearest to it on the seed trajectory within
+// max_m(route separation), at least min_route_separation_m after each other along the route
+// and from j, at most max_count of them.
+template <typename MaxDistance>
+std::vector<std::pair<int, int>> NearestEarlier(const std::vector<std::optional<Se2>>& radio,
+                                                const std::vector<double>& route_m, int stride,
+                                                int max_count, double min_separation_m,
+                                                const MaxDistance& max_m) {
   std::vector<std::pair<int, int>> out;
   const int n = static_cast<int>(radio.size());
   std::vector<std::pair<double, int>> near;
-  for (int j = 0; j < n; j += options.keyframe_stride) {
+  for (int j = 0; j < n; j += stride) {
     if (!radio[j]) continue;
     near.clear();
     for (int i = 0; i < j; ++i) {
-      if (!radio[i] || route_m[j] - route_m[i] < options.min_route_separation_m) continue;
+      if (!radio[i] || route_m[j] - route_m[i] < min_separation_m) continue;
       const double d_sq = (radio[i]->translation() - radio[j]->translation()).squaredNorm();
-      const double max_m =
-          options.max_candidate_distance_m + WindowGrowth(route_m[j] - route_m[i], options);
-      if (d_sq <= max_m * max_m) near.emplace_back(d_sq, i);
+      const double limit_m = max_m(route_m[j] - route_m[i]);
+      if (d_sq <= limit_m * limit_m) near.emplace_back(d_sq, i);
     }
     std::sort(near.begin(), near.end());
     std::vector<int> picked;
     for (const auto& [d_sq, i] : near) {
       bool separated = true;
       for (int p : picked) {
-        if (std::abs(route_m[p] - route_m[i]) < options.min_route_separation_m) separated = false;
+        if (std::abs(route_m[p] - route_m[i]) < min_separation_m) separated = false;
       }
       if (!separated) continue;
       picked.push_back(i);
       out.emplace_back(i, j);
-      if (static_cast<int>(picked.size()) >= options.max_candidates_per_keyframe) break;
+      if (static_cast<int>(picked.size()) >= max_count) break;
     }
   }
   return out;
 }
+
+}  // namespace
+
+std::vector<std::pair<int, int>> FindLoopCandidates(const std::vector<std::optional<Se2>>& radio,
+                                                    const std::vector<double>& route_m,
+                                                    const LidarLoopsOptions& options) {
+  return NearestEarlier(radio, route_m, options.keyframe_stride,
+                        options.max_candidates_per_keyframe, options.min_route_separation_m,
+                        [&](double sep_m) {
+                          return options.max_candidate_distance_m + WindowGrowth(sep_m, options);
+                        });
+}
+
+double GlobalWindowGrowth(double route_separation_m, const LidarLoopsOptions& options) {
+  return std::min(options.global_max_growth_m,
+                  options.global_growth_per_m * std::max(0.0, route_separation_m));
+}
+
+std::vector<std::pair<int, int>> FindGlobalCandidates(const std::vector<std::optional<Se2>>& radio,
+                                                      const std::vector<double>& route_m,
+                                                      const LidarLoopsOptions& options) {
+  if (options.global_stride <= 0) return {};
+  return NearestEarlier(radio, route_m, options.global_stride, options.global_max_candidates,
+                        options.min_route_separation_m, [&](double sep_m) {
+                          return options.global_search.linear_window_m +
+                                 GlobalWindowGrowth(sep_m, options);
+                        });
+}
+
+namespace {
+
+// Translation standard deviation and the well-constrained verdict of a matched closure.
+void SetConstrained(const LidarLoopsOptions& options, LoopClosure* l) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(l->icp.covariance.topLeftCorner<2, 2>());
+  l->max_translation_sigma_m = std::sqrt(std::max(0.0, eig.eigenvalues()(1)));
+  l->well_constrained = options.max_translation_sigma_m <= 0.0 ||
+                        l->max_translation_sigma_m <= options.max_translation_sigma_m;
+}
+
+}  // namespace
 
 LoopClosure MatchLoop(const std::vector<Eigen::Vector2d>& scan_i,
                       const std::vector<Eigen::Vector2d>& scan_j, const Se2& guess,
@@ -129,11 +190,32 @@ LoopClosure MatchLoop(const std::vector<Eigen::Vector2d>& scan_i,
     }
   }
   best.guess_correction_m = (best.i_from_j.translation() - guess.translation()).norm();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(best.icp.covariance.topLeftCorner<2, 2>());
-  best.max_translation_sigma_m = std::sqrt(std::max(0.0, eig.eigenvalues()(1)));
-  best.well_constrained = options.max_translation_sigma_m <= 0.0 ||
-                          best.max_translation_sigma_m <= options.max_translation_sigma_m;
+  SetConstrained(options, &best);
   return best;
+}
+
+LoopClosure MatchGlobal(const std::vector<Eigen::Vector2d>& submap,
+                        const std::vector<Eigen::Vector2d>& scan_i,
+                        const std::vector<Eigen::Vector2d>& scan_j, const Se2& guess,
+                        double window_growth_m, const LidarLoopsOptions& options) {
+  LoopClosure l;
+  l.global = true;
+  l.i_from_j = guess;
+  l.icp.fitness_m2 = std::numeric_limits<double>::infinity();
+  l.avg_points = 0.5 * static_cast<double>(scan_i.size() + scan_j.size());
+  if (scan_i.size() < 3 || scan_j.size() < 3 || submap.empty()) return l;
+  BranchBoundOptions bnb = options.global_search;
+  bnb.linear_window_m += window_growth_m;
+  const std::optional<BranchBoundMatch> seed = BranchBoundSubmap(submap, bnb).Match(scan_j, guess);
+  if (!seed) return l;
+  l.search_score = seed->score;
+  l.icp = IcpTarget(scan_i, options.icp).Align(scan_j, seed->target_from_source);
+  l.i_from_j = l.icp.target_from_source;
+  l.passes_rule = AcceptMatch(l.icp, scan_i.size(), scan_j.size(), options.max_fitness_m2,
+                              options.min_matched_ratio);
+  l.guess_correction_m = (l.i_from_j.translation() - guess.translation()).norm();
+  SetConstrained(options, &l);
+  return l;
 }
 
 void CheckLoopConsistency(const std::vector<Se2>& odom, const std::vector<double>& route_m,
@@ -200,6 +282,24 @@ void CheckLoopConsistency(const std::vector<Se2>& odom, const std::vector<double
   for (int a = 0; a < n; ++a) c[a].accepted = alive[a];
 }
 
+namespace {
+
+// Points of keyframes centre - k .. centre + k (those with a seed pose) in the centre's frame.
+std::vector<Eigen::Vector2d> SubmapPoints(const std::vector<PreparedScan>& prepared,
+                                          const std::vector<std::optional<Se2>>& seed, int centre,
+                                          int k) {
+  std::vector<Eigen::Vector2d> out;
+  const int n = static_cast<int>(prepared.size());
+  for (int m = std::max(0, centre - k); m <= std::min(n - 1, centre + k); ++m) {
+    if (!seed[m]) continue;
+    const Se2 centre_from_m = Between(*seed[centre], *seed[m]);
+    for (const auto& p : prepared[m].p_in_robot) out.push_back(centre_from_m * p);
+  }
+  return out;
+}
+
+}  // namespace
+
 LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
                                const std::vector<Keyframe>& keyframes,
                                const ScanPrepOptions& scan_prep, const Trajectory& radio_trajectory,
@@ -228,12 +328,14 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
   }
   const std::vector<std::pair<int, int>> candidates = FindLoopCandidates(radio, route_m, options);
   result.num_candidates = static_cast<int>(candidates.size());
-  Progress progress("rs-lidar-loops: matching", candidates.size());
-  for (const auto& [i, j] : candidates) {
-    LidarLoopsOptions pair_options = options;
-    pair_options.search.linear_window_m += WindowGrowth(route_m[j] - route_m[i], options);
-    LoopClosure l = MatchLoop(prepared[i].p_in_robot, prepared[j].p_in_robot,
-                              Between(*radio[i], *radio[j]), pair_options);
+  std::vector<std::pair<int, int>> global;
+  for (const auto& pair : FindGlobalCandidates(radio, route_m, options)) {
+    if (std::find(candidates.begin(), candidates.end(), pair) == candidates.end())
+      global.push_back(pair);
+  }
+  result.num_global = static_cast<int>(global.size());
+  Progress progress("rs-lidar-loops: matching", candidates.size() + global.size());
+  auto record = [&](LoopClosure l, int i, int j) {
     l.i = i;
     l.j = j;
     l.radio_distance_m = (radio[i]->translation() - radio[j]->translation()).norm();
@@ -243,11 +345,27 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
     result.num_degenerate += l.passes_rule && !l.well_constrained ? 1 : 0;
     result.tried.push_back(std::move(l));
     progress.Update(result.tried.size());
+  };
+  for (const auto& [i, j] : candidates) {
+    LidarLoopsOptions pair_options = options;
+    pair_options.search.linear_window_m += WindowGrowth(route_m[j] - route_m[i], options);
+    record(MatchLoop(prepared[i].p_in_robot, prepared[j].p_in_robot,
+                     Between(*radio[i], *radio[j]), pair_options),
+           i, j);
+  }
+  for (const auto& [i, j] : global) {
+    LoopClosure l = MatchGlobal(SubmapPoints(prepared, radio, i, options.global_submap_keyframes),
+                                prepared[i].p_in_robot, prepared[j].p_in_robot,
+                                Between(*radio[i], *radio[j]),
+                                GlobalWindowGrowth(route_m[j] - route_m[i], options), options);
+    result.num_global_found += l.search_score > 0.0 ? 1 : 0;
+    record(std::move(l), i, j);
   }
   progress.Done();
   CheckLoopConsistency(odom, route_m, options, &result.tried);
   for (const LoopClosure& l : result.tried) {
     if (!l.accepted) continue;
+    result.num_global_accepted += l.global ? 1 : 0;
     Constraint c;
     c.type = Constraint::Type::kSe2;
     c.source = "lidar-loop";
@@ -263,6 +381,7 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
                     {"route_separation_m", l.route_separation_m},
                     {"guess_correction_m", l.guess_correction_m},
                     {"max_translation_sigma_m", l.max_translation_sigma_m},
+                    {"global", l.global ? 1 : 0},
                     {"consistent", l.consistent},
                     {"inconsistent", l.inconsistent}};
     result.constraints.push_back(std::move(c));
@@ -278,7 +397,9 @@ std::string LidarLoopsStatsJson(const LidarLoopsResult& r) {
       << ", \"num_fail_fitness\": " << r.num_fail_fitness
       << ", \"num_degenerate\": " << r.num_degenerate << ", \"num_accepted\": " << r.num_accepted
       << ", \"num_rejected_by_consistency\": "
-      << (r.num_pass_rule - r.num_degenerate - r.num_accepted) << "}}";
+      << (r.num_pass_rule - r.num_degenerate - r.num_accepted)
+      << ", \"num_global\": " << r.num_global << ", \"num_global_found\": " << r.num_global_found
+      << ", \"num_global_accepted\": " << r.num_global_accepted << "}}";
   return out.str();
 }
 

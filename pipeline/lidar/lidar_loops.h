@@ -11,6 +11,7 @@
 
 #include "pipeline/core/options.h"
 #include "pipeline/core/types.h"
+#include "pipeline/lidar/branch_bound.h"
 #include "pipeline/lidar/correlative.h"
 #include "pipeline/lidar/icp.h"
 #include "pipeline/lidar/keyframes_io.h"
@@ -35,6 +36,22 @@ struct LidarLoopsOptions {
   // ... by at most this (m).
   double max_window_growth_m = 3.0;
   CorrelativeOptions search;  // Group "search": coarse search around the radio guess.
+  // Global search (Cartographer's branch and bound, branch_bound.h), beside the candidates
+  // above, for a seed that drifted metres (the ICP chain without radio) or poor radio: every
+  // global_stride-th keyframe j is searched against submaps centred on earlier keyframes i
+  // (nearest first by seed distance, taken min_route_separation_m apart along the route) whose
+  // seed position lies within global_search.linear_window_m plus global_growth_per_m per metre
+  // of route separation (at most global_max_growth_m) of j's; the window of the search grows
+  // likewise. The best pose seeds ICP against keyframe i and is judged by the same rule and
+  // consistency check. 0 disables.
+  int global_stride = 0;
+  int global_max_candidates = 2;  // Submaps searched per keyframe j.
+  // A submap: keyframes i - global_submap_keyframes .. i + global_submap_keyframes, placed in
+  // keyframe i's frame by the seed trajectory.
+  int global_submap_keyframes = 5;
+  double global_growth_per_m = 0.05;  // (m/m)
+  double global_max_growth_m = 8.0;   // (m)
+  BranchBoundOptions global_search;   // Group "global_search".
   IcpOptions icp;             // Group "icp": fine alignment from each coarse result.
   // Paper's acceptance rule: fitness below this (m^2) ...
   double max_fitness_m2 = 0.1;
@@ -74,6 +91,7 @@ struct LoopClosure {
   double radio_distance_m = 0.0;  // ||p_i - p_j|| on the radio trajectory.
   double route_separation_m = 0.0;
   double guess_correction_m = 0.0;  // Translation between radio guess and result.
+  bool global = false;  // Found by the global branch-and-bound search.
   bool passes_rule = false;
   bool well_constrained = true;  // Largest translation std of the fit <= the option.
   double max_translation_sigma_m = 0.0;
@@ -89,6 +107,22 @@ double WindowGrowth(double route_separation_m, const LidarLoopsOptions& options)
 std::vector<std::pair<int, int>> FindLoopCandidates(const std::vector<std::optional<Se2>>& radio,
                                                     const std::vector<double>& route_m,
                                                     const LidarLoopsOptions& options);
+
+// Growth of the global search's window for ends route_separation_m apart (m).
+double GlobalWindowGrowth(double route_separation_m, const LidarLoopsOptions& options);
+
+// Global candidate pairs (i < j, submap centre i): empty when global_stride is 0.
+std::vector<std::pair<int, int>> FindGlobalCandidates(const std::vector<std::optional<Se2>>& radio,
+                                                      const std::vector<double>& route_m,
+                                                      const LidarLoopsOptions& options);
+
+// Matches scan_j globally: branch and bound over `submap` (points in keyframe i's frame)
+// within the window around `guess` (i_from_j) grown by window_growth_m, then ICP against
+// scan_i from the best pose, judged as MatchLoop judges (global = true).
+LoopClosure MatchGlobal(const std::vector<Eigen::Vector2d>& submap,
+                        const std::vector<Eigen::Vector2d>& scan_i,
+                        const std::vector<Eigen::Vector2d>& scan_j, const Se2& guess,
+                        double window_growth_m, const LidarLoopsOptions& options);
 
 // Matches one candidate pair: correlative search around `guess` (i_from_j), ICP from each
 // seed, keeps the best passing seed (or the lowest-fitness one).
@@ -107,6 +141,9 @@ struct LidarLoopsResult {
   std::vector<Constraint> constraints;  // Accepted closures (source "lidar-loop").
   int num_candidates = 0, num_pass_rule = 0, num_degenerate = 0, num_accepted = 0;
   int num_fail_fitness = 0;  // Candidates whose best match fails fitness < max_fitness_m2.
+  int num_global = 0;           // Global searches run ...
+  int num_global_found = 0;     // ... returning a pose above global_search.min_score ...
+  int num_global_accepted = 0;  // ... and accepted closures among them.
 };
 
 // `scan_prep` is the preparation the keyframes were selected with (from keyframes.json).

@@ -36,8 +36,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "rs-lidar-loops: %d candidates, %d pass fitness/inlier rule (%d fail "
                  "fitness < %g), %d of them degenerate, %d accepted after the consistency "
-                 "check\n",
-                 result.num_candidates, result.num_pass_rule, result.num_fail_fitness,
-                 options.max_fitness_m2, result.num_degenerate, result.num_accepted);
+                 "check (global search: %d submaps searched, %d poses found, %d accepted)\n",
+                 result.num_candidates + result.num_global, result.num_pass_rule,
+                 result.num_fail_fitness, options.max_fitness_m2, result.num_degenerate,
+                 result.num_accepted, result.num_global, result.num_global_found,
+                 result.num_global_accepted);
   });
 }
