@@ -194,26 +194,43 @@ LoopClosure MatchLoop(const std::vector<Eigen::Vector2d>& scan_i,
   return best;
 }
 
-LoopClosure MatchGlobal(const std::vector<Eigen::Vector2d>& submap,
-                        const std::vector<Eigen::Vector2d>& scan_i,
-                        const std::vector<Eigen::Vector2d>& scan_j, const Se2& guess,
-                        double window_growth_m, const LidarLoopsOptions& options) {
+LoopClosure MatchGlobal(const LoopSubmap& submap, const std::vector<Eigen::Vector2d>& scan_j,
+                        const Se2& guess, double window_growth_m,
+                        const LidarLoopsOptions& options) {
   LoopClosure l;
   l.global = true;
   l.i_from_j = guess;
   l.icp.fitness_m2 = std::numeric_limits<double>::infinity();
-  l.avg_points = 0.5 * static_cast<double>(scan_i.size() + scan_j.size());
-  if (scan_i.size() < 3 || scan_j.size() < 3 || submap.empty()) return l;
+  std::vector<Eigen::Vector2d> points;
+  for (size_t m = 0; m < submap.scans.size(); ++m) {
+    for (const auto& p : *submap.scans[m]) points.push_back(submap.centre_from_member[m] * p);
+  }
+  if (scan_j.size() < 3 || points.empty()) return l;
   BranchBoundOptions bnb = options.global_search;
   bnb.linear_window_m += window_growth_m;
-  const std::optional<BranchBoundMatch> seed = BranchBoundSubmap(submap, bnb).Match(scan_j, guess);
+  const std::optional<BranchBoundMatch> seed = BranchBoundSubmap(points, bnb).Match(scan_j, guess);
   if (!seed) return l;
+  // Verified keyframe to keyframe, against the member the pose found lies nearest to.
+  double best_sq = std::numeric_limits<double>::infinity();
+  for (size_t m = 0; m < submap.scans.size(); ++m) {
+    const double d_sq = (submap.centre_from_member[m].translation() -
+                         seed->target_from_source.translation())
+                            .squaredNorm();
+    if (d_sq < best_sq && submap.scans[m]->size() >= 3) {
+      best_sq = d_sq;
+      l.i = static_cast<int>(m);
+    }
+  }
+  const std::vector<Eigen::Vector2d>& scan_i = *submap.scans[l.i];
+  const Se2 member_from_centre = submap.centre_from_member[l.i].Inverse();
   l.search_score = seed->score;
-  l.icp = IcpTarget(scan_i, options.icp).Align(scan_j, seed->target_from_source);
+  l.avg_points = 0.5 * static_cast<double>(scan_i.size() + scan_j.size());
+  l.icp = IcpTarget(scan_i, options.icp).Align(scan_j, member_from_centre * seed->target_from_source);
   l.i_from_j = l.icp.target_from_source;
   l.passes_rule = AcceptMatch(l.icp, scan_i.size(), scan_j.size(), options.max_fitness_m2,
                               options.min_matched_ratio);
-  l.guess_correction_m = (l.i_from_j.translation() - guess.translation()).norm();
+  l.guess_correction_m =
+      (l.i_from_j.translation() - (member_from_centre * guess).translation()).norm();
   SetConstrained(options, &l);
   return l;
 }
@@ -284,16 +301,19 @@ void CheckLoopConsistency(const std::vector<Se2>& odom, const std::vector<double
 
 namespace {
 
-// Points of keyframes centre - k .. centre + k (those with a seed pose) in the centre's frame.
-std::vector<Eigen::Vector2d> SubmapPoints(const std::vector<PreparedScan>& prepared,
-                                          const std::vector<std::optional<Se2>>& seed, int centre,
-                                          int k) {
-  std::vector<Eigen::Vector2d> out;
+// Keyframes centre - k .. centre + k with a seed pose, placed by it in the centre's frame;
+// `members` receives their keyframe indices.
+LoopSubmap MakeSubmap(const std::vector<PreparedScan>& prepared,
+                      const std::vector<std::optional<Se2>>& seed, int centre, int k,
+                      std::vector<int>* members) {
+  LoopSubmap out;
+  members->clear();
   const int n = static_cast<int>(prepared.size());
   for (int m = std::max(0, centre - k); m <= std::min(n - 1, centre + k); ++m) {
     if (!seed[m]) continue;
-    const Se2 centre_from_m = Between(*seed[centre], *seed[m]);
-    for (const auto& p : prepared[m].p_in_robot) out.push_back(centre_from_m * p);
+    out.scans.push_back(&prepared[m].p_in_robot);
+    out.centre_from_member.push_back(Between(*seed[centre], *seed[m]));
+    members->push_back(m);
   }
   return out;
 }
@@ -353,12 +373,20 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
                      Between(*radio[i], *radio[j]), pair_options),
            i, j);
   }
-  for (const auto& [i, j] : global) {
-    LoopClosure l = MatchGlobal(SubmapPoints(prepared, radio, i, options.global_submap_keyframes),
-                                prepared[i].p_in_robot, prepared[j].p_in_robot,
-                                Between(*radio[i], *radio[j]),
-                                GlobalWindowGrowth(route_m[j] - route_m[i], options), options);
-    result.num_global_found += l.search_score > 0.0 ? 1 : 0;
+  std::vector<int> members;
+  for (const auto& [centre, j] : global) {
+    const LoopSubmap submap =
+        MakeSubmap(prepared, radio, centre, options.global_submap_keyframes, &members);
+    LoopClosure l = MatchGlobal(submap, prepared[j].p_in_robot, Between(*radio[centre], *radio[j]),
+                                GlobalWindowGrowth(route_m[j] - route_m[centre], options),
+                                options);
+    const bool found = l.search_score > 0.0;
+    result.num_global_found += found ? 1 : 0;
+    const int i = found ? members[l.i] : centre;
+    // The nearest member may be too close to j along the route to count as a loop.
+    if (found && (i >= j || route_m[j] - route_m[i] < options.min_route_separation_m)) {
+      l.passes_rule = false;
+    }
     record(std::move(l), i, j);
   }
   progress.Done();

@@ -116,13 +116,20 @@ std::vector<std::pair<int, int>> FindGlobalCandidates(const std::vector<std::opt
                                                       const std::vector<double>& route_m,
                                                       const LidarLoopsOptions& options);
 
-// Matches scan_j globally: branch and bound over `submap` (points in keyframe i's frame)
-// within the window around `guess` (i_from_j) grown by window_growth_m, then ICP against
-// scan_i from the best pose, judged as MatchLoop judges (global = true).
-LoopClosure MatchGlobal(const std::vector<Eigen::Vector2d>& submap,
-                        const std::vector<Eigen::Vector2d>& scan_i,
-                        const std::vector<Eigen::Vector2d>& scan_j, const Se2& guess,
-                        double window_growth_m, const LidarLoopsOptions& options);
+// A submap for the global search: member scans (points in their own frames) and their poses
+// in the frame of the submap's centre.
+struct LoopSubmap {
+  std::vector<const std::vector<Eigen::Vector2d>*> scans;
+  std::vector<Se2> centre_from_member;
+};
+
+// Matches scan_j globally: branch and bound over the submap within the window around `guess`
+// (centre_from_j) grown by window_growth_m, then ICP against the member nearest to the pose
+// found, judged as MatchLoop judges (global = true; i = that member's index in the submap,
+// i_from_j relative to it).
+LoopClosure MatchGlobal(const LoopSubmap& submap, const std::vector<Eigen::Vector2d>& scan_j,
+                        const Se2& guess, double window_growth_m,
+                        const LidarLoopsOptions& options);
 
 // Matches one candidate pair: correlative search around `guess` (i_from_j), ICP from each
 // seed, keeps the best passing seed (or the lowest-fitness one).
