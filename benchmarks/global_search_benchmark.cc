@@ -1,6 +1,6 @@
 // Global loop search (pipeline/lidar/branch_bound.h): one scan of the 10 m x 7 m room of
 // tests/lidar/synthetic_scans.h against a scan of the same room from 1.7 m and 2.5 rad away,
-// guessed 3.4 m off, over an 8 m window and every heading (the default global search), and
+// guessed 3.4 m off, over the default 8 m window and every heading, and
 // the same window over 0.3 rad without pruning (depth 0: every pose scored) for scale.
 // Counters: nodes scored per search and the best score.
 #include <benchmark/benchmark.h>
@@ -41,7 +41,11 @@ void Search(benchmark::State& state, const rs::BranchBoundOptions& o) {
   state.counters["score"] = score;
 }
 
-void BM_BranchBoundGlobal(benchmark::State& state) { Search(state, rs::BranchBoundOptions()); }
+void BM_BranchBoundGlobal(benchmark::State& state) {
+  rs::BranchBoundOptions o;
+  o.angular_window_rad = rs::kPi;
+  Search(state, o);
+}
 
 void BM_ExhaustiveSmallTurn(benchmark::State& state) {
   rs::BranchBoundOptions o;

@@ -469,6 +469,34 @@ lidar_loops:
     num_coarse_kept: 24
     # distinct best poses handed to ICP
     num_results: 3
+  # global branch-and-bound search from every n-th keyframe (0 = off)
+  global_stride: 1
+  # submaps searched per keyframe
+  global_max_candidates: 2
+  # a submap: the keyframes this many either side of its centre
+  global_submap_keyframes: 5
+  # global window grows by this per metre of route separation (m/m)
+  global_growth_per_m: 0.05
+  # ... by at most this (m)
+  global_max_growth_m: 8
+  # branch-and-bound search over a submap
+  global_search:
+    # translation search half-width around the estimate (m)
+    linear_window_m: 8
+    # rotation search half-width around the estimate (rad); pi = every heading
+    angular_window_rad: 0.5
+    # rotation step (rad)
+    angular_step_rad: 0.02
+    # likelihood grid cell and finest translation step (m)
+    resolution_m: 0.1
+    # likelihood standard deviation around submap points (m)
+    sigma_m: 0.1
+    # precomputed grids 0 .. depth (coarsest block 2^depth cells)
+    depth: 6
+    # source points used (uniform stride)
+    max_source_points: 150
+    # poses scoring below this mean likelihood are not returned
+    min_score: 0.4
   # fine ICP from each coarse result
   icp:
     # iteration cap

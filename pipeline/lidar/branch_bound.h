@@ -19,8 +19,10 @@ namespace rs {
 struct BranchBoundOptions {
   // Half-width of the translation window around the guess, in x and y (m).
   double linear_window_m = 8.0;
-  // Half-width of the rotation window around the guess (rad); pi = every heading.
-  double angular_window_rad = kPi;
+  // Half-width of the rotation window around the guess (rad); pi = every heading. A drifted
+  // seed is off by degrees, not by a turn; every heading lets the symmetric corridors of
+  // tests/lidar/ring_run.h alias (consistent wrong closures 10 m off, turned by pi or pi/2).
+  double angular_window_rad = 0.5;
   // Rotation step (rad); Cartographer's Eq. 7 would give about 1 degree at 10 m range.
   double angular_step_rad = 0.02;
   // Likelihood grid cell and finest translation step (m).

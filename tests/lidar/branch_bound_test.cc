@@ -32,6 +32,7 @@ TEST(BranchBoundTest, FindsPoseMetresAndRadiansFromGuess) {
   const RoomPair r;
   BranchBoundOptions o;
   o.linear_window_m = 5.0;
+  o.angular_window_rad = kPi;
   o.min_score = 0.0;
   // Guess 3.4 m and 2.5 rad off: no local method gets there.
   const Se2 guess(-1.0, 3.2, 0.0);

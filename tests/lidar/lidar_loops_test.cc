@@ -45,5 +45,25 @@ TEST(LidarLoopsTest, RadioSeededClosuresAreCorrect) {
   WriteWallsCsv(dir + "/walls.csv", test::RingCorridor());
 }
 
+TEST(LidarLoopsTest, GlobalSearchClosesLoopsFromTheDriftedOdometry) {
+  const SimRun& r = TheRun();
+  const LidarOdometryResult odo = RunLidarOdometry(r.scans, r.odometry, LidarOdometryOptions());
+  // Seeded by the drifting odometry instead of radio, the global search alone.
+  LidarLoopsOptions options;
+  options.max_candidate_distance_m = 0.01;
+  options.max_window_growth_m = 0.0;
+  options.global_stride = 2;
+  const LidarLoopsResult loops =
+      RunLidarLoops(r.scans, odo.keyframes, ScanPrepOptions(), r.odometry, r.odometry, options);
+  std::printf("global: %d searched, %d found, %d accepted (of %d)\n", loops.num_global,
+              loops.num_global_found, loops.num_global_accepted, loops.num_accepted);
+  EXPECT_GE(loops.num_global_accepted, 15);
+  for (const Constraint& c : loops.constraints) {
+    const Se2 err = Between(TruthBetween(r, c.t_i_s, c.t_j_s), c.i_from_j);
+    EXPECT_LT(err.translation().norm(), 0.05) << c.t_i_s << " " << c.t_j_s;
+    EXPECT_LT(std::abs(err.theta()), 0.01);
+  }
+}
+
 }  // namespace
 }  // namespace rs
