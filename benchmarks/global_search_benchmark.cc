@@ -51,6 +51,7 @@ void BM_ExhaustiveSmallTurn(benchmark::State& state) {
   rs::BranchBoundOptions o;
   o.angular_window_rad = 0.3;
   o.depth = 0;
+  o.min_score = 0.0;  // Scored in full whatever the heading.
   Search(state, o);
 }
 
