@@ -66,7 +66,7 @@ class BranchBoundSubmap {
     }
   };
   BranchBoundOptions options_;
-  Eigen::Vector2d origin_;  // World coordinates of cell (0, 0)'s lower-left corner.
+  Eigen::Vector2d origin_;   // World coordinates of cell (0, 0)'s lower-left corner.
   std::vector<Grid> grids_;  // grids_[h](x, y) = max of the fine grid over [x, x + 2^h)^2.
 };
 

@@ -213,9 +213,9 @@ LoopClosure MatchGlobal(const LoopSubmap& submap, const std::vector<Eigen::Vecto
   // Verified keyframe to keyframe, against the member the pose found lies nearest to.
   double best_sq = std::numeric_limits<double>::infinity();
   for (size_t m = 0; m < submap.scans.size(); ++m) {
-    const double d_sq = (submap.centre_from_member[m].translation() -
-                         seed->target_from_source.translation())
-                            .squaredNorm();
+    const double d_sq =
+        (submap.centre_from_member[m].translation() - seed->target_from_source.translation())
+            .squaredNorm();
     if (d_sq < best_sq && submap.scans[m]->size() >= 3) {
       best_sq = d_sq;
       l.i = static_cast<int>(m);
@@ -225,7 +225,8 @@ LoopClosure MatchGlobal(const LoopSubmap& submap, const std::vector<Eigen::Vecto
   const Se2 member_from_centre = submap.centre_from_member[l.i].Inverse();
   l.search_score = seed->score;
   l.avg_points = 0.5 * static_cast<double>(scan_i.size() + scan_j.size());
-  l.icp = IcpTarget(scan_i, options.icp).Align(scan_j, member_from_centre * seed->target_from_source);
+  l.icp =
+      IcpTarget(scan_i, options.icp).Align(scan_j, member_from_centre * seed->target_from_source);
   l.i_from_j = l.icp.target_from_source;
   l.passes_rule = AcceptMatch(l.icp, scan_i.size(), scan_j.size(), options.max_fitness_m2,
                               options.min_matched_ratio);
@@ -369,8 +370,8 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
   for (const auto& [i, j] : candidates) {
     LidarLoopsOptions pair_options = options;
     pair_options.search.linear_window_m += WindowGrowth(route_m[j] - route_m[i], options);
-    record(MatchLoop(prepared[i].p_in_robot, prepared[j].p_in_robot,
-                     Between(*radio[i], *radio[j]), pair_options),
+    record(MatchLoop(prepared[i].p_in_robot, prepared[j].p_in_robot, Between(*radio[i], *radio[j]),
+                     pair_options),
            i, j);
   }
   std::vector<int> members;
@@ -378,8 +379,7 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
     const LoopSubmap submap =
         MakeSubmap(prepared, radio, centre, options.global_submap_keyframes, &members);
     LoopClosure l = MatchGlobal(submap, prepared[j].p_in_robot, Between(*radio[centre], *radio[j]),
-                                GlobalWindowGrowth(route_m[j] - route_m[centre], options),
-                                options);
+                                GlobalWindowGrowth(route_m[j] - route_m[centre], options), options);
     const bool found = l.search_score > 0.0;
     result.num_global_found += found ? 1 : 0;
     const int i = found ? members[l.i] : centre;

@@ -52,7 +52,7 @@ struct LidarLoopsOptions {
   double global_growth_per_m = 0.05;  // (m/m)
   double global_max_growth_m = 8.0;   // (m)
   BranchBoundOptions global_search;   // Group "global_search".
-  IcpOptions icp;             // Group "icp": fine alignment from each coarse result.
+  IcpOptions icp;                     // Group "icp": fine alignment from each coarse result.
   // Paper's acceptance rule: fitness below this (m^2) ...
   double max_fitness_m2 = 0.1;
   // ... and matched points above this share of the two scans' average point count.
@@ -91,7 +91,7 @@ struct LoopClosure {
   double radio_distance_m = 0.0;  // ||p_i - p_j|| on the radio trajectory.
   double route_separation_m = 0.0;
   double guess_correction_m = 0.0;  // Translation between radio guess and result.
-  bool global = false;  // Found by the global branch-and-bound search.
+  bool global = false;              // Found by the global branch-and-bound search.
   bool passes_rule = false;
   bool well_constrained = true;  // Largest translation std of the fit <= the option.
   double max_translation_sigma_m = 0.0;
@@ -128,8 +128,7 @@ struct LoopSubmap {
 // found, judged as MatchLoop judges (global = true; i = that member's index in the submap,
 // i_from_j relative to it).
 LoopClosure MatchGlobal(const LoopSubmap& submap, const std::vector<Eigen::Vector2d>& scan_j,
-                        const Se2& guess, double window_growth_m,
-                        const LidarLoopsOptions& options);
+                        const Se2& guess, double window_growth_m, const LidarLoopsOptions& options);
 
 // Matches one candidate pair: correlative search around `guess` (i_from_j), ICP from each
 // seed, keeps the best passing seed (or the lowest-fitness one).
@@ -147,7 +146,7 @@ struct LidarLoopsResult {
   std::vector<LoopClosure> tried;       // Every candidate, in candidate order.
   std::vector<Constraint> constraints;  // Accepted closures (source "lidar-loop").
   int num_candidates = 0, num_pass_rule = 0, num_degenerate = 0, num_accepted = 0;
-  int num_fail_fitness = 0;  // Candidates whose best match fails fitness < max_fitness_m2.
+  int num_fail_fitness = 0;     // Candidates whose best match fails fitness < max_fitness_m2.
   int num_global = 0;           // Global searches run ...
   int num_global_found = 0;     // ... returning a pose above global_search.min_score ...
   int num_global_accepted = 0;  // ... and accepted closures among them.
