@@ -470,7 +470,7 @@ lidar_loops:
     # distinct best poses handed to ICP
     num_results: 3
   # global branch-and-bound search from every n-th keyframe (0 = off)
-  global_stride: 1
+  global_stride: 0
   # submaps searched per keyframe
   global_max_candidates: 2
   # a submap: the keyframes this many either side of its centre

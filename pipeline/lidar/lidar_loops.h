@@ -43,8 +43,10 @@ struct LidarLoopsOptions {
   // seed position lies within global_search.linear_window_m plus global_growth_per_m per metre
   // of route separation (at most global_max_growth_m) of j's; the window of the search grows
   // likewise. The best pose seeds ICP against keyframe i and is judged by the same rule and
-  // consistency check. 0 disables (then the CARMEN aces run without radio closes no loop).
-  int global_stride = 1;
+  // consistency check. 0 disables. Off by default: on the building world it accepts a wrong
+  // closure (tests/stages/regression_test.cc); on CARMEN aces without radio it closes loops
+  // that nothing else finds.
+  int global_stride = 0;
   int global_max_candidates = 2;  // Submaps searched per keyframe j.
   // A submap: keyframes i - global_submap_keyframes .. i + global_submap_keyframes, placed in
   // keyframe i's frame by the seed trajectory.
