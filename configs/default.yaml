@@ -479,6 +479,8 @@ lidar_loops:
     num_results: 3
   # global branch-and-bound search from every n-th keyframe (0 = off)
   global_stride: 0
+  # global_stride when the seed is the ICP chain, not a radio trajectory (RADIO=0)
+  global_stride_without_radio: 1
   # submaps searched per keyframe
   global_max_candidates: 2
   # a submap: the keyframes this many either side of its centre

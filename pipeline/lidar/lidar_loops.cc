@@ -25,6 +25,8 @@ void LidarLoopsOptions::Visit(FieldVisitor& v) {
   VisitGroup(v, "search", "correlative coarse search around the radio guess", &search);
   v.Field("global_stride", &global_stride,
           "global branch-and-bound search from every n-th keyframe (0 = off)");
+  v.Field("global_stride_without_radio", &global_stride_without_radio,
+          "global_stride when the seed is the ICP chain, not a radio trajectory (RADIO=0)");
   v.Field("global_max_candidates", &global_max_candidates, "submaps searched per keyframe");
   v.Field("global_submap_keyframes", &global_submap_keyframes,
           "a submap: the keyframes this many either side of its centre");
@@ -58,6 +60,7 @@ void LidarLoopsOptions::Check() const {
   CheckGroup("icp", icp);
   CheckGroup("global_search", global_search);
   Require(global_stride >= 0, "global_stride", "must be >= 0");
+  Require(global_stride_without_radio >= 0, "global_stride_without_radio", "must be >= 0");
   Require(global_max_candidates >= 1, "global_max_candidates", "must be >= 1");
   Require(global_submap_keyframes >= 0, "global_submap_keyframes", "must be >= 0");
   Require(global_growth_per_m >= 0.0, "global_growth_per_m", "must be >= 0");
