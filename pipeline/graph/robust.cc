@@ -139,6 +139,7 @@ void Graduate(PoseGraph& graph, const SolverOptions& options, const GncOptions& 
               const std::vector<double>& threshold, SolveSummary* total, RobustReport* local) {
   SolverOptions warm = options;
   warm.initialization = "given";
+  if (gnc.max_inner_iterations > 0) warm.max_iterations = gnc.max_inner_iterations;
   // First estimate: least squares (Yang et al.) or, with initial_cauchy_scale, a Cauchy kernel.
   *total = SolvePoseGraph(graph, WithCauchy(options, graph, threshold, gnc.initial_cauchy_scale));
   if (!total->usable) return;
