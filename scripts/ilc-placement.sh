@@ -30,10 +30,12 @@ for l in $LIKELIHOODS; do
       --odometry "$run/parsed/odometry.json" --model "$run/radio/model_wifi.json" \
       --technology wifi --config "$d/radio_loops.yaml" --out "$d/loops.json" >"$d/log" 2>&1
     "$BIN/rs-optimize" --odometry "$run/parsed/odometry.json" --constraints "$d/loops.json" \
-      --config "$w/optimize.yaml" --out "$d/traj.json" --out-g2o "$d/graph.g2o" >>"$d/log" 2>&1
+      --config "$w/optimize.yaml" --out "$d/traj.json" --out-g2o "$d/graph.g2o" \
+      --out-g2o-optimized "$d/optimized.g2o" >>"$d/log" 2>&1
     gt=$run/parsed/ground_truth.json
-    read -r n p pw < <(python3 "$here/placement_component.py" "$d/traj.json" "$d/log" "$gt" "$d/graph.g2o")
-    read -r _ j jw < <(python3 "$here/placement_component.py" "$d/traj.json" "$d/log" "$gt")
+    score=(python3 "$here/placement_component.py" "$d/traj.json" "$d/log" "$gt" "$d/optimized.g2o")
+    read -r n p pw < <("${score[@]}" "$d/graph.g2o")
+    read -r _ j jw < <("${score[@]}")
     echo "| $l | $s | $n | $p | $pw | $j | $jw |"
   done
 done

@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
-"""placement_component.py TRAJ OPT_LOG GROUND_TRUTH [G2O]: error of the placed sessions alone.
+"""placement_component.py TRAJ OPT_LOG GROUND_TRUTH G2O_OPTIMIZED [G2O]: error of the placed sessions.
 
 The largest placement component of a multi-session rs-optimize run (session_link none) holds
 the sessions not named in rs-optimize's "sessions ... have no tie" warning (OPT_LOG, its
-stderr). Its poses (TRAJ, or with G2O the initial estimates of rs-optimize --out-g2o, i.e.
-the placement before the joint solve, at TRAJ's node times) are matched to the ground truth
+stderr). Its node poses after the joint solve (G2O_OPTIMIZED, rs-optimize --out-g2o-optimized;
+the node times are found in TRAJ, the trajectory densified between nodes, which passes through
+every node), or with G2O the initial estimates of rs-optimize --out-g2o (the placement before
+the joint solve) at the same node times, are matched to the ground truth
 nearest in time (within 0.05 s, as rs-evaluate), SE2-aligned on those poses alone (closed
 form, Umeyama 1991), and printed as: placed sessions, rmse (m), sessions whose mean error is
 under 10 m. Standard library only.
@@ -16,16 +18,35 @@ import re
 import sys
 
 
-def main(traj_path, log_path, gt_path, g2o_path=None):
+def vertices(path):
+    return [[float(x) for x in l.split()[2:5]] for l in open(path) if l.startswith("VERTEX_SE2")]
+
+
+def node_times(dense, nodes, path):
+    """The times of the dense poses that are the nodes (in order, to the g2o's 10 digits)."""
+    times, k = [], 0
+    for v in nodes:
+        while k < len(dense) and not all(
+                abs(a - b) <= 1e-6 * max(1.0, abs(b)) for a, b in zip(dense[k][1:3], v[0:2])):
+            k += 1
+        if k == len(dense):
+            sys.exit(f"{path}: a vertex at ({v[0]}, {v[1]}) is not on the trajectory")
+        times.append(dense[k][0])
+        k += 1
+    return times
+
+
+def main(traj_path, log_path, gt_path, optimized_path, g2o_path=None):
     gt = json.load(open(gt_path))["poses"]
     gt_t = [p[0] for p in gt]
     traj = json.load(open(traj_path))
-    poses = traj["poses"]
+    nodes = vertices(optimized_path)
+    times = node_times(traj["poses"], nodes, optimized_path)
     if g2o_path:
-        v = [l.split() for l in open(g2o_path) if l.startswith("VERTEX_SE2")]
-        if len(v) != len(poses):
-            sys.exit(f"{g2o_path}: {len(v)} vertices, {traj_path} has {len(poses)} poses")
-        poses = [[p[0], float(l[2]), float(l[3])] for p, l in zip(poses, v)]
+        nodes = vertices(g2o_path)
+        if len(nodes) != len(times):
+            sys.exit(f"{g2o_path}: {len(nodes)} vertices, {optimized_path} has {len(times)}")
+    poses = [[t, v[0], v[1]] for t, v in zip(times, nodes)]
     starts = traj.get("segment_starts_s", [])
     m = re.search(r"sessions ([\d, ]+) \(of", open(log_path).read())
     unplaced = {int(s) for s in m.group(1).split(",")} if m else set()
@@ -58,6 +79,6 @@ def main(traj_path, log_path, gt_path, g2o_path=None):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) not in (4, 5):
+    if len(sys.argv) not in (5, 6):
         sys.exit(__doc__)
     main(*sys.argv[1:])
