@@ -195,7 +195,7 @@ $(foreach f,$(wildcard $(D)/*.d),$(eval $(file <$(f))))
 # RADIO=0 runs odometry + LiDAR SLAM only (scans and odometry, no radio; with LOG= the
 # synthesized radio is ignored): the LiDAR loop search is seeded by the ICP chain
 # ($(L)/traj_icp.json) instead of the WiFi SLAM trajectory, and adds the global
-# branch-and-bound search (rs-lidar-loops --seed icp: lidar_loops.global_stride_without_radio).
+# branch-and-bound search (rs-lidar-loops --radio none: lidar_loops.global_stride_without_radio).
 LIDAR ?= 1
 RADIO ?= 1
 ifeq ($(RADIO),0)
@@ -335,7 +335,7 @@ $(1) $(3) &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json $(2) $(P)/odomet
 	$(BIN)/rs-lidar-loops --scans $(P)/scans.json --points $(P)/scans.ply \
 	  --keyframes $(L)/keyframes.json --trajectory $(2) \
 	  --odometry $(P)/odometry.json --config $(C)/lidar_loops.yaml --out $(1) --depfile $(3) \
-	  $(if $(RADIO_LOOPS),,--seed icp)
+	  $(if $(RADIO_LOOPS),,--radio none)
 endef
 # One Radio+LiDAR optimisation of the ICP chain, LiDAR loops and (when optimize_lidar.sources
 # lists them) the WiFi constraints:

@@ -118,7 +118,7 @@ std::vector<double> AdmissionLevels(const std::vector<double>& threshold,
   if (step <= 0.0 || similarity.size() != threshold.size()) return {};
   double lo = 2.0, hi = -1.0;
   for (size_t k = 0; k < threshold.size(); ++k) {
-    if (threshold[k] <= 0.0) continue;
+    if (threshold[k] <= 0.0 || similarity[k] <= 0.0) continue;  // No similarity: first band.
     lo = std::min(lo, similarity[k]);
     hi = std::max(hi, similarity[k]);
   }
@@ -204,9 +204,9 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
     Graduate(graph, options, gnc, threshold, &total, &local);
   } else {
     // Graduated admission: GNC on the first band alone (the others weigh 0), then each lower
-    // band joins, every admitted edge decided once at the current estimate.
+    // band joins, and every edge admitted so far is decided again at the current estimate.
     const auto admitted = [&](size_t k, double level) {
-      return threshold[k] > 0.0 && similarity[k] >= level - 1e-12;
+      return threshold[k] > 0.0 && (similarity[k] <= 0.0 || similarity[k] >= level - 1e-12);
     };
     std::vector<double> first(threshold.size(), 0.0);
     for (size_t k = 0; k < threshold.size(); ++k) {

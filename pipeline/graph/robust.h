@@ -46,10 +46,11 @@ struct GncOptions {
   // Graduated admission by similarity (start least_squares; 0 = off). Radio closures are
   // admitted in bands of this width, most similar first: GNC solves the band with the highest
   // similarity alone, then each lower band joins at the estimate of the bands above it, where
-  // every admitted closure is decided by TLS once (kept when |r| <= c) and the graph solved
-  // again. A false closure of a low band then meets an estimate the true closures of the high
-  // bands have already corrected, not the least-squares solution its like distort. Edges
-  // without a similarity (odometry, g2o input) are unaffected.
+  // every closure admitted so far (the new band's and the earlier ones') is decided by TLS
+  // (kept when |r| <= c) and the graph solved again. A false closure of a low band then meets
+  // an estimate the true closures of the high bands have already corrected, not the
+  // least-squares solution its like distort. GNC edges without a similarity (<= 0, e.g.
+  // LiDAR loops) join with the first band; edges outside GNC are unaffected.
   double admission_step = 0.0;
 
   void Visit(FieldVisitor& v);
@@ -90,8 +91,8 @@ double EdgeWhitenedNorm(const PoseGraph& graph, const GraphEdge& e, double epsil
 // final_cauchy_scale), from the GNC estimate and from the initial values; the lower cost
 // wins. Without a GNC family this is one SolvePoseGraph. Iteration counts of the returned
 // summary add up over all solves.
-// similarity: per graph edge, the closure's similarity (used by admission_step; empty = none
-// known, admission off).
+// similarity: per graph edge, the closure's similarity (used by admission_step; <= 0 = none;
+// empty = none known, admission off).
 SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const GncOptions& gnc,
                          RobustReport* report, const std::vector<double>& similarity = {});
 

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "pipeline/core/error.h"
@@ -224,6 +225,7 @@ LoopClosure MatchGlobal(const LoopSubmap& submap, const std::vector<Eigen::Vecto
       l.i = static_cast<int>(m);
     }
   }
+  if (!std::isfinite(best_sq)) return l;  // No member has the points to match against.
   const std::vector<Eigen::Vector2d>& scan_i = *submap.scans[l.i];
   const Se2 member_from_centre = submap.centre_from_member[l.i].Inverse();
   l.search_score = seed->score;
@@ -322,6 +324,27 @@ LoopSubmap MakeSubmap(const std::vector<PreparedScan>& prepared,
   return out;
 }
 
+// A global match can land on a pair (i, j) that a seeded candidate or another submap already
+// matched: of the closures of one pair that pass the rule, only the best fitting one keeps
+// passing, so that a pair never counts twice in the graph or confirms itself in the
+// consistency check. Returns how many were demoted.
+int KeepBestOfEachPair(std::vector<LoopClosure>* tried) {
+  std::map<std::pair<int, int>, size_t> best;
+  int demoted = 0;
+  for (size_t k = 0; k < tried->size(); ++k) {
+    LoopClosure& l = (*tried)[k];
+    if (!l.passes_rule) continue;
+    const auto [it, inserted] = best.emplace(std::make_pair(l.i, l.j), k);
+    if (inserted) continue;
+    LoopClosure& other = (*tried)[it->second];
+    LoopClosure& loser = l.icp.fitness_m2 < other.icp.fitness_m2 ? other : l;
+    if (&loser == &other) it->second = k;
+    loser.passes_rule = false;
+    ++demoted;
+  }
+  return demoted;
+}
+
 }  // namespace
 
 LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
@@ -393,6 +416,7 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
     record(std::move(l), i, j);
   }
   progress.Done();
+  result.num_pass_rule -= KeepBestOfEachPair(&result.tried);
   CheckLoopConsistency(odom, route_m, options, &result.tried);
   for (const LoopClosure& l : result.tried) {
     if (!l.accepted) continue;

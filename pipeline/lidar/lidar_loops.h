@@ -47,10 +47,10 @@ struct LidarLoopsOptions {
   // closure (tests/stages/regression_test.cc); on CARMEN aces without radio it closes loops
   // that nothing else finds.
   int global_stride = 0;
-  // The global_stride used instead when the seed trajectory is the ICP chain rather than a
-  // radio trajectory (rs-lidar-loops --seed icp, as `make run RADIO=0` passes): without radio
-  // nothing else finds loops after metres of drift. On CARMEN aces without radio it is what
-  // closes the loops (docs/results.md, carmen-aces-lidar-only).
+  // The global_stride used instead when the campaign has no radio (rs-lidar-loops --radio
+  // none, which `make run RADIO=0` passes to both passes): the seed is then the ICP chain or a
+  // trajectory optimized from it, and nothing else finds loops after metres of drift. On CARMEN
+  // aces without radio it is what closes the loops (docs/results.md, carmen-aces-lidar-only).
   int global_stride_without_radio = 1;
   int global_max_candidates = 2;  // Submaps searched per keyframe j.
   // A submap: keyframes i - global_submap_keyframes .. i + global_submap_keyframes, placed in

@@ -59,6 +59,8 @@ void RadioLoopOptions::Check() const {
           "must be in [0, 1)");
   Require(max_anchors_per_place >= 1, "max_anchors_per_place", "must be >= 1");
   Require(max_per_place_pair >= 0, "max_per_place_pair", "must be >= 0");
+  Require(max_per_place_pair == 0 || place_similarity > 0.0, "max_per_place_pair",
+          "needs the place search (place_similarity > 0)");
   CheckGroup("consistency", consistency);
   CheckGroup("merge", merge);
 }

@@ -21,17 +21,18 @@ int main(int argc, char** argv) {
        {"keyframes", "keyframes JSON from rs-lidar-odometry"},
        {"trajectory", "Radio SLAM trajectory JSON (e.g. traj_wifi.json)"},
        {"odometry", "odometry.json from rs-parse"},
-       rs::ValueFlag("seed", "KIND",
-                     "radio (default): --trajectory is Radio SLAM; icp: the ICP chain, no radio "
+       rs::ValueFlag("radio", "USED",
+                     "used (default): --trajectory comes from Radio SLAM; none: the campaign "
+                     "has no radio, --trajectory from the ICP chain alone "
                      "(lidar_loops.global_stride_without_radio applies)"),
        {"out", "loop closure constraints JSON", true, true}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     auto options = rs::LoadStageOptions<rs::LidarLoopsOptions>(spec, args);
-    const std::string seed = args.Has("seed") ? args.Get("seed") : "radio";
-    if (seed != "radio" && seed != "icp") {
-      throw rs::InputError("--seed", 0, "'" + seed + "': expected radio or icp");
+    const std::string radio_used = args.Has("radio") ? args.Get("radio") : "used";
+    if (radio_used != "used" && radio_used != "none") {
+      throw rs::InputError("--radio", 0, "'" + radio_used + "': expected used or none");
     }
-    if (seed == "icp") options.global_stride = options.global_stride_without_radio;
+    if (radio_used == "none") options.global_stride = options.global_stride_without_radio;
     const auto scans = rs::ReadScans(args.Get("scans"), args.Get("points"));
     rs::ScanPrepOptions scan_prep;  // As rs-lidar-odometry prepared the keyframes.
     const auto keyframes = rs::ReadKeyframesJson(args.Get("keyframes"), &scans, &scan_prep);
