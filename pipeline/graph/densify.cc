@@ -56,9 +56,9 @@ Trajectory DensifyByOdometry(const Trajectory& nodes, const Trajectory& odometry
       out.push_back({p.t_s, Carried(nodes[k], *odom_from_node[k], p.world_from_robot)});
       continue;
     }
-    // Between two nodes: the node's correction world_from_odom = world_from_node * odom_from_node^-1
-    // interpolated (at constant velocity, Interpolate) from the earlier node's to the later
-    // one's, so the dense trajectory is continuous and passes through every node.
+    // Between two nodes: the node's correction world_from_odom = world_from_node *
+    // odom_from_node^-1 interpolated (at constant velocity, Interpolate) from the earlier node's to
+    // the later one's, so the dense trajectory is continuous and passes through every node.
     const Se2 world_from_odom_a = nodes[a].world_from_robot * odom_from_node[a]->Inverse();
     const Se2 world_from_odom_b = nodes[b].world_from_robot * odom_from_node[b]->Inverse();
     const double alpha = (p.t_s - nodes[a].t_s) / (nodes[b].t_s - nodes[a].t_s);

@@ -101,8 +101,9 @@ std::vector<int> GaugeNodes(const PoseGraph& graph, int num_sessions);
 // an ICP chain).
 //
 // Throws InputError(file, 0, "constraints[k]...") when a constraint time is outside the odometry
-// time span or between two sessions (BetweenSessions), or an information matrix is not symmetric positive semi-definite, and
-// InputError(odometry_path, ...) for an odometry with fewer than 2 poses.
+// time span or between two sessions (BetweenSessions), or an information matrix is not symmetric
+// positive semi-definite, and InputError(odometry_path, ...) for an odometry with fewer than 2
+// poses.
 //
 // `segment_starts_s`: the odometry's segment starts (from ReadTrajectoryJson), i.e. session
 // boundaries; graph.session holds each node's session. An odometry edge whose interval contains

@@ -271,8 +271,7 @@ std::string RadioLoopStatsJson(const RadioLoopStats& s) {
     << ",\"num_outside_odometry\":" << s.num_outside_odometry << ",\"num_places\":" << s.num_places
     << ",\"num_anchors\":" << s.num_anchors << ",\"candidates_examined\":" << s.candidates_examined
     << ",\"above_similarity\":" << s.above_similarity << ",\"too_broad\":" << s.too_broad
-    << ",\"accepted\":" << s.accepted << ",\"place_pair_dropped\":" << s.place_pair_dropped
-    << "}}";
+    << ",\"accepted\":" << s.accepted << ",\"place_pair_dropped\":" << s.place_pair_dropped << "}}";
   return o.str();
 }
 

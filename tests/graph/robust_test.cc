@@ -10,6 +10,18 @@
 namespace rs {
 namespace {
 
+// A WiFi distance closure of 0.5 m (sigma 0.5 m) between nodes i and j.
+GraphEdge WifiClosure(int i, int j) {
+  GraphEdge e;
+  e.type = GraphEdge::Type::kDistance;
+  e.i = i;
+  e.j = j;
+  e.distance_m = 0.5;
+  e.sigma_m = 0.5;
+  e.family = "wifi";
+  return e;
+}
+
 TEST(TlsWeight, OneInsideZeroOutsideGraduatedBetween) {
   const double c = 3.0, mu = 1.0;
   // Inner bound mu/(mu+1) c^2 = 4.5, outer (mu+1)/mu c^2 = 18.
@@ -69,14 +81,7 @@ Scenario TwoLaps(double false_share, unsigned seed) {
   }
   int n_true = 0;
   for (int k = n_lap; k < n; k += 2) {
-    GraphEdge e;
-    e.type = GraphEdge::Type::kDistance;
-    e.i = k - n_lap;
-    e.j = k;
-    e.distance_m = 0.5;
-    e.sigma_m = 0.5;
-    e.family = "wifi";
-    s.graph.edges.push_back(e);
+    s.graph.edges.push_back(WifiClosure(k - n_lap, k));
     s.is_false.push_back(false);
     ++n_true;
   }
@@ -194,14 +199,7 @@ TEST(SolveRobust, StartAtInitialKeepsTheTrustedEstimate) {
   const double e_clean = MeanError(clean, base.truth);
   const int n_lap = static_cast<int>(base.truth.size()) / 2;
   for (int k = n_lap; k < 2 * n_lap; ++k) {
-    GraphEdge e;
-    e.type = GraphEdge::Type::kDistance;
-    e.i = (k - n_lap + 8) % n_lap;
-    e.j = k;
-    e.distance_m = 0.5;
-    e.sigma_m = 0.5;
-    e.family = "wifi";
-    base.graph.edges.push_back(e);
+    base.graph.edges.push_back(WifiClosure((k - n_lap + 8) % n_lap, k));
     base.is_false.push_back(true);
   }
   base.graph.world_from_node = clean.world_from_node;
@@ -239,14 +237,7 @@ TEST(SolveRobust, GraduatedAdmissionByBandsOutlastsAConsistentAlias) {
   const int n_lap = static_cast<int>(base.truth.size()) / 2;
   for (int shift : {8, 9}) {
     for (int k = n_lap; k < 2 * n_lap; k += 2) {
-      GraphEdge e;
-      e.type = GraphEdge::Type::kDistance;
-      e.i = (k - n_lap + shift) % n_lap;
-      e.j = k;
-      e.distance_m = 0.5;
-      e.sigma_m = 0.5;
-      e.family = "wifi";
-      base.graph.edges.push_back(e);
+      base.graph.edges.push_back(WifiClosure((k - n_lap + shift) % n_lap, k));
       base.is_false.push_back(true);
       similarity.push_back(0.82);
     }

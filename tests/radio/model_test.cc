@@ -119,10 +119,8 @@ TEST(Model, TrainingPairsFollowOdometryBand) {
   // across a session start).
   const double t_cut = set.fingerprints[set.fingerprints.size() / 2].t_s;
   const Trajectory& odo = w.ground_truth;
-  const auto at_cut =
-      std::lower_bound(odo.begin(), odo.end(), t_cut, [](const StampedPose& p, double t) {
-        return p.t_s < t;
-      });
+  const auto at_cut = std::lower_bound(odo.begin(), odo.end(), t_cut,
+                                       [](const StampedPose& p, double t) { return p.t_s < t; });
   const double cut = at_cut->t_s, before_cut = (at_cut - 1)->t_s;
   const auto in_gap = [&](int n) {
     return set.fingerprints[n].t_s > before_cut && set.fingerprints[n].t_s < cut;
