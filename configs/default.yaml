@@ -179,6 +179,8 @@ radio_loops:
   min_travel_m: 100
   # session: min_travel_m only within a session (pairs across sessions always are candidates); campaign: for every pair
   min_travel_scope: session
+  # a fingerprint this close (s) to a session's end, in the gap, is placed at that end
+  session_end_snap_s: 2
   # candidates must have similarity above this
   min_similarity: 0.9
   # keep the best partner per cluster of partners closer than this along the path (m); 0 = off

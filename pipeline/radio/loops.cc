@@ -19,6 +19,8 @@ void RadioLoopOptions::Visit(FieldVisitor& v) {
   v.Field("min_travel_scope", &min_travel_scope,
           "session: min_travel_m only within a session (pairs across sessions always are "
           "candidates); campaign: for every pair");
+  v.Field("session_end_snap_s", &session_end_snap_s,
+          "a fingerprint this close (s) to a session's end, in the gap, is placed at that end");
   v.Field("min_similarity", &min_similarity, "candidates must have similarity above this");
   v.Field("thin_cluster_m", &thin_cluster_m,
           "keep the best partner per cluster of partners closer than this along the path (m); "
@@ -47,6 +49,8 @@ void RadioLoopOptions::Check() const {
   Require(std::isfinite(min_travel_m) && min_travel_m >= 0.0, "min_travel_m", "must be >= 0");
   Require(min_travel_scope == "session" || min_travel_scope == "campaign", "min_travel_scope",
           "must be session or campaign");
+  Require(std::isfinite(session_end_snap_s) && session_end_snap_s >= 0.0, "session_end_snap_s",
+          "must be >= 0");
   Require(min_similarity >= 0.0 && min_similarity < 1.0, "min_similarity", "must be in [0, 1)");
   Require(std::isfinite(thin_cluster_m) && thin_cluster_m >= 0.0, "thin_cluster_m", "must be >= 0");
   Require(max_per_node >= 0, "max_per_node", "must be >= 0");
@@ -181,7 +185,8 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
   RadioLoopStats local;
   local.num_fingerprints = static_cast<int>(set.fingerprints.size());
   // Keep the fingerprints inside the odometry span, with their travelled distance.
-  const auto located = LocateOnOdometry(set.fingerprints, odometry, segment_starts_s);
+  const auto located =
+      LocateOnOdometry(set.fingerprints, odometry, segment_starts_s, options.session_end_snap_s);
   std::vector<Fingerprint> fps;
   std::vector<double> travel_m;
   for (size_t n = 0; n < located.size(); ++n) {
@@ -190,6 +195,7 @@ std::vector<Constraint> DetectRadioLoops(const FingerprintSet& set, const Trajec
       continue;
     }
     fps.push_back(set.fingerprints[n]);
+    fps.back().t_s = located[n]->t_s;  // Moved onto a session's end pose when snapped.
     travel_m.push_back(located[n]->travelled_m);
   }
   // The search coordinate: travelled distance, plus (min_travel_scope "session") a jump larger

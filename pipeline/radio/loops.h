@@ -23,6 +23,11 @@ struct RadioLoopOptions {
   // "session": min_travel_m applies within a session only; "campaign": to every pair, as
   // along one odometry (the rule before sessions).
   std::string min_travel_scope = "session";
+  // A fingerprint in the gap between two sessions, at most this long (s) after the earlier
+  // session's last odometry pose or before the later one's first, is placed at that pose (the
+  // phone's scan outlasts or precedes its trace); farther into the gap it is left out, never
+  // interpolated across the gap (LocateOnOdometry).
+  double session_end_snap_s = 2.0;
   // Candidates must have an Eq. 2 similarity above this. The paper uses 0.7 (configs/paper.yaml);
   // on the sample worlds 0.7 admits tens of thousands of closures between places 20+ m apart
   // and WiFi SLAM ends worse than odometry, while 0.9 with thinning and the linear transform

@@ -86,16 +86,19 @@ struct RadioModel {
   double Quantile(double s, double level) const;
 };
 
-// Per fingerprint: travelled distance along odometry at its time (m) and its odometry pose;
-// nullopt when the time lies outside the odometry or between two of its sessions
-// (`segment_starts_s`, BetweenSessions: never interpolated across a session start).
+// Per fingerprint: the odometry time it is placed at, the travelled distance along odometry
+// there (m) and its odometry pose. A time between two sessions (`segment_starts_s`,
+// BetweenSessions) is never interpolated across the gap: within session_end_snap_s of the
+// earlier session's last pose or the later one's first, it is placed at that pose (t_s moved
+// there); farther, and outside the odometry, nullopt.
 struct OdometryAtFingerprint {
+  double t_s = 0.0;
   double travelled_m = 0.0;
   Se2 world_from_robot;
 };
 std::vector<std::optional<OdometryAtFingerprint>> LocateOnOdometry(
     const std::vector<Fingerprint>& fingerprints, const Trajectory& odometry,
-    const std::vector<double>& segment_starts_s = {});
+    const std::vector<double>& segment_starts_s = {}, double session_end_snap_s = 0.0);
 
 // A labelled training pair.
 struct TrainingPair {

@@ -160,6 +160,27 @@ TEST(Model, LocateOnOdometryNeverInterpolatesAcrossASessionStart) {
   EXPECT_NEAR(at[3]->world_from_robot.x(), 51.0, 1e-9);
 }
 
+TEST(Model, LocateOnOdometryPlacesScansNearASessionEndAtThatEnd) {
+  // As above: session 0 ends at 2 s (x = 2 m), session 1 starts at 10 s (x = 50 m).
+  const Trajectory odo = {
+      {0.0, Se2()}, {2.0, Se2(2, 0, 0)}, {10.0, Se2(50, 0, 0)}, {12.0, Se2(52, 0, 0)}};
+  std::vector<Fingerprint> fps(3);
+  fps[0].t_s = 2.5;  // Half a second after session 0's last pose.
+  fps[1].t_s = 6.0;  // Mid-gap: 4 s from either end.
+  fps[2].t_s = 9.2;  // 0.8 s before session 1's first pose.
+  const auto at = LocateOnOdometry(fps, odo, {10.0}, 1.0);
+  ASSERT_TRUE(at[0] && at[2]);
+  EXPECT_FALSE(at[1].has_value());
+  EXPECT_NEAR(at[0]->t_s, 2.0, 1e-12);
+  EXPECT_NEAR(at[0]->world_from_robot.x(), 2.0, 1e-9);
+  EXPECT_NEAR(at[0]->travelled_m, 2.0, 1e-9);
+  EXPECT_NEAR(at[2]->t_s, 10.0, 1e-12);
+  EXPECT_NEAR(at[2]->world_from_robot.x(), 50.0, 1e-9);
+  // A tolerance of 0 leaves out everything in the gap.
+  const auto strict = LocateOnOdometry(fps, odo, {10.0}, 0.0);
+  EXPECT_FALSE(strict[0] || strict[1] || strict[2]);
+}
+
 TEST(Model, SyntheticWorldGivesDistanceFallingWithSimilarity) {
   const SyntheticWorld w = MakeSyntheticWorld(3, 40, 3.0, 42);
   TrainOptions o;
