@@ -133,13 +133,20 @@ std::vector<double> AdmissionLevels(const std::vector<double>& threshold,
   return levels;
 }
 
+// The options of a GNC re-weighting step: warm-started from the current estimate (no new
+// initial guess), at most gnc.max_inner_iterations minimizer iterations when that is set.
+SolverOptions ReweightingOptions(const SolverOptions& options, const GncOptions& gnc) {
+  SolverOptions warm = options;
+  warm.initialization = "given";
+  if (gnc.max_inner_iterations > 0) warm.max_iterations = gnc.max_inner_iterations;
+  return warm;
+}
+
 // Least-squares (or Cauchy) solve, then the GNC-TLS graduation over the edges with
 // threshold > 0 (Yang et al. 2020); the other edges keep their weights.
 void Graduate(PoseGraph& graph, const SolverOptions& options, const GncOptions& gnc,
               const std::vector<double>& threshold, SolveSummary* total, RobustReport* local) {
-  SolverOptions warm = options;
-  warm.initialization = "given";
-  if (gnc.max_inner_iterations > 0) warm.max_iterations = gnc.max_inner_iterations;
+  const SolverOptions warm = ReweightingOptions(options, gnc);
   // First estimate: least squares (Yang et al.) or, with initial_cauchy_scale, a Cauchy kernel.
   *total = SolvePoseGraph(graph, WithCauchy(options, graph, threshold, gnc.initial_cauchy_scale));
   if (!total->usable) return;
@@ -186,9 +193,7 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
   const std::vector<Se2> initial = graph.world_from_node;
   // The GNC continuation warm-starts every later solve from the previous estimate: no new
   // initial guess (SolverOptions::initialization) inside the loop.
-  SolverOptions warm = options;
-  warm.initialization = "given";
-  if (gnc.max_inner_iterations > 0) warm.max_iterations = gnc.max_inner_iterations;
+  const SolverOptions warm = ReweightingOptions(options, gnc);
   const bool from_initial = any && gnc.start == "initial";
   const std::vector<double> levels =
       from_initial ? std::vector<double>{}
