@@ -288,6 +288,20 @@ optimize:
     admission_step: 0
     # least_squares (Yang et al.) | initial (TLS decision at the initial estimate, once) | auto (initial with --initial)
     start: auto
+    # sequence consistency test of the loaded GNC closures before the solve (radio_loops.consistency's test)
+    consistency:
+      # none | sequence: keep only closures corroborated by nearby consistent closures
+      method: none
+      # supporters' ends lie within this path distance (m)
+      window_m: 10
+      # supporters needed to keep a closure
+      min_support: 2
+      # closure standard deviations allowed in the pairwise test
+      tolerance_sigma: 2
+      # odometry displacement error per m of path (m/m)
+      drift_per_m: 0.05
+    # GNC edges failing the consistency test: reject (left out) | warm_start (left out of the first solve only)
+    unsupported: reject
   # warn when more than warn_share of a family's kept edges end beyond this many sigmas
   warn_sigma: 5
   # share of a family's kept edges (see warn_sigma)
@@ -634,6 +648,20 @@ optimize_lidar:
     admission_step: 0
     # least_squares (Yang et al.) | initial (TLS decision at the initial estimate, once) | auto (initial with --initial)
     start: auto
+    # sequence consistency test of the loaded GNC closures before the solve (radio_loops.consistency's test)
+    consistency:
+      # none | sequence: keep only closures corroborated by nearby consistent closures
+      method: none
+      # supporters' ends lie within this path distance (m)
+      window_m: 10
+      # supporters needed to keep a closure
+      min_support: 2
+      # closure standard deviations allowed in the pairwise test
+      tolerance_sigma: 2
+      # odometry displacement error per m of path (m/m)
+      drift_per_m: 0.05
+    # GNC edges failing the consistency test: reject (left out) | warm_start (left out of the first solve only)
+    unsupported: reject
   # warn when more than warn_share of a family's kept edges end beyond this many sigmas
   warn_sigma: 5
   # share of a family's kept edges (see warn_sigma)

@@ -226,7 +226,8 @@ OptimizeResult RunOptimize(const OptimizeInputs& inputs, const OptimizeOptions& 
   const SolverOptions solver = options.Solver();
   GncOptions gnc = options.gnc;
   if (gnc.start == "auto") gnc.start = given ? "initial" : "least_squares";
-  result.summary = SolveRobust(graph, solver, gnc, &result.robust, EdgeSimilarity(graph, files));
+  result.summary = SolveRobust(graph, solver, gnc, &result.robust, EdgeSimilarity(graph, files),
+                               EdgeSupport(graph, files, inputs.odometry, gnc.consistency));
   result.trajectory = DensifyByOdometry(NodeTrajectory(graph), inputs.odometry, segment_starts_s);
   result.trajectory_session_starts_s = SessionStartsOn(
       result.trajectory, segment_starts_s, inputs.session_names, &result.trajectory_session_names);
@@ -357,7 +358,9 @@ std::string OptimizeSummaryJson(const OptimizeResult& r) {
   j["families"] = std::move(families);
   Json robust = Json::object();
   for (const RobustFamilyReport& f : r.robust.families) {
-    robust[f.family] = {{"num_kept", f.num_kept}, {"num_rejected", f.num_rejected}};
+    robust[f.family] = {{"num_kept", f.num_kept},
+                        {"num_rejected", f.num_rejected},
+                        {"num_unsupported", f.num_unsupported}};
   }
   j["gnc_outer_iterations"] = r.robust.outer_iterations;
   j["gnc"] = std::move(robust);

@@ -68,6 +68,13 @@ void GncOptions::Visit(FieldVisitor& v) {
   v.Field("start", &start,
           "least_squares (Yang et al.) | initial (TLS decision at the initial estimate, once) "
           "| auto (initial with --initial)");
+  VisitGroup(v, "consistency",
+             "sequence consistency test of the loaded GNC closures before the solve "
+             "(radio_loops.consistency's test)",
+             &consistency);
+  v.Field("unsupported", &unsupported,
+          "GNC edges failing the consistency test: reject (left out) | warm_start (left out of "
+          "the first solve only)");
 }
 
 void GncOptions::Check() const {
@@ -86,6 +93,24 @@ void GncOptions::Check() const {
           "admission_step", "must be 0 or in [0.01, 1]");
   Require(start == "least_squares" || start == "initial" || start == "auto", "start",
           "must be least_squares, initial or auto");
+  CheckGroup("consistency", consistency);
+  Require(unsupported == "reject" || unsupported == "warm_start", "unsupported",
+          "must be reject or warm_start");
+}
+
+std::vector<int> EdgeSupport(const PoseGraph& graph, const std::vector<ConstraintFile>& files,
+                             const Trajectory& odometry,
+                             const radio::ConsistencyOptions& options) {
+  std::vector<int> out(graph.edges.size(), -1);
+  if (options.method == "none") return out;
+  std::vector<Constraint> all;
+  for (const ConstraintFile& f : files) all.insert(all.end(), f.constraints.begin(), f.constraints.end());
+  const std::vector<int> by_constraint = radio::CountSupport(all, odometry, options, nullptr);
+  for (size_t k = 0; k < graph.edges.size(); ++k) {
+    const int c = graph.edges[k].constraint_index;
+    if (c >= 0 && c < static_cast<int>(by_constraint.size())) out[k] = by_constraint[c];
+  }
+  return out;
 }
 
 double EdgeWhitenedNorm(const PoseGraph& graph, const GraphEdge& e, double epsilon_m) {
@@ -176,103 +201,146 @@ void Graduate(PoseGraph& graph, const SolverOptions& options, const GncOptions& 
 
 }  // namespace
 
-SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const GncOptions& gnc,
-                         RobustReport* report, const std::vector<double>& similarity) {
-  // Threshold per edge (sigmas); 0 = not a GNC edge.
+namespace {
+
+// Per edge its TLS threshold (sigmas) from its family's "gnc" loss; 0 = not a GNC edge. Every
+// edge's weight is reset to 1.
+std::vector<double> GncThresholds(PoseGraph& graph, const SolverOptions& options) {
   std::vector<double> threshold(graph.edges.size(), 0.0);
-  bool any = false;
   for (size_t k = 0; k < graph.edges.size(); ++k) {
     const LossSpec* spec = FindLoss(options.losses, graph.edges[k].family);
-    if (spec != nullptr && spec->type == "gnc") {
-      threshold[k] = spec->scale;
-      any = true;
-    }
+    if (spec != nullptr && spec->type == "gnc") threshold[k] = spec->scale;
     graph.edges[k].weight = 1.0;
   }
+  return threshold;
+}
+
+// GNC edges the consistency test found with too few supporters (support in [0, min_support)).
+std::vector<bool> Unsupported(const std::vector<double>& threshold, const std::vector<int>& support,
+                              const GncOptions& gnc) {
+  std::vector<bool> out(threshold.size(), false);
+  if (gnc.consistency.method == "none" || support.size() != threshold.size()) return out;
+  for (size_t k = 0; k < threshold.size(); ++k) {
+    out[k] = threshold[k] > 0.0 && support[k] >= 0 && support[k] < gnc.consistency.min_support;
+  }
+  return out;
+}
+
+// Graduated admission (see GncOptions::admission_step): GNC on the first band alone (the
+// others weigh 0), then each lower band joins, and every edge admitted so far is decided again
+// at the current estimate.
+void SolveByAdmission(PoseGraph& graph, const SolverOptions& options, const GncOptions& gnc,
+                      const std::vector<double>& threshold, const std::vector<double>& similarity,
+                      const std::vector<double>& levels, SolveSummary* total,
+                      RobustReport* local) {
+  const SolverOptions warm = ReweightingOptions(options, gnc);
+  const auto admitted = [&](size_t k, double level) {
+    return threshold[k] > 0.0 && (similarity[k] <= 0.0 || similarity[k] >= level - 1e-12);
+  };
+  std::vector<double> first(threshold.size(), 0.0);
+  for (size_t k = 0; k < threshold.size(); ++k) {
+    if (admitted(k, levels.front())) first[k] = threshold[k];
+    if (threshold[k] > 0.0 && first[k] <= 0.0) graph.edges[k].weight = 0.0;
+  }
+  Graduate(graph, options, gnc, first, total, local);
+  for (size_t n = 1; n < levels.size() && total->usable; ++n) {
+    for (size_t k = 0; k < threshold.size(); ++k) {
+      if (!admitted(k, levels[n])) continue;
+      graph.edges[k].weight =
+          EdgeWhitenedNorm(graph, graph.edges[k], options.distance_epsilon_m) <= threshold[k];
+    }
+    Accumulate(total, SolvePoseGraph(graph, warm));
+    ++local->outer_iterations;
+  }
+}
+
+// Final solve on binarised weights (kept edges count fully, rejected ones not at all), with
+// the kept GNC edges under final_cauchy_scale, from both the GNC estimate and the initial
+// values: both minimise the same inlier problem, the lower cost wins.
+void SolveFinal(PoseGraph& graph, const SolverOptions& options, const GncOptions& gnc,
+                const std::vector<double>& threshold, const std::vector<Se2>& initial,
+                SolveSummary* total, RobustReport* local) {
+  for (size_t k = 0; k < graph.edges.size(); ++k) {
+    if (threshold[k] > 0.0) graph.edges[k].weight = graph.edges[k].weight >= 0.5 ? 1.0 : 0.0;
+  }
+  const SolverOptions final_options = WithCauchy(options, graph, threshold, gnc.final_cauchy_scale);
+  PoseGraph cold = graph;
+  cold.world_from_node = initial;
+  SolverOptions warm_final = final_options;
+  warm_final.initialization = "given";
+  const SolveSummary warm_summary = SolvePoseGraph(graph, warm_final);
+  const SolveSummary cold_summary = SolvePoseGraph(cold, final_options);
+  local->outer_iterations += 2;
+  const bool take_cold = cold_summary.usable && cold_summary.final_cost < warm_summary.final_cost;
+  Accumulate(total, warm_summary);
+  Accumulate(total, cold_summary);
+  if (take_cold) {
+    graph.world_from_node = cold.world_from_node;
+    total->final_cost = cold_summary.final_cost;
+    total->families = cold_summary.families;
+  } else {
+    total->usable = warm_summary.usable;
+    total->termination = warm_summary.termination;
+    total->final_cost = warm_summary.final_cost;
+    total->families = warm_summary.families;
+    total->warnings = warm_summary.warnings;  // The taken solve's, not the cold one's.
+  }
+}
+
+// Weights per edge and kept / rejected counts per GNC family (gnc_edge: the family's loss is
+// "gnc", whether or not the consistency test left the edge out).
+void FillReport(const PoseGraph& graph, const std::vector<bool>& gnc_edge,
+                const std::vector<bool>& unsupported, RobustReport* local) {
+  std::map<std::string, RobustFamilyReport> families;
+  for (size_t k = 0; k < graph.edges.size(); ++k) {
+    const GraphEdge& e = graph.edges[k];
+    local->weights.push_back(e.weight);
+    if (!gnc_edge[k]) continue;
+    RobustFamilyReport& f = families[e.family];
+    f.family = e.family;
+    (e.weight >= 0.5 ? f.num_kept : f.num_rejected) += 1;
+    f.num_unsupported += unsupported[k];
+  }
+  for (auto& kv : families) local->families.push_back(kv.second);
+}
+
+}  // namespace
+
+SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const GncOptions& gnc,
+                         RobustReport* report, const std::vector<double>& similarity,
+                         const std::vector<int>& support) {
+  // Threshold per edge (sigmas); 0 = not a GNC edge (or one the front-end rejected).
+  std::vector<double> threshold = GncThresholds(graph, options);
+  std::vector<bool> gnc_edge(threshold.size());
+  for (size_t k = 0; k < threshold.size(); ++k) gnc_edge[k] = threshold[k] > 0.0;
+  const std::vector<bool> unsupported = Unsupported(threshold, support, gnc);
+  for (size_t k = 0; k < threshold.size(); ++k) {
+    if (!unsupported[k]) continue;
+    graph.edges[k].weight = 0.0;  // Out of the first solve ("warm_start") or of all ("reject").
+    if (gnc.unsupported == "reject") threshold[k] = 0.0;
+  }
+  const bool any = std::any_of(threshold.begin(), threshold.end(), [](double t) { return t > 0; });
   RobustReport local;
   const std::vector<Se2> initial = graph.world_from_node;
-  // The GNC continuation warm-starts every later solve from the previous estimate: no new
-  // initial guess (SolverOptions::initialization) inside the loop.
-  const SolverOptions warm = ReweightingOptions(options, gnc);
   const bool from_initial = any && gnc.start == "initial";
   const std::vector<double> levels =
       from_initial ? std::vector<double>{}
                    : AdmissionLevels(threshold, similarity, gnc.admission_step);
   SolveSummary total;
   if (from_initial) {
+    // The GNC continuation warm-starts from the given estimate: no new initial guess.
     DecideAtInitial(graph, threshold, options.distance_epsilon_m);
-    total = SolvePoseGraph(graph, warm);
+    total = SolvePoseGraph(graph, ReweightingOptions(options, gnc));
     ++local.outer_iterations;
   } else if (!any) {
     total = SolvePoseGraph(graph, options);
   } else if (levels.empty()) {
     Graduate(graph, options, gnc, threshold, &total, &local);
   } else {
-    // Graduated admission: GNC on the first band alone (the others weigh 0), then each lower
-    // band joins, and every edge admitted so far is decided again at the current estimate.
-    const auto admitted = [&](size_t k, double level) {
-      return threshold[k] > 0.0 && (similarity[k] <= 0.0 || similarity[k] >= level - 1e-12);
-    };
-    std::vector<double> first(threshold.size(), 0.0);
-    for (size_t k = 0; k < threshold.size(); ++k) {
-      if (admitted(k, levels.front())) first[k] = threshold[k];
-      if (threshold[k] > 0.0 && first[k] <= 0.0) graph.edges[k].weight = 0.0;
-    }
-    Graduate(graph, options, gnc, first, &total, &local);
-    for (size_t n = 1; n < levels.size() && total.usable; ++n) {
-      for (size_t k = 0; k < threshold.size(); ++k) {
-        if (!admitted(k, levels[n])) continue;
-        graph.edges[k].weight =
-            EdgeWhitenedNorm(graph, graph.edges[k], options.distance_epsilon_m) <= threshold[k];
-      }
-      Accumulate(&total, SolvePoseGraph(graph, warm));
-      ++local.outer_iterations;
-    }
+    SolveByAdmission(graph, options, gnc, threshold, similarity, levels, &total, &local);
   }
-  if (any && total.usable) {
-    // Final solve on binarised weights (kept edges count fully, rejected ones not at all),
-    // with the kept GNC edges under final_cauchy_scale, from both the GNC estimate and the
-    // initial values: both minimise the same inlier problem, the lower cost wins.
-    for (size_t k = 0; k < graph.edges.size(); ++k) {
-      if (threshold[k] > 0.0) graph.edges[k].weight = graph.edges[k].weight >= 0.5 ? 1.0 : 0.0;
-    }
-    if (total.usable) {
-      const SolverOptions final_options =
-          WithCauchy(options, graph, threshold, gnc.final_cauchy_scale);
-      PoseGraph cold = graph;
-      cold.world_from_node = initial;
-      SolverOptions warm_final = final_options;
-      warm_final.initialization = "given";
-      const SolveSummary warm_summary = SolvePoseGraph(graph, warm_final);
-      const SolveSummary cold_summary = SolvePoseGraph(cold, final_options);
-      local.outer_iterations += 2;
-      const bool take_cold =
-          cold_summary.usable && cold_summary.final_cost < warm_summary.final_cost;
-      Accumulate(&total, warm_summary);
-      Accumulate(&total, cold_summary);
-      if (take_cold) {
-        graph.world_from_node = cold.world_from_node;
-        total.final_cost = cold_summary.final_cost;
-        total.families = cold_summary.families;
-      } else {
-        total.usable = warm_summary.usable;
-        total.termination = warm_summary.termination;
-        total.final_cost = warm_summary.final_cost;
-        total.families = warm_summary.families;
-        total.warnings = warm_summary.warnings;  // The taken solve's, not the cold one's.
-      }
-    }
-  }
-  std::map<std::string, RobustFamilyReport> families;
-  for (size_t k = 0; k < graph.edges.size(); ++k) {
-    const GraphEdge& e = graph.edges[k];
-    local.weights.push_back(e.weight);
-    if (threshold[k] <= 0.0) continue;
-    RobustFamilyReport& f = families[e.family];
-    f.family = e.family;
-    (e.weight >= 0.5 ? f.num_kept : f.num_rejected) += 1;
-  }
-  for (auto& kv : families) local.families.push_back(kv.second);
+  if (any && total.usable) SolveFinal(graph, options, gnc, threshold, initial, &total, &local);
+  FillReport(graph, gnc_edge, unsupported, &local);
   if (report != nullptr) *report = std::move(local);
   return total;
 }

@@ -9,7 +9,10 @@
 #include <vector>
 
 #include "pipeline/core/options.h"
+#include "pipeline/core/types.h"
+#include "pipeline/graph/graph_builder.h"
 #include "pipeline/graph/pose_graph.h"
+#include "pipeline/radio/consistency.h"
 
 namespace rs {
 
@@ -52,6 +55,16 @@ struct GncOptions {
   // least-squares solution its like distort. GNC edges without a similarity (<= 0, e.g.
   // LiDAR loops) join with the first band; edges outside GNC are unaffected.
   double admission_step = 0.0;
+  // Front-end consistency of the GNC edges, before the solve (issue 9): the sequence test of
+  // radio/consistency.h (the one rs-radio-loops runs with radio_loops.consistency), applied by
+  // rs-optimize to every distance constraint it loads, so that closures added after
+  // rs-radio-loops (another family's, injected ones) pass through it too. method none = off.
+  radio::ConsistencyOptions consistency;
+  // What becomes of a GNC edge with fewer than consistency.min_support supporters:
+  // "reject": weight 0, left out of every solve (a front-end rejection);
+  // "warm_start": left out of the first solve only, whose estimate starts the graduation;
+  // GNC then decides it like any other edge.
+  std::string unsupported = "reject";
 
   void Visit(FieldVisitor& v);
   void Check() const;
@@ -62,6 +75,7 @@ struct RobustFamilyReport {
   std::string family;
   int num_kept = 0;
   int num_rejected = 0;
+  int num_unsupported = 0;  // Edges the consistency test found without enough supporters.
 };
 
 struct RobustReport {
@@ -82,6 +96,15 @@ double TlsInitialMu(double r_max, double c);
 // Whitened residual norm |r| of one edge at the graph's current estimates.
 double EdgeWhitenedNorm(const PoseGraph& graph, const GraphEdge& e, double epsilon_m);
 
+// Per graph edge: the supporters of its constraint by the sequence consistency test
+// (radio::CountSupport over all constraints of `files`, concatenated in the order of
+// GraphEdge::constraint_index, against `odometry`); -1 where the test does not apply (an edge
+// without a constraint, not a distance constraint, an end outside the odometry) and everywhere
+// for method "none".
+std::vector<int> EdgeSupport(const PoseGraph& graph, const std::vector<ConstraintFile>& files,
+                             const Trajectory& odometry,
+                             const radio::ConsistencyOptions& options);
+
 // Solves the graph in place. Families whose LossSpec type is "gnc" (scale = TLS threshold c
 // in sigmas) are re-weighted by GNC-TLS; the first solve is least squares on them (or
 // under initial_cauchy_scale), or with gnc.start "initial" the TLS re-weighting starts at the
@@ -92,8 +115,11 @@ double EdgeWhitenedNorm(const PoseGraph& graph, const GraphEdge& e, double epsil
 // wins. Without a GNC family this is one SolvePoseGraph. Iteration counts of the returned
 // summary add up over all solves.
 // similarity: per graph edge, the closure's similarity (used by admission_step; <= 0 = none;
-// empty = none known, admission off).
+// empty = none known, admission off). support: per graph edge, EdgeSupport (empty = none
+// known): GNC edges with 0 <= support < gnc.consistency.min_support are treated as
+// gnc.unsupported says.
 SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const GncOptions& gnc,
-                         RobustReport* report, const std::vector<double>& similarity = {});
+                         RobustReport* report, const std::vector<double>& similarity = {},
+                         const std::vector<int>& support = {});
 
 }  // namespace rs

@@ -263,11 +263,87 @@ TEST(SolveRobust, GraduatedAdmissionByBandsOutlastsAConsistentAlias) {
   EXPECT_THROW(bands.Check(), OptionError);
 }
 
+// The scenario's WiFi edges as constraints (times = node times) with constraint_index set, and
+// its dead-reckoned odometry as a trajectory: the inputs of EdgeSupport.
+std::vector<ConstraintFile> AsConstraints(PoseGraph& graph, Trajectory* odometry) {
+  std::vector<ConstraintFile> files(1);
+  for (GraphEdge& e : graph.edges) {
+    if (e.family != "wifi") continue;
+    Constraint c;
+    c.type = Constraint::Type::kDistance;
+    c.t_i_s = graph.times_s[e.i];
+    c.t_j_s = graph.times_s[e.j];
+    c.distance_m = e.distance_m;
+    c.sigma_m = e.sigma_m;
+    c.source = "wifi";
+    e.constraint_index = static_cast<int>(files[0].constraints.size());
+    files[0].constraints.push_back(c);
+  }
+  for (size_t k = 0; k < graph.times_s.size(); ++k) {
+    odometry->push_back({graph.times_s[k], graph.world_from_node[k]});
+  }
+  return files;
+}
+
+TEST(SolveRobust, ConsistencyTestRejectsIsolatedClosuresBeforeTheSolve) {
+  // 50 % random false closures: the run of true closures along both laps supports each of
+  // them, the random ones stand alone (radio_loops' sequence test, applied by EdgeSupport).
+  // The 60 m lap is short: a window of 4.5 m holds two true neighbours either side.
+  GncOptions gnc;
+  gnc.final_cauchy_scale = 0.0;
+  gnc.consistency.method = "sequence";
+  gnc.consistency.window_m = 4.5;
+  for (unsigned seed : {1u, 2u, 3u}) {
+    Scenario base = TwoLaps(0.5, seed);
+    Trajectory odometry;
+    const std::vector<ConstraintFile> files = AsConstraints(base.graph, &odometry);
+    const std::vector<int> support = EdgeSupport(base.graph, files, odometry, gnc.consistency);
+    int false_supported = 0, true_unsupported = 0, n_false = 0;
+    for (size_t k = 0; k < support.size(); ++k) {
+      if (base.graph.edges[k].family != "wifi") {
+        EXPECT_EQ(support[k], -1);  // Odometry: not a distance constraint, not tested.
+        continue;
+      }
+      n_false += base.is_false[k];
+      false_supported += base.is_false[k] && support[k] >= 2;
+      true_unsupported += !base.is_false[k] && support[k] < 2;
+    }
+    EXPECT_EQ(true_unsupported, 0) << "seed " << seed;
+    EXPECT_LE(false_supported, n_false / 10) << "seed " << seed;
+    for (const std::string mode : {"reject", "warm_start"}) {
+      gnc.unsupported = mode;
+      PoseGraph g = base.graph;
+      RobustReport report;
+      EXPECT_TRUE(SolveRobust(g, Losses("wifi:gnc:3"), gnc, &report, {}, support).usable);
+      ASSERT_EQ(report.families.size(), 1u);
+      EXPECT_EQ(report.families[0].num_unsupported, n_false - false_supported) << mode;
+      for (size_t k = 0; k < g.edges.size(); ++k) {
+        if (base.is_false[k]) {
+          EXPECT_EQ(report.weights[k], 0.0) << mode << " seed " << seed << " edge " << k;
+        }
+      }
+    }
+  }
+  // Method none: every edge untested (-1), nothing left out.
+  Scenario base = TwoLaps(0.5, 1);
+  Trajectory odometry;
+  const std::vector<ConstraintFile> files = AsConstraints(base.graph, &odometry);
+  for (int s : EdgeSupport(base.graph, files, odometry, radio::ConsistencyOptions{})) {
+    EXPECT_EQ(s, -1);
+  }
+  gnc.unsupported = "drop";
+  EXPECT_THROW(gnc.Check(), OptionError);
+  gnc.unsupported = "reject";
+  gnc.consistency.min_support = 0;
+  EXPECT_THROW(gnc.Check(), OptionError);
+}
+
 TEST(SolveRobust, WithoutGncFamilyIsOneSolve) {
   Scenario base = TwoLaps(0.0, 1);
   PoseGraph a = base.graph, b = base.graph;
   RobustReport report;
-  const SolveSummary sa = SolveRobust(a, Losses("wifi:cauchy:2"), GncOptions{}, &report);
+  const GncOptions defaults;
+  const SolveSummary sa = SolveRobust(a, Losses("wifi:cauchy:2"), defaults, &report);
   const SolveSummary sb = SolvePoseGraph(b, Losses("wifi:cauchy:2"));
   EXPECT_EQ(report.outer_iterations, 0);
   EXPECT_TRUE(report.families.empty());
