@@ -300,7 +300,9 @@ optimize:
       tolerance_sigma: 2
       # odometry displacement error per m of path (m/m)
       drift_per_m: 0.05
-    # GNC edges failing the consistency test: reject (left out) | warm_start (left out of the first solve only)
+    # unsupported admit: kept when the whitened residual is at most this (sigmas); 0 = the family's TLS threshold
+    admit_sigma: 0
+    # GNC edges failing the consistency test: reject (left out) | admit (decided once by TLS at the estimate of the others) | warm_start (left out of the first solve only)
     unsupported: reject
   # warn when more than warn_share of a family's kept edges end beyond this many sigmas
   warn_sigma: 5
@@ -660,7 +662,9 @@ optimize_lidar:
       tolerance_sigma: 2
       # odometry displacement error per m of path (m/m)
       drift_per_m: 0.05
-    # GNC edges failing the consistency test: reject (left out) | warm_start (left out of the first solve only)
+    # unsupported admit: kept when the whitened residual is at most this (sigmas); 0 = the family's TLS threshold
+    admit_sigma: 0
+    # GNC edges failing the consistency test: reject (left out) | admit (decided once by TLS at the estimate of the others) | warm_start (left out of the first solve only)
     unsupported: reject
   # warn when more than warn_share of a family's kept edges end beyond this many sigmas
   warn_sigma: 5

@@ -72,9 +72,12 @@ void GncOptions::Visit(FieldVisitor& v) {
              "sequence consistency test of the loaded GNC closures before the solve "
              "(radio_loops.consistency's test)",
              &consistency);
+  v.Field("admit_sigma", &admit_sigma,
+          "unsupported admit: kept when the whitened residual is at most this (sigmas); 0 = the "
+          "family's TLS threshold");
   v.Field("unsupported", &unsupported,
-          "GNC edges failing the consistency test: reject (left out) | warm_start (left out of "
-          "the first solve only)");
+          "GNC edges failing the consistency test: reject (left out) | admit (decided once by "
+          "TLS at the estimate of the others) | warm_start (left out of the first solve only)");
 }
 
 void GncOptions::Check() const {
@@ -94,8 +97,9 @@ void GncOptions::Check() const {
   Require(start == "least_squares" || start == "initial" || start == "auto", "start",
           "must be least_squares, initial or auto");
   CheckGroup("consistency", consistency);
-  Require(unsupported == "reject" || unsupported == "warm_start", "unsupported",
-          "must be reject or warm_start");
+  Require(std::isfinite(admit_sigma) && admit_sigma >= 0.0, "admit_sigma", "must be >= 0");
+  Require(unsupported == "reject" || unsupported == "admit" || unsupported == "warm_start",
+          "unsupported", "must be reject, admit or warm_start");
 }
 
 std::vector<int> EdgeSupport(const PoseGraph& graph, const std::vector<ConstraintFile>& files,
@@ -215,6 +219,18 @@ std::vector<double> GncThresholds(PoseGraph& graph, const SolverOptions& options
   return threshold;
 }
 
+// GNC edges the consistency test did not judge (radio::kNotJudged: a run cut short by the
+// path's start or end).
+std::vector<bool> Unjudged(const std::vector<double>& threshold, const std::vector<int>& support,
+                           const GncOptions& gnc) {
+  std::vector<bool> out(threshold.size(), false);
+  if (gnc.consistency.method == "none" || support.size() != threshold.size()) return out;
+  for (size_t k = 0; k < threshold.size(); ++k) {
+    out[k] = threshold[k] > 0.0 && support[k] == radio::kNotJudged;
+  }
+  return out;
+}
+
 // GNC edges the consistency test found with too few supporters (support in [0, min_support)).
 std::vector<bool> Unsupported(const std::vector<double>& threshold, const std::vector<int>& support,
                               const GncOptions& gnc) {
@@ -287,6 +303,20 @@ void SolveFinal(PoseGraph& graph, const SolverOptions& options, const GncOptions
   }
 }
 
+// gnc.unsupported "admit": each edge the consistency test left out is decided once by TLS at
+// the estimate of the supported ones (kept when |r| <= admit_sigma, or c when 0) and becomes a GNC edge of the final
+// solve again.
+void AdmitAtEstimate(PoseGraph& graph, const std::vector<double>& gnc_threshold,
+                     const std::vector<bool>& admit, double admit_sigma,
+                     double epsilon_m, std::vector<double>* threshold) {
+  for (size_t k = 0; k < graph.edges.size(); ++k) {
+    if (!admit[k]) continue;
+    (*threshold)[k] = gnc_threshold[k];
+    const double gate = admit_sigma > 0.0 ? admit_sigma : gnc_threshold[k];
+    graph.edges[k].weight = EdgeWhitenedNorm(graph, graph.edges[k], epsilon_m) <= gate;
+  }
+}
+
 // Weights per edge and kept / rejected counts per GNC family (gnc_edge: the family's loss is
 // "gnc", whether or not the consistency test left the edge out).
 void FillReport(const PoseGraph& graph, const std::vector<bool>& gnc_edge,
@@ -314,10 +344,17 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
   std::vector<bool> gnc_edge(threshold.size());
   for (size_t k = 0; k < threshold.size(); ++k) gnc_edge[k] = threshold[k] > 0.0;
   const std::vector<bool> unsupported = Unsupported(threshold, support, gnc);
+  const std::vector<bool> unjudged = Unjudged(threshold, support, gnc);
+  // Decided once at the estimate of the others: the unjudged edges, and with "admit" the
+  // unsupported ones.
+  std::vector<bool> admit(threshold.size(), false);
+  const std::vector<double> gnc_threshold = threshold;
   for (size_t k = 0; k < threshold.size(); ++k) {
-    if (!unsupported[k]) continue;
-    graph.edges[k].weight = 0.0;  // Out of the first solve ("warm_start") or of all ("reject").
-    if (gnc.unsupported == "reject") threshold[k] = 0.0;
+    if (!unsupported[k] && !unjudged[k]) continue;
+    admit[k] = unjudged[k] || gnc.unsupported == "admit";
+    // Out of the first solve ("warm_start") or of the GNC solve (the others).
+    graph.edges[k].weight = 0.0;
+    if (admit[k] || gnc.unsupported != "warm_start") threshold[k] = 0.0;
   }
   const bool any = std::any_of(threshold.begin(), threshold.end(), [](double t) { return t > 0; });
   RobustReport local;
@@ -338,6 +375,10 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
     Graduate(graph, options, gnc, threshold, &total, &local);
   } else {
     SolveByAdmission(graph, options, gnc, threshold, similarity, levels, &total, &local);
+  }
+  if (any && total.usable) {
+    AdmitAtEstimate(graph, gnc_threshold, admit, gnc.admit_sigma, options.distance_epsilon_m,
+                    &threshold);
   }
   if (any && total.usable) SolveFinal(graph, options, gnc, threshold, initial, &total, &local);
   FillReport(graph, gnc_edge, unsupported, &local);

@@ -62,9 +62,15 @@ struct GncOptions {
   radio::ConsistencyOptions consistency;
   // What becomes of a GNC edge with fewer than consistency.min_support supporters:
   // "reject": weight 0, left out of every solve (a front-end rejection);
+  // "admit": left out of the GNC solve; then decided once by TLS at its estimate (kept when
+  // |r| <= c), as a lower band of graduated admission: a true closure the test could not
+  // corroborate agrees with the estimate of the corroborated ones, a false one does not;
   // "warm_start": left out of the first solve only, whose estimate starts the graduation;
   // GNC then decides it like any other edge.
   std::string unsupported = "reject";
+  // "admit": an unsupported edge is kept when its whitened residual at the estimate of the
+  // supported ones is at most this (sigmas); 0 = the family's TLS threshold c.
+  double admit_sigma = 0.0;
 
   void Visit(FieldVisitor& v);
   void Check() const;

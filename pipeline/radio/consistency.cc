@@ -82,6 +82,12 @@ bool PairConsistent(const Constraint& c, const Ends& ec, const Constraint& d, co
   return std::abs(a - b) <= bound;
 }
 
+// An end of the closure lies within window_m of the odometry path's start or end.
+bool NearPathEnd(const Ends& e, double path_end_m, double window_m) {
+  const auto near = [&](double s) { return s < window_m || s > path_end_m - window_m; };
+  return near(e.s_i) || near(e.s_j);
+}
+
 }  // namespace
 
 std::vector<int> CountSupport(const std::vector<Constraint>& closures, const Trajectory& odometry,
@@ -99,6 +105,7 @@ std::vector<int> CountSupport(const std::vector<Constraint>& closures, const Tra
   std::vector<double> s_sorted;
   for (int k : order) s_sorted.push_back(ends[k].s_i);
   std::vector<int> support(closures.size(), -1);
+  const double path_end_m = odometry.empty() ? 0.0 : CumulativeDistance(odometry).back();
   for (int k : order) {
     const Ends& e = ends[k];
     const Constraint& c = closures[k];
@@ -116,7 +123,10 @@ std::vector<int> CountSupport(const std::vector<Constraint>& closures, const Tra
       ++local.pairs_tested;
       if (PairConsistent(c, e, d, f, options)) ++n;
     }
-    support[k] = n;
+    // A run that the odometry's start or end cuts short cannot show its supporters: such a
+    // closure is not judged (kNotJudged) unless it has enough anyway.
+    support[k] =
+        n < options.min_support && NearPathEnd(e, path_end_m, options.window_m) ? kNotJudged : n;
   }
   if (stats != nullptr) *stats = local;
   return support;

@@ -11,7 +11,9 @@
 //     b = p_j' - p_j the odometry displacements along each pass (their relative rotation is
 //     unknown), the triangle inequality gives | |a| - |b| | <= |p_i - p_j| + |p_i' - p_j'|, so
 //     | |a| - |b| | <= d + d' + k sqrt(sigma^2 + sigma'^2) + drift (|s_i' - s_i| + |s_j' - s_j|).
-// A closure is kept with at least min_support supporters.
+// A closure is kept with at least min_support supporters, or when it has fewer but an end lies
+// within window_m of the odometry path's start or end, where the run of a true revisit is cut
+// short (not judged; e.g. the closure of a route's last stretch with its first).
 #pragma once
 
 #include <string>
@@ -40,7 +42,10 @@ struct ConsistencyStats {
 };
 
 // Supporters of each closure; -1 for constraints the test cannot place (not a distance
-// constraint, or an end outside the odometry span), which the filter keeps.
+// constraint, or an end outside the odometry span), kNotJudged for those it does not judge
+// (fewer than min_support supporters, an end within window_m of the path's start or end); the
+// filter keeps both.
+inline constexpr int kNotJudged = -2;
 std::vector<int> CountSupport(const std::vector<Constraint>& closures, const Trajectory& odometry,
                               const ConsistencyOptions& options, ConsistencyStats* stats);
 

@@ -298,25 +298,29 @@ TEST(SolveRobust, ConsistencyTestRejectsIsolatedClosuresBeforeTheSolve) {
     Trajectory odometry;
     const std::vector<ConstraintFile> files = AsConstraints(base.graph, &odometry);
     const std::vector<int> support = EdgeSupport(base.graph, files, odometry, gnc.consistency);
-    int false_supported = 0, true_unsupported = 0, n_false = 0;
+    int false_supported = 0, false_unsupported = 0, true_unsupported = 0, n_false = 0;
     for (size_t k = 0; k < support.size(); ++k) {
       if (base.graph.edges[k].family != "wifi") {
         EXPECT_EQ(support[k], -1);  // Odometry: not a distance constraint, not tested.
         continue;
       }
+      // Not judged (radio::kNotJudged): an end within window_m of the path's start or end.
+      EXPECT_GE(support[k], radio::kNotJudged);
       n_false += base.is_false[k];
       false_supported += base.is_false[k] && support[k] >= 2;
-      true_unsupported += !base.is_false[k] && support[k] < 2;
+      false_unsupported += base.is_false[k] && support[k] >= 0 && support[k] < 2;
+      true_unsupported += !base.is_false[k] && support[k] >= 0 && support[k] < 2;
     }
     EXPECT_EQ(true_unsupported, 0) << "seed " << seed;
     EXPECT_LE(false_supported, n_false / 10) << "seed " << seed;
-    for (const std::string mode : {"reject", "warm_start"}) {
+    EXPECT_GE(false_unsupported, n_false * 7 / 10) << "seed " << seed;
+    for (const std::string mode : {"reject", "admit", "warm_start"}) {
       gnc.unsupported = mode;
       PoseGraph g = base.graph;
       RobustReport report;
       EXPECT_TRUE(SolveRobust(g, Losses("wifi:gnc:3"), gnc, &report, {}, support).usable);
       ASSERT_EQ(report.families.size(), 1u);
-      EXPECT_EQ(report.families[0].num_unsupported, n_false - false_supported) << mode;
+      EXPECT_EQ(report.families[0].num_unsupported, false_unsupported) << mode;
       for (size_t k = 0; k < g.edges.size(); ++k) {
         if (base.is_false[k]) {
           EXPECT_EQ(report.weights[k], 0.0) << mode << " seed " << seed << " edge " << k;

@@ -55,6 +55,22 @@ TEST(Consistency, RunsOfRevisitsKeptIsolatedClosuresDropped) {
   for (const Constraint& c : kept) EXPECT_LT(c.t_i_s, 30.0);
 }
 
+TEST(Consistency, RunCutShortByThePathEndIsNotJudged) {
+  const Trajectory odo = TwoLapOdometry();  // 240 m of path, one pose per metre.
+  std::vector<Constraint> closures;
+  // The route's last fingerprint (235 m, 5 m from the path's end) matches three first-lap
+  // places: every pair shares that fingerprint, so none supports another.
+  for (double t : {113.0, 115.0, 117.0}) closures.push_back(Closure(t, 235.0));
+  closures.push_back(Closure(60, 200));  // Alone, far from both ends: judged, rejected.
+  const std::vector<int> support = CountSupport(closures, odo, Sequence(), nullptr);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(support[k], kNotJudged) << k;
+  EXPECT_EQ(support[3], 0);
+  ConsistencyStats stats;
+  const auto kept = FilterConsistent(closures, odo, Sequence(), &stats);
+  EXPECT_EQ(kept.size(), 3u);
+  EXPECT_EQ(stats.num_rejected, 1);
+}
+
 TEST(Consistency, PairwiseTriangleTestRejectsIncompatibleNeighbours) {
   const Trajectory odo = TwoLapOdometry();
   // Both claim ~0.5 m; their first ends are 8 m apart along pass 1 but their second ends 1 m
