@@ -541,7 +541,10 @@ PY
   echo "(GNC-TLS at 3 sigma, Yang et al. 2020). WiFi SLAM ATE mean (m) for seeds 1 / 2 / 3;"
   echo "\"GNC vs clean\": worst relative change over the seeds against the 0 % run; precision /"
   echo "recall of GNC's rejections (weight < 0.5) against the labels and against the truth"
-  echo "(endpoints more than 10 m apart)."
+  echo "(endpoints more than 10 m apart). Last columns: the same after the front-end sequence"
+  echo "consistency test of the loaded closures (optimize.gnc.consistency, min_support 3, off"
+  echo "by default; closures with fewer supporters are left out, those whose run the path's"
+  echo "start or end cuts short are decided once at the estimate of the others)."
   echo
   cat "$OUTROOT/robustness.md"
   echo
