@@ -103,12 +103,12 @@ void GncOptions::Check() const {
 }
 
 std::vector<int> EdgeSupport(const PoseGraph& graph, const std::vector<ConstraintFile>& files,
-                             const Trajectory& odometry,
-                             const radio::ConsistencyOptions& options) {
+                             const Trajectory& odometry, const radio::ConsistencyOptions& options) {
   std::vector<int> out(graph.edges.size(), -1);
   if (options.method == "none") return out;
   std::vector<Constraint> all;
-  for (const ConstraintFile& f : files) all.insert(all.end(), f.constraints.begin(), f.constraints.end());
+  for (const ConstraintFile& f : files)
+    all.insert(all.end(), f.constraints.begin(), f.constraints.end());
   const std::vector<int> by_constraint = radio::CountSupport(all, odometry, options, nullptr);
   for (size_t k = 0; k < graph.edges.size(); ++k) {
     const int c = graph.edges[k].constraint_index;
@@ -247,8 +247,7 @@ std::vector<bool> Unsupported(const std::vector<double>& threshold, const std::v
 // at the current estimate.
 void SolveByAdmission(PoseGraph& graph, const SolverOptions& options, const GncOptions& gnc,
                       const std::vector<double>& threshold, const std::vector<double>& similarity,
-                      const std::vector<double>& levels, SolveSummary* total,
-                      RobustReport* local) {
+                      const std::vector<double>& levels, SolveSummary* total, RobustReport* local) {
   const SolverOptions warm = ReweightingOptions(options, gnc);
   const auto admitted = [&](size_t k, double level) {
     return threshold[k] > 0.0 && (similarity[k] <= 0.0 || similarity[k] >= level - 1e-12);
@@ -304,11 +303,11 @@ void SolveFinal(PoseGraph& graph, const SolverOptions& options, const GncOptions
 }
 
 // gnc.unsupported "admit": each edge the consistency test left out is decided once by TLS at
-// the estimate of the supported ones (kept when |r| <= admit_sigma, or c when 0) and becomes a GNC edge of the final
-// solve again.
+// the estimate of the supported ones (kept when |r| <= admit_sigma, or c when 0) and becomes a GNC
+// edge of the final solve again.
 void AdmitAtEstimate(PoseGraph& graph, const std::vector<double>& gnc_threshold,
-                     const std::vector<bool>& admit, double admit_sigma,
-                     double epsilon_m, std::vector<double>* threshold) {
+                     const std::vector<bool>& admit, double admit_sigma, double epsilon_m,
+                     std::vector<double>* threshold) {
   for (size_t k = 0; k < graph.edges.size(); ++k) {
     if (!admit[k]) continue;
     (*threshold)[k] = gnc_threshold[k];

@@ -58,7 +58,10 @@ struct GncOptions {
   // Front-end consistency of the GNC edges, before the solve (issue 9): the sequence test of
   // radio/consistency.h (the one rs-radio-loops runs with radio_loops.consistency), applied by
   // rs-optimize to every distance constraint it loads, so that closures added after
-  // rs-radio-loops (another family's, injected ones) pass through it too. method none = off.
+  // rs-radio-loops (another family's, injected ones) pass through it too. method none = off
+  // (the default): on with min_support 3 it meets the false-closure targets relative to its
+  // clean run on the small and building worlds, but moves the clean building run from 2.58 to
+  // 4.04 m and building-heldout from 6.78 to 7.56 m (docs/results.md, false-closure study).
   radio::ConsistencyOptions consistency;
   // What becomes of a GNC edge with fewer than consistency.min_support supporters:
   // "reject": weight 0, left out of every solve (a front-end rejection);
@@ -108,8 +111,7 @@ double EdgeWhitenedNorm(const PoseGraph& graph, const GraphEdge& e, double epsil
 // without a constraint, not a distance constraint, an end outside the odometry) and everywhere
 // for method "none".
 std::vector<int> EdgeSupport(const PoseGraph& graph, const std::vector<ConstraintFile>& files,
-                             const Trajectory& odometry,
-                             const radio::ConsistencyOptions& options);
+                             const Trajectory& odometry, const radio::ConsistencyOptions& options);
 
 // Solves the graph in place. Families whose LossSpec type is "gnc" (scale = TLS threshold c
 // in sigmas) are re-weighted by GNC-TLS; the first solve is least squares on them (or
@@ -123,7 +125,8 @@ std::vector<int> EdgeSupport(const PoseGraph& graph, const std::vector<Constrain
 // similarity: per graph edge, the closure's similarity (used by admission_step; <= 0 = none;
 // empty = none known, admission off). support: per graph edge, EdgeSupport (empty = none
 // known): GNC edges with 0 <= support < gnc.consistency.min_support are treated as
-// gnc.unsupported says.
+// gnc.unsupported says; those the test did not judge (radio::kNotJudged) are left out of the
+// GNC solve and decided once at its estimate (as "admit").
 SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const GncOptions& gnc,
                          RobustReport* report, const std::vector<double>& similarity = {},
                          const std::vector<int>& support = {});
