@@ -294,12 +294,15 @@ $(R)/traj_%.json $(R)/traj_%.tum $(R)/graph_%.g2o $(R)/graph_%_optimized.g2o \
 	  --out-g2o $(R)/graph_$*.g2o --out-g2o-optimized $(R)/graph_$*_optimized.g2o \
 	  --out-closures $(R)/closures_$*.json --depfile $(D)/optimize_$*.d
 
-# The fused WiFi+LTE graph (an explicit rule: it wins over the per-technology pattern).
-$(call OPTIMIZE_FILES,fused) $(D)/optimize_fused.d &: $(P)/odometry.json $(R)/loops_wifi.json \
-    $(R)/loops_lte.json $(R)/traj_wifi.json $(C)/optimize.yaml $(BIN)/rs-optimize
+# The fused WiFi+LTE graph (an explicit rule: it wins over the per-technology pattern): a
+# second stage after WiFi SLAM, from its trajectory and its closure decisions
+# (closures_wifi.json), with the LTE closures (section optimize_fused, pipeline/graph/optimize.h).
+$(call OPTIMIZE_FILES,fused) $(D)/optimize_fused.d &: $(P)/odometry.json $(R)/closures_wifi.json \
+    $(R)/loops_lte.json $(R)/traj_wifi.json $(C)/optimize_fused.yaml $(BIN)/rs-optimize
 	$(call CLEAN_TMP,$(call OPTIMIZE_FILES,fused))
-	$(BIN)/rs-optimize --odometry $(P)/odometry.json --constraints $(R)/loops_wifi.json \
-	  --constraints $(R)/loops_lte.json --initial $(R)/traj_wifi.json --config $(C)/optimize.yaml \
+	$(BIN)/rs-optimize --section optimize_fused --odometry $(P)/odometry.json \
+	  --constraints $(R)/closures_wifi.json --constraints $(R)/loops_lte.json \
+	  --initial $(R)/traj_wifi.json --config $(C)/optimize_fused.yaml \
 	  --out $(R)/traj_fused.json --out-tum $(R)/traj_fused.tum --out-g2o $(R)/graph_fused.g2o \
 	  --out-g2o-optimized $(R)/graph_fused_optimized.g2o \
 	  --out-closures $(R)/closures_fused.json --depfile $(D)/optimize_fused.d

@@ -314,6 +314,113 @@ optimize:
   sparse_backend: suite_sparse
   # constraint sources used from the files; empty = all
   sources: []
+  # distance closures of these sources become within bounds at their attribute model_quantile_m; empty = as written
+  within_sources: []
+  # leave out constraints whose attribute robust_weight (an earlier solve's --out-closures) is below 0.5
+  drop_rejected: false
+
+# rs-optimize --section optimize_fused: the fused WiFi+LTE graph from WiFi SLAM
+optimize_fused:
+  # pose graph nodes and odometry edges
+  graph:
+    # travelled path between odometry nodes (m)
+    node_spacing_m: 1
+    # accumulated turn between odometry nodes (rad)
+    node_spacing_rad: 0.3
+    # time between odometry nodes (s)
+    node_spacing_s: 10
+    # constraint times closer than this share a node (s)
+    node_time_tolerance_s: 1.0e-06
+    # all: between all consecutive nodes; gaps: only where SE2 constraints do not link them
+    odometry_edges: all
+    # odometry edge covariance (random walk model)
+    odometry_noise:
+      # translation random walk: sigma_xy^2 grows by this^2 per m of path (m/sqrt(m))
+      xy_m_per_sqrt_m: 0.05
+      # translation sigma added to every step (m)
+      xy_floor_m: 0.01
+      # heading random walk per path length (rad/sqrt(m))
+      theta_rad_per_sqrt_m: 0.01
+      # heading random walk per accumulated turn (rad/sqrt(rad))
+      theta_rad_per_sqrt_rad: 0.05
+      # heading sigma added to every step (rad)
+      theta_floor_rad: 0.002
+    # link between consecutive sessions (segment starts): none = each session free, no invented edge; gap = weak odometry-gap edge
+    session_link: none
+    # session_link gap: edge across a segment start (unmeasured motion), translation std (m)
+    segment_gap_sigma_xy_m: 30
+    # ... and rotation std (rad)
+    segment_gap_sigma_theta_rad: 0.5
+  # placement of the sessions from their radio closures
+  placement:
+    # place the sessions of a multi-session graph (session_link none) from their radio closures before the joint solve
+    enabled: false
+    # se2 (each session's heading unknown) | translation (headings share a frame, e.g. compass PDR)
+    model: se2
+    # inlier threshold on |p_a - T p_b| / sqrt(mean^2 + sigma^2) of a closure (sigmas)
+    inlier_sigma: 2
+    # inlier closures needed to merge two components of sessions
+    min_inliers: 4
+    # share of the closures between two components that must be inliers to merge them
+    min_inlier_share: 0.3
+    # se2: skip samples whose two closures are closer than this many noise scales
+    min_baseline_sigma: 2
+    # RANSAC hypotheses per registration
+    max_hypotheses: 500
+    # RANSAC sampling seed (se2)
+    seed: 1
+    # truncated least-squares refinement rounds
+    max_refinements: 20
+  # per family 'source:none|huber|cauchy[:scale]' ('*' = any other source); scale in sigmas
+  robust_losses: ["odometry:none", "icp:none", "wifi:cauchy:1", "lte:gnc:1", "*:cauchy:2"]
+  # graduated non-convexity of the 'gnc' families
+  gnc:
+    # GNC control parameter growth per outer iteration (> 1)
+    mu_step: 1.4
+    # bound on GNC re-weighting steps
+    max_outer_iterations: 60
+    # minimizer iterations per re-weighting step; 0 = max_iterations
+    max_inner_iterations: 0
+    # stop when sum w (1 - w) over the GNC edges is below this
+    binary_tolerance: 0.001
+    # Cauchy kernel (sigmas) of the GNC edges in the first solve; 0 = least squares
+    initial_cauchy_scale: 0
+    # Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none
+    final_cauchy_scale: 1
+    # admit radio closures in similarity bands this wide, most similar first (start least_squares); 0 = all at once
+    admission_step: 0
+    # least_squares (Yang et al.) | initial (TLS decision at the initial estimate, once) | auto (initial with --initial)
+    start: initial
+  # warn when more than warn_share of a family's kept edges end beyond this many sigmas
+  warn_sigma: 5
+  # share of a family's kept edges (see warn_sigma)
+  warn_share: 0.1
+  # distance residual uses sqrt(|d|^2 + eps^2) (m)
+  distance_epsilon_m: 0.001
+  # Levenberg-Marquardt iterations
+  max_iterations: 100
+  # stop at this relative cost decrease
+  function_tolerance: 1.0e-06
+  # stop at this gradient max-norm
+  gradient_tolerance: 1.0e-10
+  # stop at this relative step
+  parameter_tolerance: 1.0e-08
+  # Ceres threads
+  num_threads: 1
+  # initial estimate: given | spanning_tree | orientation_first | auto (lower cost of given and orientation_first)
+  initialization: auto
+  # first minimizer: levenberg_marquardt | dogleg
+  trust_region: levenberg_marquardt
+  # iterations of the other minimizer when the first hits max_iterations; 0 = none
+  fallback_iterations: 0
+  # sparse Cholesky: suite_sparse | eigen_sparse
+  sparse_backend: suite_sparse
+  # constraint sources used from the files; empty = all
+  sources: []
+  # distance closures of these sources become within bounds at their attribute model_quantile_m; empty = as written
+  within_sources: [lte]
+  # leave out constraints whose attribute robust_weight (an earlier solve's --out-closures) is below 0.5
+  drop_rejected: true
 
 # rs-radio-map: fingerprints at optimized poses
 radio_map:
@@ -660,6 +767,10 @@ optimize_lidar:
   sparse_backend: suite_sparse
   # constraint sources used from the files; empty = all
   sources: [icp, icp-skip, odometry-fallback, lidar-loop]
+  # distance closures of these sources become within bounds at their attribute model_quantile_m; empty = as written
+  within_sources: []
+  # leave out constraints whose attribute robust_weight (an earlier solve's --out-closures) is below 0.5
+  drop_rejected: false
 
 # rs-rasterize: occupancy grid and point cloud
 rasterize:

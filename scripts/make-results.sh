@@ -249,6 +249,25 @@ if os.path.exists(f"{root}/ilc20/eval/metrics.json"):
     print(f"| Real ILC 2.0 floor: WiFi SLAM vs PDR (rmse) | {i_w:.1f} m vs {i_o:.1f} m | |")
 PY
 }
+fused_table() {  # the fused WiFi+LTE graph against WiFi SLAM alone, on every world and log
+  python3 - "$OUTROOT" <<'PY'
+import json, os, sys
+root = sys.argv[1]
+print("| run | WiFi SLAM rmse / mean (m) | fused WiFi+LTE rmse / mean (m) | fused no worse |")
+print("|---|---:|---:|---|")
+for run in ("small", "building", "building-heldout", "building-split", "building-paper",
+            "carmen-intel", "carmen-aces"):
+    f = f"{root}/{run}/eval/metrics.json"
+    if not os.path.exists(f):
+        continue
+    m = json.load(open(f))["trajectories"]
+    if "fused" not in m:
+        continue
+    w, x = m["wifi"]["ate_m"], m["fused"]["ate_m"]
+    ok = "yes" if x["rmse"] <= w["rmse"] and x["mean"] <= w["mean"] else "no"
+    print(f"| {run} | {w['rmse']:.2f} / {w['mean']:.2f} | {x['rmse']:.2f} / {x['mean']:.2f} | {ok} |")
+PY
+}
 multi_session() {  # sessions of the ILC floor, the robot's runs alone and merged, the split
   python3 - "$OUTROOT" <<'PY'
 import json, os, sys
@@ -345,6 +364,13 @@ PY
   echo "## Summary"
   echo
   summary
+  echo
+  echo "WiFi and LTE in one graph (rs-optimize --section optimize_fused, issue 9): a second"
+  echo "stage from the WiFi SLAM trajectory and its closure decisions, the LTE closures as"
+  echo "within bounds (at most the 0.9 quantile of d|s apart) decided once by TLS at 1 sigma at"
+  echo "the WiFi estimate. Chosen on building and carmen-intel; the other runs judge it."
+  echo
+  fused_table
   echo
   echo "Timing (benchmarks below): one Eq. 2 similarity of 44-transmitter fingerprints and one"
   echo "600-point scan match, against the paper's 0.029 ms and 13.04 ms."

@@ -37,6 +37,12 @@ void OptimizeOptions::Visit(FieldVisitor& v) {
           "iterations of the other minimizer when the first hits max_iterations; 0 = none");
   v.Field("sparse_backend", &sparse_backend, "sparse Cholesky: suite_sparse | eigen_sparse");
   v.Field("sources", &sources, "constraint sources used from the files; empty = all");
+  v.Field("within_sources", &within_sources,
+          "distance closures of these sources become within bounds at their attribute "
+          "model_quantile_m; empty = as written");
+  v.Field("drop_rejected", &drop_rejected,
+          "leave out constraints whose attribute robust_weight (an earlier solve's "
+          "--out-closures) is below 0.5");
 }
 
 void OptimizeOptions::Check() const {
@@ -181,16 +187,48 @@ void SummarizeSessions(const PoseGraph& graph, const std::vector<double>& starts
 
 namespace {
 
-// The constraints of `sources` (all when empty), file by file.
+bool Listed(const std::vector<std::string>& list, const std::string& name) {
+  return std::find(list.begin(), list.end(), name) != list.end();
+}
+
+// The value of attribute `key` (nullptr when absent).
+const double* Attribute(const Constraint& c, const char* key) {
+  for (const auto& [k, value] : c.attributes) {
+    if (k == key) return &value;
+  }
+  return nullptr;
+}
+
+// A distance closure of a within source as the within bound at its model_quantile_m.
+Constraint AsWithin(Constraint c, const std::string& path, size_t index) {
+  if (c.type != Constraint::Type::kDistance || c.form == DistanceForm::kWithin) return c;
+  const double* z = Attribute(c, "model_quantile_m");
+  if (z == nullptr || !std::isfinite(*z) || *z < 0.0) {
+    throw InputError(path, 0,
+                     "constraints[" + std::to_string(index) +
+                         "].attributes.model_quantile_m: missing or invalid (optimize "
+                         "within_sources lists '" +
+                         c.source + "'; rerun rs-radio-loops with a model retrained by rs-train)");
+  }
+  c.form = DistanceForm::kWithin;
+  c.distance_m = *z;
+  return c;
+}
+
+// The constraints of `sources` (all when empty), file by file, without the rejected ones
+// (drop_rejected) and with the closures of within_sources as within bounds.
 std::vector<ConstraintFile> KeepSources(const std::vector<ConstraintFile>& files,
-                                        const std::vector<std::string>& sources) {
+                                        const OptimizeOptions& options) {
   std::vector<ConstraintFile> kept;
   for (const ConstraintFile& f : files) {
     kept.push_back({f.path, {}});
-    for (const Constraint& c : f.constraints) {
-      if (sources.empty() || std::find(sources.begin(), sources.end(), c.source) != sources.end()) {
-        kept.back().constraints.push_back(c);
-      }
+    for (size_t k = 0; k < f.constraints.size(); ++k) {
+      const Constraint& c = f.constraints[k];
+      if (!options.sources.empty() && !Listed(options.sources, c.source)) continue;
+      const double* w = Attribute(c, "robust_weight");
+      if (options.drop_rejected && w != nullptr && !(*w >= 0.5)) continue;
+      kept.back().constraints.push_back(
+          Listed(options.within_sources, c.source) ? AsWithin(c, f.path, k) : c);
     }
   }
   return kept;
@@ -200,7 +238,7 @@ std::vector<ConstraintFile> KeepSources(const std::vector<ConstraintFile>& files
 
 OptimizeResult RunOptimize(const OptimizeInputs& inputs, const OptimizeOptions& options,
                            std::vector<Constraint>* used) {
-  const std::vector<ConstraintFile> files = KeepSources(inputs.constraints, options.sources);
+  const std::vector<ConstraintFile> files = KeepSources(inputs.constraints, options);
   if (used != nullptr) {
     for (const ConstraintFile& f : files) {
       used->insert(used->end(), f.constraints.begin(), f.constraints.end());
@@ -288,6 +326,13 @@ std::vector<Constraint> ClosureDecisions(const OptimizeResult& r,
       continue;
     }
     Constraint c = constraints[e.constraint_index];
+    // An input that is itself a closures file (optimize_fused) gets this solve's values.
+    c.attributes.erase(std::remove_if(c.attributes.begin(), c.attributes.end(),
+                                      [](const std::pair<std::string, double>& a) {
+                                        return a.first == "robust_weight" ||
+                                               a.first == "whitened_residual";
+                                      }),
+                       c.attributes.end());
     const double w = k < r.robust.weights.size() ? r.robust.weights[k] : 1.0;
     c.attributes.emplace_back("robust_weight", w);
     c.attributes.emplace_back("whitened_residual", EdgeWhitenedNorm(solved, e, distance_epsilon_m));

@@ -48,6 +48,13 @@ struct OptimizeOptions {
   std::string sparse_backend = "suite_sparse";  // or eigen_sparse
   // Constraint sources taken from the constraint files ("wifi", "icp", ...); empty = all.
   std::vector<std::string> sources;
+  // Distance closures of these sources are taken in the within form: at most z apart, z =
+  // their attribute model_quantile_m (rs-radio-loops records it for a model with quantiles),
+  // no cost inside the bound (core/types.h DistanceForm). Empty = each closure as written.
+  std::vector<std::string> within_sources;
+  // Constraints whose attribute robust_weight is below 0.5 are left out: the rejections of an
+  // earlier solve (its --out-closures file) carried over.
+  bool drop_rejected = false;
 
   void Visit(FieldVisitor& v);
   void Check() const;
@@ -61,6 +68,27 @@ struct OptimizeLidarOptions : OptimizeOptions {
   OptimizeLidarOptions() {
     graph.odometry_edges = "gaps";
     sources = {"icp", "icp-skip", "odometry-fallback", "lidar-loop"};
+  }
+};
+
+// Section "optimize_fused": the fused WiFi+LTE graph (issue 9), solved in a second stage
+// from the WiFi SLAM trajectory (--initial) with the WiFi SLAM closures file (--constraints
+// closures_wifi.json) and the LTE closures. The WiFi closures keep WiFi SLAM's decisions
+// (drop_rejected) under the kernel of its final solve (cauchy 1 = gnc.final_cauchy_scale);
+// the LTE closures are within bounds (within_sources), each decided once by TLS at the WiFi
+// estimate (gnc.start initial) at 1 sigma. LTE fingerprints repeat across a floor (few,
+// broad cells): as gaussian closures about mu(d|s) even the true ones push close poses
+// apart and pull far ones to mu; as bounds they only pull in pairs the WiFi estimate puts
+// beyond the bound. The sessions are not placed again (the WiFi trajectory is placed).
+// Chosen on the building world and CARMEN intel; judged on small, aces, building-heldout and
+// the split building (docs/results.md).
+struct OptimizeFusedOptions : OptimizeOptions {
+  OptimizeFusedOptions() {
+    robust_losses = {"odometry:none", "icp:none", "wifi:cauchy:1", "lte:gnc:1", "*:cauchy:2"};
+    within_sources = {"lte"};
+    drop_rejected = true;
+    gnc.start = "initial";
+    placement.enabled = false;
   }
 };
 

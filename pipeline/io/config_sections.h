@@ -14,6 +14,8 @@
   X(train, radio::TrainOptions, "rs-train: self-trained distance model (per technology)") \
   X(radio_loops, radio::RadioLoopOptions, "rs-radio-loops: radio loop closures")          \
   X(optimize, OptimizeOptions, "rs-optimize: Radio SLAM pose graph")                      \
+  X(optimize_fused, OptimizeFusedOptions,                                                 \
+    "rs-optimize --section optimize_fused: the fused WiFi+LTE graph from WiFi SLAM")      \
   X(radio_map, radio::RadioMapOptions, "rs-radio-map: fingerprints at optimized poses")   \
   L(lidar_odometry, LidarOdometryOptions,                                                 \
     "rs-lidar-odometry: scan preparation, keyframes, consecutive ICP")                    \

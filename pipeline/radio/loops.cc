@@ -85,10 +85,16 @@ Constraint MakeRadioClosure(double t_i_s, double t_j_s, double similarity, int n
                   {"model_std_m", c.sigma_m},
                   {"num_common", static_cast<double>(num_common)},
                   {"travel_separation_m", travel_separation_m}};
+  // The bound of the within likelihood, recorded whenever the model has quantiles (a v2
+  // model), so that a later graph may take a gaussian closure as a within one (rs-optimize
+  // optimize_fused.within_sources: the LTE closures of the fused WiFi+LTE graph).
+  if (!model.quantile_levels.empty()) {
+    c.attributes.emplace_back("model_quantile_m",
+                              model.Quantile(similarity, options.within_quantile));
+  }
   if (options.likelihood == "within") {
     c.form = DistanceForm::kWithin;
     c.distance_m = model.Quantile(similarity, options.within_quantile);
-    c.attributes.emplace_back("model_quantile_m", c.distance_m);
   }
   return c;
 }

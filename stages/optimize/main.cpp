@@ -104,7 +104,8 @@ int main(int argc, char** argv) {
       "trajectory at node times and at the odometry poses between them (the odometry moved by\n"
       "the nodes' corrections, interpolated; JSON with the solver summary, TUM), the graph with\n"
       "its initial estimates and the optimized graph as g2o. --section optimize_lidar selects the\n"
-      "Radio+LiDAR options (same keys). Families with a 'gnc' loss are re-weighted by graduated\n"
+      "Radio+LiDAR options, --section optimize_fused those of the fused WiFi+LTE graph (same\n"
+      "keys). Families with a 'gnc' loss are re-weighted by graduated\n"
       "non-convexity (truncated least squares); --out-closures lists every input constraint\n"
       "with its final weight and residual. Exits 1 and writes nothing when Ceres fails or a\n"
       "cost or pose is not finite. With --g2o FILE it solves a standard g2o graph instead\n"
@@ -115,7 +116,8 @@ int main(int argc, char** argv) {
        {"constraints", "constraints JSON (repeatable)", false, false, true},
        {"initial", "initial trajectory JSON (default: odometry)", false},
        {"g2o", "solve this g2o pose graph instead of odometry + constraints", false},
-       rs::ValueFlag("section", "SECTION", "config section: optimize (default) or optimize_lidar"),
+       rs::ValueFlag("section", "SECTION",
+                     "config section: optimize (default), optimize_fused or optimize_lidar"),
        {"out", "optimized trajectory JSON (required without --g2o)", false, true},
        {"out-tum", "optimized trajectory TUM", false, true},
        {"out-g2o", "pose graph in g2o: initial estimates; with --g2o the optimized graph", false,
@@ -126,12 +128,18 @@ int main(int argc, char** argv) {
         true}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     const std::string section = args.Has("section") ? args.Get("section") : "optimize";
-    if (section != "optimize" && section != "optimize_lidar") {
-      throw rs::InputError("--section", 0, "must be optimize or optimize_lidar");
+    if (section != "optimize" && section != "optimize_fused" && section != "optimize_lidar") {
+      throw rs::InputError("--section", 0, "must be optimize, optimize_fused or optimize_lidar");
     }
-    rs::OptimizeOptions options =
-        section == "optimize" ? rs::LoadOptions<rs::OptimizeOptions>(args.config(), section)
-                              : rs::LoadOptions<rs::OptimizeLidarOptions>(args.config(), section);
+    rs::OptimizeOptions options;
+    if (section == "optimize")
+      options = rs::LoadOptions<rs::OptimizeOptions>(args.config(), section);
+    if (section == "optimize_fused") {
+      options = rs::LoadOptions<rs::OptimizeFusedOptions>(args.config(), section);
+    }
+    if (section == "optimize_lidar") {
+      options = rs::LoadOptions<rs::OptimizeLidarOptions>(args.config(), section);
+    }
     const rs::OptimizeResult result =
         args.Has("g2o") ? SolveG2o(spec, args, options) : SolveCampaign(spec, args, options);
     Warn(result.summary.warnings);

@@ -172,7 +172,11 @@ TEST(RadioLoops, ConstraintsCarryModelValues) {
   for (const Constraint& l : loops) {
     EXPECT_EQ(l.type, Constraint::Type::kDistance);
     EXPECT_EQ(l.source, "wifi");
-    ASSERT_EQ(l.attributes.size(), 5u);
+    // The within bound is recorded for a gaussian closure too (the model has quantiles).
+    ASSERT_EQ(l.attributes.size(), 6u);
+    EXPECT_EQ(l.attributes[5].first, "model_quantile_m");
+    EXPECT_EQ(l.form, DistanceForm::kGaussian);
+    EXPECT_NEAR(l.attributes[5].second, 20.0 - 16.0 * l.attributes[0].second, 1e-9);
     EXPECT_EQ(l.attributes[0].first, "similarity");
     const double s = l.attributes[0].second;
     EXPECT_GT(s, 0.7);
