@@ -72,10 +72,10 @@ TEST_P(Pipeline, EveryAcceptedLidarLoopAgreesWithTheTruth) {
   EXPECT_LE(worst_rad, 0.02) << loops.size() << " loops";
 }
 
-// The fused WiFi+LTE graph (started from WiFi SLAM, optimize.gnc.start auto) should be no
-// worse than the better technology alone (issue 9); it is not there yet: within 10%.
-TEST_P(Pipeline, FusedRadioSlamNearTheBetterTechnology) {
-  EXPECT_LE(AteMean("fused"), 1.10 * std::min(AteMean("wifi"), AteMean("lte")));
+// The fused WiFi+LTE graph (section optimize_fused: a second stage from WiFi SLAM) is no
+// worse than the better technology alone (issue 9 deliverable 5).
+TEST_P(Pipeline, FusedRadioSlamNoWorseThanTheBetterTechnology) {
+  EXPECT_LE(AteMean("fused"), std::min(AteMean("wifi"), AteMean("lte")));
 }
 
 INSTANTIATE_TEST_SUITE_P(SampleWorlds, Pipeline, ::testing::Values("small", "building"));
