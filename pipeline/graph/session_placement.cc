@@ -8,6 +8,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "pipeline/core/align.h"
 #include "pipeline/graph/graph_builder.h"
 
 namespace rs {
@@ -42,37 +43,6 @@ void SessionPlacementOptions::Check() const {
           "must be >= 0");
   Require(max_hypotheses >= 1, "max_hypotheses", "must be >= 1");
   Require(max_refinements >= 0, "max_refinements", "must be >= 0");
-}
-
-Se2 FitRigid(const std::vector<Eigen::Vector2d>& from, const std::vector<Eigen::Vector2d>& to,
-             const std::vector<double>& weights, bool rotate) {
-  double sum_w = 0.0;
-  int positive = 0;
-  Eigen::Vector2d mean_from = Eigen::Vector2d::Zero(), mean_to = Eigen::Vector2d::Zero();
-  for (size_t k = 0; k < from.size(); ++k) {
-    sum_w += weights[k];
-    positive += weights[k] > 0.0;
-    mean_from += weights[k] * from[k];
-    mean_to += weights[k] * to[k];
-  }
-  if (!(sum_w > 0.0) || (rotate && positive < 2)) return Se2();
-  mean_from /= sum_w;
-  mean_to /= sum_w;
-  double theta = 0.0;
-  if (rotate) {
-    // The 2D rotation maximising sum w (to' . R from') has angle atan2(sum w from' x to',
-    // sum w from' . to') (Umeyama 1991, Eq. 40-41 in two dimensions).
-    double sin_sum = 0.0, cos_sum = 0.0;
-    for (size_t k = 0; k < from.size(); ++k) {
-      const Eigen::Vector2d f = from[k] - mean_from, t = to[k] - mean_to;
-      sin_sum += weights[k] * (f.x() * t.y() - f.y() * t.x());
-      cos_sum += weights[k] * (f.x() * t.x() + f.y() * t.y());
-    }
-    theta = std::atan2(sin_sum, cos_sum);
-  }
-  const Se2 rotation(0.0, 0.0, theta);
-  const Eigen::Vector2d t = mean_to - rotation.rotation() * mean_from;
-  return Se2(t.x(), t.y(), theta);
 }
 
 namespace {
@@ -173,7 +143,7 @@ Registration Refine(const Matches& m, Registration r, const SessionPlacementOpti
     for (size_t k = 0; k < w.size(); ++k) {
       if (r.inlier[k]) w[k] = 1.0 / (m.scale[k] * m.scale[k]);
     }
-    Registration next = Score(m, FitRigid(m.b, m.a, w, rotate), o.inlier_sigma);
+    Registration next = Score(m, AlignSe2Weighted(m.b, m.a, w, rotate), o.inlier_sigma);
     if (!(next.score < r.score)) break;
     const bool same = next.inlier == r.inlier;
     r = std::move(next);

@@ -17,8 +17,9 @@
 //      T = p_world - p_session), two closures for "se2" (rotation from the two baselines);
 //      MSAC score sum min(r^2, c^2) (Torr and Zisserman 2000), c = inlier_sigma;
 //   2. refinement by truncated least squares (the TLS cost of Yang et al. 2020, robust.h):
-//      weighted rigid fits (Umeyama 1991) on the closures within c, repeated until the inlier
-//      set is stable (the local optimisation of LO-RANSAC, Chum et al. 2003).
+//      weighted rigid fits (Umeyama 1991, core's AlignSe2Weighted) on the closures within c,
+//      repeated until the inlier set is stable (the local optimisation of LO-RANSAC, Chum et
+//      al. 2003).
 // The merge is accepted when at least min_inliers closures, and min_inlier_share of them,
 // are inliers; a failed pair is tried again once either component has grown. It stops when no
 // pair with min_inliers closures is left. The components are then relabelled by size:
@@ -117,11 +118,5 @@ SessionPlacement PlaceGraphSessions(PoseGraph& graph, int num_sessions,
                                     const std::vector<double>& edge_similarity,
                                     const SessionPlacementOptions& options,
                                     int* num_dropped = nullptr);
-
-// Weighted rigid fit: to_from_from minimising sum w_k |to_k - T from_k|^2 (Umeyama 1991
-// without scale); with rotate = false the rotation is the identity. Identity when the weights
-// sum to 0 (or fewer than 2 positive weights with rotate).
-Se2 FitRigid(const std::vector<Eigen::Vector2d>& from, const std::vector<Eigen::Vector2d>& to,
-             const std::vector<double>& weights, bool rotate);
 
 }  // namespace rs

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "../io/test_util.h"
+#include "pipeline/core/align.h"
 #include "pipeline/core/trajectory.h"
 #include "pipeline/graph/optimize.h"
 #include "pipeline/io/formats.h"
@@ -27,7 +28,7 @@ double AlignedRmse(const Trajectory& estimate, const Trajectory& truth) {
     est.push_back(p.world_from_robot.translation());
     ref.push_back(t->translation());
   }
-  const Se2 align = FitRigid(est, ref, std::vector<double>(est.size(), 1.0), true);
+  const Se2 align = AlignSe2(est, ref);
   double sum = 0.0;
   for (size_t k = 0; k < est.size(); ++k) sum += (align * est[k] - ref[k]).squaredNorm();
   return std::sqrt(sum / std::max<size_t>(est.size(), 1));

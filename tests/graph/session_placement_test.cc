@@ -86,19 +86,6 @@ void OffsetErrors(const Scene& s, const SessionPlacement& p, double* max_m, doub
   }
 }
 
-TEST(FitRigid, RecoversATransformAndIgnoresZeroWeights) {
-  const Se2 truth(3.0, -2.0, 0.7);
-  std::vector<Eigen::Vector2d> from = {{0, 0}, {4, 0}, {1, 3}, {-2, 5}}, to;
-  for (const auto& p : from) to.push_back(truth * p);
-  to[3] += Eigen::Vector2d(50.0, 0.0);  // An outlier with weight 0.
-  const Se2 fit = FitRigid(from, to, {1.0, 2.0, 1.0, 0.0}, true);
-  EXPECT_NEAR(fit.x(), 3.0, 1e-9);
-  EXPECT_NEAR(fit.y(), -2.0, 1e-9);
-  EXPECT_NEAR(fit.theta(), 0.7, 1e-9);
-  const Se2 shift = FitRigid(from, to, {1.0, 1.0, 1.0, 0.0}, false);
-  EXPECT_EQ(shift.theta(), 0.0);
-}
-
 TEST(PlaceSessions, RecoversUnknownSe2Offsets) {
   const Scene s = MakeScene(5, 400, true, 11);
   const std::vector<PlacementClosure> closures = Closures(s, 0, 1);
