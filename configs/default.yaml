@@ -255,7 +255,7 @@ optimize:
     # se2 (each session's heading unknown) | translation (headings share a frame, e.g. compass PDR)
     model: se2
     # inlier threshold on |p_a - T p_b| / sqrt(mean^2 + sigma^2) of a closure (sigmas)
-    inlier_sigma: 2
+    inlier_sigma: 3
     # inlier closures needed to merge two components of sessions
     min_inliers: 4
     # share of the closures between two components that must be inliers to merge them
@@ -601,7 +601,7 @@ optimize_lidar:
     # se2 (each session's heading unknown) | translation (headings share a frame, e.g. compass PDR)
     model: se2
     # inlier threshold on |p_a - T p_b| / sqrt(mean^2 + sigma^2) of a closure (sigmas)
-    inlier_sigma: 2
+    inlier_sigma: 3
     # inlier closures needed to merge two components of sessions
     min_inliers: 4
     # share of the closures between two components that must be inliers to merge them

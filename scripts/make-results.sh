@@ -98,6 +98,7 @@ spawn run small small
 # Multi-session: the building campaign split into sessions with unknown start poses, and the
 # robot's three WiFi runs alone and merged.
 spawn run building-split building configs/split.yaml
+spawn run building-heldout-split building-heldout configs/heldout-split.yaml
 B14_RUNS=()
 for r in 1 2 3; do
   [ -d "$B14/b14test$r" ] || continue
@@ -262,10 +263,16 @@ if m and "sessions" in m["wifi"]:
     print(f"- ILC 2.0 site 1 F1 (configs/ilc20.yaml): sessions (traces) within {w['within_m']:g} m "
           f"of the truth (mean position error after the campaign's SE2 alignment): WiFi SLAM "
           f"{w['num_within']} of {w['num_scored']}, PDR {o['num_within']} of {o['num_scored']}.")
-single, split = metrics("building"), metrics("building-split")
-if single and split:
-    print("- Building world split into 4 sessions with unknown start poses (configs/split.yaml; "
-          "session 0 keeps the true start), ATE rmse against the single-session run:")
+for one, parts, what in (
+        ("building", "building-split", "Building world split into 4 sessions with unknown start "
+         "poses (configs/split.yaml; session 0 keeps the true start)"),
+        ("building-heldout", "building-heldout-split", "Held-out world split the same way "
+         "(configs/heldout-split.yaml; it judges the placement defaults chosen on the building "
+         "split)")):
+    single, split = metrics(one), metrics(parts)
+    if not (single and split):
+        continue
+    print(f"- {what}, ATE rmse against the single-session run:")
     print()
     print("  | trajectory | single session | split into sessions | ratio |")
     print("  |---|---:|---:|---:|")

@@ -43,7 +43,11 @@ struct SessionPlacementOptions {
   // "se2": each session's heading is unknown (robots, wheel odometry); "translation": all
   // sessions' headings share one frame (compass-referenced PDR), only positions are unknown.
   std::string model = "se2";
-  double inlier_sigma = 2.0;      // c: inlier threshold on the whitened residual (sigmas)
+  // c: inlier threshold on the whitened residual (sigmas). The distance given similarity has
+  // a long tail beyond mean + sigma; at 2 a registration between correctly matched sessions
+  // could fail (chosen on the split building world, judged on the split held-out world:
+  // docs/results.md, multi-session campaigns).
+  double inlier_sigma = 3.0;
   int min_inliers = 4;            // inlier closures needed to merge two components
   double min_inlier_share = 0.3;  // share of the closures between them that must be inliers
   // se2 samples whose two closures lie closer than this times the larger noise scale s
