@@ -187,6 +187,42 @@ PlacementTie TrueTie(const Scene& s, int i, int j) {
   return {i, j, Between(world(i), world(j)), Eigen::Vector3d(400.0, 400.0, 1000.0).asDiagonal()};
 }
 
+// Real closures' distances have a long tail beyond mean + sigma (the ILC floor's, the split
+// held-out world's): here every closure is a true match, three fifths of them within 1.2 noise
+// scales and two fifths 2.4 or 2.8 scales apart (each node of session 1 matched twice, in opposite
+// directions, so the fit on all of them is exact). The default inlier_sigma (3) keeps all of
+// them and recovers the offset exactly; at 2 the 12 far ones are outliers.
+TEST(PlaceSessions, DefaultThresholdKeepsTheLongTailOfTrueClosures) {
+  const Se2 world_from_b(30.0, -10.0, 0.3);
+  const double mean_m = 6.0, sigma_m = 3.5, scale_m = std::hypot(mean_m, sigma_m);
+  const double whitened[5] = {0.3, 0.8, 1.2, 2.4, 2.8};
+  std::vector<PlacementNode> nodes;
+  std::vector<PlacementClosure> closures;
+  for (int k = 0; k < 15; ++k) {
+    const Eigen::Vector2d p_b(12.0 * k, 25.0 * (k % 3));  // World frame; spread out.
+    const double dir = 0.7 * k;
+    const Eigen::Vector2d d =
+        whitened[k % 5] * scale_m * Eigen::Vector2d(std::cos(dir), std::sin(dir));
+    const int b = static_cast<int>(nodes.size());
+    nodes.push_back({1, Se2(world_from_b.Inverse() * p_b, 0.0)});
+    for (const Eigen::Vector2d& p_a : {Eigen::Vector2d(p_b + d), Eigen::Vector2d(p_b - d)}) {
+      closures.push_back({static_cast<int>(nodes.size()), b, mean_m, sigma_m, 0.9});
+      nodes.push_back({0, Se2(p_a, 0.0)});
+    }
+  }
+  SessionPlacementOptions options;
+  EXPECT_EQ(options.inlier_sigma, 3.0);
+  const SessionPlacement p = PlaceSessions(2, nodes, closures, options);
+  ASSERT_TRUE(p.placed[1]);
+  EXPECT_EQ(p.num_inliers[1], 30);
+  const Se2 est = p.world_from_session[0].Inverse() * p.world_from_session[1];
+  EXPECT_LT((est.translation() - world_from_b.translation()).norm(), 1e-6);
+  EXPECT_LT(std::abs(NormalizeAngle(est.theta() - world_from_b.theta())), 1e-8);
+  options.inlier_sigma = 2.0;
+  const SessionPlacement tight = PlaceSessions(2, nodes, closures, options);
+  EXPECT_EQ(tight.num_inliers[1], 18);  // Only the 18 within 1.2 scales.
+}
+
 // SE2 ties between sessions (LiDAR loop closures) place them without any radio closure; a
 // false tie among true ones is outvoted.
 TEST(PlaceSessions, SessionsTiedBySe2ConstraintsArePlacedByThem) {
