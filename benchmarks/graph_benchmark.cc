@@ -1,9 +1,10 @@
 // Solves of the standard 2D pose-graph benchmarks (../shared/datasets/posegraphs-2d): each
 // graph from its own initial guess and from a corrupted one (every heading turned by up to
 // +-pi, every position moved by up to 5 m; fixed seed), with the default solver
-// (initialization auto), the old default (LM from the given guess), the Eigen sparse back-end
-// and a reference run (dog-leg fallback, tolerances 1e-15). Counters: initial and final cost
-// (0.5 chi2), iterations, whether the orientation-first guess was used, nodes, edges.
+// (initialization auto), the old default (LM from the given guess), the Eigen sparse back-end,
+// CGNR preconditioned by the odometry chain (linear_solver cgnr_chain) and a reference run (dog-leg
+// fallback, tolerances 1e-15). Counters: initial and final cost (0.5 chi2), iterations, whether the
+// orientation-first guess was used, nodes, edges.
 //   build/bin/graph_benchmark [--benchmark_filter=intel]
 // scripts/bench.sh turns the JSON output into the pose-graph table of docs/benchmarks.md.
 #include <benchmark/benchmark.h>
@@ -17,7 +18,7 @@
 
 namespace {
 
-enum Config { kDefault, kGivenLm, kEigenSparse, kReference };
+enum Config { kDefault, kGivenLm, kEigenSparse, kCgnrChain, kReference };
 
 rs::SolverOptions Options(Config c) {
   rs::SolverOptions o;
@@ -26,6 +27,8 @@ rs::SolverOptions Options(Config c) {
     o.fallback_iterations = 0;
   } else if (c == kEigenSparse) {
     o.sparse_backend = "eigen_sparse";
+  } else if (c == kCgnrChain) {
+    o.linear_solver = "cgnr_chain";
   } else if (c == kReference) {
     o.max_iterations = 500;
     o.fallback_iterations = 500;
@@ -78,6 +81,7 @@ void BM_SolveG2o(benchmark::State& state, const std::string& file, bool corrupt,
   RS_GRAPH_BENCH(graph##_default, #graph ".g2o", false, kDefault);           \
   RS_GRAPH_BENCH(graph##_given_lm, #graph ".g2o", false, kGivenLm);          \
   RS_GRAPH_BENCH(graph##_eigen_sparse, #graph ".g2o", false, kEigenSparse);  \
+  RS_GRAPH_BENCH(graph##_cgnr_chain, #graph ".g2o", false, kCgnrChain);      \
   RS_GRAPH_BENCH(graph##_corrupted_default, #graph ".g2o", true, kDefault);  \
   RS_GRAPH_BENCH(graph##_corrupted_given_lm, #graph ".g2o", true, kGivenLm); \
   RS_GRAPH_BENCH(graph##_reference, #graph ".g2o", false, kReference)

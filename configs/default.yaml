@@ -277,13 +277,17 @@ optimize:
     # bound on GNC re-weighting steps
     max_outer_iterations: 60
     # minimizer iterations per re-weighting step; 0 = max_iterations
-    max_inner_iterations: 0
+    max_inner_iterations: 10
+    # minimizer iterations of the first (least-squares) solve; 0 = max_iterations
+    max_first_iterations: 0
     # stop when sum w (1 - w) over the GNC edges is below this
     binary_tolerance: 0.001
     # Cauchy kernel (sigmas) of the GNC edges in the first solve; 0 = least squares
     initial_cauchy_scale: 0
     # Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none
     final_cauchy_scale: 1
+    # final solve from both (GNC estimate and initial values, lower cost wins) | gnc (the GNC estimate only)
+    final_start: both
     # admit radio closures in similarity bands this wide, most similar first (start least_squares); 0 = all at once
     admission_step: 0
     # least_squares (Yang et al.) | initial (TLS decision at the initial estimate, once) | auto (initial with --initial)
@@ -312,6 +316,8 @@ optimize:
   fallback_iterations: 0
   # sparse Cholesky: suite_sparse | eigen_sparse
   sparse_backend: suite_sparse
+  # steps by sparse_cholesky (exact) | cgnr_chain (conjugate gradients preconditioned by the odometry chain's factor)
+  linear_solver: sparse_cholesky
   # constraint sources used from the files; empty = all
   sources: []
 
@@ -623,13 +629,17 @@ optimize_lidar:
     # bound on GNC re-weighting steps
     max_outer_iterations: 60
     # minimizer iterations per re-weighting step; 0 = max_iterations
-    max_inner_iterations: 0
+    max_inner_iterations: 10
+    # minimizer iterations of the first (least-squares) solve; 0 = max_iterations
+    max_first_iterations: 0
     # stop when sum w (1 - w) over the GNC edges is below this
     binary_tolerance: 0.001
     # Cauchy kernel (sigmas) of the GNC edges in the first solve; 0 = least squares
     initial_cauchy_scale: 0
     # Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none
     final_cauchy_scale: 1
+    # final solve from both (GNC estimate and initial values, lower cost wins) | gnc (the GNC estimate only)
+    final_start: both
     # admit radio closures in similarity bands this wide, most similar first (start least_squares); 0 = all at once
     admission_step: 0
     # least_squares (Yang et al.) | initial (TLS decision at the initial estimate, once) | auto (initial with --initial)
@@ -658,6 +668,8 @@ optimize_lidar:
   fallback_iterations: 0
   # sparse Cholesky: suite_sparse | eigen_sparse
   sparse_backend: suite_sparse
+  # steps by sparse_cholesky (exact) | cgnr_chain (conjugate gradients preconditioned by the odometry chain's factor)
+  linear_solver: sparse_cholesky
   # constraint sources used from the files; empty = all
   sources: [icp, icp-skip, odometry-fallback, lidar-loop]
 

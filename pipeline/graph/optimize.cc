@@ -36,6 +36,9 @@ void OptimizeOptions::Visit(FieldVisitor& v) {
   v.Field("fallback_iterations", &fallback_iterations,
           "iterations of the other minimizer when the first hits max_iterations; 0 = none");
   v.Field("sparse_backend", &sparse_backend, "sparse Cholesky: suite_sparse | eigen_sparse");
+  v.Field("linear_solver", &linear_solver,
+          "steps by sparse_cholesky (exact) | cgnr_chain (conjugate gradients preconditioned by "
+          "the odometry chain's factor)");
   v.Field("sources", &sources, "constraint sources used from the files; empty = all");
 }
 
@@ -65,6 +68,8 @@ void OptimizeOptions::Check() const {
   Require(fallback_iterations >= 0, "fallback_iterations", "must be >= 0");
   Require(sparse_backend == "suite_sparse" || sparse_backend == "eigen_sparse", "sparse_backend",
           "must be suite_sparse or eigen_sparse");
+  Require(linear_solver == "sparse_cholesky" || linear_solver == "cgnr_chain", "linear_solver",
+          "must be sparse_cholesky or cgnr_chain");
 }
 
 SolverOptions OptimizeOptions::Solver() const {
@@ -79,6 +84,7 @@ SolverOptions OptimizeOptions::Solver() const {
   s.trust_region = trust_region;
   s.fallback_iterations = fallback_iterations;
   s.sparse_backend = sparse_backend;
+  s.linear_solver = linear_solver;
   for (const std::string& text : robust_losses) {
     LossSpec spec;
     if (ParseLossSpec(text, &spec)) s.losses.push_back(spec);

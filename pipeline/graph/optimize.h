@@ -46,6 +46,8 @@ struct OptimizeOptions {
   // default, see SolverOptions::fallback_iterations for the measurement).
   int fallback_iterations = 0;
   std::string sparse_backend = "suite_sparse";  // or eigen_sparse
+  // Linear solver of the steps: sparse_cholesky | cgnr_chain (see SolverOptions).
+  std::string linear_solver = "sparse_cholesky";
   // Constraint sources taken from the constraint files ("wifi", "icp", ...); empty = all.
   std::vector<std::string> sources;
 

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <stdexcept>
+#include <unordered_set>
 
 #include "pipeline/core/error.h"
 #include "pipeline/graph/initialize.h"
@@ -189,14 +190,30 @@ struct MinimizerRun {
   std::string name;
 };
 
+// The residual blocks of the chain preconditioner (linear_solver "cgnr_chain").
+using ChainBlocks = std::unordered_set<ceres::ResidualBlockId>;
+
+// Linear solver options of a step: sparse normal Cholesky, or CGNR with the chain's factor as
+// the preconditioner (SolverOptions::linear_solver).
+void SetLinearSolver(const SolverOptions& options, const ChainBlocks& chain,
+                     ceres::Solver::Options* o) {
+  o->sparse_linear_algebra_library_type =
+      options.sparse_backend == "eigen_sparse" ? ceres::EIGEN_SPARSE : ceres::SUITE_SPARSE;
+  if (options.linear_solver != "cgnr_chain" || chain.empty()) {
+    o->linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    return;
+  }
+  o->linear_solver_type = ceres::CGNR;
+  o->preconditioner_type = ceres::SUBSET;
+  o->residual_blocks_for_subset_preconditioner = chain;
+}
+
 MinimizerRun Minimize(ceres::Problem& problem, const SolverOptions& options, bool dogleg,
-                      int max_iterations) {
+                      int max_iterations, const ChainBlocks& chain) {
   ceres::Solver::Options o;
   o.minimizer_type = ceres::TRUST_REGION;
   o.trust_region_strategy_type = dogleg ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
-  o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  o.sparse_linear_algebra_library_type =
-      options.sparse_backend == "eigen_sparse" ? ceres::EIGEN_SPARSE : ceres::SUITE_SPARSE;
+  SetLinearSolver(options, chain, &o);
   o.max_num_iterations = max_iterations;
   o.function_tolerance = options.function_tolerance;
   o.gradient_tolerance = options.gradient_tolerance;
@@ -211,12 +228,14 @@ MinimizerRun Minimize(ceres::Problem& problem, const SolverOptions& options, boo
 }
 
 // The first minimizer, then the other from its result if it stopped at the iteration cap.
-void RunMinimizers(ceres::Problem& problem, const SolverOptions& options, SolveSummary* out) {
+void RunMinimizers(ceres::Problem& problem, const SolverOptions& options, const ChainBlocks& chain,
+                   SolveSummary* out) {
   const bool dogleg = options.trust_region == "dogleg";
-  std::vector<MinimizerRun> runs = {Minimize(problem, options, dogleg, options.max_iterations)};
+  std::vector<MinimizerRun> runs = {
+      Minimize(problem, options, dogleg, options.max_iterations, chain)};
   if (runs.back().summary.termination_type == ceres::NO_CONVERGENCE &&
       options.fallback_iterations > 0) {
-    runs.push_back(Minimize(problem, options, !dogleg, options.fallback_iterations));
+    runs.push_back(Minimize(problem, options, !dogleg, options.fallback_iterations, chain));
   }
   out->initial_cost = runs.front().summary.initial_cost;
   for (const MinimizerRun& r : runs) {
@@ -248,6 +267,8 @@ void CheckSolverOptions(const SolverOptions& o) {
           "trust_region must be levenberg_marquardt or dogleg");
   require(o.sparse_backend == "suite_sparse" || o.sparse_backend == "eigen_sparse",
           "sparse_backend must be suite_sparse or eigen_sparse");
+  require(o.linear_solver == "sparse_cholesky" || o.linear_solver == "cgnr_chain",
+          "linear_solver must be sparse_cholesky or cgnr_chain");
   require(o.max_iterations >= 1, "max_iterations must be >= 1");
   require(o.fallback_iterations >= 0, "fallback_iterations must be >= 0");
 }
@@ -306,6 +327,7 @@ SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options) {
   std::vector<ceres::CostFunction*> costs;
   costs.reserve(graph.edges.size());
   std::vector<bool> used(n, false);
+  ChainBlocks chain;
   for (const GraphEdge& e : graph.edges) {
     if (!losses.count(e.family)) losses[e.family] = MakeLoss(FindLoss(options.losses, e.family));
     ceres::CostFunction* cost = MakeCost(e, options.distance_epsilon_m);
@@ -321,7 +343,9 @@ SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options) {
       loss = scaled.back().get();
     }
     if (e.weight > 0.0) {
-      problem.AddResidualBlock(cost, loss, blocks[e.i].data(), blocks[e.j].data());
+      const ceres::ResidualBlockId id =
+          problem.AddResidualBlock(cost, loss, blocks[e.i].data(), blocks[e.j].data());
+      if (e.type == GraphEdge::Type::kSe2 && std::abs(e.i - e.j) == 1) chain.insert(id);
     } else {
       owned_costs.emplace_back(cost);  // Not in the problem: freed here.
     }
@@ -339,7 +363,7 @@ SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options) {
     stats[e.family].initial_cost += 0.5 * SquaredResidual(costs[k], blocks[e.i], blocks[e.j]);
   }
   if (problem.NumResidualBlocks() > 0) {
-    RunMinimizers(problem, options, &out);
+    RunMinimizers(problem, options, chain, &out);
   } else {
     out.termination = "CONVERGENCE";
     out.usable = true;

@@ -87,6 +87,15 @@ struct SolverOptions {
   // Sparse Cholesky back-end of the normal equations: "suite_sparse" (CHOLMOD) or
   // "eigen_sparse" (Eigen's simplicial LDL^T).
   std::string sparse_backend = "suite_sparse";
+  // Linear solver of each trust-region step. "sparse_cholesky": sparse Cholesky of the normal
+  // equations (exact steps; the factor fills in with the closures of revisited space).
+  // "cgnr_chain": conjugate gradients on the normal equations, preconditioned by the exact
+  // factor of the odometry chain alone (the SE2 edges between consecutive nodes), a subgraph
+  // preconditioner after Dellaert, Carlson, Ila, Ni and Thorpe, "Subgraph-preconditioned
+  // conjugate gradients for large scale SLAM" (IROS 2010): the chain's factor has no fill-in,
+  // so an iteration costs O(nodes + edges) times the CG steps; the steps are inexact (Ceres'
+  // inexact-Newton forcing sequence).
+  std::string linear_solver = "sparse_cholesky";
 };
 
 // Throws std::invalid_argument naming the field if an option is out of range.

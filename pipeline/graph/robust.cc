@@ -56,12 +56,17 @@ void GncOptions::Visit(FieldVisitor& v) {
   v.Field("max_outer_iterations", &max_outer_iterations, "bound on GNC re-weighting steps");
   v.Field("max_inner_iterations", &max_inner_iterations,
           "minimizer iterations per re-weighting step; 0 = max_iterations");
+  v.Field("max_first_iterations", &max_first_iterations,
+          "minimizer iterations of the first (least-squares) solve; 0 = max_iterations");
   v.Field("binary_tolerance", &binary_tolerance,
           "stop when sum w (1 - w) over the GNC edges is below this");
   v.Field("initial_cauchy_scale", &initial_cauchy_scale,
           "Cauchy kernel (sigmas) of the GNC edges in the first solve; 0 = least squares");
   v.Field("final_cauchy_scale", &final_cauchy_scale,
           "Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none");
+  v.Field("final_start", &final_start,
+          "final solve from both (GNC estimate and initial values, lower cost wins) | gnc (the "
+          "GNC estimate only)");
   v.Field("admission_step", &admission_step,
           "admit radio closures in similarity bands this wide, most similar first (start "
           "least_squares); 0 = all at once");
@@ -76,6 +81,8 @@ void GncOptions::Check() const {
   Require(max_outer_iterations >= 1 && max_outer_iterations <= 1000, "max_outer_iterations",
           "must be in [1, 1000]");
   Require(max_inner_iterations >= 0, "max_inner_iterations", "must be >= 0");
+  Require(max_first_iterations >= 0, "max_first_iterations", "must be >= 0");
+  Require(final_start == "both" || final_start == "gnc", "final_start", "must be both or gnc");
   Require(std::isfinite(initial_cauchy_scale) && initial_cauchy_scale >= 0.0,
           "initial_cauchy_scale", "must be >= 0");
   Require(std::isfinite(final_cauchy_scale) && final_cauchy_scale >= 0.0, "final_cauchy_scale",
@@ -142,13 +149,21 @@ SolverOptions ReweightingOptions(const SolverOptions& options, const GncOptions&
   return warm;
 }
 
+// The options of the first solve: least squares on the GNC edges (Yang et al.) or, with
+// initial_cauchy_scale, a Cauchy kernel; at most gnc.max_first_iterations when that is set.
+SolverOptions FirstSolveOptions(const SolverOptions& options, const GncOptions& gnc,
+                                const PoseGraph& graph, const std::vector<double>& threshold) {
+  SolverOptions first = WithCauchy(options, graph, threshold, gnc.initial_cauchy_scale);
+  if (gnc.max_first_iterations > 0) first.max_iterations = gnc.max_first_iterations;
+  return first;
+}
+
 // Least-squares (or Cauchy) solve, then the GNC-TLS graduation over the edges with
 // threshold > 0 (Yang et al. 2020); the other edges keep their weights.
 void Graduate(PoseGraph& graph, const SolverOptions& options, const GncOptions& gnc,
               const std::vector<double>& threshold, SolveSummary* total, RobustReport* local) {
   const SolverOptions warm = ReweightingOptions(options, gnc);
-  // First estimate: least squares (Yang et al.) or, with initial_cauchy_scale, a Cauchy kernel.
-  *total = SolvePoseGraph(graph, WithCauchy(options, graph, threshold, gnc.initial_cauchy_scale));
+  *total = SolvePoseGraph(graph, FirstSolveOptions(options, gnc, graph, threshold));
   if (!total->usable) return;
   // mu_0 from the largest GNC residual of the least-squares solution.
   double mu = 1e6;
@@ -172,6 +187,44 @@ void Graduate(PoseGraph& graph, const SolverOptions& options, const GncOptions& 
     if (non_binary < gnc.binary_tolerance) return;
     mu *= gnc.mu_step;
   }
+}
+
+// Final solve on binarised weights (kept edges count fully, rejected ones not at all), with the
+// kept GNC edges under final_cauchy_scale, from the GNC estimate and (final_start "both") from
+// the initial values: both minimise the same inlier problem, the lower cost wins.
+void FinalSolve(PoseGraph& graph, const SolverOptions& options, const GncOptions& gnc,
+                const std::vector<double>& threshold, const std::vector<Se2>& initial,
+                SolveSummary* total, RobustReport* local) {
+  for (size_t k = 0; k < graph.edges.size(); ++k) {
+    if (threshold[k] > 0.0) graph.edges[k].weight = graph.edges[k].weight >= 0.5 ? 1.0 : 0.0;
+  }
+  const SolverOptions final_options = WithCauchy(options, graph, threshold, gnc.final_cauchy_scale);
+  SolverOptions warm_final = final_options;
+  warm_final.initialization = "given";
+  const SolveSummary warm_summary = SolvePoseGraph(graph, warm_final);
+  local->outer_iterations += 1;
+  Accumulate(total, warm_summary);
+  if (gnc.final_start == "both") {
+    PoseGraph cold = graph;
+    cold.world_from_node = initial;
+    const SolveSummary cold_summary = SolvePoseGraph(cold, final_options);
+    local->outer_iterations += 1;
+    Accumulate(total, cold_summary);
+    if (cold_summary.usable && cold_summary.final_cost < warm_summary.final_cost) {
+      graph.world_from_node = cold.world_from_node;
+      total->final_cost = cold_summary.final_cost;
+      total->families = cold_summary.families;
+      total->usable = true;
+      total->termination = cold_summary.termination;
+      total->warnings = cold_summary.warnings;
+      return;
+    }
+  }
+  total->usable = warm_summary.usable;
+  total->termination = warm_summary.termination;
+  total->final_cost = warm_summary.final_cost;
+  total->families = warm_summary.families;
+  total->warnings = warm_summary.warnings;  // The taken solve's, not the cold one's.
 }
 
 }  // namespace
@@ -229,40 +282,7 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
       ++local.outer_iterations;
     }
   }
-  if (any && total.usable) {
-    // Final solve on binarised weights (kept edges count fully, rejected ones not at all),
-    // with the kept GNC edges under final_cauchy_scale, from both the GNC estimate and the
-    // initial values: both minimise the same inlier problem, the lower cost wins.
-    for (size_t k = 0; k < graph.edges.size(); ++k) {
-      if (threshold[k] > 0.0) graph.edges[k].weight = graph.edges[k].weight >= 0.5 ? 1.0 : 0.0;
-    }
-    if (total.usable) {
-      const SolverOptions final_options =
-          WithCauchy(options, graph, threshold, gnc.final_cauchy_scale);
-      PoseGraph cold = graph;
-      cold.world_from_node = initial;
-      SolverOptions warm_final = final_options;
-      warm_final.initialization = "given";
-      const SolveSummary warm_summary = SolvePoseGraph(graph, warm_final);
-      const SolveSummary cold_summary = SolvePoseGraph(cold, final_options);
-      local.outer_iterations += 2;
-      const bool take_cold =
-          cold_summary.usable && cold_summary.final_cost < warm_summary.final_cost;
-      Accumulate(&total, warm_summary);
-      Accumulate(&total, cold_summary);
-      if (take_cold) {
-        graph.world_from_node = cold.world_from_node;
-        total.final_cost = cold_summary.final_cost;
-        total.families = cold_summary.families;
-      } else {
-        total.usable = warm_summary.usable;
-        total.termination = warm_summary.termination;
-        total.final_cost = warm_summary.final_cost;
-        total.families = warm_summary.families;
-        total.warnings = warm_summary.warnings;  // The taken solve's, not the cold one's.
-      }
-    }
-  }
+  if (any && total.usable) FinalSolve(graph, options, gnc, threshold, initial, &total, &local);
   std::map<std::string, RobustFamilyReport> families;
   for (size_t k = 0; k < graph.edges.size(); ++k) {
     const GraphEdge& e = graph.edges[k];

@@ -23,14 +23,25 @@ struct GncOptions {
   // Too small a cap lets the weights run ahead of the estimate: with 2, GNC on the two-lap
   // false-closure graph of tests/graph/robust_test.cc keeps false closures; 10 keeps the
   // same inliers there and changes nothing on the building, small and building-heldout worlds
-  // (WiFi mean ATE equal to 1e-5 m). Off by default until judged on the real logs.
-  int max_inner_iterations = 0;
+  // (WiFi mean ATE equal to 1e-5 m; measured again for issue 15: 2.5838 / 1.5168 / 6.7825 m
+  // either way). On the building route driven 4 times the steps then take 10 iterations each
+  // instead of 20-100.
+  int max_inner_iterations = 10;
+  // Minimizer iterations of the first solve, whose residuals only start the graduation (0 = the
+  // solver's max_iterations). With many false closures the least-squares problem is badly
+  // conditioned and LM crawls: on the building route driven 4 times it stops at the cap of 100.
+  int max_first_iterations = 0;
   // Stop when sum w (1 - w) over the GNC edges falls below this (weights are binary).
   double binary_tolerance = 1e-3;
   // The final solve keeps the kept GNC edges under a Cauchy kernel of this scale (sigmas;
   // 0 = plain least squares): TLS rejects the gross outliers, the kernel tempers the
   // remaining heavy tail of the radio model's errors.
   double final_cauchy_scale = 1.0;
+  // Starts of the final solve. "both": from the GNC estimate and from the initial values (the
+  // lower cost wins). "gnc": from the GNC estimate only, which halves the final cost; the cold
+  // start from the initial values must converge from far away (100 iterations at the cap on the
+  // building route driven 4 times).
+  std::string final_start = "both";
   // The first solve, whose residuals start the graduation, puts the GNC edges under a Cauchy
   // kernel of this scale (sigmas; 0 = least squares as in Yang et al.): a less distorted start
   // when the false closures are many.

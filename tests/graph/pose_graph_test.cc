@@ -211,6 +211,69 @@ TEST(SolvePoseGraph, CauchyLossDownweightsAnOutlier) {
   EXPECT_TRUE(s.usable);
 }
 
+TEST(SolvePoseGraph, ChainPreconditionedCgReachesTheCholeskyMinimum) {
+  // Three laps of a 12 m square at 1 m steps with biased odometry, SE2 closures and distance
+  // closures between the laps: CGNR preconditioned by the odometry chain's factor
+  // (linear_solver "cgnr_chain") ends at the sparse Cholesky minimum.
+  std::vector<Se2> truth;
+  for (int lap = 0; lap < 3; ++lap) {
+    for (int k = 0; k < 48; ++k) {
+      const int side = k / 12, s = k % 12;
+      const double x[4] = {1.0 * s, 12.0, 12.0 - s, 0.0}, y[4] = {0.0, 1.0 * s, 12.0, 12.0 - s};
+      truth.emplace_back(x[side], y[side], side * kPi / 2);
+    }
+  }
+  PoseGraph g;
+  Se2 odo = truth[0];
+  for (size_t k = 0; k < truth.size(); ++k) {
+    g.times_s.push_back(k);
+    if (k > 0) {
+      const Se2 step = Between(truth[k - 1], truth[k]);
+      GraphEdge e;
+      e.i = static_cast<int>(k) - 1;
+      e.j = static_cast<int>(k);
+      e.family = "odometry";
+      e.i_from_j = Se2(step.x() * 1.02, step.y(), step.theta() + 0.01);
+      e.information = Eigen::Vector3d(100.0, 100.0, 400.0).asDiagonal();
+      odo = odo * e.i_from_j;
+      g.edges.push_back(e);
+    }
+    g.world_from_node.push_back(odo);
+  }
+  for (int k = 48; k < 144; k += 3) {
+    GraphEdge loop;
+    loop.i = k - 48;
+    loop.j = k;
+    loop.family = "icp";
+    loop.i_from_j = Between(truth[k - 48], truth[k]);
+    loop.information = Eigen::Vector3d(25.0, 25.0, 100.0).asDiagonal();
+    g.edges.push_back(loop);
+    GraphEdge d;
+    d.type = GraphEdge::Type::kDistance;
+    d.i = k - 47;
+    d.j = k;
+    d.distance_m = 1.0;
+    d.sigma_m = 0.5;
+    d.family = "wifi";
+    g.edges.push_back(d);
+  }
+  PoseGraph cholesky = g, cg = g;
+  SolverOptions options;
+  options.initialization = "given";
+  const SolveSummary a = SolvePoseGraph(cholesky, options);
+  options.linear_solver = "cgnr_chain";
+  const SolveSummary b = SolvePoseGraph(cg, options);
+  ASSERT_TRUE(a.usable && b.usable);
+  EXPECT_LT(a.final_cost, 0.01 * a.initial_cost);
+  EXPECT_NEAR(b.final_cost, a.final_cost, 1e-4 * a.final_cost);
+  for (size_t k = 0; k < g.world_from_node.size(); ++k) {
+    EXPECT_NEAR(cg.world_from_node[k].x(), cholesky.world_from_node[k].x(), 1e-2) << k;
+    EXPECT_NEAR(cg.world_from_node[k].y(), cholesky.world_from_node[k].y(), 1e-2) << k;
+  }
+  options.linear_solver = "dense_qr";
+  EXPECT_THROW(SolvePoseGraph(cg, options), std::invalid_argument);
+}
+
 TEST(SolvePoseGraph, RejectsBadEdges) {
   PoseGraph g = LineGraph(0.1, 0.1);
   g.edges[0].j = 7;

@@ -169,6 +169,7 @@ TEST(SolveRobust, CappedReweightingStepsReachTheSameInliers) {
   // the kept closures and the estimate match the uncapped GNC on the false-closure graph.
   GncOptions uncapped, capped;
   uncapped.final_cauchy_scale = capped.final_cauchy_scale = 0.0;
+  uncapped.max_inner_iterations = 0;
   capped.max_inner_iterations = 10;
   for (unsigned seed : {1u, 2u}) {
     Scenario base = TwoLaps(0.5, seed);
@@ -187,6 +188,43 @@ TEST(SolveRobust, CappedReweightingStepsReachTheSameInliers) {
   GncOptions bad;
   bad.max_inner_iterations = -1;
   EXPECT_ANY_THROW(bad.Check());
+}
+
+TEST(SolveRobust, CappedFirstSolveAndGncOnlyFinalStartKeepTheInliers) {
+  // gnc.max_first_iterations bounds the least-squares solve that starts the graduation;
+  // gnc.final_start "gnc" drops the cold final solve from the initial values (one solve fewer).
+  // On the false-closure graph both keep the uncapped GNC's inliers and its estimate.
+  GncOptions both, gnc_only, first_capped;
+  both.final_cauchy_scale = gnc_only.final_cauchy_scale = first_capped.final_cauchy_scale = 0.0;
+  gnc_only.final_start = "gnc";
+  first_capped.max_first_iterations = 2;
+  for (unsigned seed : {1u, 2u}) {
+    Scenario base = TwoLaps(0.5, seed);
+    PoseGraph a = base.graph, b = base.graph, c = base.graph;
+    RobustReport ra, rb, rc;
+    const SolveSummary sa = SolveRobust(a, Losses("wifi:gnc:3"), both, &ra);
+    const SolveSummary sb = SolveRobust(b, Losses("wifi:gnc:3"), gnc_only, &rb);
+    const SolveSummary sc = SolveRobust(c, Losses("wifi:gnc:3"), first_capped, &rc);
+    ASSERT_TRUE(sa.usable && sb.usable && sc.usable);
+    EXPECT_EQ(rb.outer_iterations, ra.outer_iterations - 1) << "seed " << seed;
+    EXPECT_LT(sb.iterations, sa.iterations) << "seed " << seed;
+    EXPECT_EQ(rb.weights, ra.weights) << "seed " << seed;
+    EXPECT_NEAR(MeanError(b, base.truth), MeanError(a, base.truth), 0.05) << "seed " << seed;
+    int false_kept = 0, differ = 0;
+    for (size_t k = 0; k < rc.weights.size(); ++k) {
+      false_kept += base.is_false[k] && rc.weights[k] > 0.5;
+      differ += rc.weights[k] != ra.weights[k];
+    }
+    EXPECT_EQ(false_kept, 0) << "seed " << seed;
+    EXPECT_LE(differ, 2) << "seed " << seed;
+    EXPECT_NE(sc.iterations, sa.iterations) << "seed " << seed;  // The cap binds.
+    EXPECT_NEAR(MeanError(c, base.truth), MeanError(a, base.truth), 0.05) << "seed " << seed;
+  }
+  GncOptions bad_first, bad_start;
+  bad_first.max_first_iterations = -1;
+  bad_start.final_start = "cold";
+  EXPECT_ANY_THROW(bad_first.Check());
+  EXPECT_ANY_THROW(bad_start.Check());
 }
 
 TEST(SolveRobust, StartAtInitialKeepsTheTrustedEstimate) {
