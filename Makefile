@@ -255,8 +255,8 @@ else
 CAMPAIGN_FILES := $(I)/campaign
 endif
 
-PARSED := $(addprefix $(P)/,odometry.json odometry.tum fingerprints.json scans.json scans.ply \
-  campaign.json)
+PARSED := $(addprefix $(P)/,odometry.json odometry.tum odometry.bin fingerprints.json scans.json \
+  scans.ply campaign.json)
 $(PARSED) $(D)/parse.d &: $(CAMPAIGN_FILES) $(C)/parse.yaml $(BIN)/rs-parse
 	$(call CLEAN_TMP,$(PARSED) $(addprefix $(P)/,ground_truth.json ground_truth.tum walls.csv))
 	$(BIN)/rs-parse $(PARSE_INPUTS) --config $(C)/parse.yaml --out $(P) --depfile $(D)/parse.d
@@ -269,36 +269,36 @@ FUSED := $(if $(and $(filter wifi,$(TECHS)),$(filter lte,$(TECHS))),$(R)/traj_fu
 radio: $(foreach t,$(TECHS),$(D)/train_$(t).d $(D)/radio_loops_$(t).d $(D)/optimize_$(t).d \
   $(D)/radio_map_$(t).d) $(if $(FUSED),$(D)/optimize_fused.d)
 
-$(R)/model_%.json $(R)/model_%.png $(D)/train_%.d: $(P)/fingerprints.json $(P)/odometry.json \
+$(R)/model_%.json $(R)/model_%.png $(D)/train_%.d: $(P)/fingerprints.json $(P)/odometry.bin \
     $(C)/train.yaml $(BIN)/rs-train
 	$(call CLEAN_TMP,$(R)/model_$*.json $(R)/model_$*.png)
-	$(BIN)/rs-train --fingerprints $(P)/fingerprints.json --odometry $(P)/odometry.json \
+	$(BIN)/rs-train --fingerprints $(P)/fingerprints.json --odometry $(P)/odometry.bin \
 	  --technology $* --config $(C)/train.yaml --out $(R)/model_$*.json --plot $(R)/model_$*.png \
 	  --depfile $(D)/train_$*.d
 
-$(R)/loops_%.json $(D)/radio_loops_%.d: $(P)/fingerprints.json $(P)/odometry.json \
+$(R)/loops_%.json $(D)/radio_loops_%.d: $(P)/fingerprints.json $(P)/odometry.bin \
     $(R)/model_%.json $(C)/radio_loops.yaml $(BIN)/rs-radio-loops
 	$(call CLEAN_TMP,$(R)/loops_$*.json)
-	$(BIN)/rs-radio-loops --fingerprints $(P)/fingerprints.json --odometry $(P)/odometry.json \
+	$(BIN)/rs-radio-loops --fingerprints $(P)/fingerprints.json --odometry $(P)/odometry.bin \
 	  --model $(R)/model_$*.json --technology $* --config $(C)/radio_loops.yaml \
 	  --out $(R)/loops_$*.json --depfile $(D)/radio_loops_$*.d
 
 OPTIMIZE_FILES = $(addprefix $(R)/,traj_$(1).json traj_$(1).tum graph_$(1).g2o \
   graph_$(1)_optimized.g2o closures_$(1).json)
 $(R)/traj_%.json $(R)/traj_%.tum $(R)/graph_%.g2o $(R)/graph_%_optimized.g2o \
-    $(R)/closures_%.json $(D)/optimize_%.d: $(P)/odometry.json $(R)/loops_%.json \
+    $(R)/closures_%.json $(D)/optimize_%.d: $(P)/odometry.bin $(R)/loops_%.json \
     $(C)/optimize.yaml $(BIN)/rs-optimize
 	$(call CLEAN_TMP,$(call OPTIMIZE_FILES,$*))
-	$(BIN)/rs-optimize --odometry $(P)/odometry.json --constraints $(R)/loops_$*.json \
+	$(BIN)/rs-optimize --odometry $(P)/odometry.bin --constraints $(R)/loops_$*.json \
 	  --config $(C)/optimize.yaml --out $(R)/traj_$*.json --out-tum $(R)/traj_$*.tum \
 	  --out-g2o $(R)/graph_$*.g2o --out-g2o-optimized $(R)/graph_$*_optimized.g2o \
 	  --out-closures $(R)/closures_$*.json --depfile $(D)/optimize_$*.d
 
 # The fused WiFi+LTE graph (an explicit rule: it wins over the per-technology pattern).
-$(call OPTIMIZE_FILES,fused) $(D)/optimize_fused.d &: $(P)/odometry.json $(R)/loops_wifi.json \
+$(call OPTIMIZE_FILES,fused) $(D)/optimize_fused.d &: $(P)/odometry.bin $(R)/loops_wifi.json \
     $(R)/loops_lte.json $(R)/traj_wifi.json $(C)/optimize.yaml $(BIN)/rs-optimize
 	$(call CLEAN_TMP,$(call OPTIMIZE_FILES,fused))
-	$(BIN)/rs-optimize --odometry $(P)/odometry.json --constraints $(R)/loops_wifi.json \
+	$(BIN)/rs-optimize --odometry $(P)/odometry.bin --constraints $(R)/loops_wifi.json \
 	  --constraints $(R)/loops_lte.json --initial $(R)/traj_wifi.json --config $(C)/optimize.yaml \
 	  --out $(R)/traj_fused.json --out-tum $(R)/traj_fused.tum --out-g2o $(R)/graph_fused.g2o \
 	  --out-g2o-optimized $(R)/graph_fused_optimized.g2o \

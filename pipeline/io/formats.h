@@ -27,6 +27,27 @@ Trajectory ReadTrajectoryJson(const std::string& path,
                               std::vector<double>* segment_starts_s = nullptr,
                               std::vector<std::string>* session_names = nullptr);
 
+// radioslam.trajectory_binary v1 (`odometry.bin`) ------------------------------------
+// The same content as the JSON form, for stages that read the 10 Hz odometry: the line
+// "radioslam.binary", one line of compact JSON (schema, provenance, frame, columns, record,
+// num_poses and the optional segment_starts_s / session_names) and num_poses records of four
+// little-endian float64 (t_s, x_m, y_m, theta_rad). Doubles are stored exactly, so reading it
+// gives the same poses as reading the JSON. Checked like the JSON: a wrong magic, schema,
+// record type, body size (truncation), non-finite value or non-increasing time is an
+// InputError naming the file and the pose.
+void WriteTrajectoryBinary(const std::string& path, const Trajectory& trajectory,
+                           const Provenance& provenance,
+                           const std::vector<double>& segment_starts_s = {},
+                           const std::vector<std::string>& session_names = {});
+Trajectory ReadTrajectoryBinary(const std::string& path,
+                                std::vector<double>* segment_starts_s = nullptr,
+                                std::vector<std::string>* session_names = nullptr);
+// True when `path` starts with the binary magic line.
+bool IsBinaryFile(const std::string& path);
+// Either form, by content: ReadTrajectoryBinary for a binary file, else ReadTrajectoryJson.
+Trajectory ReadTrajectory(const std::string& path, std::vector<double>* segment_starts_s = nullptr,
+                          std::vector<std::string>* session_names = nullptr);
+
 // SessionOf (the session of a time): pipeline/core/trajectory.h.
 
 // The segment starts of `trajectory` (sessions given by `segment_starts_s` of another

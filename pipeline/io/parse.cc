@@ -323,6 +323,9 @@ void WriteIntermediate(const std::string& out_dir, const Campaign& c,
                        const Provenance& provenance) {
   WriteTrajectoryJson(out_dir + "/odometry.json", c.odometry, provenance,
                       c.odometry_segment_starts_s, c.session_names);
+  // The same odometry in binary, for the stages that read it (JSON stays for people).
+  WriteTrajectoryBinary(out_dir + "/odometry.bin", c.odometry, provenance,
+                        c.odometry_segment_starts_s, c.session_names);
   WriteTrajectoryTum(out_dir + "/odometry.tum", c.odometry);
   if (!c.ground_truth.empty()) {
     WriteTrajectoryJson(out_dir + "/ground_truth.json", c.ground_truth, provenance);

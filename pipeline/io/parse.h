@@ -126,8 +126,8 @@ Campaign MergeCampaigns(std::vector<Campaign> campaigns, const std::vector<std::
                         double gap_s = 1.0, ParseCounts* counts = nullptr);
 
 // Writes the intermediate files into `out_dir`:
-//   odometry.json/.tum, ground_truth.json/.tum (when known), fingerprints.json,
-//   scans.json + scans.ply, campaign.json (summary).
+//   odometry.json/.tum/.bin (.bin: radioslam.trajectory_binary), ground_truth.json/.tum (when
+//   known), fingerprints.json, scans.json + scans.ply, campaign.json (summary).
 void WriteIntermediate(const std::string& out_dir, const Campaign& campaign,
                        const Provenance& provenance);
 

@@ -47,6 +47,7 @@ double RaySegmentHit(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir, 
 
 WallGrid::WallGrid(const std::vector<Wall>& walls, double cell_m)
     : walls_(walls), cell_m_(cell_m), stamp_(walls.size(), 0) {
+  for (const Wall& w : walls_) monotone_ = monotone_ && w.attenuation_db >= 0.0;
   Eigen::Vector2d lo(0.0, 0.0), hi(1.0, 1.0);
   if (!walls_.empty()) {
     lo = hi = walls_[0].segment.a;
@@ -145,8 +146,9 @@ double WallGrid::CastRay(const Eigen::Vector2d& origin, const Eigen::Vector2d& d
   return best <= max_range_m ? best : std::numeric_limits<double>::infinity();
 }
 
-double WallGrid::CrossingLoss(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                              int* count) const {
+template <class Stop>
+double WallGrid::SumLoss(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int* count,
+                         Stop stop) const {
   if (++query_ == 0) {
     std::fill(stamp_.begin(), stamp_.end(), 0);
     query_ = 1;
@@ -166,10 +168,52 @@ double WallGrid::CrossingLoss(const Eigen::Vector2d& a, const Eigen::Vector2d& b
           if (SegmentsIntersect(path, walls_[i].segment)) {
             loss += walls_[i].attenuation_db;
             ++n;
+            if (stop(loss)) return false;
           }
         }
         return true;
       });
+    }
+  }
+  if (count) *count = n;
+  return loss;
+}
+
+double WallGrid::CrossingLoss(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                              int* count) const {
+  return SumLoss(a, b, count, [](double) { return false; });
+}
+
+double WallGrid::CappedLoss(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double scale,
+                            double cap_db) const {
+  // With every attenuation and the scale >= 0 the partial sums only grow (also in floating
+  // point: rounding is monotone), so once scale * partial >= cap the result is the cap.
+  const bool can_stop = monotone_ && scale >= 0.0;
+  const double loss =
+      SumLoss(a, b, nullptr, [&](double partial) { return can_stop && scale * partial >= cap_db; });
+  return std::min(cap_db, scale * loss);
+}
+
+double WallGrid::BruteForceCastRay(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir,
+                                   double max_range_m) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Wall& w : walls_) {
+    const double t = RaySegmentHit(origin, dir, w.segment);
+    if (t >= 0.0 && t < best) best = t;
+  }
+  return best <= max_range_m ? best : std::numeric_limits<double>::infinity();
+}
+
+double WallGrid::BruteForceCrossingLoss(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                        int* count) const {
+  const Segment path{a, b};
+  double loss = 0.0;
+  int n = 0;
+  if ((b - a).norm() > 0.0) {
+    for (const Wall& w : walls_) {
+      if (!SegmentsIntersect(path, w.segment)) continue;
+      loss += w.attenuation_db;
+      ++n;
     }
   }
   if (count) *count = n;

@@ -30,7 +30,24 @@ class WallGrid {
   // Summed attenuation_db of the walls the segment a-b crosses (each wall once) and their count.
   double CrossingLoss(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int* count) const;
 
+  // min(cap_db, scale * CrossingLoss(a, b)), bit for bit, for the radio model's capped wall
+  // loss: the traversal stops as soon as the walls crossed so far reach the cap (with every
+  // attenuation and the scale >= 0; otherwise it sums them all).
+  double CappedLoss(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double scale,
+                    double cap_db) const;
+
+  // The same answers from testing every wall (no grid): references for tests and benchmarks.
+  // The cast is bit-identical to CastRay; the loss sums in wall order, not traversal order.
+  double BruteForceCastRay(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir,
+                           double max_range_m) const;
+  double BruteForceCrossingLoss(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                int* count) const;
+
  private:
+  // Sums the losses of the walls a-b crosses in traversal order, each wall once, until
+  // stop(partial sum) is true.
+  template <class Stop>
+  double SumLoss(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int* count, Stop stop) const;
   // Visits the cells the segment origin + t * dir, t in [t0, t1], passes through, in order;
   // visit(cell_index, t_exit) returns false to stop.
   template <class Fn>
@@ -41,6 +58,7 @@ class WallGrid {
             double* t1) const;
 
   std::vector<Wall> walls_;
+  bool monotone_ = true;  // Every attenuation_db >= 0 (CappedLoss may stop early).
   double cell_m_;
   Eigen::Vector2d min_m_;
   int nx_ = 0, ny_ = 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "pipeline/core/progress.h"
 #include "pipeline/core/trajectory.h"
@@ -49,12 +50,28 @@ double ShadowingField::At(const Eigen::Vector2d& p) const {
   return amplitude_ * sum;
 }
 
+double ShadowingField::AtLeast(const Eigen::Vector2d& p, double floor_db) const {
+  // Each cosine still to come adds at most 1 to the sum. The slack covers the rounding of the
+  // partial sums (~1e-13 dB), so the early answer is never wrong.
+  constexpr double kSlackDb = 1e-6;
+  constexpr size_t kCheckEvery = 16;
+  const size_t n = phase_.size();
+  double sum = 0.0;
+  for (size_t k = 0; k < n; ++k) {
+    sum += std::cos(frequency_[k].dot(p) + phase_[k]);  // As in At: the same sum, bit for bit.
+    if (k % kCheckEvery == kCheckEvery - 1 &&
+        amplitude_ * (sum + static_cast<double>(n - 1 - k)) + kSlackDb < floor_db) {
+      return -std::numeric_limits<double>::infinity();
+    }
+  }
+  return amplitude_ * sum;
+}
+
 double MeanRssDbm(const Transmitter& tx, const RadioParams& params, const WallGrid& grid,
                   const Eigen::Vector2d& p) {
   const double d_m = std::max(1.0, (p - tx.position_m).norm());
   const double walls_db =
-      std::min(params.max_wall_loss_db,
-               params.wall_attenuation_scale * grid.CrossingLoss(tx.position_m, p, nullptr));
+      grid.CappedLoss(tx.position_m, p, params.wall_attenuation_scale, params.max_wall_loss_db);
   return tx.p0_dbm - 10.0 * tx.path_loss_exponent * std::log10(d_m) - walls_db -
          params.penetration_loss_db;
 }
@@ -101,8 +118,13 @@ std::vector<RadioScan> SimulateRadio(Technology tech, const RadioParams& params,
         // Draw every random number for every transmitter so streams stay aligned.
         const double noise = params.noise_sigma_db * normal(rng);
         const double u = uniform(rng);
-        const double rss =
-            MeanRssDbm(*tx, params, grid, p) + tx->shadowing.At(p) + dev.bias_db + noise;
+        // A reading below the threshold is always missed (MissProbability 1 > u), so the
+        // shadowing is summed only as far as it could still lift the reading to the threshold.
+        const double mean_dbm = MeanRssDbm(*tx, params, grid, p);
+        double shadowing_db =
+            tx->shadowing.AtLeast(p, params.threshold_dbm - mean_dbm - dev.bias_db - noise);
+        if (u >= 1.0) shadowing_db = tx->shadowing.At(p);  // Never missed: the exact value.
+        const double rss = mean_dbm + shadowing_db + dev.bias_db + noise;
         if (u < MissProbability(params, rss - params.threshold_dbm)) continue;
         scan.readings.push_back({tx->id, std::clamp(Round(rss, 0.1), -160.0, 0.0)});
       }

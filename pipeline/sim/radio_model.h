@@ -22,6 +22,9 @@ class ShadowingField {
  public:
   ShadowingField(double sigma_db, double decorrelation_m, uint64_t seed, int features = 256);
   double At(const Eigen::Vector2d& p_in_world) const;
+  // At(p), bit for bit, when it is >= floor_db; -infinity as soon as the cosines summed so far
+  // prove it is below floor_db (every one still to come adds at most the amplitude).
+  double AtLeast(const Eigen::Vector2d& p_in_world, double floor_db) const;
 
  private:
   double amplitude_;

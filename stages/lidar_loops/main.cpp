@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
        {"points", "scans.ply from rs-parse"},
        {"keyframes", "keyframes JSON from rs-lidar-odometry"},
        {"trajectory", "Radio SLAM trajectory JSON (e.g. traj_wifi.json)"},
-       {"odometry", "odometry.json from rs-parse"},
+       {"odometry", "odometry.bin (or .json) from rs-parse"},
        rs::ValueFlag("radio", "USED",
                      "used (default): --trajectory comes from Radio SLAM; none: the campaign "
                      "has no radio, --trajectory from the ICP chain alone "
@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
     rs::ScanPrepOptions scan_prep;  // As rs-lidar-odometry prepared the keyframes.
     const auto keyframes = rs::ReadKeyframesJson(args.Get("keyframes"), &scans, &scan_prep);
     const auto radio = rs::ReadTrajectoryJson(args.Get("trajectory"));
-    const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"));
+    const auto odometry = rs::ReadTrajectory(args.Get("odometry"));
     const rs::LidarLoopsResult result =
         rs::RunLidarLoops(scans, keyframes, scan_prep, radio, odometry, options);
     rs::WriteConstraintsJson(

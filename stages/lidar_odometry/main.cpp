@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
       "lidar_odometry",
       {{"scans", "scans.json from rs-parse"},
        {"points", "scans.ply from rs-parse"},
-       {"odometry", "odometry.json from rs-parse"},
+       {"odometry", "odometry.bin (or .json) from rs-parse"},
        {"out-constraints", "ICP chain constraints JSON", true, true},
        {"out-keyframes", "keyframes JSON", true, true}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
                            "scans: empty list (a campaign without LiDAR runs with LIDAR=0)");
     }
     std::vector<double> session_starts_s;
-    const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"), &session_starts_s);
+    const auto odometry = rs::ReadTrajectory(args.Get("odometry"), &session_starts_s);
     const rs::LidarOdometryResult result =
         rs::RunLidarOdometry(scans, odometry, options, session_starts_s);
     const rs::Provenance provenance =

@@ -50,7 +50,7 @@ rs::OptimizeResult SolveG2o(const rs::StageSpec& spec, const rs::Args& args,
 rs::OptimizeInputs ReadInputs(const rs::Args& args) {
   rs::OptimizeInputs in;
   in.odometry_source = args.Get("odometry");
-  in.odometry = rs::ReadTrajectoryJson(in.odometry_source, &in.segment_starts_s, &in.session_names);
+  in.odometry = rs::ReadTrajectory(in.odometry_source, &in.segment_starts_s, &in.session_names);
   for (const std::string& p : args.GetAll("constraints")) {
     in.constraints.push_back({p, rs::ReadConstraintsJson(p)});
   }
@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
       "and writes the optimized graph to --out-g2o (original vertex ids; robust losses only for\n"
       "entries naming the families g2o / g2o-distance).",
       "optimize",
-      {{"odometry", "odometry trajectory JSON (not with --g2o)", false},
+      {{"odometry", "odometry trajectory, odometry.bin or JSON (not with --g2o)", false},
        {"constraints", "constraints JSON (repeatable)", false, false, true},
        {"initial", "initial trajectory JSON (default: odometry)", false},
        {"g2o", "solve this g2o pose graph instead of odometry + constraints", false},

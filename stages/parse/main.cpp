@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
   const rs::StageSpec spec{
       "rs-parse",
       "Reads a recorded (or simulated) campaign and writes the intermediate files:\n"
-      "odometry.json/.tum, ground_truth.json/.tum (when known), fingerprints.json,\n"
+      "odometry.json/.tum/.bin, ground_truth.json/.tum (when known), fingerprints.json,\n"
       "scans.json + scans.ply and campaign.json into --out. Formats (parse.format): native\n"
       "(directory), carmen (.log / .log.gz), ilc20 (directory of traces), rosbag (ROS 1 .bag; ROS "
       "2\n"

@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
       "z = a quantile of d|s (radioslam.constraints JSON with top-level stats).",
       "radio_loops",
       {{"fingerprints", "radio scans (radioslam.fingerprints JSON)"},
-       {"odometry", "odometry trajectory (radioslam.trajectory JSON)"},
+       {"odometry", "odometry trajectory (odometry.bin or .json from rs-parse)"},
        {"model", "distance model (radioslam.radio_model JSON from rs-train)"},
        rs::TechnologyFlag("wifi or lte (must match the model)"),
        {"out", "constraints JSON to write", true, true}}};
@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
     const auto set = rs::radio::BuildFingerprints(rs::ReadRadioScansJson(args.Get("fingerprints")),
                                                   tech, model.fingerprint);
     std::vector<double> segment_starts_s;
-    const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"), &segment_starts_s);
+    const auto odometry = rs::ReadTrajectory(args.Get("odometry"), &segment_starts_s);
     rs::radio::RadioLoopStats stats;
     const auto candidates =
         rs::radio::DetectRadioLoops(set, odometry, model, options, &stats, segment_starts_s);

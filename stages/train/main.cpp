@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
       "(radioslam.radio_model JSON) and, with --plot, a PNG of the model.",
       "train",
       {{"fingerprints", "radio scans (radioslam.fingerprints JSON)"},
-       {"odometry", "odometry trajectory (radioslam.trajectory JSON)"},
+       {"odometry", "odometry trajectory (odometry.bin or .json from rs-parse)"},
        rs::TechnologyFlag(),
        {"out", "model JSON to write", true, true},
        {"plot", "model PNG to write", false, true}}};
@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
     const rs::Technology tech = rs::GetTechnology(args);
     const auto scans = rs::ReadRadioScansJson(args.Get("fingerprints"));
     std::vector<double> segment_starts_s;  // Pairs across them have no odometry label.
-    const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"), &segment_starts_s);
+    const auto odometry = rs::ReadTrajectory(args.Get("odometry"), &segment_starts_s);
     const auto model = rs::radio::TrainRadioModel(scans, odometry, tech, options,
                                                   args.Get("fingerprints"), segment_starts_s);
     rs::radio::WriteRadioModelJson(

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <random>
 
 #include "pipeline/core/error.h"
@@ -105,6 +107,92 @@ TEST(TrajectoryIo, SessionNamesRoundTripAndAreChecked) {
   expect_error(R"(["a", 3])", "session_names[1]: expected a non-empty string");
   expect_error(R"(["a", "a"])", "session_names[1]: 'a' given twice");
   expect_error(R"("a")", "session_names");
+}
+
+TEST(TrajectoryIo, BinaryReadsBackTheSamePosesAsTheJson) {
+  const std::string dir = TestDir();
+  const Trajectory t = RandomTrajectory(200);
+  const std::vector<double> starts_written = {t[50].t_s, t[120].t_s};
+  const std::vector<std::string> names_written = {"a", "b", "c"};
+  WriteTrajectoryJson(dir + "/t.json", t, TestProvenance(), starts_written, names_written);
+  WriteTrajectoryBinary(dir + "/t.bin", t, TestProvenance(), starts_written, names_written);
+  std::vector<double> starts_json, starts_bin;
+  std::vector<std::string> names_json, names_bin;
+  const Trajectory from_json = ReadTrajectoryJson(dir + "/t.json", &starts_json, &names_json);
+  const Trajectory from_bin = ReadTrajectoryBinary(dir + "/t.bin", &starts_bin, &names_bin);
+  ASSERT_EQ(from_bin.size(), t.size());
+  for (size_t i = 0; i < t.size(); ++i) {
+    // Bit-identical to the JSON reading (and to what was written).
+    EXPECT_EQ(from_bin[i].t_s, from_json[i].t_s);
+    EXPECT_EQ(from_bin[i].world_from_robot.x(), from_json[i].world_from_robot.x());
+    EXPECT_EQ(from_bin[i].world_from_robot.y(), from_json[i].world_from_robot.y());
+    EXPECT_EQ(from_bin[i].world_from_robot.theta(), from_json[i].world_from_robot.theta());
+    EXPECT_EQ(from_bin[i].world_from_robot.x(), t[i].world_from_robot.x());
+  }
+  EXPECT_EQ(starts_bin, starts_written);
+  EXPECT_EQ(names_bin, names_written);
+  EXPECT_EQ(starts_json, starts_bin);
+  // 17-byte magic line, one header line, 32 bytes per pose: far below the JSON text.
+  const std::string bytes = ReadFileToString(dir + "/t.bin");
+  const size_t header_end = bytes.find('\n', 17);
+  EXPECT_EQ(bytes.substr(0, 17), "radioslam.binary\n");
+  EXPECT_EQ(bytes.size() - header_end - 1, 200u * 32u);
+  const Json header = Json::parse(bytes.substr(17, header_end - 17));
+  EXPECT_EQ(header["schema"], "radioslam.trajectory_binary");
+  EXPECT_EQ(header["num_poses"], 200);
+  EXPECT_EQ(header["provenance"]["tool"], "rs-test");
+  // ReadTrajectory picks the reader by content.
+  EXPECT_TRUE(IsBinaryFile(dir + "/t.bin"));
+  EXPECT_FALSE(IsBinaryFile(dir + "/t.json"));
+  EXPECT_EQ(ReadTrajectory(dir + "/t.bin").back().t_s, t.back().t_s);
+  EXPECT_EQ(ReadTrajectory(dir + "/t.json").back().t_s, t.back().t_s);
+}
+
+TEST(TrajectoryIo, BadOrTruncatedBinaryIsAnInputErrorNamingTheFile) {
+  const std::string dir = TestDir();
+  Trajectory t;
+  for (int i = 0; i < 3; ++i) t.push_back({1.0 * i, Se2(i, 0.0, 0.0)});
+  WriteTrajectoryBinary(dir + "/good.bin", t, TestProvenance(), {1.0});
+  const std::string good = ReadFileToString(dir + "/good.bin");
+  const size_t body = good.find('\n', 17) + 1;
+  auto expect_error = [&](const std::string& bytes, const std::string& needle) {
+    WriteText(dir + "/bad.bin", bytes);
+    try {
+      std::vector<double> starts;
+      ReadTrajectory(dir + "/bad.bin", &starts);
+      ADD_FAILURE() << needle;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.bin"), std::string::npos) << e.what();
+    }
+  };
+  expect_error(good.substr(0, good.size() - 5), "truncated file");
+  expect_error(good.substr(0, body + 32), "body holds 32 bytes, num_poses 3 needs 96");
+  expect_error(good + "x", "body holds 97 bytes");
+  expect_error(good.substr(0, 30), "the header line has no end");
+  std::string header = good.substr(0, body);
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string h = header;
+    h.replace(h.find(from), from.size(), to);
+    return h + good.substr(body);
+  };
+  expect_error(replaced("\"schema_version\":1", "\"schema_version\":2"), "schema_version: 2");
+  expect_error(replaced("trajectory_binary", "trajectory_binarx"), "schema: expected");
+  expect_error(replaced("float64 little-endian", "float32 little-endian"), "record: expected");
+  expect_error(replaced("\"num_poses\":3", "\"num_poses\":0"), "num_poses");
+  expect_error(replaced("{", "{{"), "header: invalid JSON");
+  expect_error(replaced("[1.0]", "[1.5]"), "segment_starts_s[0]: not the time of a pose");
+  // A NaN and a time that does not increase, written into the body.
+  std::string nan_body = good;
+  const double nan = std::nan("");
+  std::memcpy(&nan_body[body + 32 + 8], &nan, 8);
+  expect_error(nan_body, "pose 1: column 1 (x_m) is not finite");
+  std::string backwards = good;
+  const double zero = 0.0;
+  std::memcpy(&backwards[body + 64], &zero, 8);
+  expect_error(backwards, "pose 2: time does not increase");
+  // A JSON file that is not a trajectory still goes to the JSON reader.
+  expect_error("{\"schema\":\"radioslam.other\",\"schema_version\":1}", "schema: expected");
 }
 
 TEST(TrajectoryIo, SessionStartsMapOntoAnotherTrajectory) {

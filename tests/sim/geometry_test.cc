@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -58,6 +59,72 @@ TEST(GeometryTest, CrossingLossCountsEachWallOnce) {
   EXPECT_EQ(n, 1);
   EXPECT_NEAR(grid.CrossingLoss({0, 6}, {20, 6}, &n), 0.0, 1e-12);
   EXPECT_EQ(n, 0);
+}
+
+TEST(GeometryTest, GridRayCastIsBitIdenticalToTestingEveryWall) {
+  const World world = LoadWorld(WorldPath("building"));
+  const sim::WallGrid grid(world.walls, 1.0);
+  std::mt19937_64 rng(11);
+  // Origins inside and outside the floor plan, ranges up to 150 m (past the grid box).
+  std::uniform_real_distribution<double> ux(-20.0, 116.0), uy(-20.0, 80.0), ua(-kPi, kPi);
+  int hits = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const Eigen::Vector2d o(ux(rng), uy(rng));
+    const double a = ua(rng), range_m = 1.0 + 149.0 * (i % 7) / 6.0;
+    const Eigen::Vector2d d(std::cos(a), std::sin(a));
+    const double expected = grid.BruteForceCastRay(o, d, range_m);
+    const double got = grid.CastRay(o, d, range_m);
+    hits += std::isfinite(expected);
+    if (std::isfinite(expected)) {
+      ASSERT_EQ(got, expected) << "ray " << i;
+    } else {
+      ASSERT_FALSE(std::isfinite(got)) << "ray " << i;
+    }
+  }
+  EXPECT_GT(hits, 2400);
+}
+
+TEST(GeometryTest, GridCrossingLossMatchesTestingEveryWall) {
+  const World world = LoadWorld(WorldPath("building"));
+  const sim::WallGrid grid(world.walls, 1.0);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ux(-30.0, 126.0), uy(-30.0, 90.0);
+  int crossed = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector2d a(ux(rng), uy(rng)), b(ux(rng), uy(rng));
+    int n_grid = -1, n_brute = -2;
+    const double got = grid.CrossingLoss(a, b, &n_grid);
+    const double expected = grid.BruteForceCrossingLoss(a, b, &n_brute);
+    ASSERT_EQ(n_grid, n_brute) << "segment " << i;
+    // The building's attenuations are whole dB: sums in any order are exact.
+    ASSERT_EQ(got, expected) << "segment " << i;
+    crossed += n_grid > 0;
+  }
+  EXPECT_GT(crossed, 2100);
+}
+
+TEST(GeometryTest, CappedLossStopsEarlyWithTheSameAnswer) {
+  const World world = LoadWorld(WorldPath("building"));
+  const sim::WallGrid grid(world.walls, 1.0);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> ux(-5.0, 101.0), uy(-5.0, 65.0);
+  int capped = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector2d a(ux(rng), uy(rng)), b(ux(rng), uy(rng));
+    for (double scale : {1.0, 0.5, 0.0}) {
+      for (double cap_db : {30.0, 20.0, 7.5}) {
+        const double expected = std::min(cap_db, scale * grid.CrossingLoss(a, b, nullptr));
+        ASSERT_EQ(grid.CappedLoss(a, b, scale, cap_db), expected) << i;
+        capped += expected == cap_db;
+      }
+    }
+  }
+  EXPECT_GT(capped, 3000);  // Many paths reach the cap, where the traversal stops early.
+  // A negative attenuation makes partial sums non-monotone: no early stop, exact sum.
+  std::vector<Wall> walls;
+  for (int k = 0; k < 4; ++k) walls.push_back({{{1.0 + k, -1}, {1.0 + k, 1}}, k < 3 ? 5.0 : -8.0});
+  const sim::WallGrid odd(walls, 1.0);
+  EXPECT_EQ(odd.CappedLoss({0, 0}, {10, 0}, 1.0, 10.0), 7.0);
 }
 
 TEST(GeometryTest, SegmentDistances) {

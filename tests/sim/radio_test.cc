@@ -47,6 +47,33 @@ double PairCorrelation(double separation_m, double* variance) {
   return Correlation(a, b);
 }
 
+TEST(RadioTest, ShadowingAtLeastIsAtOrProvablyBelowTheFloor) {
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-300, 300), floor_db(-10.0, 40.0);
+  int exact = 0, early = 0;
+  for (int f = 0; f < 40; ++f) {
+    const ShadowingField field(4.0 + f % 3, 5.0, sim::DeriveSeed(13, "atleast", f));
+    for (int k = 0; k < 250; ++k) {
+      const Eigen::Vector2d p(u(rng), u(rng));
+      const double floor = floor_db(rng), value = field.At(p);
+      const double got = field.AtLeast(p, floor);
+      if (std::isinf(got)) {
+        ASSERT_LT(got, 0.0);
+        ASSERT_LT(value, floor);  // Only when the full sum is below the floor ...
+        ++early;
+      } else {
+        ASSERT_EQ(got, value);  // ... otherwise bit for bit the same sum.
+        ++exact;
+      }
+    }
+  }
+  EXPECT_GT(early, 3000);  // Floors of 20-40 dB are far above 4-6 dB shadowing.
+  EXPECT_GT(exact, 1500);
+  // A floor below what the field reaches always gives the exact value.
+  const ShadowingField field(4.0, 5.0, 21);
+  EXPECT_EQ(field.AtLeast({3, 4}, -1e9), field.At({3, 4}));
+}
+
 TEST(RadioTest, ShadowingIsSpatiallyCorrelated) {
   double var_db2;
   const double near = PairCorrelation(0.5, &var_db2);

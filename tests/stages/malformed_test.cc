@@ -194,6 +194,14 @@ std::function<void(const std::string&)> Set(const std::string& file, const std::
 std::function<void(const std::string&)> Append(const std::string& file, const std::string& text) {
   return [=](const std::string& d) { Write(d + "/" + file, Read(d + "/" + file) + text); };
 }
+// Cuts the last `bytes` bytes off a file.
+std::function<void(const std::string&)> Truncate(const std::string& file, size_t bytes) {
+  return [=](const std::string& d) {
+    const std::string text = Read(d + "/" + file);
+    ASSERT_GT(text.size(), bytes) << file;
+    Write(d + "/" + file, text.substr(0, text.size() - bytes));
+  };
+}
 std::function<void(const std::string&)> Nothing() {
   return [](const std::string&) {};
 }
@@ -229,7 +237,17 @@ const std::string kRadioMap =
 const std::string kSimulate = "--world {d}/world.yaml --out {o}";
 const std::string kSynthesize = "--parsed-in {d}/parsed --out {o}";
 
-const std::vector<std::string> kParseOut = {"odometry.json", "fingerprints.json", "scans.json"};
+const std::vector<std::string> kParseOut = {"odometry.json", "odometry.bin", "fingerprints.json",
+                                            "scans.json"};
+// The stages that the Makefile gives the binary odometry.
+const std::string kTrainBin =
+    "--fingerprints {d}/parsed/fingerprints.json --odometry {d}/parsed/odometry.bin "
+    "--technology wifi --out {o}/model.json";
+const std::string kRadioLoopsBin =
+    "--fingerprints {d}/parsed/fingerprints.json --odometry {d}/parsed/odometry.bin "
+    "--model {d}/model.json --technology wifi --out {o}/loops.json";
+const std::string kOptimizeBin =
+    "--odometry {d}/parsed/odometry.bin --constraints {d}/icp.json --out {o}/traj.json";
 const std::vector<std::string> kLidarOut = {"icp.json", "keyframes.json"};
 const std::vector<std::string> kEvalOut = {"metrics.json", "table.md", "overlay.png"};
 const std::vector<std::string> kMapOut = {"map.json", "map.csv"};
@@ -612,6 +630,30 @@ std::vector<Case> Cases() {
        {"model.json"},
        Nothing(),
        {"parsed", "is a directory"}},
+      {"odometry_bin_truncated",
+       "rs-train",
+       kTrainBin,
+       {"model.json"},
+       Truncate("parsed/odometry.bin", 5),
+       {"odometry.bin", "truncated file"}},
+      {"odometry_bin_future_version",
+       "rs-radio-loops",
+       kRadioLoopsBin,
+       {"loops.json"},
+       Replace("parsed/odometry.bin", "\"schema_version\":1", "\"schema_version\":9"),
+       {"odometry.bin", "schema_version: 9"}},
+      {"odometry_bin_header_cut",
+       "rs-optimize",
+       kOptimizeBin,
+       {"traj.json"},
+       Set("parsed/odometry.bin", "radioslam.binary\n{\"schema\":\"radioslam.traj"),
+       {"odometry.bin", "the header line has no end"}},
+      {"odometry_bin_wrong_record",
+       "rs-optimize",
+       kOptimizeBin,
+       {"traj.json"},
+       Replace("parsed/odometry.bin", "float64 little-endian", "float32 little-endian"),
+       {"odometry.bin", "record: expected"}},
       {"train_config_duplicate",
        "rs-train",
        kTrain + " --config {d}/c.yaml",
