@@ -19,6 +19,8 @@ simulate:
   sessions: 1
   # session start positions uniform in +-this (m), headings uniform
   session_start_spread_m: 50
+  # threads of the radio simulation (same output on any number)
+  threads: 1
 
 # rs-synthesize: simulated odometry / radio on a real campaign's ground truth
 synthesize:

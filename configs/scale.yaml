@@ -3,3 +3,4 @@
 simulate:
   lidar: false
   lte: false
+  threads: 2   # both cores for the radio scans (identical output on any number of threads)

@@ -9,8 +9,9 @@ function(rs_test name)
     PROPERTIES TIMEOUT 600 ${ARG_PROPERTIES})
 endfunction()
 
+find_package(Threads REQUIRED)  # core/parallel.h
 rs_test(core_test SOURCES core/se2_test.cc core/trajectory_test.cc core/sha256_test.cc
-        core/error_test.cc DEPS rs_core)
+        core/error_test.cc core/parallel_test.cc DEPS rs_core Threads::Threads)
 rs_test(io_test SOURCES io/formats_test.cc io/config_test.cc io/campaign_test.cc io/carmen_test.cc io/ilc20_test.cc io/radio_csv_test.cc io/atomic_file_test.cc DEPS rs_io)
 
 foreach(layer viz pdr ros sim radio lidar graph map eval stages fuzz arch)

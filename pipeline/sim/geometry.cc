@@ -45,8 +45,7 @@ double RaySegmentHit(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir, 
   return t;
 }
 
-WallGrid::WallGrid(const std::vector<Wall>& walls, double cell_m)
-    : walls_(walls), cell_m_(cell_m), stamp_(walls.size(), 0) {
+WallGrid::WallGrid(const std::vector<Wall>& walls, double cell_m) : walls_(walls), cell_m_(cell_m) {
   for (const Wall& w : walls_) monotone_ = monotone_ && w.attenuation_db >= 0.0;
   Eigen::Vector2d lo(0.0, 0.0), hi(1.0, 1.0);
   if (!walls_.empty()) {
@@ -149,10 +148,10 @@ double WallGrid::CastRay(const Eigen::Vector2d& origin, const Eigen::Vector2d& d
 template <class Stop>
 double WallGrid::SumLoss(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int* count,
                          Stop stop) const {
-  if (++query_ == 0) {
-    std::fill(stamp_.begin(), stamp_.end(), 0);
-    query_ = 1;
-  }
+  // Walls already counted (a wall spans several cells); a path crosses few walls, so a short
+  // list per thread keeps queries independent (thread-safe) without per-wall state.
+  thread_local std::vector<int> crossed;
+  crossed.clear();
   const Segment path{a, b};
   const double length = (b - a).norm();
   double loss = 0.0;
@@ -163,13 +162,12 @@ double WallGrid::SumLoss(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int
     if (Clip(a, dir, length, &t0, &t1)) {
       Traverse(a, dir, t0, t1, [&](size_t cell, double) {
         for (int i : cells_[cell]) {
-          if (stamp_[i] == query_) continue;
-          stamp_[i] = query_;
-          if (SegmentsIntersect(path, walls_[i].segment)) {
-            loss += walls_[i].attenuation_db;
-            ++n;
-            if (stop(loss)) return false;
-          }
+          if (!SegmentsIntersect(path, walls_[i].segment)) continue;
+          if (std::find(crossed.begin(), crossed.end(), i) != crossed.end()) continue;
+          crossed.push_back(i);
+          loss += walls_[i].attenuation_db;
+          ++n;
+          if (stop(loss)) return false;
         }
         return true;
       });

@@ -18,6 +18,7 @@ double SegmentDistance(const Segment& a, const Segment& b);
 // Parameter t >= 0 where origin + t * dir hits segment s, or a negative value for no hit.
 double RaySegmentHit(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir, const Segment& s);
 
+// Queries are const and keep no state: safe from several threads at once.
 class WallGrid {
  public:
   explicit WallGrid(const std::vector<Wall>& walls, double cell_m = 1.0);
@@ -63,8 +64,6 @@ class WallGrid {
   Eigen::Vector2d min_m_;
   int nx_ = 0, ny_ = 0;
   std::vector<std::vector<int>> cells_;  // Wall indices per cell, row-major (iy * nx + ix).
-  mutable std::vector<uint32_t> stamp_;  // Per wall: last query that tested it.
-  mutable uint32_t query_ = 0;
 };
 
 }  // namespace sim

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "pipeline/core/parallel.h"
 #include "pipeline/core/progress.h"
 #include "pipeline/core/trajectory.h"
 #include "pipeline/io/campaign.h"
@@ -83,57 +84,95 @@ double MissProbability(const RadioParams& params, double margin_db) {
   return params.miss_probability + (1.0 - params.miss_probability) * ramp * ramp;
 }
 
+namespace {
+
+// The transmitters a device hears: every one for WiFi, its band's cells for LTE.
+std::vector<const Transmitter*> HeardBy(Technology tech, const RadioDevice& dev,
+                                        const std::vector<Transmitter>& transmitters) {
+  std::vector<const Transmitter*> heard;
+  const std::string prefix = "lte:" + std::to_string(dev.earfcn) + ":";
+  for (const Transmitter& tx : transmitters) {
+    if (tech == Technology::kWifi || tx.id.compare(0, prefix.size(), prefix) == 0) {
+      heard.push_back(&tx);
+    }
+  }
+  return heard;
+}
+
+// One scan at p from its random draws: draws[2 i] is the noise (dB) and draws[2 i + 1] the
+// miss draw of heard[i]. Readings sorted by transmitter id.
+RadioScan ScanAt(Technology tech, const RadioParams& params, const RadioDevice& dev,
+                 const std::vector<const Transmitter*>& heard, const WallGrid& grid, double t_s,
+                 const Eigen::Vector2d& p, const double* draws) {
+  RadioScan scan;
+  scan.t_s = t_s;
+  scan.technology = tech;
+  scan.device = dev.name;
+  for (size_t i = 0; i < heard.size(); ++i) {
+    const Transmitter* tx = heard[i];
+    const double noise = draws[2 * i], u = draws[2 * i + 1];
+    // A reading below the threshold is always missed (MissProbability 1 > u), so the
+    // shadowing is summed only as far as it could still lift the reading to the threshold.
+    const double mean_dbm = MeanRssDbm(*tx, params, grid, p);
+    double shadowing_db =
+        tx->shadowing.AtLeast(p, params.threshold_dbm - mean_dbm - dev.bias_db - noise);
+    if (u >= 1.0) shadowing_db = tx->shadowing.At(p);  // Never missed: the exact value.
+    const double rss = mean_dbm + shadowing_db + dev.bias_db + noise;
+    if (u < MissProbability(params, rss - params.threshold_dbm)) continue;
+    scan.readings.push_back({tx->id, std::clamp(Round(rss, 0.1), -160.0, 0.0)});
+  }
+  std::sort(
+      scan.readings.begin(), scan.readings.end(),
+      [](const RssReading& a, const RssReading& b) { return a.transmitter_id < b.transmitter_id; });
+  return scan;
+}
+
+}  // namespace
+
 std::vector<RadioScan> SimulateRadio(Technology tech, const RadioParams& params,
                                      const std::vector<Transmitter>& transmitters,
-                                     const WallGrid& grid, const Trajectory& gt, uint64_t seed) {
+                                     const WallGrid& grid, const Trajectory& gt, uint64_t seed,
+                                     int threads) {
   std::vector<RadioScan> scans;
   if (gt.empty()) return scans;
   const double t_end = gt.back().t_s;
+  constexpr size_t kChunk = 512;  // Scans whose random numbers are drawn ahead at once.
   for (size_t d = 0; d < params.devices.size(); ++d) {
     const RadioDevice& dev = params.devices[d];
     std::mt19937_64 rng(DeriveSeed(seed, TechnologyName(tech), d));
     std::normal_distribution<double> normal(0.0, 1.0);
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    std::vector<const Transmitter*> heard;
-    const std::string prefix = "lte:" + std::to_string(dev.earfcn) + ":";
-    for (const Transmitter& tx : transmitters) {
-      if (tech == Technology::kWifi || tx.id.compare(0, prefix.size(), prefix) == 0) {
-        heard.push_back(&tx);
-      }
-    }
+    const std::vector<const Transmitter*> heard = HeardBy(tech, dev, transmitters);
     const size_t n_scans =
         static_cast<size_t>(std::max(0.0, (t_end - dev.offset_s) / dev.period_s)) + 1;
     Progress progress(std::string("simulate ") + TechnologyName(tech) + " " + dev.name, n_scans);
-    for (size_t k = 0; k < n_scans; ++k) {
-      progress.Update(k);
-      const double jitter = dev.jitter_s * (2.0 * uniform(rng) - 1.0);
-      const double t = Round(dev.offset_s + k * dev.period_s + jitter, 0.001);
-      if (t < gt.front().t_s || t > t_end) continue;
-      const Eigen::Vector2d p = InterpolateAt(gt, t)->translation();
-      RadioScan scan;
-      scan.t_s = t;
-      scan.technology = tech;
-      scan.device = dev.name;
-      for (const Transmitter* tx : heard) {
-        // Draw every random number for every transmitter so streams stay aligned.
-        const double noise = params.noise_sigma_db * normal(rng);
-        const double u = uniform(rng);
-        // A reading below the threshold is always missed (MissProbability 1 > u), so the
-        // shadowing is summed only as far as it could still lift the reading to the threshold.
-        const double mean_dbm = MeanRssDbm(*tx, params, grid, p);
-        double shadowing_db =
-            tx->shadowing.AtLeast(p, params.threshold_dbm - mean_dbm - dev.bias_db - noise);
-        if (u >= 1.0) shadowing_db = tx->shadowing.At(p);  // Never missed: the exact value.
-        const double rss = mean_dbm + shadowing_db + dev.bias_db + noise;
-        if (u < MissProbability(params, rss - params.threshold_dbm)) continue;
-        scan.readings.push_back({tx->id, std::clamp(Round(rss, 0.1), -160.0, 0.0)});
+    std::vector<double> times, draws;
+    for (size_t k0 = 0; k0 < n_scans; k0 += kChunk) {
+      progress.Update(k0);
+      // The random numbers in the order of a scan-by-scan simulation: the time jitter, then a
+      // noise and a miss draw for every transmitter (so streams stay aligned), ...
+      times.clear();
+      draws.clear();
+      for (size_t k = k0; k < std::min(n_scans, k0 + kChunk); ++k) {
+        const double jitter = dev.jitter_s * (2.0 * uniform(rng) - 1.0);
+        const double t = Round(dev.offset_s + k * dev.period_s + jitter, 0.001);
+        if (t < gt.front().t_s || t > t_end) continue;
+        times.push_back(t);
+        for (size_t i = 0; i < heard.size(); ++i) {
+          draws.push_back(params.noise_sigma_db * normal(rng));
+          draws.push_back(uniform(rng));
+        }
       }
-      if (scan.readings.empty()) continue;
-      std::sort(scan.readings.begin(), scan.readings.end(),
-                [](const RssReading& a, const RssReading& b) {
-                  return a.transmitter_id < b.transmitter_id;
-                });
-      scans.push_back(std::move(scan));
+      // ... then the scans, each from its own draws: the same on any number of threads.
+      std::vector<RadioScan> chunk(times.size());
+      ParallelFor(times.size(), threads, [&](size_t j) {
+        chunk[j] =
+            ScanAt(tech, params, dev, heard, grid, times[j],
+                   InterpolateAt(gt, times[j])->translation(), draws.data() + 2 * heard.size() * j);
+      });
+      for (RadioScan& scan : chunk) {
+        if (!scan.readings.empty()) scans.push_back(std::move(scan));
+      }
     }
     progress.Done();
   }

@@ -49,11 +49,12 @@ double MeanRssDbm(const Transmitter& tx, const RadioParams& params, const WallGr
 double MissProbability(const RadioParams& params, double margin_db);
 
 // Scans of every device of one technology along the ground truth. For LTE each device only
-// hears transmitters whose id starts with "lte:<its earfcn>:".
+// hears transmitters whose id starts with "lte:<its earfcn>:". The scans are computed on
+// `threads` threads from random numbers drawn ahead in one stream: identical on any number.
 std::vector<RadioScan> SimulateRadio(Technology tech, const RadioParams& params,
                                      const std::vector<Transmitter>& transmitters,
                                      const WallGrid& grid, const Trajectory& ground_truth,
-                                     uint64_t seed);
+                                     uint64_t seed, int threads = 1);
 
 // Transmitters of a world, with their seeded shadowing fields.
 std::vector<Transmitter> WifiTransmitters(const World& world, uint64_t seed);

@@ -23,13 +23,14 @@ Campaign Simulate(const World& world, const SimulateOptions& options) {
 
   const sim::WallGrid grid(world.walls, 1.0);
   if (options.wifi) {
-    c.radio = sim::SimulateRadio(Technology::kWifi, world.wifi, sim::WifiTransmitters(world, seed),
-                                 grid, c.ground_truth, sim::DeriveSeed(seed, "wifi-scans"));
+    c.radio =
+        sim::SimulateRadio(Technology::kWifi, world.wifi, sim::WifiTransmitters(world, seed), grid,
+                           c.ground_truth, sim::DeriveSeed(seed, "wifi-scans"), options.threads);
   }
   if (options.lte) {
     std::vector<RadioScan> lte =
         sim::SimulateRadio(Technology::kLte, world.lte, sim::LteTransmitters(world, seed), grid,
-                           c.ground_truth, sim::DeriveSeed(seed, "lte-scans"));
+                           c.ground_truth, sim::DeriveSeed(seed, "lte-scans"), options.threads);
     c.radio.insert(c.radio.end(), lte.begin(), lte.end());
   }
   std::stable_sort(c.radio.begin(), c.radio.end(),

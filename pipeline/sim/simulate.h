@@ -21,6 +21,9 @@ struct SimulateOptions {
   int sessions = 1;
   // Half-width of the square the random session start positions are drawn from (m).
   double session_start_spread_m = 50.0;
+  // Threads that compute the radio scans (random numbers are drawn ahead in one stream, so
+  // the campaign is identical on any number).
+  int threads = 1;
 
   void Visit(FieldVisitor& v) {
     v.Field("seed", &seed, "master random seed (>= 0)");
@@ -30,11 +33,13 @@ struct SimulateOptions {
     v.Field("sessions", &sessions, "split into this many sessions with unknown start poses");
     v.Field("session_start_spread_m", &session_start_spread_m,
             "session start positions uniform in +-this (m), headings uniform");
+    v.Field("threads", &threads, "threads of the radio simulation (same output on any number)");
   }
   void Check() const {
     Require(seed >= 0, "seed", "must be >= 0");
     Require(sessions >= 1 && sessions <= 1000, "sessions", "must be in [1, 1000]");
     Require(session_start_spread_m >= 0.0, "session_start_spread_m", "must be >= 0");
+    Require(threads >= 1 && threads <= 64, "threads", "must be in [1, 64]");
   }
 };
 

@@ -45,6 +45,22 @@ TEST(SimulateTest, SameSeedSameBytesDifferentSeedDifferentData) {
   EXPECT_EQ(ReadAll(dir + "/a/ground_truth.csv"), ReadAll(dir + "/c/ground_truth.csv"));
 }
 
+TEST(SimulateTest, OneAndThreeThreadsGiveTheSameBytes) {
+  const World world = LoadWorld(WorldPath("small"));
+  const std::string dir = TestDir();
+  SimulateOptions options;
+  options.seed = 6;
+  options.lidar = false;
+  WriteNativeCampaign(dir + "/t1", Simulate(world, options));
+  options.threads = 3;  // More than the chunk's scans split evenly: uneven shares too.
+  WriteNativeCampaign(dir + "/t3", Simulate(world, options));
+  for (const char* f : {"wifi.csv", "lte.csv", "odometry.csv"}) {
+    const std::string one = ReadAll(dir + "/t1/" + f);
+    EXPECT_GT(one.size(), 1000u) << f;
+    EXPECT_EQ(one, ReadAll(dir + "/t3/" + f)) << f;
+  }
+}
+
 TEST(SimulateTest, CampaignRoundTripsAndStreamsAreIndependent) {
   const World world = LoadWorld(WorldPath("small"));
   SimulateOptions options;
