@@ -16,9 +16,10 @@
 #   make test                         build and run every test through ctest
 #   make bench                        pose-graph, scan-matching and similarity benchmarks
 #                                     -> docs/benchmarks.md
-#   make scale [SCALE_REPEATS="1 4 16"] [SCALE_TIMEOUT=600]   train, radio-loops, optimize on
-#                                     the building route driven N times: time and peak RSS
-#                                     per stage -> docs/scale.md (work files in out/scale)
+#   make scale [SCALE_REPEATS="1 10 100"] [SCALE_SITES=16] [SCALE_TIMEOUT=600]   simulate,
+#                                     parse, train, radio-loops, optimize on the building route
+#                                     driven N times and on N buildings side by side: time and
+#                                     peak RSS per stage -> docs/scale.md (work in out/scale)
 #   make results                      regenerate docs/results.md
 #
 # Every stage reads only its own config section (extracted by rs-config into
@@ -106,10 +107,12 @@ test: build
 bench: build
 	scripts/bench.sh $(BIN) docs/benchmarks.md
 
-SCALE_REPEATS ?= 1 4 16
+SCALE_REPEATS ?= 1 10 100
+SCALE_SITES ?= 16
 SCALE_TIMEOUT ?= 600
 scale: build
-	scripts/scale.sh $(BIN) out/scale docs/scale.md "$(SCALE_REPEATS)" $(SCALE_TIMEOUT)
+	scripts/scale.sh $(BIN) out/scale docs/scale.md "$(SCALE_REPEATS)" $(SCALE_TIMEOUT) \
+	  "$(SCALE_SITES)"
 
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cc' '*.cpp')
