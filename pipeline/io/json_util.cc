@@ -8,10 +8,12 @@
 
 namespace rs {
 
-Json ReadJsonFile(const std::string& path) {
+Json ReadJsonFile(const std::string& path) { return ReadJsonFile(path, nullptr); }
+
+Json ReadJsonFile(const std::string& path, const Json::parser_callback_t& callback) {
   const std::string text = ReadFileToString(path);
   try {
-    return Json::parse(text);
+    return Json::parse(text, callback);
   } catch (const Json::parse_error& e) {
     // Translate the byte offset into a line number.
     const size_t offset = std::min(static_cast<size_t>(e.byte), text.size());

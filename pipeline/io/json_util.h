@@ -13,6 +13,9 @@ using Json = nlohmann::json;
 
 // Parses a file; syntax errors become InputError(path, line).
 Json ReadJsonFile(const std::string& path);
+// The same with a parser callback (nlohmann's parser_callback_t: it sees every element as it
+// is parsed and may drop it from the tree by returning false).
+Json ReadJsonFile(const std::string& path, const Json::parser_callback_t& callback);
 
 // Checks "schema" and "schema_version" (must not exceed `max_version`).
 void CheckSchema(const Json& doc, const std::string& path, const std::string& schema,

@@ -26,35 +26,56 @@ void WriteRadioScansJson(const std::string& path, const std::vector<RadioScan>& 
   WriteJsonFile(path, doc);
 }
 
-std::vector<RadioScan> ReadRadioScansJson(const std::string& path) {
-  const Json doc = ReadJsonFile(path);
-  CheckSchema(doc, path, kFingerprintSchema, 1);
-  const Json& list = GetArray(doc, "scans", path, "");
-  std::vector<RadioScan> out;
-  out.reserve(list.size());
-  for (size_t i = 0; i < list.size(); ++i) {
-    const std::string where = "scans[" + std::to_string(i) + "]";
-    const Json& s = list[i];
-    RadioScan scan;
-    scan.t_s = GetNumber(s, "t_s", path, where);
-    const std::string tech = GetString(s, "technology", path, where);
-    if (!ParseTechnology(tech, &scan.technology)) {
-      throw InputError(path, 0, where + ".technology: '" + tech + "' is not wifi or lte");
-    }
-    scan.device = GetString(s, "device", path, where);
-    if (!s.contains("rss_dbm") || !s.at("rss_dbm").is_object()) {
-      throw InputError(path, 0, where + ".rss_dbm: expected an object of transmitter: dBm");
-    }
-    for (const auto& kv : s.at("rss_dbm").items()) {
-      const std::string field = where + ".rss_dbm." + kv.key();
-      const double rss_dbm = AsNumber(kv.value(), path, field);
-      if (rss_dbm < kMinRssDbm || rss_dbm > kMaxRssDbm) {
-        throw InputError(path, 0, field + ": " + kv.value().dump() + " dBm is outside [-160, 0]");
-      }
-      scan.readings.push_back({kv.key(), rss_dbm});
-    }
-    out.push_back(std::move(scan));
+namespace {
+
+// One entry of the fingerprints' "scans" list; `i` is its index, for messages.
+RadioScan ScanFromJson(const Json& s, const std::string& path, size_t i) {
+  const std::string where = "scans[" + std::to_string(i) + "]";
+  if (!s.is_object()) throw InputError(path, 0, where + ": expected an object");
+  RadioScan scan;
+  scan.t_s = GetNumber(s, "t_s", path, where);
+  const std::string tech = GetString(s, "technology", path, where);
+  if (!ParseTechnology(tech, &scan.technology)) {
+    throw InputError(path, 0, where + ".technology: '" + tech + "' is not wifi or lte");
   }
+  scan.device = GetString(s, "device", path, where);
+  if (!s.contains("rss_dbm") || !s.at("rss_dbm").is_object()) {
+    throw InputError(path, 0, where + ".rss_dbm: expected an object of transmitter: dBm");
+  }
+  for (const auto& kv : s.at("rss_dbm").items()) {
+    const std::string field = where + ".rss_dbm." + kv.key();
+    const double rss_dbm = AsNumber(kv.value(), path, field);
+    if (rss_dbm < kMinRssDbm || rss_dbm > kMaxRssDbm) {
+      throw InputError(path, 0, field + ": " + kv.value().dump() + " dBm is outside [-160, 0]");
+    }
+    scan.readings.push_back({kv.key(), rss_dbm});
+  }
+  return scan;
+}
+
+}  // namespace
+
+std::vector<RadioScan> ReadRadioScansJson(const std::string& path) {
+  // Each entry of the top-level "scans" list is converted as soon as it is parsed and then
+  // dropped, so the JSON tree never holds more than one scan (as a tree, every reading costs
+  // a map node: hundreds of bytes, which dominated the memory of the radio stages).
+  std::vector<RadioScan> out;
+  bool scans_key = false, in_list = false;
+  const auto on_event = [&](int depth, Json::parse_event_t event, Json& parsed) {
+    using E = Json::parse_event_t;
+    if (depth == 1 && event == E::key) scans_key = parsed == "scans";
+    if (depth == 1 && event == E::array_start) in_list = scans_key;
+    if (depth == 1 && event == E::array_end) in_list = false;
+    if (!in_list || depth != 2) return true;
+    if (event == E::object_end || event == E::array_end || event == E::value) {
+      out.push_back(ScanFromJson(parsed, path, out.size()));
+      return false;  // Converted: drop it from the tree.
+    }
+    return true;
+  };
+  const Json doc = ReadJsonFile(path, on_event);
+  CheckSchema(doc, path, kFingerprintSchema, 1);
+  GetArray(doc, "scans", path, "");  // Present and a list (its entries were taken out).
   return out;
 }
 

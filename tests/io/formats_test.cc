@@ -270,6 +270,33 @@ TEST(RadioIo, RoundTrip) {
   EXPECT_DOUBLE_EQ(back[0].readings[1].rss_dbm, -80.5);
 }
 
+TEST(RadioIo, StreamedReaderChecksEveryEntryWithItsIndex) {
+  const std::string dir = TestDir();
+  const std::string head = R"({"schema":"radioslam.fingerprints","schema_version":1,)";
+  const std::string ok = R"({"t_s":1,"technology":"wifi","device":"p","rss_dbm":{"a":-50}})";
+  auto expect_error = [&](const std::string& body, const std::string& needle) {
+    WriteText(dir + "/bad.json", head + body + "}");
+    try {
+      ReadRadioScansJson(dir + "/bad.json");
+      ADD_FAILURE() << body;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expect_error(R"("scans":[)" + ok + ",3]", "scans[1]: expected an object");
+  expect_error(R"("scans":[)" + ok + "," + ok + ",[1]]", "scans[2]: expected an object");
+  expect_error(R"("scans":[)" + ok + R"(,{"t_s":2,"technology":"bt","device":"p","rss_dbm":{}}])",
+               "scans[1].technology");
+  expect_error(R"("scans":{"x":)" + ok + "}", "scans: expected");
+  expect_error(R"("other":[)" + ok + "]", "scans");
+  // Objects inside a scan (rss_dbm) and other top-level lists are not taken for scans.
+  WriteText(dir + "/ok.json", head + R"("notes":[{"t_s":0}],"scans":[)" + ok + "," + ok + "]}");
+  const auto scans = ReadRadioScansJson(dir + "/ok.json");
+  ASSERT_EQ(scans.size(), 2u);
+  EXPECT_EQ(scans[1].readings.at(0).transmitter_id, "a");
+  EXPECT_EQ(scans[1].readings.at(0).rss_dbm, -50.0);
+}
+
 TEST(ConstraintsIo, RoundTripBothTypes) {
   const std::string dir = TestDir();
   Constraint a;
