@@ -14,7 +14,7 @@ WORK=${2:-out/scale}
 OUT_MD=${3:-docs/scale.md}
 REPEATS=${4:-1 10 100}
 LIMIT_S=${5:-600}
-SITES=${6:-16}
+SITES=${6-16}  # "" = no site
 if [ ! -x /usr/bin/time ]; then
   echo "scale.sh: /usr/bin/time (GNU time) is missing: apt-get install time" >&2
   exit 2
