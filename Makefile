@@ -16,9 +16,10 @@
 #   make test                         build and run every test through ctest
 #   make bench                        pose-graph, scan-matching and similarity benchmarks
 #                                     -> docs/benchmarks.md
-#   make scale [SCALE_REPEATS="1 4 16"] [SCALE_TIMEOUT=600]   train, radio-loops, optimize on
-#                                     the building route driven N times: time and peak RSS
-#                                     per stage -> docs/scale.md (work files in out/scale)
+#   make scale [SCALE_REPEATS="1 10 100"] [SCALE_SITES=16] [SCALE_TIMEOUT=600]   simulate,
+#                                     parse, train, radio-loops, optimize on the building route
+#                                     driven N times and on N buildings side by side: time and
+#                                     peak RSS per stage -> docs/scale.md (work in out/scale)
 #   make results                      regenerate docs/results.md
 #
 # Every stage reads only its own config section (extracted by rs-config into
@@ -106,10 +107,12 @@ test: build
 bench: build
 	scripts/bench.sh $(BIN) docs/benchmarks.md
 
-SCALE_REPEATS ?= 1 4 16
+SCALE_REPEATS ?= 1 10 100
+SCALE_SITES ?= 16
 SCALE_TIMEOUT ?= 600
 scale: build
-	scripts/scale.sh $(BIN) out/scale docs/scale.md "$(SCALE_REPEATS)" $(SCALE_TIMEOUT)
+	scripts/scale.sh $(BIN) out/scale docs/scale.md "$(SCALE_REPEATS)" $(SCALE_TIMEOUT) \
+	  "$(SCALE_SITES)"
 
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cc' '*.cpp')
@@ -255,8 +258,8 @@ else
 CAMPAIGN_FILES := $(I)/campaign
 endif
 
-PARSED := $(addprefix $(P)/,odometry.json odometry.tum fingerprints.json scans.json scans.ply \
-  campaign.json)
+PARSED := $(addprefix $(P)/,odometry.json odometry.tum odometry.bin fingerprints.json scans.json \
+  scans.ply campaign.json)
 $(PARSED) $(D)/parse.d &: $(CAMPAIGN_FILES) $(C)/parse.yaml $(BIN)/rs-parse
 	$(call CLEAN_TMP,$(PARSED) $(addprefix $(P)/,ground_truth.json ground_truth.tum walls.csv))
 	$(BIN)/rs-parse $(PARSE_INPUTS) --config $(C)/parse.yaml --out $(P) --depfile $(D)/parse.d
@@ -269,27 +272,27 @@ FUSED := $(if $(and $(filter wifi,$(TECHS)),$(filter lte,$(TECHS))),$(R)/traj_fu
 radio: $(foreach t,$(TECHS),$(D)/train_$(t).d $(D)/radio_loops_$(t).d $(D)/optimize_$(t).d \
   $(D)/radio_map_$(t).d) $(if $(FUSED),$(D)/optimize_fused.d)
 
-$(R)/model_%.json $(R)/model_%.png $(D)/train_%.d: $(P)/fingerprints.json $(P)/odometry.json \
+$(R)/model_%.json $(R)/model_%.png $(D)/train_%.d: $(P)/fingerprints.json $(P)/odometry.bin \
     $(C)/train.yaml $(BIN)/rs-train
 	$(call CLEAN_TMP,$(R)/model_$*.json $(R)/model_$*.png)
-	$(BIN)/rs-train --fingerprints $(P)/fingerprints.json --odometry $(P)/odometry.json \
+	$(BIN)/rs-train --fingerprints $(P)/fingerprints.json --odometry $(P)/odometry.bin \
 	  --technology $* --config $(C)/train.yaml --out $(R)/model_$*.json --plot $(R)/model_$*.png \
 	  --depfile $(D)/train_$*.d
 
-$(R)/loops_%.json $(D)/radio_loops_%.d: $(P)/fingerprints.json $(P)/odometry.json \
+$(R)/loops_%.json $(D)/radio_loops_%.d: $(P)/fingerprints.json $(P)/odometry.bin \
     $(R)/model_%.json $(C)/radio_loops.yaml $(BIN)/rs-radio-loops
 	$(call CLEAN_TMP,$(R)/loops_$*.json)
-	$(BIN)/rs-radio-loops --fingerprints $(P)/fingerprints.json --odometry $(P)/odometry.json \
+	$(BIN)/rs-radio-loops --fingerprints $(P)/fingerprints.json --odometry $(P)/odometry.bin \
 	  --model $(R)/model_$*.json --technology $* --config $(C)/radio_loops.yaml \
 	  --out $(R)/loops_$*.json --depfile $(D)/radio_loops_$*.d
 
 OPTIMIZE_FILES = $(addprefix $(R)/,traj_$(1).json traj_$(1).tum graph_$(1).g2o \
   graph_$(1)_optimized.g2o closures_$(1).json)
 $(R)/traj_%.json $(R)/traj_%.tum $(R)/graph_%.g2o $(R)/graph_%_optimized.g2o \
-    $(R)/closures_%.json $(D)/optimize_%.d: $(P)/odometry.json $(R)/loops_%.json \
+    $(R)/closures_%.json $(D)/optimize_%.d: $(P)/odometry.bin $(R)/loops_%.json \
     $(C)/optimize.yaml $(BIN)/rs-optimize
 	$(call CLEAN_TMP,$(call OPTIMIZE_FILES,$*))
-	$(BIN)/rs-optimize --odometry $(P)/odometry.json --constraints $(R)/loops_$*.json \
+	$(BIN)/rs-optimize --odometry $(P)/odometry.bin --constraints $(R)/loops_$*.json \
 	  --config $(C)/optimize.yaml --out $(R)/traj_$*.json --out-tum $(R)/traj_$*.tum \
 	  --out-g2o $(R)/graph_$*.g2o --out-g2o-optimized $(R)/graph_$*_optimized.g2o \
 	  --out-closures $(R)/closures_$*.json --depfile $(D)/optimize_$*.d
@@ -297,10 +300,10 @@ $(R)/traj_%.json $(R)/traj_%.tum $(R)/graph_%.g2o $(R)/graph_%_optimized.g2o \
 # The fused WiFi+LTE graph (an explicit rule: it wins over the per-technology pattern): a
 # second stage after WiFi SLAM, from its trajectory and its closure decisions
 # (closures_wifi.json), with the LTE closures (section optimize_fused, pipeline/graph/optimize.h).
-$(call OPTIMIZE_FILES,fused) $(D)/optimize_fused.d &: $(P)/odometry.json $(R)/closures_wifi.json \
+$(call OPTIMIZE_FILES,fused) $(D)/optimize_fused.d &: $(P)/odometry.bin $(R)/closures_wifi.json \
     $(R)/loops_lte.json $(R)/traj_wifi.json $(C)/optimize_fused.yaml $(BIN)/rs-optimize
 	$(call CLEAN_TMP,$(call OPTIMIZE_FILES,fused))
-	$(BIN)/rs-optimize --section optimize_fused --odometry $(P)/odometry.json \
+	$(BIN)/rs-optimize --section optimize_fused --odometry $(P)/odometry.bin \
 	  --constraints $(R)/closures_wifi.json --constraints $(R)/loops_lte.json \
 	  --initial $(R)/traj_wifi.json --config $(C)/optimize_fused.yaml \
 	  --out $(R)/traj_fused.json --out-tum $(R)/traj_fused.tum --out-g2o $(R)/graph_fused.g2o \

@@ -22,6 +22,9 @@ class ShadowingField {
  public:
   ShadowingField(double sigma_db, double decorrelation_m, uint64_t seed, int features = 256);
   double At(const Eigen::Vector2d& p_in_world) const;
+  // At(p), bit for bit, when it is >= floor_db; -infinity as soon as the cosines summed so far
+  // prove it is below floor_db (every one still to come adds at most the amplitude).
+  double AtLeast(const Eigen::Vector2d& p_in_world, double floor_db) const;
 
  private:
   double amplitude_;
@@ -46,11 +49,12 @@ double MeanRssDbm(const Transmitter& tx, const RadioParams& params, const WallGr
 double MissProbability(const RadioParams& params, double margin_db);
 
 // Scans of every device of one technology along the ground truth. For LTE each device only
-// hears transmitters whose id starts with "lte:<its earfcn>:".
+// hears transmitters whose id starts with "lte:<its earfcn>:". The scans are computed on
+// `threads` threads from random numbers drawn ahead in one stream: identical on any number.
 std::vector<RadioScan> SimulateRadio(Technology tech, const RadioParams& params,
                                      const std::vector<Transmitter>& transmitters,
                                      const WallGrid& grid, const Trajectory& ground_truth,
-                                     uint64_t seed);
+                                     uint64_t seed, int threads = 1);
 
 // Transmitters of a world, with their seeded shadowing fields.
 std::vector<Transmitter> WifiTransmitters(const World& world, uint64_t seed);
