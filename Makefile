@@ -4,7 +4,8 @@
 #   make run WORLD=data/worlds/building.yaml
 #   make run CAMPAIGN=/path/to/campaign OUT=out/mine   a recorded campaign (format per CONFIG)
 #   make run CAMPAIGN=... LIDAR=0 TECHS=wifi           Radio SLAM only, WiFi only
-#   make run CAMPAIGN=... RADIO=0     odometry + LiDAR SLAM only (no radio; also with LOG=)
+#   make run CAMPAIGN=... RADIO=0     odometry + LiDAR SLAM only (no radio; also with LOG=);
+#                                     a campaign without WiFi and LTE scans runs so by itself
 #   make run CAMPAIGNS="dir1 dir2 ..."  several recorded campaigns merged as the sessions of
 #                                     one (or CAMPAIGN_LIST=file, one path per line)
 #   make run LOG=../shared/datasets/carmen-corrected/intel-corrected.log.gz \
@@ -119,10 +120,14 @@ clean:
 
 # ---- the pipeline ----------------------------------------------------------------------
 # `run` builds first, then runs the pipeline in a sub-make so the stage binaries exist.
+# Without RADIO=, the campaign is parsed first: the pipeline's sub-make reads from the parse
+# whether it has radio (see RADIO below).
+RUN_VARS = BUILD=$(BUILD) CONFIG=$(CONFIG) WORLD=$(WORLD) CAMPAIGN=$(CAMPAIGN) \
+  CAMPAIGNS="$(CAMPAIGNS)" CAMPAIGN_LIST=$(CAMPAIGN_LIST) OUT=$(OUT) LIDAR=$(LIDAR) \
+  RADIO=$(RADIO_GIVEN) LOG=$(LOG) LOG_CONFIG=$(LOG_CONFIG) RADIO_WORLD=$(RADIO_WORLD) TECHS="$(TECHS)"
 run: build
-	$(MAKE) --no-print-directory pipeline BUILD=$(BUILD) CONFIG=$(CONFIG) WORLD=$(WORLD) \
-	  CAMPAIGN=$(CAMPAIGN) CAMPAIGNS="$(CAMPAIGNS)" CAMPAIGN_LIST=$(CAMPAIGN_LIST) OUT=$(OUT) LIDAR=$(LIDAR) RADIO=$(RADIO) LOG=$(LOG) \
-	  LOG_CONFIG=$(LOG_CONFIG) RADIO_WORLD=$(RADIO_WORLD) TECHS="$(TECHS)"
+	$(if $(RADIO_GIVEN),,$(MAKE) --no-print-directory parsed $(RUN_VARS))
+	$(MAKE) --no-print-directory pipeline $(RUN_VARS)
 	@scripts/summary.sh $(OUT)
 
 results: build
@@ -196,14 +201,29 @@ $(foreach f,$(wildcard $(D)/*.d),$(eval $(file <$(f))))
 # synthesized radio is ignored): the LiDAR loop search is seeded by the ICP chain
 # ($(L)/traj_icp.json) instead of the WiFi SLAM trajectory, and adds the global
 # branch-and-bound search (rs-lidar-loops --radio none: lidar_loops.global_stride_without_radio).
+# RADIO unset: read from the parsed campaign ($(P)/campaign.json, which `make run` writes
+# first; `make pipeline` reads the parse of an earlier run, if any): a campaign with no WiFi and
+# no LTE scans runs as RADIO=0 (say, a ROS bag with only /scan and /odom), and says so.
 LIDAR ?= 1
-RADIO ?= 1
+RADIO ?=
+RADIO_GIVEN := $(RADIO)
+ifeq ($(RADIO),)
+  RADIO_SCANS := $(shell test -f $(P)/campaign.json && python3 -c 'import json, sys; \
+    d = json.load(open(sys.argv[1])); \
+    print(sum(d.get(t, {}).get("num_scans", 0) for t in ("wifi", "lte")))' $(P)/campaign.json)
+  ifeq ($(RADIO_SCANS),0)
+    override RADIO := 0
+    RADIO_NOTE := the campaign has no WiFi or LTE scans ($(P)/campaign.json)
+  else
+    override RADIO := 1
+  endif
+endif
 ifeq ($(RADIO),0)
   override TECHS :=
   SEED_TRAJ := $(L)/traj_icp.json
   RADIO_LOOPS :=
   ifneq ($(LIDAR),1)
-    $(error RADIO=0 needs LIDAR=1: nothing would run)
+    $(error RADIO=0$(if $(RADIO_NOTE), ($(RADIO_NOTE))) needs LIDAR=1: nothing would run)
   endif
 else
   SEED_TRAJ := $(R)/traj_wifi.json
@@ -218,12 +238,16 @@ else
 endif
 # Said when the Makefile is read: a recipe on `pipeline` would make `make -q` always false.
 ifeq ($(RADIO)$(filter pipeline,$(MAKECMDGOALS)),0pipeline)
-  $(info pipeline: RADIO=0: no Radio SLAM; odometry + LiDAR SLAM (loops seeded by the ICP \
+  $(info pipeline: RADIO=0$(if $(RADIO_NOTE), ($(RADIO_NOTE))): no Radio SLAM; odometry + \
+    LiDAR SLAM (loops seeded by the ICP \
     chain), final trajectory $(L)/traj_lidar.json)
 endif
 # One rs-config call extracts every section while the Makefile is read (see above).
 configs:
 .PHONY: configs
+# The parse alone (`make run` runs it first when RADIO is unset).
+parsed: $(D)/parse.d
+.PHONY: parsed
 
 ifneq ($(LOG),)
 # The real log, parsed with its own config, then completed by rs-synthesize.

@@ -81,54 +81,50 @@ BranchBoundSubmap::BranchBoundSubmap(const std::vector<Eigen::Vector2d>& points,
 
 namespace {
 
-struct Node {
-  int angle = 0, ox = 0, oy = 0;
-  double score = 0.0;
-};
+// The source points used: a uniform stride down to at most max_points.
+std::vector<Eigen::Vector2d> Subsample(const std::vector<Eigen::Vector2d>& source, int max_points) {
+  std::vector<Eigen::Vector2d> src;
+  const double stride = std::max(1.0, static_cast<double>(source.size()) / max_points);
+  for (double i = 0; i < source.size(); i += stride) src.push_back(source[static_cast<size_t>(i)]);
+  return src;
+}
+
+// Angles searched, 2 half + 1 steps around the guess; with a full turn the last one, which
+// coincides with the first, is dropped.
+int NumAngles(int half_angles, double step_rad) {
+  return 2 * half_angles + 1 - (2 * half_angles * step_rad >= 2.0 * kPi - 0.5 * step_rad ? 1 : 0);
+}
 
 }  // namespace
 
-std::optional<BranchBoundMatch> BranchBoundSubmap::Match(const std::vector<Eigen::Vector2d>& source,
-                                                         const Se2& guess) const {
-  if (source.empty() || grids_[0].v.empty()) return std::nullopt;
-  const BranchBoundOptions& o = options_;
-  const double res = o.resolution_m;
-  std::vector<Eigen::Vector2d> src;
-  const double stride = std::max(1.0, static_cast<double>(source.size()) / o.max_source_points);
-  for (double i = 0; i < source.size(); i += stride) src.push_back(source[static_cast<size_t>(i)]);
-  const double n = static_cast<double>(src.size());
-  const int half_angles = static_cast<int>(std::floor(o.angular_window_rad / o.angular_step_rad));
-  // A full turn: drop the last angle when it coincides with the first.
-  const int num_angles =
-      2 * half_angles + 1 -
-      (2 * half_angles * o.angular_step_rad >= 2.0 * kPi - 0.5 * o.angular_step_rad ? 1 : 0);
-  // Discretised source cells per angle, translation offsets applied in cells (Eq. 11).
-  std::vector<std::vector<Eigen::Vector2i>> cells(num_angles);
-  for (int a = 0; a < num_angles; ++a) {
-    const Se2 rotated(guess.translation(), guess.theta() + (a - half_angles) * o.angular_step_rad);
-    cells[a].reserve(src.size());
-    for (const auto& p : src) {
-      const Eigen::Vector2d q = (rotated * p - origin_) / res;
-      cells[a].emplace_back(static_cast<int>(std::floor(q.x())),
-                            static_cast<int>(std::floor(q.y())));
-    }
-  }
-  const int reach = static_cast<int>(std::ceil(o.linear_window_m / res));
+// The state of one Match: the discretised source per angle and Algorithm 3's best so far.
+struct BranchBoundSubmap::Search {
+  struct Node {
+    int angle = 0, ox = 0, oy = 0;  // Angle index and translation offset (cells).
+    double score = 0.0;
+  };
+  const BranchBoundSubmap& map;
+  std::vector<std::vector<Eigen::Vector2i>> cells;  // Source cells per angle (Eq. 11).
+  double num_points = 0.0;
+  int reach = 0;  // Translation window (cells).
   int nodes = 0;
-  auto score = [&](int h, const Node& c) {
+  Node best;
+  double best_score = 0.0;
+  bool found = false;
+
+  // Bound (h > 0) or score (h = 0) of node c: the mean of grid h over its source cells.
+  double Score(int h, const Node& c) {
     ++nodes;
-    const Grid& g = grids_[h];
+    const Grid& g = map.grids_[h];
     double s = 0.0;
     for (const auto& p : cells[c.angle]) s += g.At(p.x() + c.ox, p.y() + c.oy);
-    return s / n;
-  };
-  auto by_score = [](const Node& l, const Node& r) { return l.score > r.score; };
+    return s / num_points;
+  }
+
   // Algorithm 3, depth first: children in descending bound, pruned below the best so far.
-  Node best;
-  double best_score = o.min_score;
-  bool found = false;
-  auto search = [&](auto&& self, int h, std::vector<Node> nodes_h) -> void {
-    std::sort(nodes_h.begin(), nodes_h.end(), by_score);
+  void Descend(int h, std::vector<Node> nodes_h) {
+    std::sort(nodes_h.begin(), nodes_h.end(),
+              [](const Node& l, const Node& r) { return l.score > r.score; });
     for (const Node& c : nodes_h) {
       if (c.score <= best_score) break;
       if (h == 0) {
@@ -143,33 +139,62 @@ std::optional<BranchBoundMatch> BranchBoundSubmap::Match(const std::vector<Eigen
         for (int dx = 0; dx <= s; dx += s) {
           Node child{c.angle, c.ox + dx, c.oy + dy, 0.0};
           if (child.ox > reach || child.oy > reach) continue;
-          child.score = score(h - 1, child);
+          child.score = Score(h - 1, child);
           children.push_back(child);
         }
       }
-      self(self, h - 1, std::move(children));
-    }
-  };
-  const int top = o.depth;
-  const int step = 1 << top;
-  std::vector<Node> roots;
-  for (int a = 0; a < num_angles; ++a) {
-    for (int oy = -reach; oy <= reach; oy += step) {
-      for (int ox = -reach; ox <= reach; ox += step) {
-        Node c{a, ox, oy, 0.0};
-        c.score = score(top, c);
-        roots.push_back(c);
-      }
+      Descend(h - 1, std::move(children));
     }
   }
-  search(search, top, std::move(roots));
-  if (!found) return std::nullopt;
+
+  // The coarsest level: every angle, translations in 2^depth blocks over the window.
+  std::vector<Node> Roots(int depth) {
+    const int step = 1 << depth;
+    std::vector<Node> roots;
+    for (int a = 0; a < static_cast<int>(cells.size()); ++a) {
+      for (int oy = -reach; oy <= reach; oy += step) {
+        for (int ox = -reach; ox <= reach; ox += step) {
+          Node c{a, ox, oy, 0.0};
+          c.score = Score(depth, c);
+          roots.push_back(c);
+        }
+      }
+    }
+    return roots;
+  }
+};
+
+std::optional<BranchBoundMatch> BranchBoundSubmap::Match(const std::vector<Eigen::Vector2d>& source,
+                                                         const Se2& guess) const {
+  if (source.empty() || grids_[0].v.empty()) return std::nullopt;
+  const BranchBoundOptions& o = options_;
+  const double res = o.resolution_m;
+  const std::vector<Eigen::Vector2d> src = Subsample(source, o.max_source_points);
+  const int half_angles = static_cast<int>(std::floor(o.angular_window_rad / o.angular_step_rad));
+  Search search{*this, {}, static_cast<double>(src.size())};
+  search.cells.resize(NumAngles(half_angles, o.angular_step_rad));
+  // Discretised source cells per angle, translation offsets applied in cells (Eq. 11).
+  for (size_t a = 0; a < search.cells.size(); ++a) {
+    const Se2 rotated(guess.translation(),
+                      guess.theta() + (static_cast<int>(a) - half_angles) * o.angular_step_rad);
+    search.cells[a].reserve(src.size());
+    for (const auto& p : src) {
+      const Eigen::Vector2d q = (rotated * p - origin_) / res;
+      search.cells[a].emplace_back(static_cast<int>(std::floor(q.x())),
+                                   static_cast<int>(std::floor(q.y())));
+    }
+  }
+  search.reach = static_cast<int>(std::ceil(o.linear_window_m / res));
+  search.best_score = o.min_score;
+  search.Descend(o.depth, search.Roots(o.depth));
+  if (!search.found) return std::nullopt;
+  const Search::Node& best = search.best;
   BranchBoundMatch m;
   m.target_from_source =
       Se2(guess.translation() + res * Eigen::Vector2d(best.ox, best.oy),
           NormalizeAngle(guess.theta() + (best.angle - half_angles) * o.angular_step_rad));
   m.score = best.score;
-  m.nodes = nodes;
+  m.nodes = search.nodes;
   return m;
 }
 

@@ -65,6 +65,7 @@ class BranchBoundSubmap {
       return (x < 0 || y < 0 || x >= cols || y >= rows) ? 0.0f : v[y * cols + x];
     }
   };
+  struct Search;  // One Match's search state (branch_bound.cc).
   BranchBoundOptions options_;
   Eigen::Vector2d origin_;   // World coordinates of cell (0, 0)'s lower-left corner.
   std::vector<Grid> grids_;  // grids_[h](x, y) = max of the fine grid over [x, x + 2^h)^2.

@@ -347,99 +347,153 @@ int KeepBestOfEachPair(std::vector<LoopClosure>* tried) {
 
 }  // namespace
 
-LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
-                               const std::vector<Keyframe>& keyframes,
-                               const ScanPrepOptions& scan_prep, const Trajectory& radio_trajectory,
-                               const Trajectory& odometry, const LidarLoopsOptions& options) {
-  LidarLoopsResult result;
+LoopSeed ParseLoopSeed(const std::string& radio) {
+  if (radio == "used") return LoopSeed::kRadio;
+  if (radio == "none") return LoopSeed::kNoRadio;
+  throw InputError("--radio", 0, "'" + radio + "': expected used or none");
+}
+
+int EffectiveGlobalStride(const LidarLoopsOptions& options, LoopSeed seed) {
+  return seed == LoopSeed::kNoRadio ? options.global_stride_without_radio : options.global_stride;
+}
+
+namespace {
+
+// What the loop search knows at each keyframe.
+struct KeyframeData {
+  std::vector<PreparedScan> prepared;
+  std::vector<Se2> odom;
+  std::vector<std::optional<Se2>> seed;  // Seed pose (nullopt when outside its time range).
+  std::vector<double> route_m;           // Travelled odometry distance.
+};
+
+KeyframeData PrepareKeyframes(const std::vector<ScanPoints>& scans,
+                              const std::vector<Keyframe>& keyframes,
+                              const ScanPrepOptions& scan_prep, const Trajectory& seed_trajectory,
+                              const Trajectory& odometry) {
   const size_t n = keyframes.size();
-  std::vector<PreparedScan> prepared(n);
-  std::vector<Se2> odom(n);
-  std::vector<std::optional<Se2>> radio(n);
-  std::vector<double> route_m(n, 0.0);
+  KeyframeData d;
+  d.prepared.resize(n);
+  d.odom.resize(n);
+  d.seed.resize(n);
+  d.route_m.assign(n, 0.0);
   for (size_t k = 0; k < n; ++k) {
     if (keyframes[k].scan_index < 0 || keyframes[k].scan_index >= static_cast<int>(scans.size())) {
       throw InputError("keyframes", 0, "keyframe " + std::to_string(k) + ": no such scan");
     }
-    prepared[k] = PrepareScan(scans[keyframes[k].scan_index], scan_prep);
+    d.prepared[k] = PrepareScan(scans[keyframes[k].scan_index], scan_prep);
     const std::optional<Se2> o = InterpolateAt(odometry, keyframes[k].t_s);
     if (!o) {
       throw InputError("odometry", 0,
                        "keyframe at t_s=" + std::to_string(keyframes[k].t_s) +
                            " is outside the odometry time range");
     }
-    odom[k] = *o;
-    radio[k] = InterpolateAt(radio_trajectory, keyframes[k].t_s);
-    if (k > 0)
-      route_m[k] = route_m[k - 1] + (odom[k].translation() - odom[k - 1].translation()).norm();
+    d.odom[k] = *o;
+    d.seed[k] = InterpolateAt(seed_trajectory, keyframes[k].t_s);
+    if (k > 0) {
+      d.route_m[k] =
+          d.route_m[k - 1] + (d.odom[k].translation() - d.odom[k - 1].translation()).norm();
+    }
   }
-  const std::vector<std::pair<int, int>> candidates = FindLoopCandidates(radio, route_m, options);
+  return d;
+}
+
+// Appends a matched closure of keyframes (i, j) to result.tried with its statistics.
+void Record(const KeyframeData& d, const LidarLoopsOptions& options, LoopClosure l, int i, int j,
+            LidarLoopsResult* result) {
+  l.i = i;
+  l.j = j;
+  l.radio_distance_m = (d.seed[i]->translation() - d.seed[j]->translation()).norm();
+  l.route_separation_m = d.route_m[j] - d.route_m[i];
+  result->num_pass_rule += l.passes_rule ? 1 : 0;
+  result->num_fail_fitness += l.icp.fitness_m2 < options.max_fitness_m2 ? 0 : 1;
+  result->num_degenerate += l.passes_rule && !l.well_constrained ? 1 : 0;
+  result->tried.push_back(std::move(l));
+}
+
+// The global search from keyframe j over the submap centred on keyframe `centre`.
+LoopClosure MatchGlobalPair(const KeyframeData& d, const LidarLoopsOptions& options, int centre,
+                            int j, int* i) {
+  std::vector<int> members;
+  const LoopSubmap submap =
+      MakeSubmap(d.prepared, d.seed, centre, options.global_submap_keyframes, &members);
+  LoopClosure l =
+      MatchGlobal(submap, d.prepared[j].p_in_robot, Between(*d.seed[centre], *d.seed[j]),
+                  GlobalWindowGrowth(d.route_m[j] - d.route_m[centre], options), options);
+  const bool found = l.search_score > 0.0;
+  *i = found ? members[l.i] : centre;
+  // The nearest member may be too close to j along the route to count as a loop.
+  if (found && (*i >= j || d.route_m[j] - d.route_m[*i] < options.min_route_separation_m)) {
+    l.passes_rule = false;
+  }
+  return l;
+}
+
+Constraint ClosureConstraint(const LoopClosure& l, const std::vector<Keyframe>& keyframes) {
+  Constraint c;
+  c.type = Constraint::Type::kSe2;
+  c.source = "lidar-loop";
+  c.t_i_s = keyframes[l.i].t_s;
+  c.t_j_s = keyframes[l.j].t_s;
+  c.i_from_j = l.i_from_j;
+  c.information = l.icp.information;
+  c.attributes = {{"fitness", l.icp.fitness_m2},
+                  {"inliers", l.icp.num_matched},
+                  {"avg_points", l.avg_points},
+                  {"search_score", l.search_score},
+                  {"radio_distance_m", l.radio_distance_m},
+                  {"route_separation_m", l.route_separation_m},
+                  {"guess_correction_m", l.guess_correction_m},
+                  {"max_translation_sigma_m", l.max_translation_sigma_m},
+                  {"global", l.global ? 1 : 0},
+                  {"consistent", l.consistent},
+                  {"inconsistent", l.inconsistent}};
+  return c;
+}
+
+}  // namespace
+
+LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
+                               const std::vector<Keyframe>& keyframes,
+                               const ScanPrepOptions& scan_prep, const Trajectory& seed_trajectory,
+                               const Trajectory& odometry, const LidarLoopsOptions& options,
+                               LoopSeed seed) {
+  LidarLoopsOptions o = options;
+  o.global_stride = EffectiveGlobalStride(options, seed);
+  LidarLoopsResult result;
+  const KeyframeData d = PrepareKeyframes(scans, keyframes, scan_prep, seed_trajectory, odometry);
+  const std::vector<std::pair<int, int>> candidates = FindLoopCandidates(d.seed, d.route_m, o);
   result.num_candidates = static_cast<int>(candidates.size());
   std::vector<std::pair<int, int>> global;
-  for (const auto& pair : FindGlobalCandidates(radio, route_m, options)) {
+  for (const auto& pair : FindGlobalCandidates(d.seed, d.route_m, o)) {
     if (std::find(candidates.begin(), candidates.end(), pair) == candidates.end())
       global.push_back(pair);
   }
   result.num_global = static_cast<int>(global.size());
   Progress progress("rs-lidar-loops: matching", candidates.size() + global.size());
-  auto record = [&](LoopClosure l, int i, int j) {
-    l.i = i;
-    l.j = j;
-    l.radio_distance_m = (radio[i]->translation() - radio[j]->translation()).norm();
-    l.route_separation_m = route_m[j] - route_m[i];
-    result.num_pass_rule += l.passes_rule ? 1 : 0;
-    result.num_fail_fitness += l.icp.fitness_m2 < options.max_fitness_m2 ? 0 : 1;
-    result.num_degenerate += l.passes_rule && !l.well_constrained ? 1 : 0;
-    result.tried.push_back(std::move(l));
-    progress.Update(result.tried.size());
-  };
   for (const auto& [i, j] : candidates) {
-    LidarLoopsOptions pair_options = options;
-    pair_options.search.linear_window_m += WindowGrowth(route_m[j] - route_m[i], options);
-    record(MatchLoop(prepared[i].p_in_robot, prepared[j].p_in_robot, Between(*radio[i], *radio[j]),
-                     pair_options),
-           i, j);
+    LidarLoopsOptions pair_options = o;
+    pair_options.search.linear_window_m += WindowGrowth(d.route_m[j] - d.route_m[i], o);
+    Record(d, o,
+           MatchLoop(d.prepared[i].p_in_robot, d.prepared[j].p_in_robot,
+                     Between(*d.seed[i], *d.seed[j]), pair_options),
+           i, j, &result);
+    progress.Update(result.tried.size());
   }
-  std::vector<int> members;
   for (const auto& [centre, j] : global) {
-    const LoopSubmap submap =
-        MakeSubmap(prepared, radio, centre, options.global_submap_keyframes, &members);
-    LoopClosure l = MatchGlobal(submap, prepared[j].p_in_robot, Between(*radio[centre], *radio[j]),
-                                GlobalWindowGrowth(route_m[j] - route_m[centre], options), options);
-    const bool found = l.search_score > 0.0;
-    result.num_global_found += found ? 1 : 0;
-    const int i = found ? members[l.i] : centre;
-    // The nearest member may be too close to j along the route to count as a loop.
-    if (found && (i >= j || route_m[j] - route_m[i] < options.min_route_separation_m)) {
-      l.passes_rule = false;
-    }
-    record(std::move(l), i, j);
+    int i = centre;
+    LoopClosure l = MatchGlobalPair(d, o, centre, j, &i);
+    result.num_global_found += l.search_score > 0.0 ? 1 : 0;
+    Record(d, o, std::move(l), i, j, &result);
+    progress.Update(result.tried.size());
   }
   progress.Done();
   result.num_pass_rule -= KeepBestOfEachPair(&result.tried);
-  CheckLoopConsistency(odom, route_m, options, &result.tried);
+  CheckLoopConsistency(d.odom, d.route_m, o, &result.tried);
   for (const LoopClosure& l : result.tried) {
     if (!l.accepted) continue;
     result.num_global_accepted += l.global ? 1 : 0;
-    Constraint c;
-    c.type = Constraint::Type::kSe2;
-    c.source = "lidar-loop";
-    c.t_i_s = keyframes[l.i].t_s;
-    c.t_j_s = keyframes[l.j].t_s;
-    c.i_from_j = l.i_from_j;
-    c.information = l.icp.information;
-    c.attributes = {{"fitness", l.icp.fitness_m2},
-                    {"inliers", l.icp.num_matched},
-                    {"avg_points", l.avg_points},
-                    {"search_score", l.search_score},
-                    {"radio_distance_m", l.radio_distance_m},
-                    {"route_separation_m", l.route_separation_m},
-                    {"guess_correction_m", l.guess_correction_m},
-                    {"max_translation_sigma_m", l.max_translation_sigma_m},
-                    {"global", l.global ? 1 : 0},
-                    {"consistent", l.consistent},
-                    {"inconsistent", l.inconsistent}};
-    result.constraints.push_back(std::move(c));
+    result.constraints.push_back(ClosureConstraint(l, keyframes));
     ++result.num_accepted;
   }
   return result;

@@ -159,11 +159,27 @@ struct LidarLoopsResult {
   int num_global_accepted = 0;  // ... and accepted closures among them.
 };
 
-// `scan_prep` is the preparation the keyframes were selected with (from keyframes.json).
+// Where the seed trajectory of RunLidarLoops comes from (rs-lidar-loops --radio).
+enum class LoopSeed {
+  kRadio,    // A Radio SLAM trajectory, or one optimised from its closures (the paper).
+  kNoRadio,  // The campaign has no radio: the ICP chain, or a trajectory optimised from it.
+};
+
+// The --radio flag value: "used" -> kRadio, "none" -> kNoRadio; anything else is an InputError
+// naming --radio.
+LoopSeed ParseLoopSeed(const std::string& radio);
+
+// The global search stride RunLidarLoops applies: global_stride with radio,
+// global_stride_without_radio without (nothing else finds loops after metres of drift).
+int EffectiveGlobalStride(const LidarLoopsOptions& options, LoopSeed seed);
+
+// `scan_prep` is the preparation the keyframes were selected with (from keyframes.json);
+// `seed_trajectory` places the keyframes for the candidate search (see LoopSeed).
 LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
                                const std::vector<Keyframe>& keyframes,
-                               const ScanPrepOptions& scan_prep, const Trajectory& radio_trajectory,
-                               const Trajectory& odometry, const LidarLoopsOptions& options);
+                               const ScanPrepOptions& scan_prep, const Trajectory& seed_trajectory,
+                               const Trajectory& odometry, const LidarLoopsOptions& options,
+                               LoopSeed seed = LoopSeed::kRadio);
 
 std::string LidarLoopsStatsJson(const LidarLoopsResult& result);
 

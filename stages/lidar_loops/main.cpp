@@ -3,7 +3,6 @@
 #include <string>
 
 #include "pipeline/app/stage.h"
-#include "pipeline/core/error.h"
 #include "pipeline/io/formats.h"
 #include "pipeline/lidar/lidar_loops.h"
 
@@ -28,18 +27,14 @@ int main(int argc, char** argv) {
        {"out", "loop closure constraints JSON", true, true}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     auto options = rs::LoadStageOptions<rs::LidarLoopsOptions>(spec, args);
-    const std::string radio_used = args.Has("radio") ? args.Get("radio") : "used";
-    if (radio_used != "used" && radio_used != "none") {
-      throw rs::InputError("--radio", 0, "'" + radio_used + "': expected used or none");
-    }
-    if (radio_used == "none") options.global_stride = options.global_stride_without_radio;
+    const rs::LoopSeed seed = rs::ParseLoopSeed(args.Has("radio") ? args.Get("radio") : "used");
     const auto scans = rs::ReadScans(args.Get("scans"), args.Get("points"));
     rs::ScanPrepOptions scan_prep;  // As rs-lidar-odometry prepared the keyframes.
     const auto keyframes = rs::ReadKeyframesJson(args.Get("keyframes"), &scans, &scan_prep);
     const auto radio = rs::ReadTrajectoryJson(args.Get("trajectory"));
     const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"));
     const rs::LidarLoopsResult result =
-        rs::RunLidarLoops(scans, keyframes, scan_prep, radio, odometry, options);
+        rs::RunLidarLoops(scans, keyframes, scan_prep, radio, odometry, options, seed);
     rs::WriteConstraintsJson(
         args.Get("out"), result.constraints,
         rs::StageProvenance(spec, args, options, rs::StageInputFiles(spec, args)),

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 
+#include "pipeline/core/error.h"
 #include "pipeline/core/trajectory.h"
 #include "pipeline/io/campaign.h"
 #include "pipeline/io/formats.h"
@@ -48,13 +49,16 @@ TEST(LidarLoopsTest, RadioSeededClosuresAreCorrect) {
 TEST(LidarLoopsTest, GlobalSearchClosesLoopsFromTheDriftedOdometry) {
   const SimRun& r = TheRun();
   const LidarOdometryResult odo = RunLidarOdometry(r.scans, r.odometry, LidarOdometryOptions());
-  // Seeded by the drifting odometry instead of radio, the global search alone.
+  // Seeded by the drifting odometry instead of radio (LoopSeed::kNoRadio, as --radio none),
+  // the global search alone: the growing-window candidates are off, and global_stride (with
+  // radio) is 0, so that only global_stride_without_radio can close loops.
   LidarLoopsOptions options;
   options.max_candidate_distance_m = 0.01;
   options.max_window_growth_m = 0.0;
-  options.global_stride = 2;
-  const LidarLoopsResult loops =
-      RunLidarLoops(r.scans, odo.keyframes, ScanPrepOptions(), r.odometry, r.odometry, options);
+  options.global_stride = 0;
+  options.global_stride_without_radio = 2;
+  const LidarLoopsResult loops = RunLidarLoops(r.scans, odo.keyframes, ScanPrepOptions(),
+                                               r.odometry, r.odometry, options, LoopSeed::kNoRadio);
   std::printf("global: %d searched, %d found, %d accepted (of %d)\n", loops.num_global,
               loops.num_global_found, loops.num_global_accepted, loops.num_accepted);
   EXPECT_GE(loops.num_global_accepted, 15);
@@ -63,6 +67,17 @@ TEST(LidarLoopsTest, GlobalSearchClosesLoopsFromTheDriftedOdometry) {
     EXPECT_LT(err.translation().norm(), 0.05) << c.t_i_s << " " << c.t_j_s;
     EXPECT_LT(std::abs(err.theta()), 0.01);
   }
+}
+
+TEST(LidarLoopsTest, RadioFlagSelectsTheGlobalStride) {
+  EXPECT_EQ(ParseLoopSeed("used"), LoopSeed::kRadio);
+  EXPECT_EQ(ParseLoopSeed("none"), LoopSeed::kNoRadio);
+  EXPECT_THROW(ParseLoopSeed("maybe"), InputError);
+  LidarLoopsOptions options;
+  options.global_stride = 0;
+  options.global_stride_without_radio = 3;
+  EXPECT_EQ(EffectiveGlobalStride(options, LoopSeed::kRadio), 0);
+  EXPECT_EQ(EffectiveGlobalStride(options, LoopSeed::kNoRadio), 3);
 }
 
 }  // namespace

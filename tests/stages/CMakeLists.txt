@@ -5,9 +5,10 @@ endif()
 
 # make-level tests on the small world (tests/stages/make_test.sh): incremental behaviour and
 # stage exit codes, determinism across OUT paths, kill -9 at random points, a campaign
-# without ground truth. They compare with the pipeline.small fixture's run.
+# without ground truth, a campaign without radio. They compare with the pipeline.small
+# fixture's run.
 if(RADIOSLAM_WITH_LIDAR)
-  foreach(t incremental determinism kill campaign)
+  foreach(t incremental determinism kill campaign noradio)
     add_test(NAME stages.make_${t}
       COMMAND ${PROJECT_SOURCE_DIR}/tests/stages/make_test.sh ${t} ${PROJECT_SOURCE_DIR}
         ${PROJECT_BINARY_DIR})

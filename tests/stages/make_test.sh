@@ -10,6 +10,8 @@
 #   campaign      a recorded campaign without ground truth parsed into a used OUT: no stale
 #                 truth or scores remain, evaluate is not retried, an edit of a campaign
 #                 file re-parses.
+#   noradio       a recorded campaign with scans and odometry but no WiFi or LTE: `make run`
+#                 detects it and runs odometry + LiDAR SLAM, saying so; no Radio SLAM stage.
 # Usage: make_test.sh TEST SOURCE_DIR BUILD_DIR. The reference run is the fixture's
 # BUILD_DIR/regression/small (ctest's pipeline.small).
 set -euo pipefail
@@ -152,6 +154,22 @@ campaign)
   if pipe -q pipeline "${args[@]}"; then fail "touching a campaign file is not noticed"; fi
   pipe pipeline "${args[@]}" >"$work/log2" 2>&1 || fail "re-run after touching wifi.csv"
   grep -q "rs-parse" "$work/log2" || fail "touching wifi.csv did not re-parse"
+  ;;
+noradio)
+  out=$work/out
+  cp -r "$ref/campaign" "$work/scans_only"
+  rm "$work/scans_only/wifi.csv" "$work/scans_only/lte.csv"
+  args=(OUT="$out" CAMPAIGN="$work/scans_only")
+  pipe run "${args[@]}" >"$work/log1" 2>&1 || fail "a campaign without radio: $(tail -3 "$work/log1")"
+  grep -q "RADIO=0 (the campaign has no WiFi or LTE scans" "$work/log1" ||
+    fail "no line saying that the campaign has no radio"
+  ran=$(stages_run "$work/log1")
+  case "$ran" in *rs-train* | *rs-radio-loops* | *rs-radio-map*) fail "Radio SLAM ran: $ran" ;; esac
+  case "$ran" in *rs-lidar-loops*) ;; *) fail "LiDAR SLAM did not run: $ran" ;; esac
+  grep -q -- "--radio none" "$work/log1" || fail "rs-lidar-loops not told that there is no radio"
+  [ -f "$out/lidar/traj_lidar.json" ] && [ -f "$out/eval/metrics.json" ] ||
+    fail "no final trajectory or evaluation"
+  pipe -q pipeline "${args[@]}" || fail "make -q after the detected RADIO=0 run"
   ;;
 *) fail "unknown test" ;;
 esac
