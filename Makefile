@@ -351,13 +351,14 @@ $(L)/icp.json $(L)/keyframes.json $(D)/lidar_odometry.d &: $(P)/scans.json $(P)/
 	  --out-constraints $(L)/icp.json --out-keyframes $(L)/keyframes.json \
 	  --depfile $(D)/lidar_odometry.d
 
-# One LiDAR loop search seeded by a trajectory: $(call LIDAR_LOOPS,output,seed trajectory,stamp).
+# One LiDAR loop search seeded by a trajectory, and by the ICP chain too when a fourth
+# argument is given: $(call LIDAR_LOOPS,output,seed trajectory,stamp[,chain trajectory]).
 define LIDAR_LOOPS
-$(1) $(3) &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json $(2) $(P)/odometry.json \
+$(1) $(3) &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json $(2) $(4) $(P)/odometry.json \
     $(C)/lidar_loops.yaml $(BIN)/rs-lidar-loops
 	$$(call CLEAN_TMP,$(1))
 	$(BIN)/rs-lidar-loops --scans $(P)/scans.json --points $(P)/scans.ply \
-	  --keyframes $(L)/keyframes.json --trajectory $(2) \
+	  --keyframes $(L)/keyframes.json --trajectory $(2) $(if $(4),--chain-trajectory $(4)) \
 	  --odometry $(P)/odometry.json --config $(C)/lidar_loops.yaml --out $(1) --depfile $(3) \
 	  $(if $(RADIO_LOOPS),,--radio none)
 endef
@@ -373,8 +374,9 @@ $(1) $(5) &: $(P)/odometry.json $(L)/icp.json $(2) $(RADIO_LOOPS) $(3) \
 	  $(addprefix --constraints ,$(RADIO_LOOPS)) --initial $(strip $(3)) \
 	  --config $(C)/optimize_lidar.yaml --out $(firstword $(1)) $(strip $(4)) --depfile $(5)
 endef
-# RADIO=0: the ICP chain alone (optimize_lidar options), the current estimate that seeds the
-# first LiDAR loop search.
+# The ICP chain alone (optimize_lidar options): RADIO=0, the current estimate that seeds the
+# first LiDAR loop search; with radio, the second seed of both searches (--chain-trajectory,
+# lidar_loops.chain_seed: candidates around it are joined with the radio-seeded ones).
 $(L)/traj_icp.json $(D)/optimize_icp.d &: $(P)/odometry.json $(L)/icp.json \
     $(C)/optimize_lidar.yaml $(BIN)/rs-optimize
 	$(call CLEAN_TMP,$(L)/traj_icp.json)
@@ -383,15 +385,17 @@ $(L)/traj_icp.json $(D)/optimize_icp.d &: $(P)/odometry.json $(L)/icp.json \
 	  --depfile $(D)/optimize_icp.d
 
 # Pass 1 (the paper's method): loop candidates where the WiFi SLAM trajectory (RADIO=0: the
-# ICP chain) says the robot came back; then the first Radio+LiDAR optimisation.
+# ICP chain) says the robot came back, joined with those around the ICP chain; then the first
+# Radio+LiDAR optimisation.
 $(eval $(call LIDAR_LOOPS,$(L)/loops_radio_seeded.json,$(SEED_TRAJ),\
-  $(D)/lidar_loops_radio_seeded.d))
+  $(D)/lidar_loops_radio_seeded.d,$(if $(RADIO_LOOPS),$(L)/traj_icp.json)))
 $(eval $(call OPTIMIZE_LIDAR,$(L)/traj_lidar_pass1.json,$(L)/loops_radio_seeded.json,\
   $(SEED_TRAJ),,$(D)/optimize_lidar_pass1.d))
 # Pass 2: the same search seeded by the pass-1 trajectory, whose metre-level radio errors
 # are gone, finds the revisits the radio trajectory placed too far apart; then the final
 # optimisation.
-$(eval $(call LIDAR_LOOPS,$(L)/loops_lidar.json,$(L)/traj_lidar_pass1.json,$(D)/lidar_loops.d))
+$(eval $(call LIDAR_LOOPS,$(L)/loops_lidar.json,$(L)/traj_lidar_pass1.json,$(D)/lidar_loops.d,\
+  $(if $(RADIO_LOOPS),$(L)/traj_icp.json)))
 $(eval $(call OPTIMIZE_LIDAR,$(L)/traj_lidar.json $(L)/traj_lidar.tum $(L)/graph_lidar.g2o \
   $(L)/graph_lidar_optimized.g2o,$(L)/loops_lidar.json,$(L)/traj_lidar_pass1.json,\
   --out-tum $(L)/traj_lidar.tum --out-g2o $(L)/graph_lidar.g2o \

@@ -483,6 +483,8 @@ lidar_loops:
   global_stride: 0
   # global_stride when the seed is the ICP chain, not a radio trajectory (RADIO=0)
   global_stride_without_radio: 1
+  # with radio, also search around the ICP chain (--chain-trajectory), as without radio
+  chain_seed: true
   # submaps searched per keyframe
   global_max_candidates: 2
   # a submap: the keyframes this many either side of its centre

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "pipeline/core/error.h"
@@ -28,6 +29,8 @@ void LidarLoopsOptions::Visit(FieldVisitor& v) {
           "global branch-and-bound search from every n-th keyframe (0 = off)");
   v.Field("global_stride_without_radio", &global_stride_without_radio,
           "global_stride when the seed is the ICP chain, not a radio trajectory (RADIO=0)");
+  v.Field("chain_seed", &chain_seed,
+          "with radio, also search around the ICP chain (--chain-trajectory), as without radio");
   v.Field("global_max_candidates", &global_max_candidates, "submaps searched per keyframe");
   v.Field("global_submap_keyframes", &global_submap_keyframes,
           "a submap: the keyframes this many either side of its centre");
@@ -363,19 +366,16 @@ namespace {
 struct KeyframeData {
   std::vector<PreparedScan> prepared;
   std::vector<Se2> odom;
-  std::vector<std::optional<Se2>> seed;  // Seed pose (nullopt when outside its time range).
-  std::vector<double> route_m;           // Travelled odometry distance.
+  std::vector<double> route_m;  // Travelled odometry distance.
 };
 
 KeyframeData PrepareKeyframes(const std::vector<ScanPoints>& scans,
                               const std::vector<Keyframe>& keyframes,
-                              const ScanPrepOptions& scan_prep, const Trajectory& seed_trajectory,
-                              const Trajectory& odometry) {
+                              const ScanPrepOptions& scan_prep, const Trajectory& odometry) {
   const size_t n = keyframes.size();
   KeyframeData d;
   d.prepared.resize(n);
   d.odom.resize(n);
-  d.seed.resize(n);
   d.route_m.assign(n, 0.0);
   for (size_t k = 0; k < n; ++k) {
     if (keyframes[k].scan_index < 0 || keyframes[k].scan_index >= static_cast<int>(scans.size())) {
@@ -389,7 +389,6 @@ KeyframeData PrepareKeyframes(const std::vector<ScanPoints>& scans,
                            " is outside the odometry time range");
     }
     d.odom[k] = *o;
-    d.seed[k] = InterpolateAt(seed_trajectory, keyframes[k].t_s);
     if (k > 0) {
       d.route_m[k] =
           d.route_m[k - 1] + (d.odom[k].translation() - d.odom[k - 1].translation()).norm();
@@ -398,12 +397,21 @@ KeyframeData PrepareKeyframes(const std::vector<ScanPoints>& scans,
   return d;
 }
 
+// The seed pose at each keyframe (nullopt outside the seed's time range).
+std::vector<std::optional<Se2>> SeedPoses(const Trajectory& seed,
+                                          const std::vector<Keyframe>& keyframes) {
+  std::vector<std::optional<Se2>> out(keyframes.size());
+  for (size_t k = 0; k < keyframes.size(); ++k) out[k] = InterpolateAt(seed, keyframes[k].t_s);
+  return out;
+}
+
 // Appends a matched closure of keyframes (i, j) to result.tried with its statistics.
-void Record(const KeyframeData& d, const LidarLoopsOptions& options, LoopClosure l, int i, int j,
+void Record(const KeyframeData& d, const std::vector<std::optional<Se2>>& seed,
+            const LidarLoopsOptions& options, LoopClosure l, int i, int j,
             LidarLoopsResult* result) {
   l.i = i;
   l.j = j;
-  l.radio_distance_m = (d.seed[i]->translation() - d.seed[j]->translation()).norm();
+  l.radio_distance_m = (seed[i]->translation() - seed[j]->translation()).norm();
   l.route_separation_m = d.route_m[j] - d.route_m[i];
   result->num_pass_rule += l.passes_rule ? 1 : 0;
   result->num_fail_fitness += l.icp.fitness_m2 < options.max_fitness_m2 ? 0 : 1;
@@ -412,13 +420,13 @@ void Record(const KeyframeData& d, const LidarLoopsOptions& options, LoopClosure
 }
 
 // The global search from keyframe j over the submap centred on keyframe `centre`.
-LoopClosure MatchGlobalPair(const KeyframeData& d, const LidarLoopsOptions& options, int centre,
-                            int j, int* i) {
+LoopClosure MatchGlobalPair(const KeyframeData& d, const std::vector<std::optional<Se2>>& seed,
+                            const LidarLoopsOptions& options, int centre, int j, int* i) {
   std::vector<int> members;
   const LoopSubmap submap =
-      MakeSubmap(d.prepared, d.seed, centre, options.global_submap_keyframes, &members);
+      MakeSubmap(d.prepared, seed, centre, options.global_submap_keyframes, &members);
   LoopClosure l =
-      MatchGlobal(submap, d.prepared[j].p_in_robot, Between(*d.seed[centre], *d.seed[j]),
+      MatchGlobal(submap, d.prepared[j].p_in_robot, Between(*seed[centre], *seed[j]),
                   GlobalWindowGrowth(d.route_m[j] - d.route_m[centre], options), options);
   const bool found = l.search_score > 0.0;
   *i = found ? members[l.i] : centre;
@@ -427,6 +435,70 @@ LoopClosure MatchGlobalPair(const KeyframeData& d, const LidarLoopsOptions& opti
     l.passes_rule = false;
   }
   return l;
+}
+
+// Matches the candidates of one seed: the window around it (growing along the route), then
+// the global search (EffectiveGlobalStride). Pairs in `done` (found by an earlier seed) are
+// not tried again; the new ones are added to it.
+void SearchFromSeed(const KeyframeData& d, const std::vector<std::optional<Se2>>& seed,
+                    const LidarLoopsOptions& options, LoopSeed kind,
+                    std::set<std::pair<int, int>>* done, LidarLoopsResult* result) {
+  LidarLoopsOptions o = options;
+  o.global_stride = EffectiveGlobalStride(options, kind);
+  const size_t first_new = result->tried.size();
+  std::vector<std::pair<int, int>> candidates, global;
+  for (const auto& pair : FindLoopCandidates(seed, d.route_m, o)) {
+    if (done->insert(pair).second) candidates.push_back(pair);
+  }
+  for (const auto& pair : FindGlobalCandidates(seed, d.route_m, o)) {
+    if (done->insert(pair).second) global.push_back(pair);
+  }
+  result->num_candidates += static_cast<int>(candidates.size());
+  result->num_global += static_cast<int>(global.size());
+  Progress progress("rs-lidar-loops: matching", candidates.size() + global.size());
+  size_t matched = 0;
+  for (const auto& [i, j] : candidates) {
+    LidarLoopsOptions pair_options = o;
+    pair_options.search.linear_window_m += WindowGrowth(d.route_m[j] - d.route_m[i], o);
+    Record(d, seed, o,
+           MatchLoop(d.prepared[i].p_in_robot, d.prepared[j].p_in_robot,
+                     Between(*seed[i], *seed[j]), pair_options),
+           i, j, result);
+    progress.Update(++matched);
+  }
+  for (const auto& [centre, j] : global) {
+    int i = centre;
+    LoopClosure l = MatchGlobalPair(d, seed, o, centre, j, &i);
+    result->num_global_found += l.search_score > 0.0 ? 1 : 0;
+    Record(d, seed, o, std::move(l), i, j, result);
+    progress.Update(++matched);
+  }
+  progress.Done();
+  for (size_t k = first_new; k < result->tried.size(); ++k) {
+    result->tried[k].chain_seeded = kind == LoopSeed::kNoRadio;
+  }
+}
+
+// Drops (passes_rule = false, radio_vetoed) the chain-seeded closures passing the rule whose
+// length differs from the radio trajectory's distance between their ends by more than the
+// radio-seeded candidates' gate (LidarLoopsOptions::chain_seed). Returns how many.
+int VetoByRadio(const KeyframeData& d, const std::vector<std::optional<Se2>>& radio,
+                const LidarLoopsOptions& options, std::vector<LoopClosure>* tried) {
+  int vetoed = 0;
+  for (LoopClosure& l : *tried) {
+    // Degenerate closures are dropped anyway (and counted as such).
+    if (!l.chain_seeded || !l.passes_rule || !l.well_constrained || !radio[l.i] || !radio[l.j]) {
+      continue;
+    }
+    const double radio_m = (radio[l.i]->translation() - radio[l.j]->translation()).norm();
+    const double gate_m =
+        options.max_candidate_distance_m + WindowGrowth(d.route_m[l.j] - d.route_m[l.i], options);
+    if (std::abs(radio_m - l.i_from_j.translation().norm()) <= gate_m) continue;
+    l.passes_rule = false;
+    l.radio_vetoed = true;
+    ++vetoed;
+  }
+  return vetoed;
 }
 
 Constraint ClosureConstraint(const LoopClosure& l, const std::vector<Keyframe>& keyframes) {
@@ -446,6 +518,7 @@ Constraint ClosureConstraint(const LoopClosure& l, const std::vector<Keyframe>& 
                   {"guess_correction_m", l.guess_correction_m},
                   {"max_translation_sigma_m", l.max_translation_sigma_m},
                   {"global", l.global ? 1 : 0},
+                  {"chain_seeded", l.chain_seeded ? 1 : 0},
                   {"consistent", l.consistent},
                   {"inconsistent", l.inconsistent}};
   return c;
@@ -455,41 +528,22 @@ Constraint ClosureConstraint(const LoopClosure& l, const std::vector<Keyframe>& 
 
 LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
                                const std::vector<Keyframe>& keyframes,
-                               const ScanPrepOptions& scan_prep, const Trajectory& seed_trajectory,
-                               const Trajectory& odometry, const LidarLoopsOptions& options,
-                               LoopSeed seed) {
-  LidarLoopsOptions o = options;
-  o.global_stride = EffectiveGlobalStride(options, seed);
+                               const ScanPrepOptions& scan_prep,
+                               const std::vector<LoopSeedTrajectory>& seeds,
+                               const Trajectory& odometry, const LidarLoopsOptions& options) {
   LidarLoopsResult result;
-  const KeyframeData d = PrepareKeyframes(scans, keyframes, scan_prep, seed_trajectory, odometry);
-  const std::vector<std::pair<int, int>> candidates = FindLoopCandidates(d.seed, d.route_m, o);
-  result.num_candidates = static_cast<int>(candidates.size());
-  std::vector<std::pair<int, int>> global;
-  for (const auto& pair : FindGlobalCandidates(d.seed, d.route_m, o)) {
-    if (std::find(candidates.begin(), candidates.end(), pair) == candidates.end())
-      global.push_back(pair);
+  const KeyframeData d = PrepareKeyframes(scans, keyframes, scan_prep, odometry);
+  std::set<std::pair<int, int>> done;
+  for (const LoopSeedTrajectory& seed : seeds) {
+    SearchFromSeed(d, SeedPoses(*seed.trajectory, keyframes), options, seed.kind, &done, &result);
   }
-  result.num_global = static_cast<int>(global.size());
-  Progress progress("rs-lidar-loops: matching", candidates.size() + global.size());
-  for (const auto& [i, j] : candidates) {
-    LidarLoopsOptions pair_options = o;
-    pair_options.search.linear_window_m += WindowGrowth(d.route_m[j] - d.route_m[i], o);
-    Record(d, o,
-           MatchLoop(d.prepared[i].p_in_robot, d.prepared[j].p_in_robot,
-                     Between(*d.seed[i], *d.seed[j]), pair_options),
-           i, j, &result);
-    progress.Update(result.tried.size());
+  if (!seeds.empty() && seeds.front().kind == LoopSeed::kRadio) {
+    result.num_radio_vetoed =
+        VetoByRadio(d, SeedPoses(*seeds.front().trajectory, keyframes), options, &result.tried);
+    result.num_pass_rule -= result.num_radio_vetoed;
   }
-  for (const auto& [centre, j] : global) {
-    int i = centre;
-    LoopClosure l = MatchGlobalPair(d, o, centre, j, &i);
-    result.num_global_found += l.search_score > 0.0 ? 1 : 0;
-    Record(d, o, std::move(l), i, j, &result);
-    progress.Update(result.tried.size());
-  }
-  progress.Done();
   result.num_pass_rule -= KeepBestOfEachPair(&result.tried);
-  CheckLoopConsistency(d.odom, d.route_m, o, &result.tried);
+  CheckLoopConsistency(d.odom, d.route_m, options, &result.tried);
   for (const LoopClosure& l : result.tried) {
     if (!l.accepted) continue;
     result.num_global_accepted += l.global ? 1 : 0;
@@ -497,6 +551,24 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
     ++result.num_accepted;
   }
   return result;
+}
+
+std::vector<LoopSeedTrajectory> LoopSeeds(const Trajectory& seed, LoopSeed kind,
+                                          const Trajectory* chain,
+                                          const LidarLoopsOptions& options) {
+  std::vector<LoopSeedTrajectory> seeds = {{&seed, kind}};
+  if (chain != nullptr && kind == LoopSeed::kRadio && options.chain_seed) {
+    seeds.push_back({chain, LoopSeed::kNoRadio});
+  }
+  return seeds;
+}
+
+LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
+                               const std::vector<Keyframe>& keyframes,
+                               const ScanPrepOptions& scan_prep, const Trajectory& seed_trajectory,
+                               const Trajectory& odometry, const LidarLoopsOptions& options,
+                               LoopSeed seed) {
+  return RunLidarLoops(scans, keyframes, scan_prep, {{&seed_trajectory, seed}}, odometry, options);
 }
 
 std::string LidarLoopsStatsJson(const LidarLoopsResult& r) {
@@ -508,7 +580,8 @@ std::string LidarLoopsStatsJson(const LidarLoopsResult& r) {
       << ", \"num_rejected_by_consistency\": "
       << (r.num_pass_rule - r.num_degenerate - r.num_accepted)
       << ", \"num_global\": " << r.num_global << ", \"num_global_found\": " << r.num_global_found
-      << ", \"num_global_accepted\": " << r.num_global_accepted << "}}";
+      << ", \"num_global_accepted\": " << r.num_global_accepted
+      << ", \"num_radio_vetoed\": " << r.num_radio_vetoed << "}}";
   return out.str();
 }
 

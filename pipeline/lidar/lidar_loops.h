@@ -52,6 +52,16 @@ struct LidarLoopsOptions {
   // trajectory optimized from it, and nothing else finds loops after metres of drift. On CARMEN
   // aces without radio it is what closes the loops (docs/results.md, carmen-aces-lidar-only).
   int global_stride_without_radio = 1;
+  // With radio, also search around the ICP chain (rs-lidar-loops --chain-trajectory, which
+  // `make run` passes to both passes), as without radio (window growing along the route, and
+  // the global search of global_stride_without_radio), and join its candidates with the radio
+  // seeded ones: radio then only adds candidates. On CARMEN aces the radio-seeded search alone
+  // ends at 0.56 m, the LiDAR-only one at 0.38 m, the union at 0.41 m; intel 0.21 -> 0.17 m.
+  // Radio keeps its say: a chain-seeded closure passing the rule is dropped when the radio
+  // trajectory's distance between its ends and the closure's differ by more than
+  // max_candidate_distance_m plus the window growth (the radio-seeded candidates' own gate);
+  // the global search otherwise closes aliased places (8 m apart on the small world).
+  bool chain_seed = true;
   int global_max_candidates = 2;  // Submaps searched per keyframe j.
   // A submap: keyframes i - global_submap_keyframes .. i + global_submap_keyframes, placed in
   // keyframe i's frame by the seed trajectory.
@@ -99,6 +109,8 @@ struct LoopClosure {
   double route_separation_m = 0.0;
   double guess_correction_m = 0.0;  // Translation between radio guess and result.
   bool global = false;              // Found by the global branch-and-bound search.
+  bool chain_seeded = false;        // Proposed by the ICP chain seed, not by radio.
+  bool radio_vetoed = false;        // Chain seeded, and the radio trajectory disagrees.
   bool passes_rule = false;
   bool well_constrained = true;  // Largest translation std of the fit <= the option.
   double max_translation_sigma_m = 0.0;
@@ -157,6 +169,7 @@ struct LidarLoopsResult {
   int num_global = 0;           // Global searches run ...
   int num_global_found = 0;     // ... returning a pose above global_search.min_score ...
   int num_global_accepted = 0;  // ... and accepted closures among them.
+  int num_radio_vetoed = 0;     // Chain-seeded closures passing the rule that radio vetoed.
 };
 
 // Where the seed trajectory of RunLidarLoops comes from (rs-lidar-loops --radio).
@@ -172,6 +185,27 @@ LoopSeed ParseLoopSeed(const std::string& radio);
 // The global search stride RunLidarLoops applies: global_stride with radio,
 // global_stride_without_radio without (nothing else finds loops after metres of drift).
 int EffectiveGlobalStride(const LidarLoopsOptions& options, LoopSeed seed);
+
+// One trajectory the candidate pairs are searched around, and what it is.
+struct LoopSeedTrajectory {
+  const Trajectory* trajectory = nullptr;
+  LoopSeed kind = LoopSeed::kRadio;
+};
+
+// The union of the searches around several seeds (say, the WiFi SLAM trajectory and the ICP
+// chain, so that radio only adds candidates): each seed's window and global candidates, a pair
+// tried once (from the first seed that proposes it), then one consistency check over all.
+LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
+                               const std::vector<Keyframe>& keyframes,
+                               const ScanPrepOptions& scan_prep,
+                               const std::vector<LoopSeedTrajectory>& seeds,
+                               const Trajectory& odometry, const LidarLoopsOptions& options);
+
+// The seeds RunLidarLoops searches: `seed` (of kind `kind`), then the ICP chain `chain` when
+// given, seed is a radio one and options.chain_seed is set.
+std::vector<LoopSeedTrajectory> LoopSeeds(const Trajectory& seed, LoopSeed kind,
+                                          const Trajectory* chain,
+                                          const LidarLoopsOptions& options);
 
 // `scan_prep` is the preparation the keyframes were selected with (from keyframes.json);
 // `seed_trajectory` places the keyframes for the candidate search (see LoopSeed).

@@ -1,6 +1,7 @@
 // rs-lidar-loops: LiDAR loop closures seeded by the Radio SLAM trajectory.
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "pipeline/app/stage.h"
 #include "pipeline/io/formats.h"
@@ -20,6 +21,10 @@ int main(int argc, char** argv) {
        {"keyframes", "keyframes JSON from rs-lidar-odometry"},
        {"trajectory", "Radio SLAM trajectory JSON (e.g. traj_wifi.json)"},
        {"odometry", "odometry.json from rs-parse"},
+       {"chain-trajectory",
+        "optional: the ICP chain's trajectory (traj_icp.json); with radio and "
+        "lidar_loops.chain_seed, its candidates are searched too, as without radio",
+        false},
        rs::ValueFlag("radio", "USED",
                      "used (default): --trajectory comes from Radio SLAM; none: the campaign "
                      "has no radio, --trajectory from the ICP chain alone "
@@ -33,8 +38,12 @@ int main(int argc, char** argv) {
     const auto keyframes = rs::ReadKeyframesJson(args.Get("keyframes"), &scans, &scan_prep);
     const auto radio = rs::ReadTrajectoryJson(args.Get("trajectory"));
     const auto odometry = rs::ReadTrajectoryJson(args.Get("odometry"));
-    const rs::LidarLoopsResult result =
-        rs::RunLidarLoops(scans, keyframes, scan_prep, radio, odometry, options, seed);
+    const bool has_chain = args.Has("chain-trajectory");
+    const rs::Trajectory chain =
+        has_chain ? rs::ReadTrajectoryJson(args.Get("chain-trajectory")) : rs::Trajectory();
+    const rs::LidarLoopsResult result = rs::RunLidarLoops(
+        scans, keyframes, scan_prep,
+        rs::LoopSeeds(radio, seed, has_chain ? &chain : nullptr, options), odometry, options);
     rs::WriteConstraintsJson(
         args.Get("out"), result.constraints,
         rs::StageProvenance(spec, args, options, rs::StageInputFiles(spec, args)),
@@ -42,10 +51,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "rs-lidar-loops: %d candidates, %d pass fitness/inlier rule (%d fail "
                  "fitness < %g), %d of them degenerate, %d accepted after the consistency "
-                 "check (global search: %d submaps searched, %d poses found, %d accepted)\n",
+                 "check (global search: %d submaps searched, %d poses found, %d accepted; %d "
+                 "ICP-chain seeded closures vetoed by radio)\n",
                  result.num_candidates + result.num_global, result.num_pass_rule,
                  result.num_fail_fitness, options.max_fitness_m2, result.num_degenerate,
                  result.num_accepted, result.num_global, result.num_global_found,
-                 result.num_global_accepted);
+                 result.num_global_accepted, result.num_radio_vetoed);
   });
 }

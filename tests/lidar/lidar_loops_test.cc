@@ -1,6 +1,7 @@
 // Radio-seeded LiDAR loop closures on the simulated ring-corridor run (tests/lidar/ring_run.h).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "pipeline/core/error.h"
@@ -67,6 +68,46 @@ TEST(LidarLoopsTest, GlobalSearchClosesLoopsFromTheDriftedOdometry) {
     EXPECT_LT(err.translation().norm(), 0.05) << c.t_i_s << " " << c.t_j_s;
     EXPECT_LT(std::abs(err.theta()), 0.01);
   }
+}
+
+// Max translation error (m) of the accepted closures against the truth.
+double WorstClosureError(const SimRun& r, const LidarLoopsResult& loops) {
+  double worst_m = 0.0;
+  for (const Constraint& c : loops.constraints) {
+    worst_m = std::max(worst_m,
+                       Between(TruthBetween(r, c.t_i_s, c.t_j_s), c.i_from_j).translation().norm());
+  }
+  return worst_m;
+}
+
+TEST(LidarLoopsTest, ChainSeedOnlyAddsAndRadioVetoesItsAliases) {
+  const SimRun& r = TheRun();
+  const LidarOdometryResult odo = RunLidarOdometry(r.scans, r.odometry, LidarOdometryOptions());
+  // Every heading in the global search: the symmetric ring aliases (tests/lidar/ring_run.h).
+  LidarLoopsOptions options;
+  options.global_search.angular_window_rad = kPi;
+  options.global_stride_without_radio = 2;
+  // The drifting odometry as the ICP chain's seed, alone (as RADIO=0): aliased closures pass.
+  const LidarLoopsResult chain_only =
+      RunLidarLoops(r.scans, odo.keyframes, ScanPrepOptions(), r.odometry, r.odometry, options,
+                    LoopSeed::kNoRadio);
+  const LidarLoopsResult radio_only =
+      RunLidarLoops(r.scans, odo.keyframes, ScanPrepOptions(), r.radio, r.odometry, options);
+  const LidarLoopsResult both = RunLidarLoops(
+      r.scans, odo.keyframes, ScanPrepOptions(),
+      LoopSeeds(r.radio, LoopSeed::kRadio, &r.odometry, options), r.odometry, options);
+  std::printf(
+      "chain only: %d accepted, worst %.2f m; radio only: %d; both: %d (%d vetoed), worst "
+      "%.2f m\n",
+      chain_only.num_accepted, WorstClosureError(r, chain_only), radio_only.num_accepted,
+      both.num_accepted, both.num_radio_vetoed, WorstClosureError(r, both));
+  EXPECT_GT(WorstClosureError(r, chain_only), 1.0);
+  EXPECT_GT(both.num_radio_vetoed, 0);
+  EXPECT_LT(WorstClosureError(r, both), 0.05);
+  EXPECT_GE(both.num_accepted, radio_only.num_accepted);
+  // Without the chain (chain_seed false) the union is the radio-seeded search.
+  options.chain_seed = false;
+  EXPECT_EQ(LoopSeeds(r.radio, LoopSeed::kRadio, &r.odometry, options).size(), 1u);
 }
 
 TEST(LidarLoopsTest, RadioFlagSelectsTheGlobalStride) {
