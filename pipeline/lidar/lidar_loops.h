@@ -55,8 +55,8 @@ struct LidarLoopsOptions {
   // With radio, also search around the ICP chain (rs-lidar-loops --chain-trajectory, which
   // `make run` passes to both passes), as without radio (window growing along the route, and
   // the global search of global_stride_without_radio), and join its candidates with the radio
-  // seeded ones: radio then only adds candidates. On CARMEN aces the radio-seeded search alone
-  // ends at 0.56 m, the LiDAR-only one at 0.38 m, the union at 0.41 m; intel 0.21 -> 0.17 m.
+  // seeded ones: radio then only adds candidates (the radio-seeded search alone found fewer
+  // and worse closures on CARMEN aces and intel than the LiDAR-only one; docs/results.md).
   // Radio keeps its say: a chain-seeded closure passing the rule is dropped when the radio
   // trajectory's distance between its ends and the closure's differ by more than
   // max_candidate_distance_m plus the window growth (the radio-seeded candidates' own gate);
