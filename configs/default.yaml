@@ -484,7 +484,7 @@ lidar_loops:
   # global_stride when the seed is the ICP chain, not a radio trajectory (RADIO=0)
   global_stride_without_radio: 1
   # with radio, also search around the ICP chain (--chain-trajectory), as without radio
-  chain_seed: true
+  chain_seed: false
   # submaps searched per keyframe
   global_max_candidates: 2
   # a submap: the keyframes this many either side of its centre

@@ -55,13 +55,15 @@ struct LidarLoopsOptions {
   // With radio, also search around the ICP chain (rs-lidar-loops --chain-trajectory, which
   // `make run` passes to both passes), as without radio (window growing along the route, and
   // the global search of global_stride_without_radio), and join its candidates with the radio
-  // seeded ones: radio then only adds candidates (the radio-seeded search alone found fewer
+  // seeded ones: radio then only adds candidates (the radio-seeded search alone finds fewer
   // and worse closures on CARMEN aces and intel than the LiDAR-only one; docs/results.md).
+  // Off by default: measured by hand, it lowered the CARMEN errors (aces, intel) and kept the
+  // small world, but raised the building world's (every added closure true within 0.1 m).
   // Radio keeps its say: a chain-seeded closure passing the rule is dropped when the radio
   // trajectory's distance between its ends and the closure's differ by more than
   // max_candidate_distance_m plus the window growth (the radio-seeded candidates' own gate);
   // the global search otherwise closes aliased places (8 m apart on the small world).
-  bool chain_seed = true;
+  bool chain_seed = false;
   int global_max_candidates = 2;  // Submaps searched per keyframe j.
   // A submap: keyframes i - global_submap_keyframes .. i + global_submap_keyframes, placed in
   // keyframe i's frame by the seed trajectory.

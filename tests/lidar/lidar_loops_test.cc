@@ -87,6 +87,7 @@ TEST(LidarLoopsTest, ChainSeedOnlyAddsAndRadioVetoesItsAliases) {
   LidarLoopsOptions options;
   options.global_search.angular_window_rad = kPi;
   options.global_stride_without_radio = 2;
+  options.chain_seed = true;
   // The drifting odometry as the ICP chain's seed, alone (as RADIO=0): aliased closures pass.
   const LidarLoopsResult chain_only =
       RunLidarLoops(r.scans, odo.keyframes, ScanPrepOptions(), r.odometry, r.odometry, options,
