@@ -385,8 +385,8 @@ $(L)/traj_icp.json $(D)/optimize_icp.d &: $(P)/odometry.json $(L)/icp.json \
 	  --depfile $(D)/optimize_icp.d
 
 # Pass 1 (the paper's method): loop candidates where the WiFi SLAM trajectory (RADIO=0: the
-# ICP chain) says the robot came back, joined with those around the ICP chain; then the first
-# Radio+LiDAR optimisation.
+# ICP chain) says the robot came back (with lidar_loops.chain_seed, joined with those around
+# the ICP chain); then the first Radio+LiDAR optimisation.
 $(eval $(call LIDAR_LOOPS,$(L)/loops_radio_seeded.json,$(SEED_TRAJ),\
   $(D)/lidar_loops_radio_seeded.d,$(if $(RADIO_LOOPS),$(L)/traj_icp.json)))
 $(eval $(call OPTIMIZE_LIDAR,$(L)/traj_lidar_pass1.json,$(L)/loops_radio_seeded.json,\
