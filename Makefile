@@ -354,11 +354,13 @@ $(L)/icp.json $(L)/keyframes.json $(D)/lidar_odometry.d &: $(P)/scans.json $(P)/
 # One LiDAR loop search seeded by a trajectory, and by the ICP chain too when a fourth
 # argument is given: $(call LIDAR_LOOPS,output,seed trajectory,stamp[,chain trajectory]).
 define LIDAR_LOOPS
-$(1) $(3) &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json $(2) $(4) $(P)/odometry.json \
+$(1) $(3) &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.json $(2) $(strip $(4)) \
+    $(P)/odometry.json \
     $(C)/lidar_loops.yaml $(BIN)/rs-lidar-loops
 	$$(call CLEAN_TMP,$(1))
 	$(BIN)/rs-lidar-loops --scans $(P)/scans.json --points $(P)/scans.ply \
-	  --keyframes $(L)/keyframes.json --trajectory $(2) $(if $(4),--chain-trajectory $(4)) \
+	  --keyframes $(L)/keyframes.json --trajectory $(2) \
+	  $(if $(strip $(4)),--chain-trajectory $(strip $(4))) \
 	  --odometry $(P)/odometry.json --config $(C)/lidar_loops.yaml --out $(1) --depfile $(3) \
 	  $(if $(RADIO_LOOPS),,--radio none)
 endef
