@@ -382,7 +382,7 @@ optimize_fused:
     # se2 (each session's heading unknown) | translation (headings share a frame, e.g. compass PDR)
     model: se2
     # inlier threshold on |p_a - T p_b| / sqrt(mean^2 + sigma^2) of a closure (sigmas)
-    inlier_sigma: 2
+    inlier_sigma: 3
     # inlier closures needed to merge two components of sessions
     min_inliers: 4
     # share of the closures between two components that must be inliers to merge them
@@ -404,17 +404,37 @@ optimize_fused:
     # bound on GNC re-weighting steps
     max_outer_iterations: 60
     # minimizer iterations per re-weighting step; 0 = max_iterations
-    max_inner_iterations: 0
+    max_inner_iterations: 10
+    # minimizer iterations of the first (least-squares) solve; 0 = max_iterations
+    max_first_iterations: 0
     # stop when sum w (1 - w) over the GNC edges is below this
     binary_tolerance: 0.001
     # Cauchy kernel (sigmas) of the GNC edges in the first solve; 0 = least squares
     initial_cauchy_scale: 0
     # Cauchy kernel (sigmas) of the kept GNC edges in the final solve; 0 = none
     final_cauchy_scale: 1
+    # final solve from both (GNC estimate and initial values, lower cost wins) | gnc (the GNC estimate only)
+    final_start: both
     # admit radio closures in similarity bands this wide, most similar first (start least_squares); 0 = all at once
     admission_step: 0
     # least_squares (Yang et al.) | initial (TLS decision at the initial estimate, once) | auto (initial with --initial)
     start: initial
+    # sequence consistency test of the loaded GNC closures before the solve (radio_loops.consistency's test)
+    consistency:
+      # none | sequence: keep only closures corroborated by nearby consistent closures
+      method: none
+      # supporters' ends lie within this path distance (m)
+      window_m: 10
+      # supporters needed to keep a closure
+      min_support: 2
+      # closure standard deviations allowed in the pairwise test
+      tolerance_sigma: 2
+      # odometry displacement error per m of path (m/m)
+      drift_per_m: 0.05
+    # unsupported admit: kept when the whitened residual is at most this (sigmas); 0 = the family's TLS threshold
+    admit_sigma: 0
+    # GNC edges failing the consistency test: reject (left out) | admit (decided once by TLS at the estimate of the others) | warm_start (left out of the first solve only)
+    unsupported: reject
   # warn when more than warn_share of a family's kept edges end beyond this many sigmas
   warn_sigma: 5
   # share of a family's kept edges (see warn_sigma)
@@ -439,6 +459,8 @@ optimize_fused:
   fallback_iterations: 0
   # sparse Cholesky: suite_sparse | eigen_sparse
   sparse_backend: suite_sparse
+  # steps by sparse_cholesky (exact) | cgnr_chain (conjugate gradients preconditioned by the odometry chain's factor)
+  linear_solver: sparse_cholesky
   # constraint sources used from the files; empty = all
   sources: []
   # distance closures of these sources become within bounds at their attribute model_quantile_m; empty = as written

@@ -171,7 +171,7 @@ std::optional<BranchBoundMatch> BranchBoundSubmap::Match(const std::vector<Eigen
   const double res = o.resolution_m;
   const std::vector<Eigen::Vector2d> src = Subsample(source, o.max_source_points);
   const int half_angles = static_cast<int>(std::floor(o.angular_window_rad / o.angular_step_rad));
-  Search search{*this, {}, static_cast<double>(src.size())};
+  Search search{*this, {}, static_cast<double>(src.size()), 0, 0, {}};
   search.cells.resize(NumAngles(half_angles, o.angular_step_rad));
   // Discretised source cells per angle, translation offsets applied in cells (Eq. 11).
   for (size_t a = 0; a < search.cells.size(); ++a) {
