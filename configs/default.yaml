@@ -329,6 +329,8 @@ radio_map:
   margin_m: 3
   # coverage plot cell size (m)
   coverage_cell_m: 2
+  # a fingerprint in a session gap this close (s) to a session's end is placed at that end pose; farther: left out
+  session_end_snap_s: 2
 
 # rs-lidar-odometry: scan preparation, keyframes, consecutive ICP
 lidar_odometry:

@@ -6,19 +6,7 @@
 namespace rs {
 
 std::optional<Se2> InterpolateAt(const Trajectory& trajectory, double t_s, double tolerance_s) {
-  if (trajectory.empty()) return std::nullopt;
-  if (t_s < trajectory.front().t_s - tolerance_s || t_s > trajectory.back().t_s + tolerance_s) {
-    return std::nullopt;
-  }
-  auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t_s,
-                             [](const StampedPose& p, double t) { return p.t_s < t; });
-  if (it == trajectory.begin()) return trajectory.front().world_from_robot;
-  if (it == trajectory.end()) return trajectory.back().world_from_robot;
-  const StampedPose& b = *it;
-  const StampedPose& a = *(it - 1);
-  const double dt = b.t_s - a.t_s;
-  const double alpha = dt > 0.0 ? (t_s - a.t_s) / dt : 0.0;
-  return Interpolate(a.world_from_robot, b.world_from_robot, alpha);
+  return PoseInSessions(trajectory, t_s, {}, 0.0, tolerance_s);
 }
 
 bool BetweenSessions(const Trajectory& trajectory, const std::vector<double>& segment_starts_s,
@@ -33,11 +21,50 @@ bool BetweenSessions(const Trajectory& trajectory, const std::vector<double>& se
   return SessionOf(segment_starts_s, a.t_s) != SessionOf(segment_starts_s, b.t_s);
 }
 
-std::optional<Se2> InterpolateInSession(const Trajectory& trajectory, double t_s,
-                                        const std::vector<double>& segment_starts_s,
-                                        double tolerance_s) {
-  if (BetweenSessions(trajectory, segment_starts_s, t_s, tolerance_s)) return std::nullopt;
-  return InterpolateAt(trajectory, t_s, tolerance_s);
+std::optional<TrajectoryPoint> LocateInSessions(const Trajectory& trajectory, double t_s,
+                                                const std::vector<double>& segment_starts_s,
+                                                double snap_s, double tolerance_s) {
+  if (trajectory.empty()) return std::nullopt;
+  if (t_s < trajectory.front().t_s - tolerance_s || t_s > trajectory.back().t_s + tolerance_s) {
+    return std::nullopt;
+  }
+  auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t_s,
+                             [](const StampedPose& p, double t) { return p.t_s < t; });
+  const size_t b = static_cast<size_t>(it - trajectory.begin());
+  TrajectoryPoint point;
+  point.t_s = t_s;
+  if (b == 0 || b == trajectory.size() || trajectory[b].t_s == t_s) {
+    point.a = point.b = std::min(b, trajectory.size() - 1);
+    return point;
+  }
+  const size_t a = b - 1;
+  if (BetweenSessions(trajectory, segment_starts_s, t_s, tolerance_s)) {
+    const double after_end_s = t_s - trajectory[a].t_s, before_start_s = trajectory[b].t_s - t_s;
+    if (std::min(after_end_s, before_start_s) > snap_s) return std::nullopt;
+    point.a = point.b = after_end_s <= before_start_s ? a : b;
+    point.t_s = trajectory[point.a].t_s;
+    point.snapped = true;
+    return point;
+  }
+  point.a = a;
+  point.b = b;
+  point.alpha = (t_s - trajectory[a].t_s) / (trajectory[b].t_s - trajectory[a].t_s);
+  return point;
+}
+
+Se2 PoseAt(const Trajectory& trajectory, const TrajectoryPoint& point) {
+  if (point.a == point.b) return trajectory[point.a].world_from_robot;
+  return Interpolate(trajectory[point.a].world_from_robot, trajectory[point.b].world_from_robot,
+                     point.alpha);
+}
+
+std::optional<Se2> PoseInSessions(const Trajectory& trajectory, double t_s,
+                                  const std::vector<double>& segment_starts_s, double snap_s,
+                                  double tolerance_s) {
+  const std::optional<TrajectoryPoint> point =
+      LocateInSessions(trajectory, t_s, segment_starts_s, snap_s, tolerance_s);
+  if (!point) return std::nullopt;
+  return PoseAt(trajectory, *point);
 }
 
 int NearestIndex(const Trajectory& trajectory, double t_s) {

@@ -1,13 +1,16 @@
 // Time lookups on trajectories.
 #pragma once
 
+#include <cstddef>
 #include <optional>
+#include <vector>
 
 #include "pipeline/core/types.h"
 
 namespace rs {
 
-// Pose at time t_s by geodesic interpolation between the two bracketing poses.
+// Pose at time t_s by geodesic interpolation between the two bracketing poses (a pose's own
+// time: that pose), ignoring sessions (PoseInSessions with none).
 // Returns nullopt when t_s lies outside [front.t_s, back.t_s] (beyond tolerance_s).
 std::optional<Se2> InterpolateAt(const Trajectory& trajectory, double t_s,
                                  double tolerance_s = 1e-6);
@@ -18,12 +21,33 @@ std::optional<Se2> InterpolateAt(const Trajectory& trajectory, double t_s,
 bool BetweenSessions(const Trajectory& trajectory, const std::vector<double>& segment_starts_s,
                      double t_s, double tolerance_s = 1e-6);
 
-// InterpolateAt that never interpolates across a session start: nullopt also when
-// BetweenSessions (a record of a session taken before its first odometry pose, or after the
-// previous session's last one).
-std::optional<Se2> InterpolateInSession(const Trajectory& trajectory, double t_s,
-                                        const std::vector<double>& segment_starts_s,
-                                        double tolerance_s = 1e-6);
+// Where a time falls on a trajectory made of sessions: between poses a and b (a == b at a
+// pose, or when snapped), at fraction alpha of the way; t_s is the time placed (moved onto a
+// session's end pose when snapped).
+struct TrajectoryPoint {
+  double t_s = 0.0;
+  size_t a = 0, b = 0;
+  double alpha = 0.0;
+  bool snapped = false;
+};
+
+// The one pose lookup of a trajectory with sessions (`segment_starts_s` as SessionOf): inside a
+// session, between the two bracketing poses; in a gap between two sessions (BetweenSessions
+// with tolerance_s: the motion there was not measured, so nothing is interpolated across it)
+// within snap_s of the earlier session's last pose or the later one's first, at that pose (the
+// nearer; the earlier on a tie); farther in a gap, or outside [front.t_s - tolerance_s,
+// back.t_s + tolerance_s], nullopt. Without sessions it is InterpolateAt.
+std::optional<TrajectoryPoint> LocateInSessions(const Trajectory& trajectory, double t_s,
+                                                const std::vector<double>& segment_starts_s,
+                                                double snap_s = 0.0, double tolerance_s = 1e-6);
+
+// The pose at a located point: the pose itself when a == b, else the geodesic interpolation.
+Se2 PoseAt(const Trajectory& trajectory, const TrajectoryPoint& point);
+
+// PoseAt(LocateInSessions(...)): the pose at t_s, or nullopt where LocateInSessions has none.
+std::optional<Se2> PoseInSessions(const Trajectory& trajectory, double t_s,
+                                  const std::vector<double>& segment_starts_s, double snap_s = 0.0,
+                                  double tolerance_s = 1e-6);
 
 // Index of the pose whose time is nearest to t_s; -1 for an empty trajectory.
 int NearestIndex(const Trajectory& trajectory, double t_s);

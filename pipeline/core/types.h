@@ -24,6 +24,7 @@ using Trajectory = std::vector<StampedPose>;
 struct NamedTrajectory {
   std::string name;
   Trajectory trajectory;
+  std::vector<double> segment_starts_s = {};  // Its sessions (SessionOf); empty: one.
 };
 
 enum class Technology { kWifi, kLte };

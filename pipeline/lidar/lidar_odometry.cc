@@ -226,7 +226,7 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
   for (size_t k = 0; k < scans.size(); ++k) {
     times_s[k] = scans[k].t_s;
     // Never across a session start: a scan between two sessions has no odometry pose.
-    const std::optional<Se2> pose = InterpolateInSession(odometry, scans[k].t_s, session_starts_s);
+    const std::optional<Se2> pose = PoseInSessions(odometry, scans[k].t_s, session_starts_s);
     if (!pose) continue;
     odom[k] = *pose;
     prepared[k] = PrepareScan(scans[k], options.scan_prep);

@@ -29,7 +29,8 @@ void RasterizeOptions::Check() const {
 std::vector<PosedScan> PoseScans(const std::vector<ScanPoints>& scans,
                                  const std::vector<Keyframe>& keyframes,
                                  const Trajectory& trajectory, const ScanPrepOptions& prep,
-                                 bool keyframes_only, int* skipped) {
+                                 bool keyframes_only, int* skipped,
+                                 const std::vector<double>& segment_starts_s) {
   std::vector<int> use;
   if (keyframes_only) {
     for (const Keyframe& k : keyframes) {
@@ -44,7 +45,7 @@ std::vector<PosedScan> PoseScans(const std::vector<ScanPoints>& scans,
   *skipped = 0;
   for (int k : use) {
     const ScanPoints& s = scans[k];
-    const std::optional<Se2> world_from_robot = InterpolateAt(trajectory, s.t_s);
+    const std::optional<Se2> world_from_robot = PoseInSessions(trajectory, s.t_s, segment_starts_s);
     if (!world_from_robot) {
       ++*skipped;
       continue;
@@ -88,9 +89,10 @@ RasterizeResult RunRasterize(const std::vector<ScanPoints>& scans,
                              const std::vector<Keyframe>& keyframes,
                              const ScanPrepOptions& scan_prep, const Trajectory& trajectory,
                              const std::vector<NamedTrajectory>& compare,
-                             const RasterizeOptions& options) {
+                             const RasterizeOptions& options,
+                             const std::vector<double>& segment_starts_s) {
   RasterizeResult result;
-  std::vector<NamedTrajectory> all = {{options.label, trajectory}};
+  std::vector<NamedTrajectory> all = {{options.label, trajectory, segment_starts_s}};
   all.insert(all.end(), compare.begin(), compare.end());
   std::vector<std::vector<PosedScan>> posed(all.size());
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = Eigen::Vector2d::Constant(-1e300);
@@ -98,7 +100,7 @@ RasterizeResult RunRasterize(const std::vector<ScanPoints>& scans,
     RasterizedMap entry;
     entry.name = all[m].name;
     posed[m] = PoseScans(scans, keyframes, all[m].trajectory, scan_prep, options.keyframes_only,
-                         &entry.scans_skipped);
+                         &entry.scans_skipped, all[m].segment_starts_s);
     entry.scans_used = static_cast<int>(posed[m].size());
     Eigen::Vector2d l, h;
     ScanBounds(posed[m], &l, &h);

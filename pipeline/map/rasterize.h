@@ -31,14 +31,17 @@ struct RasterizeOptions {
   void Check() const;
 };
 
-// Scans (keyframes only, or all) posed by interpolating `trajectory` at their times; scans
-// outside its time range are skipped (counted in *skipped). Range limits and the mounting
+// Scans (keyframes only, or all) posed by interpolating `trajectory` at their times, never
+// across a gap between its sessions (`segment_starts_s`, PoseInSessions with no snap: a scan
+// in a gap was taken while the motion was not measured); scans outside its time range or in a
+// gap are skipped (counted in *skipped). Range limits and the mounting
 // come from `scan_prep` (the keyframes' preparation, lidar_odometry.scan_prep): a return is
 // integrated when range_min_m <= r <= range_max_m; the mounting is scan_prep's, or the scan's.
 std::vector<PosedScan> PoseScans(const std::vector<ScanPoints>& scans,
                                  const std::vector<Keyframe>& keyframes,
                                  const Trajectory& trajectory, const ScanPrepOptions& scan_prep,
-                                 bool keyframes_only, int* skipped);
+                                 bool keyframes_only, int* skipped,
+                                 const std::vector<double>& segment_starts_s = {});
 
 struct RasterizedMap {
   std::string name;
@@ -53,13 +56,15 @@ struct RasterizeResult {
   std::vector<RasterizedMap> maps;              // Main map first, then the comparison maps.
 };
 
-// The main map from `trajectory` and one map per comparison trajectory. InputError when a
-// map would exceed grid.max_cells (naming --trajectory or --compare NAME).
+// The main map from `trajectory` (sessions `segment_starts_s`) and one map per comparison
+// trajectory (each with its own sessions). InputError when a map would exceed grid.max_cells
+// (naming --trajectory or --compare NAME).
 RasterizeResult RunRasterize(const std::vector<ScanPoints>& scans,
                              const std::vector<Keyframe>& keyframes,
                              const ScanPrepOptions& scan_prep, const Trajectory& trajectory,
                              const std::vector<NamedTrajectory>& compare,
-                             const RasterizeOptions& options);
+                             const RasterizeOptions& options,
+                             const std::vector<double>& segment_starts_s = {});
 
 // Writes into out_dir: map.pgm, map.yaml, map.png, map_cloud.ply; with comparison maps also
 // map_compare_<k>.png, map_compare_main.png and map_compare.png (comparison maps, then the

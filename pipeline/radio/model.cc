@@ -121,31 +121,15 @@ std::vector<std::optional<OdometryAtFingerprint>> LocateOnOdometry(
     const std::vector<double>& segment_starts_s, double session_end_snap_s) {
   const std::vector<double> travelled = CumulativeDistance(odometry);
   std::vector<std::optional<OdometryAtFingerprint>> out(fingerprints.size());
-  if (odometry.empty()) return out;
   for (size_t n = 0; n < fingerprints.size(); ++n) {
-    double t = fingerprints[n].t_s;
-    if (t < odometry.front().t_s || t > odometry.back().t_s) continue;
-    auto it = std::lower_bound(odometry.begin(), odometry.end(), t,
-                               [](const StampedPose& p, double v) { return p.t_s < v; });
-    size_t b = static_cast<size_t>(it - odometry.begin());
-    if (BetweenSessions(odometry, segment_starts_s, t, 0.0)) {
-      const double after_end_s = t - odometry[b - 1].t_s, before_start_s = odometry[b].t_s - t;
-      if (std::min(after_end_s, before_start_s) > session_end_snap_s) continue;
-      if (after_end_s <= before_start_s) --b;  // The earlier session's last pose.
-      t = odometry[b].t_s;
-    }
+    const std::optional<TrajectoryPoint> point =
+        LocateInSessions(odometry, fingerprints[n].t_s, segment_starts_s, session_end_snap_s, 0.0);
+    if (!point) continue;
     OdometryAtFingerprint at;
-    at.t_s = t;
-    if (b == 0 || odometry[b].t_s == t) {
-      at.travelled_m = travelled[b];
-      at.world_from_robot = odometry[b].world_from_robot;
-    } else {
-      const size_t a = b - 1;
-      const double alpha = (t - odometry[a].t_s) / (odometry[b].t_s - odometry[a].t_s);
-      at.travelled_m = travelled[a] + alpha * (travelled[b] - travelled[a]);
-      at.world_from_robot =
-          Interpolate(odometry[a].world_from_robot, odometry[b].world_from_robot, alpha);
-    }
+    at.t_s = point->t_s;
+    at.travelled_m =
+        travelled[point->a] + point->alpha * (travelled[point->b] - travelled[point->a]);
+    at.world_from_robot = PoseAt(odometry, *point);
     out[n] = at;
   }
   return out;

@@ -87,10 +87,12 @@ struct RadioModel {
 };
 
 // Per fingerprint: the odometry time it is placed at, the travelled distance along odometry
-// there (m) and its odometry pose. A time between two sessions (`segment_starts_s`,
-// BetweenSessions) is never interpolated across the gap: within session_end_snap_s of the
-// earlier session's last pose or the later one's first, it is placed at that pose (t_s moved
-// there); farther, and outside the odometry, nullopt.
+// there (m) and its odometry pose, by the trajectory lookup LocateInSessions
+// (pipeline/core/trajectory.h, tolerance 0): a time between two sessions (`segment_starts_s`)
+// is never interpolated across the gap: within session_end_snap_s of the earlier session's
+// last pose or the later one's first, it is placed at that pose (t_s moved there); farther,
+// and outside the odometry, nullopt. rs-train locates with no snap (a training label is
+// measured motion only), rs-radio-loops with radio_loops.session_end_snap_s.
 struct OdometryAtFingerprint {
   double t_s = 0.0;
   double travelled_m = 0.0;

@@ -19,6 +19,9 @@ void RadioMapOptions::Visit(FieldVisitor& v) {
           "cells farther than this from any observation are empty (m)");
   v.Field("margin_m", &margin_m, "margin around the fingerprint locations (m)");
   v.Field("coverage_cell_m", &coverage_cell_m, "coverage plot cell size (m)");
+  v.Field("session_end_snap_s", &session_end_snap_s,
+          "a fingerprint in a session gap this close (s) to a session's end is placed at that "
+          "end pose; farther: left out");
 }
 
 void RadioMapOptions::Check() const {
@@ -29,14 +32,18 @@ void RadioMapOptions::Check() const {
   Require(margin_m >= 0.0 && margin_m <= 1000.0, "margin_m", "must be in [0, 1000]");
   Require(coverage_cell_m >= 0.05 && coverage_cell_m <= 100.0, "coverage_cell_m",
           "must be in [0.05, 100]");
+  Require(std::isfinite(session_end_snap_s) && session_end_snap_s >= 0.0, "session_end_snap_s",
+          "must be finite and >= 0");
 }
 
-RadioMap BuildRadioMap(const FingerprintSet& set, const Trajectory& trajectory) {
+RadioMap BuildRadioMap(const FingerprintSet& set, const Trajectory& trajectory,
+                       const std::vector<double>& segment_starts_s, double session_end_snap_s) {
   RadioMap map;
   map.technology = set.technology;
   map.transmitters = set.transmitters;
   for (const Fingerprint& fp : set.fingerprints) {
-    const std::optional<Se2> pose = InterpolateAt(trajectory, fp.t_s);
+    const std::optional<Se2> pose =
+        PoseInSessions(trajectory, fp.t_s, segment_starts_s, session_end_snap_s);
     if (!pose) {
       ++map.num_outside_trajectory;
       continue;

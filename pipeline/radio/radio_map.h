@@ -28,6 +28,11 @@ struct RadioMapOptions {
   double margin_m = 3.0;
   // Coverage plot cell size (m).
   double coverage_cell_m = 2.0;
+  // A fingerprint in the gap between two sessions of the trajectory, at most this long (s)
+  // after the earlier session's last pose or before the later one's first, is placed at that
+  // pose; farther into the gap it is left out (never interpolated across the gap), as
+  // radio_loops.session_end_snap_s places the graph's nodes (LocateInSessions).
+  double session_end_snap_s = 2.0;
 
   void Visit(FieldVisitor& v);
   void Check() const;
@@ -44,11 +49,17 @@ struct RadioMap {
   Technology technology = Technology::kWifi;
   TransmitterTable transmitters;
   std::vector<RadioMapEntry> entries;  // Time sorted.
-  int num_outside_trajectory = 0;      // Fingerprints whose time the trajectory does not cover.
+  // Fingerprints whose time the trajectory does not cover (outside it, or in a session gap
+  // farther than session_end_snap_s from both its ends).
+  int num_outside_trajectory = 0;
 };
 
-// Places each fingerprint of `set` at the trajectory pose interpolated at its time.
-RadioMap BuildRadioMap(const FingerprintSet& set, const Trajectory& trajectory);
+// Places each fingerprint of `set` at the trajectory pose at its time (PoseInSessions of the
+// trajectory's sessions `segment_starts_s`: interpolated within a session, snapped to a
+// session's end within session_end_snap_s, else left out); entries keep the scan's time.
+RadioMap BuildRadioMap(const FingerprintSet& set, const Trajectory& trajectory,
+                       const std::vector<double>& segment_starts_s = {},
+                       double session_end_snap_s = 0.0);
 
 // radioslam.radio_map v1 (JSON) and CSV (t_s,x_m,y_m,technology,transmitter,rss_dbm).
 void WriteRadioMapJson(const std::string& path, const RadioMap& map, const Provenance& provenance);

@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
       "rs-radio-map",
       "Merges the scans of one technology into fingerprints as --model records them (the\n"
       "pose-graph nodes of Radio SLAM), places each at the --trajectory pose interpolated at\n"
-      "its time, and writes the radio map as\n"
+      "its time (never across a session gap: radio_map.session_end_snap_s), and writes the\n"
+      "radio map as\n"
       "radioslam.radio_map JSON, CSV (t_s,x_m,y_m,technology,transmitter,rss_dbm) and, with\n"
       "--plot-dir, RSS heatmaps of the most seen transmitters and a coverage plot.",
       "radio_map",
@@ -56,7 +57,10 @@ int main(int argc, char** argv) {
     }
     const auto set = rs::radio::BuildFingerprints(rs::ReadRadioScansJson(args.Get("fingerprints")),
                                                   tech, model.fingerprint);
-    const auto map = rs::radio::BuildRadioMap(set, rs::ReadTrajectoryJson(args.Get("trajectory")));
+    std::vector<double> segment_starts_s;  // Nothing is interpolated across a session gap.
+    const auto trajectory = rs::ReadTrajectoryJson(args.Get("trajectory"), &segment_starts_s);
+    const auto map =
+        rs::radio::BuildRadioMap(set, trajectory, segment_starts_s, options.session_end_snap_s);
     rs::radio::WriteRadioMapJson(
         args.Get("out-json"), map,
         rs::StageProvenance(spec, args, options, rs::StageInputFiles(spec, args)));

@@ -31,11 +31,14 @@ int main(int argc, char** argv) {
     const auto keyframes = rs::ReadKeyframesJson(args.Get("keyframes"), &scans, &scan_prep);
     std::vector<rs::NamedTrajectory> compare;
     for (const auto& [name, path] : rs::GetNamedPaths(spec, args, "compare")) {
-      compare.push_back({name, rs::ReadTrajectoryJson(path)});
+      compare.push_back({name, {}, {}});
+      compare.back().trajectory = rs::ReadTrajectoryJson(path, &compare.back().segment_starts_s);
     }
-    const rs::RasterizeResult result =
-        rs::RunRasterize(scans, keyframes, scan_prep,
-                         rs::ReadTrajectoryJson(args.Get("trajectory")), compare, options);
+    std::vector<double> segment_starts_s;  // No scan is posed across a session gap.
+    const rs::Trajectory trajectory =
+        rs::ReadTrajectoryJson(args.Get("trajectory"), &segment_starts_s);
+    const rs::RasterizeResult result = rs::RunRasterize(scans, keyframes, scan_prep, trajectory,
+                                                        compare, options, segment_starts_s);
     std::vector<rs::NamedMapQuality> quality;
     if (!args.Get("walls").empty()) {
       quality = rs::EvaluateMaps(result, rs::ReadWallsCsv(args.Get("walls")), options);

@@ -25,15 +25,50 @@ TEST(Trajectory, NeverInterpolatesAcrossASessionStart) {
   Trajectory t = Line();
   t.erase(t.begin() + 5);  // Session 0 ends at 4 s (a gap before 6 s).
   const std::vector<double> starts = {6.0};
-  EXPECT_TRUE(InterpolateAt(t, 5.0).has_value());  // The plain lookup bridges the gap ...
-  EXPECT_FALSE(InterpolateInSession(t, 5.0, starts).has_value());  // ... this one does not.
+  EXPECT_TRUE(InterpolateAt(t, 5.0).has_value());            // The plain lookup bridges the gap ...
+  EXPECT_FALSE(PoseInSessions(t, 5.0, starts).has_value());  // ... this one does not.
   EXPECT_TRUE(BetweenSessions(t, starts, 4.5));
   EXPECT_FALSE(BetweenSessions(t, starts, 4.0));  // A pose of session 0 ...
   EXPECT_FALSE(BetweenSessions(t, starts, 6.0));  // ... and session 1's first pose.
   EXPECT_FALSE(BetweenSessions(t, starts, 3.5));
   EXPECT_FALSE(BetweenSessions(t, {}, 4.5));
-  EXPECT_NEAR(InterpolateInSession(t, 6.5, starts)->x(), 3.25, 1e-12);
-  EXPECT_NEAR(InterpolateInSession(t, 6.0, starts)->x(), 3.0, 1e-12);
+  EXPECT_NEAR(PoseInSessions(t, 6.5, starts)->x(), 3.25, 1e-12);
+  EXPECT_NEAR(PoseInSessions(t, 6.0, starts)->x(), 3.0, 1e-12);
+}
+
+TEST(Trajectory, SnapsATimeInASessionGapToTheNearerSessionEnd) {
+  // Session 0 ends at 4 s (x = 2 m); session 1 starts at 8 s (x = 4 m in its own frame).
+  Trajectory t = Line();
+  t.erase(t.begin() + 5, t.begin() + 8);
+  const std::vector<double> starts = {8.0};
+  const auto after_end = LocateInSessions(t, 4.5, starts, 1.0);  // 0.5 s after session 0's end.
+  ASSERT_TRUE(after_end.has_value());
+  EXPECT_TRUE(after_end->snapped);
+  EXPECT_EQ(after_end->a, 4u);
+  EXPECT_EQ(after_end->b, 4u);
+  EXPECT_EQ(after_end->t_s, 4.0);
+  EXPECT_EQ(PoseAt(t, *after_end).x(), 2.0);
+  const auto before_start = PoseInSessions(t, 7.2, starts, 1.0);  // 0.8 s before session 1.
+  ASSERT_TRUE(before_start.has_value());
+  EXPECT_EQ(before_start->x(), 4.0);
+  EXPECT_FALSE(PoseInSessions(t, 6.0, starts, 1.0).has_value());  // 2 s from either end.
+  EXPECT_FALSE(PoseInSessions(t, 4.5, starts, 0.4).has_value());  // Beyond the tolerance.
+  EXPECT_FALSE(PoseInSessions(t, 4.5, starts).has_value());       // No snap by default.
+  // Inside a session: interpolated, not snapped; at a pose's own time: that pose exactly.
+  const auto inside = LocateInSessions(t, 8.5, starts, 1.0);
+  ASSERT_TRUE(inside.has_value());
+  EXPECT_FALSE(inside->snapped);
+  EXPECT_EQ(inside->a, 5u);
+  EXPECT_EQ(inside->b, 6u);
+  EXPECT_NEAR(inside->alpha, 0.5, 1e-12);
+  EXPECT_NEAR(PoseAt(t, *inside).x(), 4.25, 1e-12);
+  const Trajectory turning = {{0.0, Se2(0, 0, 0.3)}, {1.0, Se2(1.1, 0.7, 2.9)}};
+  EXPECT_EQ(InterpolateAt(turning, 1.0)->theta(), turning[1].world_from_robot.theta());
+  EXPECT_EQ(InterpolateAt(turning, 1.0)->x(), turning[1].world_from_robot.x());
+  // Without sessions it is InterpolateAt: the gap is bridged.
+  EXPECT_NEAR(PoseInSessions(t, 6.0, {}, 1.0)->x(), 3.0, 1e-12);
+  EXPECT_FALSE(LocateInSessions(Trajectory(), 1.0, starts, 1.0).has_value());
+  EXPECT_FALSE(LocateInSessions(t, 11.0, starts, 5.0).has_value());  // After the last pose.
 }
 
 TEST(Trajectory, NearestIndexPicksClosestTime) {

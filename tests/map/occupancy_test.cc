@@ -76,6 +76,34 @@ TEST(OccupancyTest, MapServerPgmAndYamlConventions) {
   EXPECT_EQ(r, 0);
 }
 
+// Scans at 10..17 s; with the pose of 13 s gone and a session starting at 14 s, the scan of
+// 13 s falls in a gap between two sessions: no pose is interpolated across it (it would be a
+// made-up pose between two frames), so it is skipped; without sessions it is bridged.
+TEST(RasterizeTest, NeverPosesAScanAcrossASessionGap) {
+  test::RoomRun run;
+  Trajectory gapped = run.truth;
+  gapped.erase(gapped.begin() + 3);
+  int skipped = -1;
+  const auto bridged =
+      PoseScans(run.scans, run.keyframes, gapped, ScanPrepOptions(), true, &skipped);
+  EXPECT_EQ(bridged.size(), 8u);
+  EXPECT_EQ(skipped, 0);
+  const auto posed =
+      PoseScans(run.scans, run.keyframes, gapped, ScanPrepOptions(), true, &skipped, {14.0});
+  ASSERT_EQ(posed.size(), 7u);
+  EXPECT_EQ(skipped, 1);
+  const Se2 mount(0.1, 0.0, 0.0);  // The scans' own mounting (scan_prep sets none).
+  const Se2 expected = run.truth[4].world_from_robot * mount;  // Session 1's first scan.
+  EXPECT_NEAR(posed[3].world_from_sensor.x(), expected.x(), 1e-12);
+  EXPECT_NEAR(posed[3].world_from_sensor.theta(), expected.theta(), 1e-12);
+  const RasterizeResult r =
+      RunRasterize(run.scans, run.keyframes, ScanPrepOptions(), gapped,
+                   {{"odometry", gapped, {14.0}}, {"bridged", gapped}}, RasterizeOptions(), {14.0});
+  EXPECT_EQ(r.maps[0].scans_skipped, 1);
+  EXPECT_EQ(r.maps[1].scans_skipped, 1);
+  EXPECT_EQ(r.maps[2].scans_skipped, 0);
+}
+
 TEST(RasterizeTest, WritesMapsCloudAndComparison) {
   const std::string dir = TestDir();
   test::RoomRun run;

@@ -45,6 +45,36 @@ TEST(RadioMap, PlacesFingerprintsAtInterpolatedPoses) {
   EXPECT_EQ(doc["fingerprints"][0]["rss_dbm"]["b"].get<double>(), -50.0);
 }
 
+// Two sessions: session 0 ends at 2 s at x = 2 m, session 1 starts at 10 s at x = 50 m. A
+// fingerprint in the gap is never placed between the two (x = 26 m at 6 s would be a place
+// nobody walked): near an end it is placed at that end, mid-gap it is left out.
+TEST(RadioMap, NeverPlacesAFingerprintAcrossASessionGap) {
+  std::vector<RadioScan> scans(4);
+  scans[0] = {1.0, Technology::kWifi, "p", {{"a", -60.0}}};
+  scans[1] = {3.5, Technology::kWifi, "p", {{"a", -61.0}}};  // 1.5 s after session 0's end.
+  scans[2] = {6.0, Technology::kWifi, "p", {{"a", -62.0}}};  // 4 s from either end.
+  scans[3] = {9.0, Technology::kWifi, "p", {{"a", -63.0}}};  // 1 s before session 1's start.
+  const Trajectory traj = {
+      {0.0, Se2()}, {2.0, Se2(2, 0, 0)}, {10.0, Se2(50, 0, 0)}, {12.0, Se2(52, 0, 0)}};
+  FingerprintOptions o;
+  o.merge_window_s = 0.0;
+  const FingerprintSet set = BuildFingerprints(scans, Technology::kWifi, o);
+  const RadioMap bridged = BuildRadioMap(set, traj);  // One session: the gap is walked.
+  ASSERT_EQ(bridged.entries.size(), 4u);
+  EXPECT_NEAR(bridged.entries[2].world_from_robot.x(), 26.0, 1e-9);
+  const RadioMap map = BuildRadioMap(set, traj, {10.0}, RadioMapOptions().session_end_snap_s);
+  ASSERT_EQ(map.entries.size(), 3u);
+  EXPECT_EQ(map.num_outside_trajectory, 1);
+  EXPECT_NEAR(map.entries[0].world_from_robot.x(), 1.0, 1e-12);
+  EXPECT_EQ(map.entries[1].t_s, 3.5);  // The scan's own time, at session 0's end pose.
+  EXPECT_EQ(map.entries[1].world_from_robot.x(), 2.0);
+  EXPECT_EQ(map.entries[2].t_s, 9.0);
+  EXPECT_EQ(map.entries[2].world_from_robot.x(), 50.0);
+  const RadioMap strict = BuildRadioMap(set, traj, {10.0}, 1.0);
+  ASSERT_EQ(strict.entries.size(), 2u);  // 1.5 s is beyond a 1 s tolerance; 1 s is not.
+  EXPECT_EQ(strict.entries[1].world_from_robot.x(), 50.0);
+}
+
 TEST(RadioMap, WritesHeatmapsAndCoverage) {
   const SyntheticWorld w = MakeSyntheticWorld(1, 12, 2.0, 9);
   const FingerprintSet set = BuildFingerprints(w.scans, Technology::kWifi, FingerprintOptions());
