@@ -387,14 +387,15 @@ $(MAP_FILES) $(D)/rasterize.d &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.j
 	  $(if $(RADIO_LOOPS),--compare radio=$(R)/traj_wifi.json) $(WALLS_ARG) \
 	  --config $(C)/rasterize.yaml --out-dir $(M) --depfile $(D)/rasterize.d
 
-# The radio maps placed with the Radio+LiDAR trajectory (when LiDAR ran).
+# The radio maps placed with the Radio+LiDAR trajectory (when LiDAR ran), their heatmaps also
+# on the occupancy map's grid (map.yaml: heatmap_<k>_<tech>_on_map.pgm/.yaml).
 $(M)/radio_map_%.json $(M)/radio_map_%.csv $(D)/map_radio_map_%.d: $(P)/fingerprints.json \
-    $(L)/traj_lidar.json $(R)/model_%.json $(C)/radio_map.yaml $(BIN)/rs-radio-map
+    $(L)/traj_lidar.json $(R)/model_%.json $(M)/map.yaml $(C)/radio_map.yaml $(BIN)/rs-radio-map
 	$(call CLEAN_TMP,$(M)/radio_map_$*.json $(M)/radio_map_$*.csv $(M)/radio_map_$*/*)
 	$(BIN)/rs-radio-map --fingerprints $(P)/fingerprints.json --trajectory $(L)/traj_lidar.json \
 	  --model $(R)/model_$*.json --technology $* --config $(C)/radio_map.yaml \
 	  --out-json $(M)/radio_map_$*.json --out-csv $(M)/radio_map_$*.csv \
-	  --plot-dir $(M)/radio_map_$* \
+	  --plot-dir $(M)/radio_map_$* --map-grid $(M)/map.yaml \
 	  --depfile $(D)/map_radio_map_$*.d
 
 # Evaluation against ground truth. Without ground truth the stamp says so (and old results

@@ -9,7 +9,7 @@ find_package(ZLIB REQUIRED)  # CARMEN logs are gzip-compressed.
 rs_library(rs_io
   SOURCES io/config.cc io/strict_yaml.cc io/atomic_file.cc io/provenance.cc io/json_util.cc io/trajectory_io.cc
           io/radio_io.cc io/constraints_io.cc io/scan_io.cc io/campaign.cc io/parse.cc
-          io/carmen.cc io/ilc20.cc io/radio_csv.cc
+          io/carmen.cc io/ilc20.cc io/radio_csv.cc io/map_server.cc
   DEPS rs_core yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
 rs_library(rs_app SOURCES app/stage.cc DEPS rs_io)

@@ -125,10 +125,29 @@ void FillTransmitter(const RadioMap& map, int id, const RadioMapOptions& options
   }
 }
 
+// `heatmap` resampled onto the occupancy map's grid (ResampleHeatmap), written as
+// <stem>.pgm + <stem>.yaml with map.yaml's origin and resolution; the paths go to *written.
+void SaveOnMapGrid(const std::string& stem, const viz::Heatmap& heatmap, const MapServerGrid& grid,
+                   const std::string& what, std::vector<std::string>* written) {
+  viz::Heatmap target;
+  target.origin_x_m = grid.origin_x_m;
+  target.origin_y_m = grid.origin_y_m;
+  target.cell_m = grid.resolution_m;
+  target.cols = grid.cols;
+  target.rows = grid.rows;
+  const viz::Heatmap on_map = viz::ResampleHeatmap(heatmap, target);
+  viz::SaveHeatmapGrid(
+      stem + ".pgm", stem + ".yaml", on_map,
+      what + " (dBm) on the grid of " + grid.image + ": pixel (i, j) is pixel (i, j) of the map");
+  written->push_back(stem + ".pgm");
+  written->push_back(stem + ".yaml");
+}
+
 }  // namespace
 
 std::vector<std::string> SaveRadioMapPlots(const std::string& dir, const RadioMap& map,
-                                           const RadioMapOptions& options) {
+                                           const RadioMapOptions& options,
+                                           const MapServerGrid* map_grid) {
   std::vector<std::string> written;
   if (map.entries.empty()) return written;
   std::filesystem::create_directories(dir);
@@ -149,6 +168,9 @@ std::vector<std::string> SaveRadioMapPlots(const std::string& dir, const RadioMa
                          tech + " RSS of " + name + " (dBm), world frame as map/map.yaml");
     written.push_back(stem + ".pgm");
     written.push_back(stem + ".yaml");
+    if (map_grid != nullptr) {
+      SaveOnMapGrid(stem + "_on_map", g.heatmap, *map_grid, tech + " RSS of " + name, &written);
+    }
   }
   // Coverage: number of fingerprints per cell (empty cells NaN).
   Grid g = MakeGrid(map, options.coverage_cell_m, options.margin_m, kMaxCells);

@@ -404,6 +404,43 @@ std::pair<double, double> HeatmapRange(const Heatmap& h) {
   return {lo, hi};
 }
 
+Heatmap ResampleHeatmap(const Heatmap& from, const Heatmap& to) {
+  Heatmap out = to;
+  out.values.assign(static_cast<size_t>(std::max(0, to.rows)) * std::max(0, to.cols),
+                    std::numeric_limits<double>::quiet_NaN());
+  auto at = [&](int c, int r) {
+    if (c < 0 || r < 0 || c >= from.cols || r >= from.rows) {
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+    return from.values[static_cast<size_t>(r) * from.cols + c];
+  };
+  for (int r = 0; r < to.rows; ++r) {
+    for (int c = 0; c < to.cols; ++c) {
+      // The target cell's centre in `from`'s cell units.
+      const double u = (to.origin_x_m + (c + 0.5) * to.cell_m - from.origin_x_m) / from.cell_m;
+      const double v = (to.origin_y_m + (r + 0.5) * to.cell_m - from.origin_y_m) / from.cell_m;
+      if (!std::isfinite(at(static_cast<int>(std::floor(u)), static_cast<int>(std::floor(v))))) {
+        continue;
+      }
+      const int c0 = static_cast<int>(std::floor(u - 0.5)),
+                r0 = static_cast<int>(std::floor(v - 0.5));
+      const double fu = u - 0.5 - c0, fv = v - 0.5 - r0;
+      double sum_w = 0.0, sum_wv = 0.0;
+      for (int dr = 0; dr <= 1; ++dr) {
+        for (int dc = 0; dc <= 1; ++dc) {
+          const double value = at(c0 + dc, r0 + dr);
+          const double w = (dc ? fu : 1.0 - fu) * (dr ? fv : 1.0 - fv);
+          if (!std::isfinite(value) || w <= 0.0) continue;
+          sum_w += w;
+          sum_wv += w * value;
+        }
+      }
+      if (sum_w > 0.0) out.values[static_cast<size_t>(r) * to.cols + c] = sum_wv / sum_w;
+    }
+  }
+  return out;
+}
+
 void SaveHeatmapGrid(const std::string& pgm_path, const std::string& yaml_path, const Heatmap& h,
                      const std::string& yaml_comment) {
   if (h.rows <= 0 || h.cols <= 0 || h.values.size() != static_cast<size_t>(h.rows * h.cols)) {
@@ -423,8 +460,9 @@ void SaveHeatmapGrid(const std::string& pgm_path, const std::string& yaml_path, 
   char yaml[1024];
   std::snprintf(yaml, sizeof(yaml),
                 "# %s\n# Pixel p in 1..255 is value_min + (p - 1) * (value_max - value_min) / 254;"
-                " 0 = no data.\nimage: %s\nmode: raw\nresolution: %.6f\norigin: [%.6f, %.6f, "
-                "0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nvalue_min: %.3f\n"
+                " 0 = no data.\nschema: radioslam.heatmap_grid\nschema_version: 1\nimage: "
+                "%s\nmode: raw\nresolution: %.6f\norigin: [%.6f, %.6f, "
+                "0.000000]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nvalue_min: %.3f\n"
                 "value_max: %.3f\n",
                 yaml_comment.c_str(), std::filesystem::path(pgm_path).filename().string().c_str(),
                 h.cell_m, h.origin_x_m, h.origin_y_m, lo, hi);

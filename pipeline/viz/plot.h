@@ -73,6 +73,12 @@ void SaveHeatmapPng(const std::string& path, const Heatmap& heatmap, const std::
 // The finite value range of a heatmap (lo, hi), hi > lo; (0, 1) when it has no data.
 std::pair<double, double> HeatmapRange(const Heatmap& heatmap);
 
+// `from` resampled onto another grid (`to`'s rows, cols, origin and cell_m; its values are
+// ignored): a target cell takes the bilinear interpolation, at its centre, of the values at the
+// centres of `from`'s cells (cells without data drop out, the other weights renormalised); it
+// has no data where the cell of `from` holding its centre has none, or lies outside `from`.
+Heatmap ResampleHeatmap(const Heatmap& from, const Heatmap& to);
+
 // The heatmap as a grid other tools overlay on map.pgm / map.yaml: a binary PGM (row 0 = top;
 // 0 = no data, 1..255 = value_min..value_max linearly) and a ROS map_server YAML with the
 // same origin convention (lower-left corner, world frame), resolution = cell_m, mode raw and

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
@@ -39,7 +40,8 @@ int main(int argc, char** argv) {
       "its time (never across a session gap: radio_map.session_end_snap_s), and writes the\n"
       "radio map as\n"
       "radioslam.radio_map JSON, CSV (t_s,x_m,y_m,technology,transmitter,rss_dbm) and, with\n"
-      "--plot-dir, RSS heatmaps of the most seen transmitters and a coverage plot.",
+      "--plot-dir, RSS heatmaps of the most seen transmitters and a coverage plot (with\n"
+      "--map-grid map.yaml also each heatmap resampled onto that occupancy map's grid).",
       "radio_map",
       {{"fingerprints", "radio scans (radioslam.fingerprints JSON)"},
        {"trajectory", "optimized trajectory (radioslam.trajectory JSON)"},
@@ -47,7 +49,9 @@ int main(int argc, char** argv) {
        rs::TechnologyFlag(),
        {"out-json", "radio map JSON to write", true, true},
        {"out-csv", "radio map CSV to write", true, true},
-       {"plot-dir", "directory for the PNG plots", false, true}}};
+       {"plot-dir", "directory for the PNG plots", false, true},
+       {"map-grid", "map.yaml of rs-rasterize: heatmaps also on its grid (with --plot-dir)",
+        false}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     auto options = rs::LoadStageOptions<rs::radio::RadioMapOptions>(spec, args);
     const rs::Technology tech = rs::GetTechnology(args);
@@ -57,6 +61,8 @@ int main(int argc, char** argv) {
     }
     const auto set = rs::radio::BuildFingerprints(rs::ReadRadioScansJson(args.Get("fingerprints")),
                                                   tech, model.fingerprint);
+    std::optional<rs::MapServerGrid> grid;  // Read before anything is written.
+    if (!args.Get("map-grid").empty()) grid = rs::ReadMapServerGrid(args.Get("map-grid"));
     std::vector<double> segment_starts_s;  // Nothing is interpolated across a session gap.
     const auto trajectory = rs::ReadTrajectoryJson(args.Get("trajectory"), &segment_starts_s);
     const auto map =
@@ -67,7 +73,8 @@ int main(int argc, char** argv) {
     rs::radio::WriteRadioMapCsv(args.Get("out-csv"), map);
     size_t plots = 0;
     if (!args.Get("plot-dir").empty()) {
-      const auto written = rs::radio::SaveRadioMapPlots(args.Get("plot-dir"), map, options);
+      const auto written =
+          rs::radio::SaveRadioMapPlots(args.Get("plot-dir"), map, options, grid ? &*grid : nullptr);
       plots = written.size();
       RemoveOldPlots(args.Get("plot-dir"), written);
     }

@@ -137,7 +137,7 @@ TEST(RadioMap, HeatmapGridHoldsTheKernelRegression) {
   double lo = 0.0, hi = 0.0;
   ASSERT_EQ(std::sscanf(yaml.c_str() + yaml.find("value_min:"), "value_min: %lf", &lo), 1);
   ASSERT_EQ(std::sscanf(yaml.c_str() + yaml.find("value_max:"), "value_max: %lf", &hi), 1);
-  EXPECT_NE(yaml.find("origin: [-6.000000, -6.000000, 0.0]"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("origin: [-6.000000, -6.000000, 0.000000]"), std::string::npos) << yaml;
   // The range: cells within max_range_m of one observation only hold its value.
   EXPECT_NEAR(lo, -70.0, 1e-3);
   EXPECT_NEAR(hi, -50.0, 1e-3);
