@@ -5,8 +5,22 @@
 
 namespace rs {
 
+// Kept as it was (the pose graph's node poses come from it, and its results are chaotic to
+// the last bit): between two poses, the interpolation even at alpha 1.
 std::optional<Se2> InterpolateAt(const Trajectory& trajectory, double t_s, double tolerance_s) {
-  return PoseInSessions(trajectory, t_s, {}, 0.0, tolerance_s);
+  if (trajectory.empty()) return std::nullopt;
+  if (t_s < trajectory.front().t_s - tolerance_s || t_s > trajectory.back().t_s + tolerance_s) {
+    return std::nullopt;
+  }
+  auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t_s,
+                             [](const StampedPose& p, double t) { return p.t_s < t; });
+  if (it == trajectory.begin()) return trajectory.front().world_from_robot;
+  if (it == trajectory.end()) return trajectory.back().world_from_robot;
+  const StampedPose& b = *it;
+  const StampedPose& a = *(it - 1);
+  const double dt = b.t_s - a.t_s;
+  const double alpha = dt > 0.0 ? (t_s - a.t_s) / dt : 0.0;
+  return Interpolate(a.world_from_robot, b.world_from_robot, alpha);
 }
 
 bool BetweenSessions(const Trajectory& trajectory, const std::vector<double>& segment_starts_s,
