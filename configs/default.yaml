@@ -230,8 +230,8 @@ optimize:
     node_time_tolerance_s: 1.0e-06
     # all: between all consecutive nodes; gaps: only where SE2 constraints do not link them
     odometry_edges: all
-    # odometry edge covariance (random walk model)
-    odometry_noise:
+    # odometry edge covariance: translation and heading random walks along the path
+    odometry_random_walk:
       # translation random walk: sigma_xy^2 grows by this^2 per m of path (m/sqrt(m))
       xy_m_per_sqrt_m: 0.05
       # translation sigma added to every step (m)
@@ -424,8 +424,8 @@ lidar_odometry:
     num_coarse_kept: 24
     # distinct best poses handed to ICP
     num_results: 3
-  # odometry motion model of fallback constraints
-  odometry_noise:
+  # odometry-fallback constraint covariance: std growing linearly with the step
+  fallback_odometry_noise:
     # translation std at zero motion (m)
     sigma_xy_base_m: 0.02
     # added translation std per metre (m/m)
@@ -578,8 +578,8 @@ optimize_lidar:
     node_time_tolerance_s: 1.0e-06
     # all: between all consecutive nodes; gaps: only where SE2 constraints do not link them
     odometry_edges: gaps
-    # odometry edge covariance (random walk model)
-    odometry_noise:
+    # odometry edge covariance: translation and heading random walks along the path
+    odometry_random_walk:
       # translation random walk: sigma_xy^2 grows by this^2 per m of path (m/sqrt(m))
       xy_m_per_sqrt_m: 0.05
       # translation sigma added to every step (m)

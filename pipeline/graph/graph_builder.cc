@@ -11,7 +11,7 @@
 
 namespace rs {
 
-Eigen::Matrix3d OdometryNoiseModel::Information(double path_m, double turn_rad) const {
+Eigen::Matrix3d OdometryRandomWalk::Information(double path_m, double turn_rad) const {
   const double var_xy = xy_m_per_sqrt_m * xy_m_per_sqrt_m * path_m + xy_floor_m * xy_floor_m;
   const double var_theta = theta_rad_per_sqrt_m * theta_rad_per_sqrt_m * path_m +
                            theta_rad_per_sqrt_rad * theta_rad_per_sqrt_rad * turn_rad +
@@ -19,7 +19,7 @@ Eigen::Matrix3d OdometryNoiseModel::Information(double path_m, double turn_rad) 
   return Eigen::Vector3d(1.0 / var_xy, 1.0 / var_xy, 1.0 / var_theta).asDiagonal();
 }
 
-void OdometryNoiseModel::Visit(FieldVisitor& v) {
+void OdometryRandomWalk::Visit(FieldVisitor& v) {
   v.Field("xy_m_per_sqrt_m", &xy_m_per_sqrt_m,
           "translation random walk: sigma_xy^2 grows by this^2 per m of path (m/sqrt(m))");
   v.Field("xy_floor_m", &xy_floor_m, "translation sigma added to every step (m)");
@@ -30,12 +30,13 @@ void OdometryNoiseModel::Visit(FieldVisitor& v) {
   v.Field("theta_floor_rad", &theta_floor_rad, "heading sigma added to every step (rad)");
 }
 
-void OdometryNoiseModel::Check() const {
-  Require(xy_m_per_sqrt_m >= 0.0, "odometry_noise.xy_m_per_sqrt_m", "must be >= 0");
-  Require(xy_floor_m > 0.0, "odometry_noise.xy_floor_m", "must be > 0");
-  Require(theta_rad_per_sqrt_m >= 0.0, "odometry_noise.theta_rad_per_sqrt_m", "must be >= 0");
-  Require(theta_rad_per_sqrt_rad >= 0.0, "odometry_noise.theta_rad_per_sqrt_rad", "must be >= 0");
-  Require(theta_floor_rad > 0.0, "odometry_noise.theta_floor_rad", "must be > 0");
+void OdometryRandomWalk::Check() const {
+  Require(xy_m_per_sqrt_m >= 0.0, "odometry_random_walk.xy_m_per_sqrt_m", "must be >= 0");
+  Require(xy_floor_m > 0.0, "odometry_random_walk.xy_floor_m", "must be > 0");
+  Require(theta_rad_per_sqrt_m >= 0.0, "odometry_random_walk.theta_rad_per_sqrt_m", "must be >= 0");
+  Require(theta_rad_per_sqrt_rad >= 0.0, "odometry_random_walk.theta_rad_per_sqrt_rad",
+          "must be >= 0");
+  Require(theta_floor_rad > 0.0, "odometry_random_walk.theta_floor_rad", "must be > 0");
 }
 
 void GraphOptions::Visit(FieldVisitor& v) {
@@ -46,7 +47,9 @@ void GraphOptions::Visit(FieldVisitor& v) {
           "constraint times closer than this share a node (s)");
   v.Field("odometry_edges", &odometry_edges,
           "all: between all consecutive nodes; gaps: only where SE2 constraints do not link them");
-  VisitGroup(v, "odometry_noise", "odometry edge covariance (random walk model)", &odometry_noise);
+  VisitGroup(v, "odometry_random_walk",
+             "odometry edge covariance: translation and heading random walks along the path",
+             &odometry_random_walk);
   v.Field("session_link", &session_link,
           "link between consecutive sessions (segment starts): none = each session free, no "
           "invented edge; gap = weak odometry-gap edge");
@@ -64,7 +67,7 @@ void GraphOptions::Check() const {
           "must be in [0, 1)");
   Require(odometry_edges == "all" || odometry_edges == "gaps", "odometry_edges",
           "must be 'all' or 'gaps'");
-  odometry_noise.Check();
+  odometry_random_walk.Check();
   Require(session_link == "none" || session_link == "gap", "session_link",
           "must be 'none' or 'gap'");
   Require(segment_gap_sigma_xy_m > 0.0, "segment_gap_sigma_xy_m", "must be > 0");
@@ -334,7 +337,7 @@ void AddOdometryEdges(const Trajectory& odometry, const std::vector<double>& pat
                        InterpolateScalar(odometry, path_m, times[k]);
       const double r = InterpolateScalar(odometry, turn_rad, times[k + 1]) -
                        InterpolateScalar(odometry, turn_rad, times[k]);
-      e.information = options.odometry_noise.Information(d, r);
+      e.information = options.odometry_random_walk.Information(d, r);
     }
     graph->edges.push_back(e);
     ++bi->num_odometry_edges;

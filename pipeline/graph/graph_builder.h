@@ -6,7 +6,7 @@
 //     (accumulated |dtheta|) or spacing_s elapsed since the previous node; the first and last
 //     odometry poses are always nodes.
 // Odometry edges link consecutive nodes with the relative pose of the (interpolated) odometry
-// and a random-walk covariance (OdometryNoiseModel).
+// and a random-walk covariance (OdometryRandomWalk).
 #pragma once
 
 #include <string>
@@ -21,10 +21,12 @@ namespace rs {
 
 // Odometry edge covariance over a step with travelled path d (m) and accumulated absolute
 // heading change r (rad), as independent random walks (variances add along the path, so
-// splitting a step into two leaves the total almost unchanged):
+// splitting a step into two leaves the total almost unchanged); config key
+// graph.odometry_random_walk (not lidar_odometry.fallback_odometry_noise, whose standard
+// deviations grow linearly with one keyframe step's motion: FallbackOdometryNoise):
 //   sigma_xy^2    = xy_m_per_sqrt_m^2 * d + xy_floor_m^2                 (x and y, robot frame i)
 //   sigma_theta^2 = theta_rad_per_sqrt_m^2 * d + theta_rad_per_sqrt_rad^2 * r + theta_floor_rad^2
-struct OdometryNoiseModel {
+struct OdometryRandomWalk {
   double xy_m_per_sqrt_m = 0.05;         // m / sqrt(m)
   double xy_floor_m = 0.01;              // m
   double theta_rad_per_sqrt_m = 0.01;    // rad / sqrt(m)
@@ -45,7 +47,7 @@ struct GraphOptions {
   // "all": odometry edges between all consecutive nodes. "gaps": only where the SE2
   // constraints do not already link the nodes (see BuildPoseGraph).
   std::string odometry_edges = "all";
-  OdometryNoiseModel odometry_noise;
+  OdometryRandomWalk odometry_random_walk;  // Group "odometry_random_walk".
   // How consecutive sessions (the odometry's segment_starts_s: each segment is a session, the
   // motion between them was not measured, e.g. two smartphone traces) are linked:
   //   "none": no edge is invented; each session has its own free SE2 offset, fixed by radio

@@ -9,7 +9,7 @@
 
 namespace rs {
 
-void OdometryNoiseOptions::Visit(FieldVisitor& v) {
+void FallbackOdometryNoise::Visit(FieldVisitor& v) {
   v.Field("sigma_xy_base_m", &sigma_xy_base_m, "translation std at zero motion (m)");
   v.Field("sigma_xy_per_m", &sigma_xy_per_m, "added translation std per metre (m/m)");
   v.Field("sigma_theta_base_rad", &sigma_theta_base_rad, "rotation std at zero motion (rad)");
@@ -17,7 +17,7 @@ void OdometryNoiseOptions::Visit(FieldVisitor& v) {
   v.Field("sigma_theta_per_m", &sigma_theta_per_m, "added rotation std per metre (rad/m)");
 }
 
-void OdometryNoiseOptions::Check() const {
+void FallbackOdometryNoise::Check() const {
   Require(sigma_xy_base_m > 0.0, "sigma_xy_base_m", "must be > 0");
   Require(sigma_xy_per_m >= 0.0, "sigma_xy_per_m", "must be >= 0");
   Require(sigma_theta_base_rad > 0.0, "sigma_theta_base_rad", "must be > 0");
@@ -25,7 +25,7 @@ void OdometryNoiseOptions::Check() const {
   Require(sigma_theta_per_m >= 0.0, "sigma_theta_per_m", "must be >= 0");
 }
 
-Eigen::Matrix3d OdometryInformation(const Se2& i_from_j, const OdometryNoiseOptions& n) {
+Eigen::Matrix3d OdometryInformation(const Se2& i_from_j, const FallbackOdometryNoise& n) {
   const double d_m = i_from_j.translation().norm();
   const double turn_rad = std::abs(i_from_j.theta());
   const double s_xy = n.sigma_xy_base_m + n.sigma_xy_per_m * d_m;
@@ -55,7 +55,9 @@ void LidarOdometryOptions::Visit(FieldVisitor& v) {
           "register each keyframe first against this many recent keyframes (0 = off)");
   VisitGroup(v, "fallback_search", "correlative search against the submap, around odometry",
              &fallback_search);
-  VisitGroup(v, "odometry_noise", "odometry motion model of fallback constraints", &odometry_noise);
+  VisitGroup(v, "fallback_odometry_noise",
+             "odometry-fallback constraint covariance: std growing linearly with the step",
+             &fallback_odometry_noise);
   v.Field("skip_hops", &skip_hops,
           "also register keyframe n against n - h for each h (>= 2; source icp-skip)");
   v.Field("skip_max_deviation_m", &skip_max_deviation_m,
@@ -72,7 +74,7 @@ void LidarOdometryOptions::Check() const {
   CheckGroup("scan_prep", scan_prep);
   CheckGroup("keyframes", keyframes);
   CheckGroup("icp", icp);
-  CheckGroup("odometry_noise", odometry_noise);
+  CheckGroup("fallback_odometry_noise", fallback_odometry_noise);
   CheckGroup("fallback_search", fallback_search);
   Require(submap_keyframes >= 0, "submap_keyframes", "must be >= 0");
   Require(local_map_keyframes >= 0, "local_map_keyframes", "must be >= 0");
@@ -304,7 +306,7 @@ LidarOdometryResult RunLidarOdometry(const std::vector<ScanPoints>& scans,
     } else {
       c.source = "odometry-fallback";
       c.i_from_j = guess;
-      c.information = OdometryInformation(guess, options.odometry_noise);
+      c.information = OdometryInformation(guess, options.fallback_odometry_noise);
       // A failed match may have no inliers (fitness 0/0): its non-finite attributes go.
       c.attributes.erase(std::remove_if(c.attributes.begin(), c.attributes.end(),
                                         [](const auto& kv) { return !std::isfinite(kv.second); }),

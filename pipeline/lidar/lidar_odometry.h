@@ -19,8 +19,11 @@
 
 namespace rs {
 
-// Odometry motion model: standard deviations growing with the relative motion.
-struct OdometryNoiseOptions {
+// Covariance of an odometry-fallback constraint (one keyframe step the ICP could not
+// register): standard deviations growing linearly with that step's motion. Config key
+// lidar_odometry.fallback_odometry_noise (not graph.odometry_random_walk, the random-walk
+// model of the pose graph's odometry edges, OdometryRandomWalk in graph_builder.h).
+struct FallbackOdometryNoise {
   double sigma_xy_base_m = 0.02;       // Translation std at zero motion (m).
   double sigma_xy_per_m = 0.05;        // Added translation std per metre travelled.
   double sigma_theta_base_rad = 0.01;  // Rotation std at zero motion (rad).
@@ -32,7 +35,7 @@ struct OdometryNoiseOptions {
 };
 
 // Diagonal information of an odometry relative pose i_from_j under the motion model.
-Eigen::Matrix3d OdometryInformation(const Se2& i_from_j, const OdometryNoiseOptions& noise);
+Eigen::Matrix3d OdometryInformation(const Se2& i_from_j, const FallbackOdometryNoise& noise);
 
 // Fallback search window: odometry over one keyframe step is good to decimetres.
 inline CorrelativeOptions FallbackSearchDefaults() {
@@ -71,7 +74,7 @@ struct LidarOdometryOptions {
   // A local-map match is an "icp" constraint with attribute local_map 1; 0 disables.
   int local_map_keyframes = 5;
   CorrelativeOptions fallback_search = FallbackSearchDefaults();  // Group "fallback_search".
-  OdometryNoiseOptions odometry_noise;                            // Group "odometry_noise".
+  FallbackOdometryNoise fallback_odometry_noise;  // Group "fallback_odometry_noise".
   // Skip edges: keyframe n is also registered against keyframe n - h for every h listed
   // (h >= 2), starting from the composed chain. They bound the heading random walk of the
   // chain (one match over a long baseline replaces h short ones). Accepted by the same

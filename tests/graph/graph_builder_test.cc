@@ -11,6 +11,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/trajectory.h"
 #include "pipeline/graph/optimize.h"
+#include "pipeline/io/config.h"
 #include "pipeline/io/formats.h"
 #include "pipeline/io/json_util.h"
 
@@ -416,6 +417,26 @@ TEST(RunOptimize, ValuesInByteIdenticalTrajectoryOut) {
   EXPECT_EQ(none.build.num_distance_edges, 0);
   RunOptimize(in, options, &used);
   EXPECT_EQ(used.size(), 150u);
+}
+
+// The pose graph's odometry noise is the random-walk model under its own key; the old shared
+// key odometry_noise (also the name of LiDAR odometry's fallback model) is rejected.
+TEST(GraphOptions, OdometryRandomWalkHasItsOwnKey) {
+  const std::string dir = TestDir();
+  WriteText(dir + "/walk.yaml",
+            "optimize:\n  graph:\n    odometry_random_walk:\n      xy_floor_m: 0.03\n");
+  const OptimizeOptions o = LoadOptions<OptimizeOptions>(dir + "/walk.yaml", "optimize");
+  EXPECT_EQ(o.graph.odometry_random_walk.xy_floor_m, 0.03);
+  // No path, no turn: only the floors, 1 / 0.03^2 and 1 / 0.002^2.
+  const Eigen::Matrix3d info = o.graph.odometry_random_walk.Information(0.0, 0.0);
+  EXPECT_NEAR(info(0, 0), 1.0 / (0.03 * 0.03), 1e-6);
+  EXPECT_NEAR(info(2, 2), 1.0 / (0.002 * 0.002), 1e-3);
+  // 4 m of path: sigma_xy^2 = 0.05^2 * 4 + 0.03^2.
+  EXPECT_NEAR(o.graph.odometry_random_walk.Information(4.0, 0.0)(1, 1), 1.0 / (0.01 + 0.0009),
+              1e-9);
+  WriteText(dir + "/old.yaml",
+            "optimize:\n  graph:\n    odometry_noise:\n      xy_floor_m: 0.03\n");
+  EXPECT_THROW(LoadOptions<OptimizeOptions>(dir + "/old.yaml", "optimize"), InputError);
 }
 
 }  // namespace

@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pipeline/core/error.h"
 #include "pipeline/core/trajectory.h"
 #include "pipeline/io/campaign.h"
+#include "pipeline/io/config.h"
 #include "pipeline/io/formats.h"
 #include "pipeline/lidar/lidar_loops.h"
 #include "pipeline/lidar/lidar_odometry.h"
@@ -238,6 +240,21 @@ TEST(LidarOdometryTest, NoEdgeCrossesASessionStart) {
   }
   EXPECT_EQ(num_consecutive, static_cast<int>(two.keyframes.size()) - 2);
   EXPECT_LE(two.num_fallback, one.num_fallback + 1);
+}
+
+// The fallback constraints' noise (std linear in the step) has its own key, not the pose
+// graph's odometry_random_walk; the old shared key odometry_noise is rejected.
+TEST(LidarOdometryOptions, FallbackOdometryNoiseHasItsOwnKey) {
+  const std::string dir = TestDir();
+  WriteText(dir + "/fallback.yaml",
+            "lidar_odometry:\n  fallback_odometry_noise:\n    sigma_xy_base_m: 0.04\n");
+  const auto o = LoadOptions<LidarOdometryOptions>(dir + "/fallback.yaml", "lidar_odometry");
+  EXPECT_EQ(o.fallback_odometry_noise.sigma_xy_base_m, 0.04);
+  // 2 m step: sigma_xy = 0.04 + 0.05 * 2.
+  EXPECT_NEAR(OdometryInformation(Se2(2.0, 0.0, 0.0), o.fallback_odometry_noise)(0, 0),
+              1.0 / (0.14 * 0.14), 1e-9);
+  WriteText(dir + "/old.yaml", "lidar_odometry:\n  odometry_noise:\n    sigma_xy_base_m: 0.04\n");
+  EXPECT_THROW(LoadOptions<LidarOdometryOptions>(dir + "/old.yaml", "lidar_odometry"), InputError);
 }
 
 }  // namespace
