@@ -483,8 +483,9 @@ print(f"| {sys.argv[2]} | {cells} |")
 PY
     done
     echo
-    echo "LaserScan stores its angles and range limits as float32, so the scans from a bag differ"
-    echo "from the log's by up to 4.4e-8 rad in angle_min; odometry, truth and ranges are the same."
+    echo "LaserScan stores its angles and range limits as float32; rs-parse gives the scans of every"
+    echo "recorded log that float32 geometry (pipeline/io/parse.h, CanonicalizeScanGeometry), so the"
+    echo "bags and the log give the same doubles, and odometry, truth and ranges are the same too."
   fi
   echo
   echo "## Radio closure likelihood: the paper's Gaussian against \"within\""

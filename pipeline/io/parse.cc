@@ -238,6 +238,24 @@ Campaign LoadCampaign(const std::string& input, const ParseOptions& options, Par
   return c;
 }
 
+void CanonicalizeScanGeometry(LaserScan* scan) {
+  auto as_float = [](double v) { return static_cast<double>(static_cast<float>(v)); };
+  scan->angle_min_rad = as_float(scan->angle_min_rad);
+  scan->angle_increment_rad = as_float(scan->angle_increment_rad);
+  scan->range_min_m = as_float(scan->range_min_m);
+  scan->range_max_m = as_float(scan->range_max_m);
+}
+
+double CanonicalTime(double t_s) { return static_cast<double>(std::llround(t_s * 1e6)) / 1e6; }
+
+void CanonicalizeTimes(Campaign* c) {
+  for (StampedPose& p : c->odometry) p.t_s = CanonicalTime(p.t_s);
+  for (StampedPose& p : c->ground_truth) p.t_s = CanonicalTime(p.t_s);
+  for (LaserScan& s : c->scans) s.t_s = CanonicalTime(s.t_s);
+  for (RadioScan& s : c->radio) s.t_s = CanonicalTime(s.t_s);
+  for (double& t : c->odometry_segment_starts_s) t = CanonicalTime(t);
+}
+
 void FinishCampaign(const std::string& input, const ParseOptions& options, Campaign* c,
                     ParseCounts* counts) {
   if (c->odometry.empty()) {
@@ -262,6 +280,10 @@ void FinishCampaign(const std::string& input, const ParseOptions& options, Campa
   c->radio.erase(std::remove_if(c->radio.begin(), c->radio.end(),
                                 [](const RadioScan& s) { return s.readings.empty(); }),
                  c->radio.end());
+  if (options.format != "native") {
+    for (LaserScan& s : c->scans) CanonicalizeScanGeometry(&s);
+  }
+  if (options.format == "carmen" || options.format == "rosbag") CanonicalizeTimes(c);
   if (options.lidar_stride > 1) {
     std::vector<LaserScan> kept;
     for (size_t i = 0; i < c->scans.size(); i += options.lidar_stride) kept.push_back(c->scans[i]);

@@ -83,8 +83,23 @@ constexpr char kWarningPrefix[] = "warning: ";
 Campaign LoadCampaign(const std::string& input, const ParseOptions& options,
                       ParseCounts* counts = nullptr);
 
+// The canonical scan geometry of a recorded log: angle_min, angle_increment and the range
+// limits rounded to float32, the precision sensor_msgs/LaserScan stores them in (and scans.ply
+// the points in). A log read from CARMEN text and the same log converted to a ROS bag then
+// give the same doubles, so the same results (without it, -pi/2 and float32(-pi/2), 4.4e-8
+// rad apart, fall on either side of lidar.txt's 7th decimal).
+void CanonicalizeScanGeometry(LaserScan* scan);
+
+// Robot logs (CARMEN, ROS bags) on one clock: every time rounded to the microsecond, CARMEN's
+// resolution (a bag's integer nanoseconds of the same log land on the same microsecond), as
+// the double nearest to that count of microseconds, so both sources give the same times.
+double CanonicalTime(double t_s);
+void CanonicalizeTimes(Campaign* campaign);
+
 // Common tail of every reader: merges radio_csv scans (formats other than native), drops
-// weak readings and empty scans, and thins LiDAR scans.
+// weak readings and empty scans, gives the scans of formats other than native their canonical
+// geometry (CanonicalizeScanGeometry; a native lidar.txt is read as written), gives carmen and
+// rosbag campaigns their canonical times (CanonicalizeTimes), and thins LiDAR scans.
 void FinishCampaign(const std::string& input, const ParseOptions& options, Campaign* campaign,
                     ParseCounts* counts = nullptr);
 

@@ -135,7 +135,9 @@ TEST(Carmen, SharedCorrectedLogs) {
   EXPECT_EQ(counts.at("carmen.out_of_order:ODOM"), 4819);
   EXPECT_EQ(counts.at("carmen.skipped:NEFF"), 910);
   EXPECT_EQ(intel.scans[0].ranges_m.size(), 180u);
-  EXPECT_NEAR(intel.scans[0].angle_increment_rad, kPi / 180.0, 1e-12);
+  // The canonical (float32, as a LaserScan holds it) geometry: pipeline/io/parse.h.
+  EXPECT_EQ(intel.scans[0].angle_increment_rad, static_cast<double>(static_cast<float>(kPi / 180)));
+  EXPECT_EQ(intel.scans[0].angle_min_rad, static_cast<double>(static_cast<float>(-kPi / 2)));
   EXPECT_NEAR(intel.ground_truth[0].t_s, 32.9068, 1e-9);
   EXPECT_NEAR(intel.ground_truth[0].world_from_robot.x(), 0.600266, 1e-9);
   EXPECT_NEAR(intel.ground_truth[0].world_from_robot.theta(), -0.354665, 1e-9);

@@ -427,8 +427,47 @@ TEST(Rosbag2, IntelCampaignThroughDb3AndMcap) {
        std::vector<std::pair<std::string, std::string>>{{"sqlite3", ""}, {"mcap", "zstd"}}) {
     SCOPED_TRACE(storage);
     WriteCampaignRosbag2(real, dir + "/intel_" + storage, storage, compression);
-    ExpectSameCampaign(real, LoadRosbagCampaign(dir + "/intel_" + storage, ros));
+    const Campaign back = LoadRosbagCampaign(dir + "/intel_" + storage, ros);
+    ExpectSameCampaign(real, back);
+    // The same doubles, not nearly: rs-parse gives both the canonical (float32) geometry.
+    for (size_t i = 0; i < real.scans.size(); ++i) {
+      ASSERT_EQ(back.scans[i].angle_min_rad, real.scans[i].angle_min_rad) << i;
+      ASSERT_EQ(back.scans[i].angle_increment_rad, real.scans[i].angle_increment_rad) << i;
+      ASSERT_EQ(back.scans[i].range_min_m, real.scans[i].range_min_m) << i;
+      ASSERT_EQ(back.scans[i].range_max_m, real.scans[i].range_max_m) << i;
+    }
   }
+}
+
+// A LaserScan holds angle_min (-pi/2 here) as float32; rs-parse gives every recorded log's
+// scans that geometry (CanonicalizeScanGeometry), so a bag and the log it came from agree
+// exactly; without it the bag's angle_min is 4.4e-8 rad from the log's -pi/2.
+TEST(Rosbag2, ScanGeometryIsTheCanonicalFloat32Geometry) {
+  const std::string dir = TestDir();
+  const Campaign c = SampleCampaign();
+  WriteCampaignRosbag2(c, dir + "/run", "sqlite3", "");
+  ParseOptions o;
+  o.format = "rosbag";
+  o.rosbag.ground_truth_topic = "/ground_truth";
+  const Campaign back = LoadRosbagCampaign(dir + "/run", o);
+  ASSERT_EQ(back.scans.size(), c.scans.size());
+  LaserScan expected = c.scans[0];
+  CanonicalizeScanGeometry(&expected);
+  EXPECT_EQ(expected.angle_min_rad, static_cast<double>(static_cast<float>(-M_PI / 2)));
+  EXPECT_NE(expected.angle_min_rad, -M_PI / 2);
+  EXPECT_NEAR(expected.angle_min_rad, -M_PI / 2, 5e-8);
+  EXPECT_EQ(expected.range_max_m, 30.0);  // Exact in float32: unchanged.
+  EXPECT_EQ(expected.range_min_m, static_cast<double>(0.1f));
+  for (const LaserScan& s : back.scans) {
+    ASSERT_EQ(s.angle_min_rad, expected.angle_min_rad);
+    ASSERT_EQ(s.angle_increment_rad, expected.angle_increment_rad);
+    ASSERT_EQ(s.range_min_m, expected.range_min_m);
+    ASSERT_EQ(s.range_max_m, expected.range_max_m);
+  }
+  LaserScan twice = expected;  // Canonical geometry stays as it is.
+  CanonicalizeScanGeometry(&twice);
+  EXPECT_EQ(twice.angle_min_rad, expected.angle_min_rad);
+  EXPECT_EQ(twice.angle_increment_rad, expected.angle_increment_rad);
 }
 
 }  // namespace
