@@ -5,22 +5,8 @@
 
 namespace rs {
 
-// Kept as it was (the pose graph's node poses come from it, and its results are chaotic to
-// the last bit): between two poses, the interpolation even at alpha 1.
 std::optional<Se2> InterpolateAt(const Trajectory& trajectory, double t_s, double tolerance_s) {
-  if (trajectory.empty()) return std::nullopt;
-  if (t_s < trajectory.front().t_s - tolerance_s || t_s > trajectory.back().t_s + tolerance_s) {
-    return std::nullopt;
-  }
-  auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t_s,
-                             [](const StampedPose& p, double t) { return p.t_s < t; });
-  if (it == trajectory.begin()) return trajectory.front().world_from_robot;
-  if (it == trajectory.end()) return trajectory.back().world_from_robot;
-  const StampedPose& b = *it;
-  const StampedPose& a = *(it - 1);
-  const double dt = b.t_s - a.t_s;
-  const double alpha = dt > 0.0 ? (t_s - a.t_s) / dt : 0.0;
-  return Interpolate(a.world_from_robot, b.world_from_robot, alpha);
+  return PoseInSessions(trajectory, t_s, {}, 0.0, tolerance_s);
 }
 
 bool BetweenSessions(const Trajectory& trajectory, const std::vector<double>& segment_starts_s,
@@ -47,7 +33,7 @@ std::optional<TrajectoryPoint> LocateInSessions(const Trajectory& trajectory, do
   const size_t b = static_cast<size_t>(it - trajectory.begin());
   TrajectoryPoint point;
   point.t_s = t_s;
-  if (b == 0 || b == trajectory.size() || trajectory[b].t_s == t_s) {
+  if (b == 0 || b == trajectory.size()) {
     point.a = point.b = std::min(b, trajectory.size() - 1);
     return point;
   }
@@ -60,6 +46,8 @@ std::optional<TrajectoryPoint> LocateInSessions(const Trajectory& trajectory, do
     point.snapped = true;
     return point;
   }
+  // At pose b's own time alpha is 1: PoseAt interpolates to it, as InterpolateAt always did
+  // (the pose graph's and the LiDAR chain's results are chaotic to the last bit).
   point.a = a;
   point.b = b;
   point.alpha = (t_s - trajectory[a].t_s) / (trajectory[b].t_s - trajectory[a].t_s);

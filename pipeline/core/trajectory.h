@@ -9,8 +9,8 @@
 
 namespace rs {
 
-// Pose at time t_s by geodesic interpolation between the two bracketing poses (a pose's own
-// time: that pose), ignoring sessions (PoseInSessions with none).
+// Pose at time t_s by geodesic interpolation between the two bracketing poses, ignoring
+// sessions (PoseInSessions with none).
 // Returns nullopt when t_s lies outside [front.t_s, back.t_s] (beyond tolerance_s).
 std::optional<Se2> InterpolateAt(const Trajectory& trajectory, double t_s,
                                  double tolerance_s = 1e-6);
@@ -21,9 +21,10 @@ std::optional<Se2> InterpolateAt(const Trajectory& trajectory, double t_s,
 bool BetweenSessions(const Trajectory& trajectory, const std::vector<double>& segment_starts_s,
                      double t_s, double tolerance_s = 1e-6);
 
-// Where a time falls on a trajectory made of sessions: between poses a and b (a == b at a
-// pose, or when snapped), at fraction alpha of the way; t_s is the time placed (moved onto a
-// session's end pose when snapped).
+// Where a time falls on a trajectory made of sessions: between poses a and b, at fraction
+// alpha of the way (a == b at or beyond the first or last pose, or when snapped; at a later
+// pose's own time alpha is 1); t_s is the time placed (moved onto a session's end pose when
+// snapped).
 struct TrajectoryPoint {
   double t_s = 0.0;
   size_t a = 0, b = 0;

@@ -122,9 +122,10 @@ std::vector<std::optional<OdometryAtFingerprint>> LocateOnOdometry(
   const std::vector<double> travelled = CumulativeDistance(odometry);
   std::vector<std::optional<OdometryAtFingerprint>> out(fingerprints.size());
   for (size_t n = 0; n < fingerprints.size(); ++n) {
-    const std::optional<TrajectoryPoint> point =
+    std::optional<TrajectoryPoint> point =
         LocateInSessions(odometry, fingerprints[n].t_s, segment_starts_s, session_end_snap_s, 0.0);
     if (!point) continue;
+    if (point->alpha == 1.0) point->a = point->b, point->alpha = 0.0;  // At a pose: the pose.
     OdometryAtFingerprint at;
     at.t_s = point->t_s;
     at.travelled_m =

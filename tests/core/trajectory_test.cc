@@ -63,8 +63,13 @@ TEST(Trajectory, SnapsATimeInASessionGapToTheNearerSessionEnd) {
   EXPECT_NEAR(inside->alpha, 0.5, 1e-12);
   EXPECT_NEAR(PoseAt(t, *inside).x(), 4.25, 1e-12);
   const Trajectory turning = {{0.0, Se2(0, 0, 0.3)}, {1.0, Se2(1.1, 0.7, 2.9)}};
-  EXPECT_EQ(PoseInSessions(turning, 1.0, {})->theta(), turning[1].world_from_robot.theta());
-  EXPECT_EQ(PoseInSessions(turning, 1.0, {})->x(), turning[1].world_from_robot.x());
+  // At a later pose's own time: alpha 1 (the interpolation InterpolateAt always gave).
+  const auto at_pose = LocateInSessions(turning, 1.0, {});
+  ASSERT_TRUE(at_pose.has_value());
+  EXPECT_EQ(at_pose->a, 0u);
+  EXPECT_EQ(at_pose->b, 1u);
+  EXPECT_EQ(at_pose->alpha, 1.0);
+  EXPECT_NEAR(PoseAt(turning, *at_pose).theta(), turning[1].world_from_robot.theta(), 1e-12);
   // Without sessions it is InterpolateAt: the gap is bridged.
   EXPECT_NEAR(PoseInSessions(t, 6.0, {}, 1.0)->x(), 3.0, 1e-12);
   EXPECT_FALSE(LocateInSessions(Trajectory(), 1.0, starts, 1.0).has_value());
