@@ -357,8 +357,8 @@ optimize_fused:
     node_time_tolerance_s: 1.0e-06
     # all: between all consecutive nodes; gaps: only where SE2 constraints do not link them
     odometry_edges: all
-    # odometry edge covariance (random walk model)
-    odometry_noise:
+    # odometry edge covariance: translation and heading random walks along the path
+    odometry_random_walk:
       # translation random walk: sigma_xy^2 grows by this^2 per m of path (m/sqrt(m))
       xy_m_per_sqrt_m: 0.05
       # translation sigma added to every step (m)
