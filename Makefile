@@ -225,7 +225,8 @@ ifeq ($(RADIO),0)
   override TECHS :=
   SEED_TRAJ := $(L)/traj_icp.json
   RADIO_LOOPS :=
-  ifneq ($(LIDAR),1)
+  # Not while `make run` (re)parses: the detection may have read an older parse.
+  ifeq ($(LIDAR)$(filter run parsed,$(MAKECMDGOALS)),0)
     $(error RADIO=0$(if $(RADIO_NOTE), ($(RADIO_NOTE))) needs LIDAR=1: nothing would run)
   endif
 else
@@ -426,7 +427,7 @@ $(MAP_FILES) $(D)/rasterize.d &: $(P)/scans.json $(P)/scans.ply $(L)/keyframes.j
 # The radio maps placed with the Radio+LiDAR trajectory (when LiDAR ran), their heatmaps also
 # on the occupancy map's grid (map.yaml: heatmap_<k>_<tech>_on_map.pgm/.yaml).
 $(M)/radio_map_%.json $(M)/radio_map_%.csv $(D)/map_radio_map_%.d: $(P)/fingerprints.json \
-    $(L)/traj_lidar.json $(R)/model_%.json $(M)/map.yaml $(C)/radio_map.yaml $(BIN)/rs-radio-map
+    $(L)/traj_lidar.json $(R)/model_%.json $(M)/map.yaml $(M)/map.pgm $(C)/radio_map.yaml $(BIN)/rs-radio-map
 	$(call CLEAN_TMP,$(M)/radio_map_$*.json $(M)/radio_map_$*.csv $(M)/radio_map_$*/*)
 	$(BIN)/rs-radio-map --fingerprints $(P)/fingerprints.json --trajectory $(L)/traj_lidar.json \
 	  --model $(R)/model_$*.json --technology $* --config $(C)/radio_map.yaml \

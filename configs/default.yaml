@@ -556,7 +556,7 @@ lidar_odometry:
   # a failed pair is retried against a submap of this many recent keyframes (0 = off)
   submap_keyframes: 5
   # register each keyframe first against this many recent keyframes (0 = off)
-  local_map_keyframes: 5
+  local_map_keyframes: 12
   # correlative search against the submap, around odometry
   fallback_search:
     # translation search half-width around the guess (m)

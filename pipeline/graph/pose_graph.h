@@ -94,10 +94,9 @@ struct SolverOptions {
   // preconditioner after Dellaert, Carlson, Ila, Ni and Thorpe, "Subgraph-preconditioned
   // conjugate gradients for large scale SLAM" (IROS 2010): the chain's factor has no fill-in,
   // so an iteration costs O(nodes + edges) times the CG steps; the steps are inexact (Ceres'
-  // inexact-Newton forcing sequence). Off by default: on the shared g2o graphs it ends
-  // 0.005-0.024 % above the Cholesky chi2 and takes 2-8x the CPU; on the building world it
-  // moves building-heldout's GNC path (WiFi mean ATE 6.78 -> 7.29 m). On the building route
-  // driven 4 times rs-optimize takes 16.5 s of CPU with it against 37.8 s (issue 15).
+  // inexact-Newton forcing sequence). Off by default: it ends slightly above the Cholesky chi2
+  // on the shared g2o graphs at a higher CPU cost (make bench, cgnr_chain rows), and it is
+  // faster only on large revisited graphs.
   std::string linear_solver = "sparse_cholesky";
 };
 

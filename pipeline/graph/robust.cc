@@ -395,11 +395,13 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
   } else {
     SolveByAdmission(graph, options, gnc, threshold, similarity, levels, &total, &local);
   }
-  if (any && total.usable) {
+  const bool any_admit = std::any_of(admit.begin(), admit.end(), [](bool b) { return b; });
+  if ((any || any_admit) && total.usable) {
     AdmitAtEstimate(graph, gnc_threshold, admit, gnc.admit_sigma, options.distance_epsilon_m,
                     &threshold);
   }
-  if (any && total.usable) FinalSolve(graph, options, gnc, threshold, initial, &total, &local);
+  if ((any || any_admit) && total.usable)
+    FinalSolve(graph, options, gnc, threshold, initial, &total, &local);
   FillReport(graph, gnc_edge, unsupported, &local);
   if (report != nullptr) *report = std::move(local);
   return total;

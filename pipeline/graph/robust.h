@@ -21,22 +21,14 @@ struct GncOptions {
   int max_outer_iterations = 60;  // bound on the re-weighting steps
   // Minimizer iterations per re-weighting step (0 = the solver's max_iterations). Each step
   // only moves the estimate towards the next weights' minimum, and the final solves on the
-  // binarised weights run to convergence, so the steps need not converge: on the building
-  // route driven 4 times, some steps take 60-100 iterations to reach function_tolerance.
-  // Too small a cap lets the weights run ahead of the estimate: with 2, GNC on the two-lap
-  // false-closure graph of tests/graph/robust_test.cc keeps false closures; 10 keeps the
-  // same inliers there and changes nothing on the building, small and building-heldout worlds
-  // (WiFi mean ATE equal to 1e-5 m; measured again for issue 15: 2.5838 / 1.5168 / 6.7825 m
-  // either way; CARMEN intel / aces WiFi 2.301 / 3.741 m either way; fused WiFi+LTE building
-  // 3.163 -> 3.160 m rmse; the ILC floor, where every solve stops at the cap, 39.05 -> 39.46 m
-  // rmse in 369 instead of 841 iterations). On the building route driven 4 times the steps then
-  // take 10 iterations each instead of 20-100.
+  // binarised weights run to convergence, so the steps need not converge. Too small a cap lets
+  // the weights run ahead of the estimate (with 2, GNC on the two-lap false-closure graph of
+  // tests/graph/robust_test.cc keeps false closures; 10 keeps the same inliers there). The
+  // measurements behind the default are in the closing note of issue 15 (by hand).
   int max_inner_iterations = 10;
   // Minimizer iterations of the first solve, whose residuals only start the graduation (0 = the
   // solver's max_iterations). With many false closures the least-squares problem is badly
-  // conditioned and LM crawls: on the building route driven 4 times it stops at the cap of 100.
-  // Off by default: 20 (with final_start "gnc") moves building-heldout from 6.78 to 6.62 m WiFi
-  // mean ATE (96 instead of 46 closures rejected), i.e. the start changes the GNC path.
+  // conditioned and LM crawls. Off by default: a cap changes the start, and so the GNC path.
   int max_first_iterations = 0;
   // Stop when sum w (1 - w) over the GNC edges falls below this (weights are binary).
   double binary_tolerance = 1e-3;
@@ -46,9 +38,8 @@ struct GncOptions {
   double final_cauchy_scale = 1.0;
   // Starts of the final solve. "both": from the GNC estimate and from the initial values (the
   // lower cost wins). "gnc": from the GNC estimate only, which halves the final cost; the cold
-  // start from the initial values must converge from far away (100 iterations at the cap on the
-  // building route driven 4 times). "both" by default: on the small world the cold start wins
-  // (cost 7.83 against 9.31; WiFi mean ATE 1.52 m, 1.71 m from the GNC estimate alone).
+  // start must converge from far away. "both" by default: the cold start can win (it does on
+  // the small world).
   std::string final_start = "both";
   // The first solve, whose residuals start the graduation, puts the GNC edges under a Cauchy
   // kernel of this scale (sigmas; 0 = least squares as in Yang et al.): a less distorted start

@@ -66,6 +66,14 @@ MapServerGrid ReadMapServerGrid(const std::string& yaml_path) {
   }
   g.cols = HeaderInt(in, pgm.string(), "width");
   g.rows = HeaderInt(in, pgm.string(), "height");
+  // A sanity bound far above rs-rasterize's default grid.max_cells (1.6e7): a larger header is
+  // corrupt.
+  constexpr double kMaxCells = 1e8;
+  if (static_cast<double>(g.cols) * static_cast<double>(g.rows) > kMaxCells) {
+    throw InputError(pgm.string(), 0,
+                     "width x height = " + std::to_string(g.cols) + " x " + std::to_string(g.rows) +
+                         " is over 1e8 cells: not a map rs-rasterize writes");
+  }
   return g;
 }
 

@@ -256,6 +256,20 @@ void CanonicalizeTimes(Campaign* c) {
   for (double& t : c->odometry_segment_starts_s) t = CanonicalTime(t);
 }
 
+// Throws when two consecutive times of one stream became equal at microsecond resolution.
+template <typename T>
+void RequireIncreasing(const std::string& input, const char* stream, const std::vector<T>& v) {
+  for (size_t i = 1; i < v.size(); ++i) {
+    if (v[i].t_s <= v[i - 1].t_s) {
+      throw InputError(input, 0,
+                       std::string(stream) + " " + std::to_string(i) +
+                           ": time does not increase at microsecond resolution (" +
+                           std::to_string(v[i].t_s) + " s after " + std::to_string(v[i - 1].t_s) +
+                           " s); samples less than 0.5 us apart cannot be told apart");
+    }
+  }
+}
+
 void FinishCampaign(const std::string& input, const ParseOptions& options, Campaign* c,
                     ParseCounts* counts) {
   if (c->odometry.empty()) {
@@ -283,7 +297,11 @@ void FinishCampaign(const std::string& input, const ParseOptions& options, Campa
   if (options.format != "native") {
     for (LaserScan& s : c->scans) CanonicalizeScanGeometry(&s);
   }
-  if (options.format == "carmen" || options.format == "rosbag") CanonicalizeTimes(c);
+  if (options.format == "carmen" || options.format == "rosbag") {
+    CanonicalizeTimes(c);
+    RequireIncreasing(input, "odometry pose", c->odometry);
+    RequireIncreasing(input, "LiDAR scan", c->scans);
+  }
   if (options.lidar_stride > 1) {
     std::vector<LaserScan> kept;
     for (size_t i = 0; i < c->scans.size(); i += options.lidar_stride) kept.push_back(c->scans[i]);

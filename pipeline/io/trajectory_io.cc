@@ -171,6 +171,10 @@ void WriteTrajectoryBinary(const std::string& path, const Trajectory& trajectory
   if (!session_names.empty() && session_names.size() != segment_starts_s.size() + 1) {
     throw std::invalid_argument("WriteTrajectoryBinary: session_names must be one per session");
   }
+  if (trajectory.empty()) {
+    throw std::invalid_argument(
+        "WriteTrajectoryBinary: an empty trajectory (the reader needs a pose)");
+  }
   Json header = NewDocument(kTrajectoryBinarySchema, 1, provenance);
   header["frame"] = "world_from_robot";
   header["columns"] = {"t_s", "x_m", "y_m", "theta_rad"};

@@ -72,7 +72,7 @@ struct LidarOdometryOptions {
   // (in the frame of n - 1; fallbacks included, so a match corrects the error a fallback left),
   // and only when that fails against keyframe n - 1 alone, then the submap fallback above.
   // A local-map match is an "icp" constraint with attribute local_map 1; 0 disables.
-  int local_map_keyframes = 5;
+  int local_map_keyframes = 12;
   CorrelativeOptions fallback_search = FallbackSearchDefaults();  // Group "fallback_search".
   FallbackOdometryNoise fallback_odometry_noise;  // Group "fallback_odometry_noise".
   // Skip edges: keyframe n is also registered against keyframe n - h for every h listed

@@ -38,7 +38,8 @@ int main(int argc, char** argv) {
     const auto keyframes = rs::ReadKeyframesJson(args.Get("keyframes"), &scans, &scan_prep);
     const auto radio = rs::ReadTrajectoryJson(args.Get("trajectory"));
     const auto odometry = rs::ReadTrajectory(args.Get("odometry"));
-    const bool has_chain = args.Has("chain-trajectory");
+    // The chain is read only when lidar_loops.chain_seed uses it.
+    const bool has_chain = args.Has("chain-trajectory") && options.chain_seed;
     const rs::Trajectory chain =
         has_chain ? rs::ReadTrajectoryJson(args.Get("chain-trajectory")) : rs::Trajectory();
     const rs::LidarLoopsResult result = rs::RunLidarLoops(
