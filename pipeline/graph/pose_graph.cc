@@ -299,18 +299,55 @@ bool ParseLossSpec(const std::string& text, LossSpec* spec) {
   return true;
 }
 
-SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options) {
-  CheckSolverOptions(options);
-  const int n = static_cast<int>(graph.world_from_node.size());
-  SolveSummary out;
-  out.num_nodes = n;
-  out.num_edges = static_cast<int>(graph.edges.size());
+namespace {
+
+// Throws std::invalid_argument for an edge whose nodes are out of range or equal.
+void CheckEdgeNodes(const PoseGraph& graph, int n) {
   for (const GraphEdge& e : graph.edges) {
     if (e.i < 0 || e.i >= n || e.j < 0 || e.j >= n || e.i == e.j) {
       throw std::invalid_argument("pose graph edge with invalid nodes " + std::to_string(e.i) +
                                   " -> " + std::to_string(e.j));
     }
   }
+}
+
+// Final cost, largest and rms whitened residual and rms distance error per family, appended to
+// out->families in family order.
+void FinalFamilyStats(const PoseGraph& graph, const std::vector<ceres::CostFunction*>& costs,
+                      const std::vector<Block>& blocks, std::map<std::string, FamilyStats>* stats,
+                      SolveSummary* out) {
+  std::map<std::string, double> sum_sq, sum_dist_sq;
+  for (size_t k = 0; k < graph.edges.size(); ++k) {
+    const GraphEdge& e = graph.edges[k];
+    const double r2 = SquaredResidual(costs[k], blocks[e.i], blocks[e.j]);
+    FamilyStats& s = (*stats)[e.family];
+    s.final_cost += 0.5 * r2;
+    s.max_whitened = std::max(s.max_whitened, std::sqrt(r2));
+    sum_sq[e.family] += r2;
+    if (e.type == GraphEdge::Type::kDistance) {
+      const double d = std::hypot(blocks[e.j][0] - blocks[e.i][0], blocks[e.j][1] - blocks[e.i][1]);
+      double error = d - e.distance_m;
+      if (e.form == DistanceForm::kWithin) error = std::max(0.0, error);
+      sum_dist_sq[e.family] += error * error;
+    }
+  }
+  for (auto& kv : *stats) {
+    FamilyStats& s = kv.second;
+    s.rms_whitened = std::sqrt(sum_sq[kv.first] / s.num_edges);
+    s.rms_distance_error_m = std::sqrt(sum_dist_sq[kv.first] / s.num_edges);
+    out->families.push_back(s);
+  }
+}
+
+}  // namespace
+
+SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options) {
+  CheckSolverOptions(options);
+  const int n = static_cast<int>(graph.world_from_node.size());
+  SolveSummary out;
+  out.num_nodes = n;
+  out.num_edges = static_cast<int>(graph.edges.size());
+  CheckEdgeNodes(graph, n);
   std::vector<Block> blocks(n);
   for (int k = 0; k < n; ++k) blocks[k] = ToBlock(graph.world_from_node[k]);
 
@@ -369,27 +406,7 @@ SolveSummary SolvePoseGraph(PoseGraph& graph, const SolverOptions& options) {
     out.usable = true;
   }
 
-  std::map<std::string, double> sum_sq, sum_dist_sq;
-  for (size_t k = 0; k < graph.edges.size(); ++k) {
-    const GraphEdge& e = graph.edges[k];
-    const double r2 = SquaredResidual(costs[k], blocks[e.i], blocks[e.j]);
-    FamilyStats& s = stats[e.family];
-    s.final_cost += 0.5 * r2;
-    s.max_whitened = std::max(s.max_whitened, std::sqrt(r2));
-    sum_sq[e.family] += r2;
-    if (e.type == GraphEdge::Type::kDistance) {
-      const double d = std::hypot(blocks[e.j][0] - blocks[e.i][0], blocks[e.j][1] - blocks[e.i][1]);
-      double error = d - e.distance_m;
-      if (e.form == DistanceForm::kWithin) error = std::max(0.0, error);
-      sum_dist_sq[e.family] += error * error;
-    }
-  }
-  for (auto& kv : stats) {
-    FamilyStats& s = kv.second;
-    s.rms_whitened = std::sqrt(sum_sq[kv.first] / s.num_edges);
-    s.rms_distance_error_m = std::sqrt(sum_dist_sq[kv.first] / s.num_edges);
-    out.families.push_back(s);
-  }
+  FinalFamilyStats(graph, costs, blocks, &stats, &out);
   for (int k = 0; k < n; ++k) {
     graph.world_from_node[k] = Se2(blocks[k][0], blocks[k][1], blocks[k][2]);
   }
