@@ -3,8 +3,12 @@
 is mapped every day): repeat-route.py WORLD.yaml N OUT.yaml. The route must end where it starts;
 the repeats are joined without a zero-length leg. Everything else (walls, transmitters, seeds) is
 copied unchanged; the name gets an -Nx suffix."""
+import os
 import re
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from world_text import split_waypoints  # noqa: E402
 
 
 def main():
@@ -17,19 +21,7 @@ def main():
     m = re.search(r"^  waypoints: \[(.*?)\]\n", text, re.S | re.M)
     if not m:
         sys.exit(f"{src}: no 'route: waypoints: [...]' block")
-    body = "\n".join(line.split("#")[0] for line in m.group(1).split("\n"))
-    # Waypoints are names or [x, y]: split on commas outside brackets.
-    items, depth, cur = [], 0, ""
-    for ch in body:
-        if ch == "," and depth == 0:
-            items.append(cur.strip())
-            cur = ""
-            continue
-        depth += ch == "["
-        depth -= ch == "]"
-        cur += ch
-    if cur.strip():
-        items.append(cur.strip())
+    items = split_waypoints(m.group(1))
     if items[0] != items[-1]:
         sys.exit(f"{src}: the route must end at its first waypoint ({items[0]} vs {items[-1]})")
     route = items + (items[1:] * (n - 1))

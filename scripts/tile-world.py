@@ -10,8 +10,12 @@ through its west door, drives that copy's route, and so on. The LTE cells and ev
 parameter are copied unchanged; the name gets an -Nwide suffix. Written for
 data/worlds/building.yaml (its route starts and ends at C_SW and has C_SE on the south corridor);
 the simulator's route check (every leg clear of every wall) validates the result."""
+import os
 import re
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from world_text import split_waypoints  # noqa: E402
 
 SOUTH_CORRIDOR_Y_M = 10.25  # Centre line of the building's south corridor (C_SW, C_SE).
 AP_ID_STEP = 1000
@@ -65,22 +69,6 @@ def sub_block(text, key):
     if not m:
         sys.exit(f"tile-world.py: no '{key}' in a block")
     return m
-
-
-def split_waypoints(body):
-    body = "\n".join(line.split("#")[0] for line in body.split("\n"))
-    items, depth, cur = [], 0, ""
-    for ch in body:
-        if ch == "," and depth == 0:
-            items.append(cur.strip())
-            cur = ""
-            continue
-        depth += ch == "["
-        depth -= ch == "]"
-        cur += ch
-    if cur.strip():
-        items.append(cur.strip())
-    return items
 
 
 def flow_lines(items, indent="    "):
