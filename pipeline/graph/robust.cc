@@ -272,25 +272,19 @@ std::vector<double> GncThresholds(PoseGraph& graph, const SolverOptions& options
   return threshold;
 }
 
-// GNC edges the consistency test did not judge (radio::kNotJudged: a run cut short by the
-// path's start or end).
-std::vector<bool> Unjudged(const std::vector<double>& threshold, const std::vector<int>& support,
-                           const GncOptions& gnc) {
+// GNC edges whose consistency support equals `wanted` (radio::kNotJudged: a run cut short by
+// the path's start or end) or, for wanted = kUnsupported, lies in [0, min_support).
+constexpr int kUnsupported = -100;
+std::vector<bool> EdgesWithSupport(const std::vector<double>& threshold,
+                                   const std::vector<int>& support, const GncOptions& gnc,
+                                   int wanted) {
   std::vector<bool> out(threshold.size(), false);
   if (gnc.consistency.method == "none" || support.size() != threshold.size()) return out;
   for (size_t k = 0; k < threshold.size(); ++k) {
-    out[k] = threshold[k] > 0.0 && support[k] == radio::kNotJudged;
-  }
-  return out;
-}
-
-// GNC edges the consistency test found with too few supporters (support in [0, min_support)).
-std::vector<bool> Unsupported(const std::vector<double>& threshold, const std::vector<int>& support,
-                              const GncOptions& gnc) {
-  std::vector<bool> out(threshold.size(), false);
-  if (gnc.consistency.method == "none" || support.size() != threshold.size()) return out;
-  for (size_t k = 0; k < threshold.size(); ++k) {
-    out[k] = threshold[k] > 0.0 && support[k] >= 0 && support[k] < gnc.consistency.min_support;
+    const int n = support[k];
+    const bool match =
+        wanted == kUnsupported ? n >= 0 && n < gnc.consistency.min_support : n == wanted;
+    out[k] = threshold[k] > 0.0 && match;
   }
   return out;
 }
@@ -362,8 +356,8 @@ SolveSummary SolveRobust(PoseGraph& graph, const SolverOptions& options, const G
   std::vector<double> threshold = GncThresholds(graph, options);
   std::vector<bool> gnc_edge(threshold.size());
   for (size_t k = 0; k < threshold.size(); ++k) gnc_edge[k] = threshold[k] > 0.0;
-  const std::vector<bool> unsupported = Unsupported(threshold, support, gnc);
-  const std::vector<bool> unjudged = Unjudged(threshold, support, gnc);
+  const std::vector<bool> unsupported = EdgesWithSupport(threshold, support, gnc, kUnsupported);
+  const std::vector<bool> unjudged = EdgesWithSupport(threshold, support, gnc, radio::kNotJudged);
   // Decided once at the estimate of the others: the unjudged edges, and with "admit" the
   // unsupported ones.
   std::vector<bool> admit(threshold.size(), false);
