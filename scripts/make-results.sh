@@ -79,6 +79,11 @@ b14() {  # b14 NAME CAMPAIGN-DIR...: the robot's WiFi runs, one alone or several
   pipeline "$name" "$OUTROOT/$name.log" CAMPAIGNS="$*" CONFIG=configs/robot-wifi.yaml LIDAR=0 \
     TECHS=wifi
 }
+oracle_closures() {  # the ILC oracle run's closures against the truth (a diagnosis, issue 10)
+  python3 scripts/ilc-oracle-closures.py "$BUILD" "$OUTROOT/lik-ilc20-oracle-within" \
+    >"$OUTROOT/ilc20-oracle-closures.md" 2>"$OUTROOT/ilc20-oracle-closures.log" ||
+    { echo "oracle closure study failed; see $OUTROOT/ilc20-oracle-closures.log" >&2; return 1; }
+}
 robustness() {  # robustness RUN: the false-closure study on one sample run
   scripts/robustness.sh "$BUILD" "$OUTROOT/$1" >"$OUTROOT/robustness-$1.md" \
     2>"$OUTROOT/robustness-$1.log" ||
@@ -148,6 +153,7 @@ join
 # runs, re-optimised with least squares, the fixed Cauchy kernel and the defaults (GNC-TLS).
 spawn robustness building
 spawn robustness small
+[ -f "$OUTROOT/lik-ilc20-oracle-within/eval/metrics.json" ] && spawn oracle_closures
 join
 { cat "$OUTROOT/robustness-small.md"; tail -n +3 "$OUTROOT/robustness-building.md"; } \
   >"$OUTROOT/robustness.md"
@@ -557,6 +563,15 @@ if os.path.exists(f):
           f"1 sigma, gnc.start initial): WiFi SLAM {t['wifi']['ate_m']['rmse']:.2f} m, odometry "
           f"{t['odometry']['ate_m']['rmse']:.2f} m.")
 PY
+  if [ -s "$OUTROOT/ilc20-oracle-closures.md" ]; then
+    echo
+    echo "What the ILC oracle run's closures (within) are worth, against the truth (a diagnosis:"
+    echo "scripts/ilc-oracle-closures.py; ground truth builds the closure sets, rs-optimize never"
+    echo "sees it). True distance d of each closure's two poses per similarity bin, then the same"
+    echo "pairs re-solved with the run's config, with no robust loss, and decided once at the start:"
+    echo
+    cat "$OUTROOT/ilc20-oracle-closures.md"
+  fi
   echo
   echo "## Fixed cost per run"
   echo
