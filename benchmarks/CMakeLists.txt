@@ -9,6 +9,11 @@ target_compile_definitions(graph_benchmark PRIVATE RS_SOURCE_DIR="${PROJECT_SOUR
 # inverted-index candidate search.
 add_executable(similarity_benchmark similarity_benchmark.cc)
 target_link_libraries(similarity_benchmark PRIVATE rs_radio benchmark::benchmark)
+# The radio simulator's kernels: exact shadowing, its upper bound, the capped wall loss.
+add_executable(sim_benchmark sim_benchmark.cc)
+target_link_libraries(sim_benchmark PRIVATE rs_sim benchmark::benchmark)
+target_compile_definitions(sim_benchmark PRIVATE RS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 if(RADIOSLAM_WITH_LIDAR AND TARGET rs_lidar)
   # Our point-to-line ICP against PCL's default ICP on the same 600-point scan pairs.
   add_executable(scan_match_benchmark scan_match_benchmark.cc)

@@ -192,6 +192,14 @@ double WallGrid::CappedLoss(const Eigen::Vector2d& a, const Eigen::Vector2d& b, 
   return std::min(cap_db, scale * loss);
 }
 
+bool WallGrid::LossReaches(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double scale,
+                           double level_db) const {
+  if (!monotone_ || scale < 0.0) return false;
+  if (level_db <= 0.0) return true;
+  // Stops at the first partial sum with scale * partial >= level_db, and then returns the level.
+  return CappedLoss(a, b, scale, level_db) >= level_db;
+}
+
 double WallGrid::BruteForceCastRay(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir,
                                    double max_range_m) const {
   double best = std::numeric_limits<double>::infinity();

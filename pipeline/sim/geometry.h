@@ -37,6 +37,12 @@ class WallGrid {
   double CappedLoss(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double scale,
                     double cap_db) const;
 
+  // True when min(cap, scale * CrossingLoss(a, b)) >= level_db for every cap >= level_db, i.e.
+  // the walls crossed reach level_db (the traversal stops there). Always true for level_db <= 0
+  // and false when it cannot be proven: an attenuation or the scale is negative.
+  bool LossReaches(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double scale,
+                   double level_db) const;
+
   // The same answers from testing every wall (no grid): references for tests and benchmarks.
   // The cast is bit-identical to CastRay; the loss sums in wall order, not traversal order.
   double BruteForceCastRay(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir,

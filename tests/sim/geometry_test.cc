@@ -127,6 +127,30 @@ TEST(GeometryTest, CappedLossStopsEarlyWithTheSameAnswer) {
   EXPECT_EQ(odd.CappedLoss({0, 0}, {10, 0}, 1.0, 10.0), 7.0);
 }
 
+TEST(GeometryTest, LossReachesIsTheCrossingLossAgainstTheLevel) {
+  const World world = LoadWorld(WorldPath("building"));
+  const sim::WallGrid grid(world.walls, 1.0);
+  std::mt19937_64 rng(10);
+  std::uniform_real_distribution<double> ux(-5.0, 101.0), uy(-5.0, 65.0), level(-2.0, 40.0);
+  int reached = 0, not_reached = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector2d a(ux(rng), uy(rng)), b(ux(rng), uy(rng));
+    const double scale = i % 3 == 0 ? 0.5 : 1.0, level_db = level(rng);
+    // Whole-dB attenuations: the sum is exact in any order.
+    const bool expected = scale * grid.BruteForceCrossingLoss(a, b, nullptr) >= level_db;
+    ASSERT_EQ(grid.LossReaches(a, b, scale, level_db), expected) << i;
+    (expected ? reached : not_reached) += 1;
+  }
+  EXPECT_GT(reached, 600);
+  EXPECT_GT(not_reached, 600);
+  // Unprovable: a negative scale or attenuation (the sum need not grow along the path).
+  EXPECT_FALSE(grid.LossReaches({0, 0}, {90, 50}, -1.0, -100.0));
+  const sim::WallGrid odd({{{{1, -1}, {1, 1}}, 5.0}, {{{2, -1}, {2, 1}}, -1.0}}, 1.0);
+  EXPECT_FALSE(odd.LossReaches({0, 0}, {10, 0}, 1.0, 1.0));
+  EXPECT_TRUE(
+      sim::WallGrid({{{{1, -1}, {1, 1}}, 5.0}}, 1.0).LossReaches({0, 0}, {10, 0}, 1.0, 5.0));
+}
+
 TEST(GeometryTest, SegmentDistances) {
   const Segment a{{0, 0}, {10, 0}}, b{{5, 2}, {5, 8}}, c{{5, -1}, {5, 1}};
   EXPECT_NEAR(sim::SegmentDistance(a, b), 2.0, 1e-12);

@@ -47,31 +47,32 @@ double PairCorrelation(double separation_m, double* variance) {
   return Correlation(a, b);
 }
 
-TEST(RadioTest, ShadowingAtLeastIsAtOrProvablyBelowTheFloor) {
+TEST(RadioTest, ShadowingUpperBoundIsAboveTheFieldAndTight) {
   std::mt19937_64 rng(4);
-  std::uniform_real_distribution<double> u(-300, 300), floor_db(-10.0, 40.0);
-  int exact = 0, early = 0;
-  for (int f = 0; f < 40; ++f) {
-    const ShadowingField field(4.0 + f % 3, 5.0, sim::DeriveSeed(13, "atleast", f));
-    for (int k = 0; k < 250; ++k) {
-      const Eigen::Vector2d p(u(rng), u(rng));
-      const double floor = floor_db(rng), value = field.At(p);
-      const double got = field.AtLeast(p, floor);
-      if (std::isinf(got)) {
-        ASSERT_LT(got, 0.0);
-        ASSERT_LT(value, floor);  // Only when the full sum is below the floor ...
-        ++early;
-      } else {
-        ASSERT_EQ(got, value);  // ... otherwise bit for bit the same sum.
-        ++exact;
-      }
+  std::uniform_real_distribution<double> u(-2000, 2000);
+  double max_gap_db = 0.0;
+  for (int f = 0; f < 60; ++f) {
+    // 4-8 dB, decorrelation 0.5-20 m (the heavy Cauchy tail gives some very high frequencies),
+    // 256 or an odd number of features (a partial block).
+    const double sigma_db = 4.0 + f % 5, d_c = 0.5 + 19.5 * (f % 7) / 6.0;
+    const int features = f % 4 == 3 ? 77 : 256;
+    const ShadowingField field(sigma_db, d_c, sim::DeriveSeed(13, "bound", f), features);
+    const double amplitude = sigma_db * std::sqrt(2.0 / features);
+    for (int k = 0; k < 400; ++k) {
+      const Eigen::Vector2d p(u(rng), u(rng) / (k % 2 ? 1.0 : 30.0));
+      const double value = field.At(p), bound = field.UpperBound(p);
+      ASSERT_GE(bound, value) << f << " " << k;
+      // T12 is within 1.0047e-4 of cos on [0, pi]; the rest is rounding slack (~1e-7 dB).
+      ASSERT_LE(bound - value, amplitude * features * 1.005e-4 + 1e-6) << f << " " << k;
+      max_gap_db = std::max(max_gap_db, bound - value);
     }
   }
-  EXPECT_GT(early, 3000);  // Floors of 20-40 dB are far above 4-6 dB shadowing.
-  EXPECT_GT(exact, 1500);
-  // A floor below what the field reaches always gives the exact value.
+  EXPECT_GT(max_gap_db, 0.0);
+  EXPECT_LT(max_gap_db, 0.02);
+  // Phases of 1e15 rad and beyond are not reduced: the bound is then cos <= 1 for every term.
   const ShadowingField field(4.0, 5.0, 21);
-  EXPECT_EQ(field.AtLeast({3, 4}, -1e9), field.At({3, 4}));
+  EXPECT_EQ(field.UpperBound({1e16, 0.0}), 4.0 * std::sqrt(2.0 / 256) * 256);
+  EXPECT_GE(field.UpperBound({1e16, 0.0}), field.At({1e16, 0.0}));
 }
 
 TEST(RadioTest, ShadowingIsSpatiallyCorrelated) {
@@ -212,6 +213,81 @@ TEST(RadioTest, PerScanNoiseThresholdAndMisses) {
   EXPECT_NEAR(sim::MissProbability(params, 3.0), 0.05 + 0.95 * 0.25, 1e-12);
   EXPECT_NEAR(sim::MissProbability(params, 20.0), 0.05, 1e-12);
   EXPECT_NEAR(sim::MissProbability(params, -1.0), 1.0, 1e-12);
+}
+
+// 300 transmitters over a 600 m x 60 m site of rooms (walls every 12 m in x, 10 m in y, doors
+// in none: every path crosses walls), heard at the building world's threshold.
+struct Site {
+  std::vector<Wall> walls;
+  std::vector<Transmitter> txs;
+  RadioParams params;
+  Site() {
+    for (int x = 0; x <= 600; x += 12) walls.push_back({{{x + 0.0, 0.0}, {x + 0.0, 60.0}}, 5.0});
+    for (int y = 0; y <= 60; y += 10) walls.push_back({{{0.0, y + 0.0}, {600.0, y + 0.0}}, 3.0});
+    std::mt19937_64 rng(6);
+    std::uniform_real_distribution<double> ux(0, 600), uy(0, 60);
+    for (int k = 0; k < 300; ++k) txs.push_back(Tx(k, {ux(rng), uy(rng)}, 2.5));
+    params = Params();
+    params.threshold_dbm = -95.0;
+    params.max_wall_loss_db = 30.0;
+    params.miss_probability = 0.03;
+    params.miss_ramp_db = 6.0;
+    params.devices.push_back({"q", 2.0, 0.3, 0.5, 3.0, 0});
+  }
+};
+
+TEST(RadioTest, ProvablyBelowThresholdOnlyForReadingsBelowIt) {
+  const Site site;
+  const sim::WallGrid grid(site.walls, 1.0);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> ux(0, 600), uy(0, 60), offset(-8.0, 8.0);
+  int proven = 0, below = 0, above = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Transmitter& tx = site.txs[i % site.txs.size()];
+    const Eigen::Vector2d p(ux(rng), uy(rng));
+    const double offset_db = offset(rng);
+    const double rss = sim::MeanRssDbm(tx, site.params, grid, p) + tx.shadowing.At(p) + offset_db;
+    const bool is_below = rss < site.params.threshold_dbm;
+    if (sim::ProvablyBelowThreshold(tx, site.params, grid, p, offset_db)) {
+      ASSERT_TRUE(is_below) << i;
+      ++proven;
+    }
+    (is_below ? below : above) += 1;
+  }
+  EXPECT_GT(above, 1000);
+  // Nearly every reading below the threshold is proven so (the bound is within 0.01 dB).
+  EXPECT_GT(proven, below * 99 / 100);
+}
+
+TEST(RadioTest, SkippingProvablyMissedReadingsGivesTheSameScans) {
+  const Site site;
+  const sim::WallGrid grid(site.walls, 1.0);
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> ux(0, 600), uy(0, 60);
+  std::vector<Eigen::Vector2d> points;
+  for (int k = 0; k < 150; ++k) points.emplace_back(ux(rng), uy(rng));
+  const Trajectory gt = Visit(points);
+  for (int threads : {1, 2}) {
+    const auto fast =
+        sim::SimulateRadio(Technology::kWifi, site.params, site.txs, grid, gt, 3, threads);
+    const auto full =
+        sim::SimulateRadio(Technology::kWifi, site.params, site.txs, grid, gt, 3, threads, false);
+    ASSERT_EQ(fast.size(), full.size());
+    size_t readings = 0;
+    for (size_t k = 0; k < full.size(); ++k) {
+      ASSERT_EQ(fast[k].t_s, full[k].t_s);
+      ASSERT_EQ(fast[k].device, full[k].device);
+      ASSERT_EQ(fast[k].readings.size(), full[k].readings.size()) << k;
+      for (size_t i = 0; i < full[k].readings.size(); ++i) {
+        ASSERT_EQ(fast[k].readings[i].transmitter_id, full[k].readings[i].transmitter_id);
+        ASSERT_EQ(fast[k].readings[i].rss_dbm, full[k].readings[i].rss_dbm);
+      }
+      readings += full[k].readings.size();
+    }
+    // Heard: some of the 300 per scan (the rest are far behind walls and skipped).
+    EXPECT_GT(readings, 5 * full.size());
+    EXPECT_LT(readings, 100 * full.size());
+  }
 }
 
 TEST(RadioTest, LteDeviceHearsOnlyItsBand) {
