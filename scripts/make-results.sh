@@ -149,6 +149,8 @@ join
 spawn robustness building
 spawn robustness small
 join
+# Run cost (issue 15): one more building run from scratch, alone (no other make-results job).
+run_cost_measure
 { cat "$OUTROOT/robustness-small.md"; tail -n +3 "$OUTROOT/robustness-building.md"; } \
   >"$OUTROOT/robustness.md"
 
@@ -322,6 +324,46 @@ if merged and all(alone.values()):
         f = lambda k: sess[k][name]["ate_m"]["rmse"]
         print(f"  | b14test{r} | {a['odometry']['ate_m']['rmse']:.2f} m | {a['wifi']['ate_m']['rmse']:.2f} m "
               f"| {f('odometry'):.2f} m | {f('wifi'):.2f} m |")
+PY
+}
+run_cost_measure() {  # -> $OUTROOT/cost-building.json: wall and CPU of a building run, from scratch
+  rm -rf "$OUTROOT/cost-building"
+  python3 - "$BUILD" "$OUTROOT/cost-building" <<'PY'
+import json, os, resource, subprocess, sys, time
+build, out = sys.argv[1:]
+env = dict(os.environ, MAKEFLAGS="", MAKELEVEL="", MFLAGS="")
+r0, t0 = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
+with open(out + ".log", "w") as log:
+    subprocess.run(["make", "--no-print-directory", "pipeline", f"BUILD={build}",
+                    "WORLD=data/worlds/building.yaml", "CONFIG=configs/default.yaml",
+                    f"OUT={out}"], stdout=log, stderr=subprocess.STDOUT, check=True, env=env)
+r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+cpu = r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime
+json.dump({"wall_s": time.perf_counter() - t0, "cpu_s": cpu,
+           "load_average": os.getloadavg()}, open(out + ".json", "w"))
+PY
+}
+run_cost() {  # run_cost -> the table of the building run's cost against its recording duration
+  python3 - "$OUTROOT/cost-building" <<'PY'
+import collections, json, sys
+out = sys.argv[1]
+cost = json.load(open(out + ".json"))
+duration = json.load(open(out + "/parsed/campaign.json"))["duration_s"]
+stages = collections.Counter()
+for line in open(out + "/timings.tsv"):
+    tool, seconds = line.split("\t")[:2]
+    stages[tool] += float(seconds)
+share = lambda s: 100 * s / duration
+print(f"`make pipeline WORLD=data/worlds/building.yaml` from scratch ({duration:,.0f} s recorded): "
+      f"**{cost['wall_s']:.1f} s wall = {share(cost['wall_s']):.2f} %** of the recording, "
+      f"{cost['cpu_s']:.1f} s CPU = {share(cost['cpu_s']):.2f} % (target: 1.5 %). Load average "
+      f"{' '.join(f'{x:.1f}' for x in cost['load_average'])} at the end.")
+print()
+print("| stage | runs | wall (s) | share of the run's wall |")
+print("|---|---:|---:|---:|")
+runs = collections.Counter(line.split("\t")[0] for line in open(out + "/timings.tsv"))
+for tool, seconds in stages.most_common():
+    print(f"| {tool} | {runs[tool]} | {seconds:.1f} | {100 * seconds / cost['wall_s']:.0f} % |")
 PY
 }
 fixed_cost() {  # fixed_cost -> the cost of a run that does not depend on the data (small world)
@@ -565,6 +607,14 @@ PY
   echo "section, and only when CONFIG changed. Measured on the machine above, under its load."
   echo
   fixed_cost
+  echo
+  echo "## Run cost against the recording (building world)"
+  echo
+  echo "One run from scratch after every other run of make results (simulate to evaluate, WiFi,"
+  echo "LTE and LiDAR), wall and CPU of make and every stage; per stage the wall time each"
+  echo "stage reports (\$OUT/timings.tsv). Measured on the machine above, under its load."
+  echo
+  run_cost
   echo
   echo "## False radio closures: least squares, fixed kernel, GNC-TLS"
   echo
