@@ -342,6 +342,10 @@ optimize:
   within_sources: []
   # leave out constraints whose attribute robust_weight (an earlier solve's --out-closures) is below 0.5
   drop_rejected: false
+  # closures of these sources are left out where a kept closure of another source ties the same two places (ends within tie_window_m along the path); empty = off
+  tied_sources: []
+  # path distance between the ends of a tie and of the tied closure (m)
+  tie_window_m: 3
 
 # rs-optimize --section optimize_fused: the fused WiFi+LTE graph from WiFi SLAM
 optimize_fused:
@@ -467,6 +471,10 @@ optimize_fused:
   within_sources: [lte]
   # leave out constraints whose attribute robust_weight (an earlier solve's --out-closures) is below 0.5
   drop_rejected: true
+  # closures of these sources are left out where a kept closure of another source ties the same two places (ends within tie_window_m along the path); empty = off
+  tied_sources: [lte]
+  # path distance between the ends of a tie and of the tied closure (m)
+  tie_window_m: 3
 
 # rs-radio-map: fingerprints at optimized poses
 radio_map:
@@ -843,6 +851,10 @@ optimize_lidar:
   within_sources: []
   # leave out constraints whose attribute robust_weight (an earlier solve's --out-closures) is below 0.5
   drop_rejected: false
+  # closures of these sources are left out where a kept closure of another source ties the same two places (ends within tie_window_m along the path); empty = off
+  tied_sources: []
+  # path distance between the ends of a tie and of the tied closure (m)
+  tie_window_m: 3
 
 # rs-rasterize: occupancy grid and point cloud
 rasterize:

@@ -256,7 +256,8 @@ import json, os, sys
 root = sys.argv[1]
 print("| run | WiFi SLAM rmse / mean (m) | fused WiFi+LTE rmse / mean (m) | fused no worse |")
 print("|---|---:|---:|---|")
-for run in ("small", "building", "building-heldout", "building-split", "building-paper",
+for run in ("small", "building", "building-heldout", "building-split", "building-heldout-split",
+            "building-paper",
             "carmen-intel", "carmen-aces"):
     f = f"{root}/{run}/eval/metrics.json"
     if not os.path.exists(f):

@@ -7,6 +7,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/graph/densify.h"
+#include "pipeline/graph/fused.h"
 #include "pipeline/io/formats.h"
 #include "pipeline/io/json_util.h"
 
@@ -46,6 +47,11 @@ void OptimizeOptions::Visit(FieldVisitor& v) {
   v.Field("drop_rejected", &drop_rejected,
           "leave out constraints whose attribute robust_weight (an earlier solve's "
           "--out-closures) is below 0.5");
+  v.Field("tied_sources", &tied_sources,
+          "closures of these sources are left out where a kept closure of another source ties "
+          "the same two places (ends within tie_window_m along the path); empty = off");
+  v.Field("tie_window_m", &tie_window_m,
+          "path distance between the ends of a tie and of the tied closure (m)");
 }
 
 void OptimizeOptions::Check() const {
@@ -76,6 +82,7 @@ void OptimizeOptions::Check() const {
           "must be suite_sparse or eigen_sparse");
   Require(linear_solver == "sparse_cholesky" || linear_solver == "cgnr_chain", "linear_solver",
           "must be sparse_cholesky or cgnr_chain");
+  Require(std::isfinite(tie_window_m) && tie_window_m > 0.0, "tie_window_m", "must be > 0 m");
 }
 
 SolverOptions OptimizeOptions::Solver() const {
@@ -244,7 +251,10 @@ std::vector<ConstraintFile> KeepSources(const std::vector<ConstraintFile>& files
 
 OptimizeResult RunOptimize(const OptimizeInputs& inputs, const OptimizeOptions& options,
                            std::vector<Constraint>* used) {
-  const std::vector<ConstraintFile> files = KeepSources(inputs.constraints, options);
+  OptimizeResult result;
+  const std::vector<ConstraintFile> files =
+      DropTiedClosures(KeepSources(inputs.constraints, options), inputs.odometry,
+                       options.tied_sources, options.tie_window_m, &result.num_tied_dropped);
   if (used != nullptr) {
     for (const ConstraintFile& f : files) {
       used->insert(used->end(), f.constraints.begin(), f.constraints.end());
@@ -253,7 +263,6 @@ OptimizeResult RunOptimize(const OptimizeInputs& inputs, const OptimizeOptions& 
   const bool given = inputs.initial.has_value();
   if (given && inputs.initial->empty()) throw InputError(inputs.initial_source, 0, "poses: empty");
   const std::vector<double>& segment_starts_s = inputs.segment_starts_s;
-  OptimizeResult result;
   PoseGraph graph = BuildPoseGraph(inputs.odometry, inputs.odometry_source, files,
                                    given ? &*inputs.initial : nullptr, options.graph, &result.build,
                                    segment_starts_s);
@@ -390,6 +399,7 @@ std::string OptimizeSummaryJson(const OptimizeResult& r) {
   j["num_se2_edges"] = r.build.num_se2_edges;
   j["num_distance_edges"] = r.build.num_distance_edges;
   j["num_skipped_same_node"] = r.build.num_skipped_same_node;
+  j["num_tied_dropped"] = r.num_tied_dropped;
   if (!r.sessions.empty()) j["sessions"] = SessionsJson(r);
   j["initial_cost"] = s.initial_cost;
   j["final_cost"] = s.final_cost;

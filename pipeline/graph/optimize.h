@@ -57,6 +57,11 @@ struct OptimizeOptions {
   // Constraints whose attribute robust_weight is below 0.5 are left out: the rejections of an
   // earlier solve (its --out-closures file) carried over.
   bool drop_rejected = false;
+  // Closures of these sources are left out where a kept distance closure of another source
+  // already ties the same two places: both ends within tie_window_m of its ends along the
+  // odometry path (graph/fused.h). Empty = off.
+  std::vector<std::string> tied_sources;
+  double tie_window_m = 3.0;  // path distance between the ends of a tie and of the tied (m)
 
   void Visit(FieldVisitor& v);
   void Check() const;
@@ -84,8 +89,14 @@ struct OptimizeLidarOptions : OptimizeOptions {
 // beyond the bound. The sessions are not placed again (the WiFi trajectory is placed).
 // Chosen on the building world and CARMEN intel; judged on small, aces, building-heldout and
 // the split building (docs/results.md).
+// An LTE closure is admitted only between places no kept WiFi closure ties (tied_sources
+// lte, tie_window_m 3): where WiFi ties the places the bound adds only its one-sided pull
+// (fused.h). Window chosen on building, building-heldout and the split building (3 m keeps
+// building's gain, 10 m loses it); judged on small, CARMEN intel and aces, building-paper and
+// the held-out split (docs/results.md, fused table).
 struct OptimizeFusedOptions : OptimizeOptions {
   OptimizeFusedOptions() {
+    tied_sources = {"lte"};
     robust_losses = {"odometry:none", "icp:none", "wifi:cauchy:1", "lte:gnc:1", "*:cauchy:2"};
     within_sources = {"lte"};
     drop_rejected = true;
@@ -123,6 +134,7 @@ struct OptimizeResult {
   std::vector<SessionSummary> sessions;
   bool sessions_placed = false;         // Placement ran.
   int num_cross_component_dropped = 0;  // Distance edges between unconnected components.
+  int num_tied_dropped = 0;             // Closures left out as tied (tied_sources).
   // Per constraint family: kept edges ending more than warn_sigma from the solution.
   std::vector<std::pair<std::string, int>> num_over_warn_sigma;
   std::vector<std::string> warnings;  // Families over warn_share, as messages.

@@ -8,6 +8,7 @@
 
 #include "../io/test_util.h"
 #include "pipeline/core/error.h"
+#include "pipeline/graph/fused.h"
 #include "pipeline/graph/optimize.h"
 #include "pipeline/radio/loops.h"
 #include "pipeline/sim/simulate.h"
@@ -48,7 +49,7 @@ OptimizeInputs LineInputs(std::vector<Constraint> constraints) {
 TEST(FusedGraph, CarriesDecisionsAndTakesLteAsBounds) {
   const std::vector<Constraint> input = {Closure("wifi", 2, 12, 10.0, {{"robust_weight", 1.0}}),
                                          Closure("wifi", 3, 18, 2.0, {{"robust_weight", 0.0}}),
-                                         Closure("lte", 5, 15, 4.0, {{"model_quantile_m", 11.5}})};
+                                         Closure("lte", 5, 16, 4.0, {{"model_quantile_m", 11.5}})};
   OptimizeFusedOptions options;
   std::vector<Constraint> used;
   const OptimizeResult r = RunOptimize(LineInputs(input), options, &used);
@@ -62,7 +63,7 @@ TEST(FusedGraph, CarriesDecisionsAndTakesLteAsBounds) {
     EXPECT_DOUBLE_EQ(e.distance_m, 11.5);
   }
   EXPECT_EQ(lte, 1);
-  // The 10 m apart LTE poses are inside the 11.5 m bound: no cost, kept by TLS at 1 sigma.
+  // The 11 m apart LTE poses are inside the 11.5 m bound: no cost, kept by TLS at 1 sigma.
   ASSERT_EQ(r.robust.families.size(), 1u);
   EXPECT_EQ(r.robust.families[0].family, "lte");
   EXPECT_EQ(r.robust.families[0].num_kept, 1);
@@ -77,6 +78,30 @@ TEST(FusedGraph, CarriesDecisionsAndTakesLteAsBounds) {
   const OptimizeResult plain = RunOptimize(LineInputs(input), OptimizeOptions(), &used);
   EXPECT_EQ(plain.build.num_distance_edges, 3);
   for (const GraphEdge& e : plain.initial_graph.edges) EXPECT_EQ(e.form, DistanceForm::kGaussian);
+}
+
+// An LTE closure is tied when a kept WiFi closure joins the same two places: both ends within
+// tie_window_m (3 m) along the path, in either order; a rejected WiFi closure ties nothing.
+TEST(FusedGraph, LeavesOutLteWhereWifiTiesThePlaces) {
+  const std::vector<Constraint> input = {
+      Closure("wifi", 2, 12, 10.0, {{"robust_weight", 1.0}}),
+      Closure("wifi", 5, 18, 13.0, {{"robust_weight", 0.0}}),
+      Closure("lte", 4.5, 14.5, 4.0, {{"model_quantile_m", 11.5}}),  // tied: 2.5 m, 2.5 m
+      Closure("lte", 13, 3, 4.0, {{"model_quantile_m", 11.5}}),      // tied, ends swapped
+      Closure("lte", 2, 16, 4.0, {{"model_quantile_m", 11.5}}),      // 4 m from the tie's end
+      Closure("lte", 5, 18, 4.0, {{"model_quantile_m", 11.5}})};     // only the rejected one
+  const OptimizeInputs in = LineInputs(input);
+  const std::vector<bool> tied = TiedClosures(in.constraints, in.odometry, {"lte"}, 3.0);
+  EXPECT_EQ(tied, (std::vector<bool>{false, false, true, true, false, false}));
+  // With a 4 m window the third LTE closure is tied too; with no tied sources none is.
+  EXPECT_TRUE(TiedClosures(in.constraints, in.odometry, {"lte"}, 4.0)[4]);
+  EXPECT_EQ(TiedClosures(in.constraints, in.odometry, {}, 3.0), std::vector<bool>(6, false));
+  // The fused section leaves the two tied ones out (and the rejected WiFi closure).
+  std::vector<Constraint> used;
+  const OptimizeResult r = RunOptimize(in, OptimizeFusedOptions(), &used);
+  EXPECT_EQ(r.num_tied_dropped, 2);
+  EXPECT_EQ(used.size(), 3u);
+  EXPECT_EQ(r.build.num_distance_edges, 3);
 }
 
 TEST(FusedGraph, MissingQuantileIsAnInputError) {
