@@ -79,6 +79,13 @@ b14() {  # b14 NAME CAMPAIGN-DIR...: the robot's WiFi runs, one alone or several
   pipeline "$name" "$OUTROOT/$name.log" CAMPAIGNS="$*" CONFIG=configs/robot-wifi.yaml LIDAR=0 \
     TECHS=wifi
 }
+fused_seed() {  # fused_seed WORLD SEED: Radio SLAM (WiFi, LTE, fused) on WORLD simulated with SEED
+  local name="fused-$1-seed$2"
+  printf 'simulate:\n  seed: %s\n' "$2" >"$OUTROOT/$name.yaml"
+  : >"$OUTROOT/$name.log"
+  pipeline "$name" "$OUTROOT/$name.log" WORLD="data/worlds/$1.yaml" CONFIG="$OUTROOT/$name.yaml" \
+    LIDAR=0
+}
 robustness() {  # robustness RUN: the false-closure study on one sample run
   scripts/robustness.sh "$BUILD" "$OUTROOT/$1" >"$OUTROOT/robustness-$1.md" \
     2>"$OUTROOT/robustness-$1.log" ||
@@ -99,6 +106,9 @@ spawn run small small
 # robot's three WiFi runs alone and merged.
 spawn run building-split building configs/split.yaml
 spawn run building-heldout-split building-heldout configs/heldout-split.yaml
+# The fused WiFi+LTE graph judged on seeds no fused default was chosen on (issue 9).
+for seed in 3 5; do spawn fused_seed building "$seed"; done
+spawn fused_seed small 3
 B14_RUNS=()
 for r in 1 2 3; do
   [ -d "$B14/b14test$r" ] || continue
@@ -257,8 +267,8 @@ root = sys.argv[1]
 print("| run | WiFi SLAM rmse / mean (m) | fused WiFi+LTE rmse / mean (m) | fused no worse |")
 print("|---|---:|---:|---|")
 for run in ("small", "building", "building-heldout", "building-split", "building-heldout-split",
-            "building-paper",
-            "carmen-intel", "carmen-aces"):
+            "building-paper", "carmen-intel", "carmen-aces", "fused-building-seed3",
+            "fused-building-seed5", "fused-small-seed3"):
     f = f"{root}/{run}/eval/metrics.json"
     if not os.path.exists(f):
         continue
@@ -377,6 +387,10 @@ PY
   echo "stage from the WiFi SLAM trajectory and its closure decisions, the LTE closures as"
   echo "within bounds (at most the 0.9 quantile of d|s apart) decided once by TLS at 1 sigma at"
   echo "the WiFi estimate. Chosen on building and carmen-intel; the other runs judge it."
+  echo "An LTE closure joins only places no kept WiFi closure already ties (both ends within"
+  echo "3 m of path of a WiFi closure's ends; optimize_fused.tied_sources, tie_window_m): chosen"
+  echo "on building, building-heldout and building-split; the other runs, and the fused-* runs"
+  echo "(other simulation seeds, no LiDAR), judge it."
   echo
   fused_table
   echo
