@@ -93,7 +93,8 @@ struct OptimizeLidarOptions : OptimizeOptions {
 // lte, tie_window_m 3): where WiFi ties the places the bound adds only its one-sided pull
 // (fused.h). Window chosen on building, building-heldout and the split building (3 m keeps
 // building's gain, 10 m loses it); judged on small, CARMEN intel and aces, building-paper and
-// the held-out split (docs/results.md, fused table).
+// the held-out split (docs/results.md, fused table). Not met: fused <= WiFi on
+// building-heldout, both split worlds and the fused-* seed runs of the fused table.
 struct OptimizeFusedOptions : OptimizeOptions {
   OptimizeFusedOptions() {
     tied_sources = {"lte"};
