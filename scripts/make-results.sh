@@ -97,6 +97,23 @@ robustness() {  # robustness RUN: the false-closure study on one sample run
     { echo "robustness study $1 failed; see $OUTROOT/robustness-$1.log" >&2; return 1; }
 }
 
+run_cost_measure() {  # -> $OUTROOT/cost-building.json: wall and CPU of a building run, from scratch
+  rm -rf "$OUTROOT/cost-building"
+  python3 - "$BUILD" "$OUTROOT/cost-building" <<'PY'
+import json, os, resource, subprocess, sys, time
+build, out = sys.argv[1:]
+env = dict(os.environ, MAKEFLAGS="", MAKELEVEL="", MFLAGS="")
+r0, t0 = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
+with open(out + ".log", "w") as log:
+    subprocess.run(["make", "--no-print-directory", "pipeline", f"BUILD={build}",
+                    "WORLD=data/worlds/building.yaml", "CONFIG=configs/default.yaml",
+                    f"OUT={out}"], stdout=log, stderr=subprocess.STDOUT, check=True, env=env)
+r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+cpu = r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime
+json.dump({"wall_s": time.perf_counter() - t0, "cpu_s": cpu,
+           "load_average": os.getloadavg()}, open(out + ".json", "w"))
+PY
+}
 ILC=../shared/datasets/ilc20-site1-F1
 CARMEN=../shared/datasets/carmen-corrected
 B14=../shared/datasets/robot-wifi-miyagusuku
@@ -341,23 +358,6 @@ if merged and all(alone.values()):
         f = lambda k: sess[k][name]["ate_m"]["rmse"]
         print(f"  | b14test{r} | {a['odometry']['ate_m']['rmse']:.2f} m | {a['wifi']['ate_m']['rmse']:.2f} m "
               f"| {f('odometry'):.2f} m | {f('wifi'):.2f} m |")
-PY
-}
-run_cost_measure() {  # -> $OUTROOT/cost-building.json: wall and CPU of a building run, from scratch
-  rm -rf "$OUTROOT/cost-building"
-  python3 - "$BUILD" "$OUTROOT/cost-building" <<'PY'
-import json, os, resource, subprocess, sys, time
-build, out = sys.argv[1:]
-env = dict(os.environ, MAKEFLAGS="", MAKELEVEL="", MFLAGS="")
-r0, t0 = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
-with open(out + ".log", "w") as log:
-    subprocess.run(["make", "--no-print-directory", "pipeline", f"BUILD={build}",
-                    "WORLD=data/worlds/building.yaml", "CONFIG=configs/default.yaml",
-                    f"OUT={out}"], stdout=log, stderr=subprocess.STDOUT, check=True, env=env)
-r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-cpu = r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime
-json.dump({"wall_s": time.perf_counter() - t0, "cpu_s": cpu,
-           "load_average": os.getloadavg()}, open(out + ".json", "w"))
 PY
 }
 run_cost() {  # run_cost -> the table of the building run's cost against its recording duration
