@@ -442,7 +442,8 @@ LoopClosure MatchGlobalPair(const KeyframeData& d, const std::vector<std::option
 // not tried again; the new ones are added to it.
 void SearchFromSeed(const KeyframeData& d, const std::vector<std::optional<Se2>>& seed,
                     const LidarLoopsOptions& options, LoopSeed kind,
-                    std::set<std::pair<int, int>>* done, LidarLoopsResult* result) {
+                    std::set<std::pair<int, int>>* done,
+                    std::set<std::pair<int, int>>* done_global, LidarLoopsResult* result) {
   LidarLoopsOptions o = options;
   o.global_stride = EffectiveGlobalStride(options, kind);
   const size_t first_new = result->tried.size();
@@ -451,7 +452,7 @@ void SearchFromSeed(const KeyframeData& d, const std::vector<std::optional<Se2>>
     if (done->insert(pair).second) candidates.push_back(pair);
   }
   for (const auto& pair : FindGlobalCandidates(seed, d.route_m, o)) {
-    if (done->insert(pair).second) global.push_back(pair);
+    if (done_global->insert(pair).second) global.push_back(pair);
   }
   result->num_candidates += static_cast<int>(candidates.size());
   result->num_global += static_cast<int>(global.size());
@@ -533,9 +534,10 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
                                const Trajectory& odometry, const LidarLoopsOptions& options) {
   LidarLoopsResult result;
   const KeyframeData d = PrepareKeyframes(scans, keyframes, scan_prep, odometry);
-  std::set<std::pair<int, int>> done;
+  std::set<std::pair<int, int>> done, done_global;
   for (const LoopSeedTrajectory& seed : seeds) {
-    SearchFromSeed(d, SeedPoses(*seed.trajectory, keyframes), options, seed.kind, &done, &result);
+    SearchFromSeed(d, SeedPoses(*seed.trajectory, keyframes), options, seed.kind, &done,
+                   &done_global, &result);
   }
   if (!seeds.empty() && seeds.front().kind == LoopSeed::kRadio) {
     result.num_radio_vetoed =
