@@ -437,22 +437,30 @@ LoopClosure MatchGlobalPair(const KeyframeData& d, const std::vector<std::option
   return l;
 }
 
+// The pairs (i, j) already tried by each search, over the seeds. Kept apart: the global
+// search over the submap centred on i is not the window search's pair match (eleven scans
+// and a wider window), so a pair the window search tried still gets its global search. On
+// CARMEN aces without radio the window's nearest keyframe by seed is the wrong one after
+// 3.5 m of chain drift, and only the submap around it reaches the right one.
+struct TriedPairs {
+  std::set<std::pair<int, int>> window, global;
+};
+
 // Matches the candidates of one seed: the window around it (growing along the route), then
-// the global search (EffectiveGlobalStride). Pairs in `done` (found by an earlier seed) are
-// not tried again; the new ones are added to it.
+// the global search (EffectiveGlobalStride). Pairs in `done` that an earlier seed proposed to
+// the same search are not tried again; the new ones are added to it.
 void SearchFromSeed(const KeyframeData& d, const std::vector<std::optional<Se2>>& seed,
-                    const LidarLoopsOptions& options, LoopSeed kind,
-                    std::set<std::pair<int, int>>* done,
-                    std::set<std::pair<int, int>>* done_global, LidarLoopsResult* result) {
+                    const LidarLoopsOptions& options, LoopSeed kind, TriedPairs* done,
+                    LidarLoopsResult* result) {
   LidarLoopsOptions o = options;
   o.global_stride = EffectiveGlobalStride(options, kind);
   const size_t first_new = result->tried.size();
   std::vector<std::pair<int, int>> candidates, global;
   for (const auto& pair : FindLoopCandidates(seed, d.route_m, o)) {
-    if (done->insert(pair).second) candidates.push_back(pair);
+    if (done->window.insert(pair).second) candidates.push_back(pair);
   }
   for (const auto& pair : FindGlobalCandidates(seed, d.route_m, o)) {
-    if (done_global->insert(pair).second) global.push_back(pair);
+    if (done->global.insert(pair).second) global.push_back(pair);
   }
   result->num_candidates += static_cast<int>(candidates.size());
   result->num_global += static_cast<int>(global.size());
@@ -534,10 +542,9 @@ LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
                                const Trajectory& odometry, const LidarLoopsOptions& options) {
   LidarLoopsResult result;
   const KeyframeData d = PrepareKeyframes(scans, keyframes, scan_prep, odometry);
-  std::set<std::pair<int, int>> done, done_global;
+  TriedPairs done;
   for (const LoopSeedTrajectory& seed : seeds) {
-    SearchFromSeed(d, SeedPoses(*seed.trajectory, keyframes), options, seed.kind, &done,
-                   &done_global, &result);
+    SearchFromSeed(d, SeedPoses(*seed.trajectory, keyframes), options, seed.kind, &done, &result);
   }
   if (!seeds.empty() && seeds.front().kind == LoopSeed::kRadio) {
     result.num_radio_vetoed =

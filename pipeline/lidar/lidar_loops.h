@@ -196,7 +196,8 @@ struct LoopSeedTrajectory {
 
 // The union of the searches around several seeds (say, the WiFi SLAM trajectory and the ICP
 // chain, so that radio only adds candidates): each seed's window and global candidates, a pair
-// tried once (from the first seed that proposes it), then one consistency check over all.
+// tried once by each search (window, global; from the first seed that proposes it to that
+// search), then one consistency check over all.
 LidarLoopsResult RunLidarLoops(const std::vector<ScanPoints>& scans,
                                const std::vector<Keyframe>& keyframes,
                                const ScanPrepOptions& scan_prep,

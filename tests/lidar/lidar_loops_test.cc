@@ -70,6 +70,38 @@ TEST(LidarLoopsTest, GlobalSearchClosesLoopsFromTheDriftedOdometry) {
   }
 }
 
+TEST(LidarLoopsTest, GlobalSearchRunsWhereTheWindowSearchTriedThePair) {
+  const SimRun& r = TheRun();
+  const LidarOdometryResult odo = RunLidarOdometry(r.scans, r.odometry, LidarOdometryOptions());
+  // The growing window and the global search both seeded by the drifting odometry: the window
+  // picks, per keyframe j, the same nearest earlier keyframe i that the global search centres
+  // its first submap on. The submap search is another test of that pair (eleven scans, a wider
+  // window), so it must still run: on CARMEN aces without radio it alone closes the start area
+  // to its revisit (3.5 m of chain drift, where the nearest keyframe by seed is the wrong one).
+  LidarLoopsOptions options;
+  options.global_stride_without_radio = 2;
+  LidarLoopsOptions global_only = options;
+  global_only.max_candidate_distance_m = 0.01;
+  global_only.max_window_growth_m = 0.0;
+  const LidarLoopsResult both = RunLidarLoops(r.scans, odo.keyframes, ScanPrepOptions(), r.odometry,
+                                              r.odometry, options, LoopSeed::kNoRadio);
+  const LidarLoopsResult alone =
+      RunLidarLoops(r.scans, odo.keyframes, ScanPrepOptions(), r.odometry, r.odometry, global_only,
+                    LoopSeed::kNoRadio);
+  std::printf(
+      "window + global: %d window candidates, %d submaps searched, %d global accepted; "
+      "global alone: %d searched, %d accepted\n",
+      both.num_candidates, both.num_global, both.num_global_accepted, alone.num_global,
+      alone.num_global_accepted);
+  EXPECT_GT(both.num_candidates, 20);
+  EXPECT_EQ(both.num_global, alone.num_global);
+  EXPECT_GE(both.num_global_accepted, 10);
+  for (const Constraint& c : both.constraints) {
+    const Se2 err = Between(TruthBetween(r, c.t_i_s, c.t_j_s), c.i_from_j);
+    EXPECT_LT(err.translation().norm(), 0.05) << c.t_i_s << " " << c.t_j_s;
+  }
+}
+
 // Max translation error (m) of the accepted closures against the truth.
 double WorstClosureError(const SimRun& r, const LidarLoopsResult& loops) {
   double worst_m = 0.0;
