@@ -487,7 +487,8 @@ PY
     echo "- ICP chain: $(icp_stats "$OUTROOT/carmen-$log")."
     if [ -f "$OUTROOT/carmen-$log-lidar-only/eval/metrics.json" ]; then
       echo "- LiDAR-only baseline (\`RADIO=0\`: the same scans and odometry, radio ignored; LiDAR"
-      echo "  loops seeded by the ICP chain with a window growing along the route): ATE rmse"
+      echo "  loops seeded by the ICP chain with a window growing along the route, and the global"
+      echo "  branch-and-bound search over submaps, lidar_loops.global_stride_without_radio): ATE rmse"
       echo "  $(lidar_rmse "$OUTROOT/carmen-$log-lidar-only"), beside Radio+LiDAR"
       echo "  $(lidar_rmse "$OUTROOT/carmen-$log")."
     fi
