@@ -21,7 +21,7 @@ foreach(layer viz pdr ros sim radio lidar graph map eval)
 endforeach()
 
 # All stages' options by section (top layer: may depend on every library).
-set(RS_REGISTRY_DEPS rs_app rs_sim rs_radio rs_graph rs_eval)
+set(RS_REGISTRY_DEPS rs_app rs_sim rs_pdr rs_radio rs_graph rs_eval)
 if(RADIOSLAM_WITH_LIDAR)
   list(APPEND RS_REGISTRY_DEPS rs_lidar rs_map)
 endif()

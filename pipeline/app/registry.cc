@@ -6,7 +6,7 @@
 #include "pipeline/eval/outliers.h"
 #include "pipeline/graph/optimize.h"
 #include "pipeline/io/config_sections.h"
-#include "pipeline/io/parse.h"
+#include "pipeline/pdr/ilc_campaign.h"
 #include "pipeline/radio/loops.h"
 #include "pipeline/radio/model.h"
 #include "pipeline/radio/radio_map.h"

@@ -10,7 +10,7 @@
   X(simulate, SimulateOptions, "rs-simulate: campaign simulator")                         \
   X(synthesize, SynthesizeOptions,                                                        \
     "rs-synthesize: simulated odometry / radio on a real campaign's ground truth")        \
-  X(parse, ParseOptions, "rs-parse: campaign logs -> intermediate files")                 \
+  X(parse, ParseStageOptions, "rs-parse: campaign logs -> intermediate files")            \
   X(train, radio::TrainOptions, "rs-train: self-trained distance model (per technology)") \
   X(radio_loops, radio::RadioLoopOptions, "rs-radio-loops: radio loop closures")          \
   X(optimize, OptimizeOptions, "rs-optimize: Radio SLAM pose graph")                      \

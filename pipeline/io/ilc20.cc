@@ -73,35 +73,12 @@ void SortByTime(std::vector<T>* v) {
 
 }  // namespace
 
-void PdrOptions::Visit(FieldVisitor& v) {
-  v.Field("lowpass_cutoff_hz", &lowpass_cutoff_hz, "accelerometer magnitude low-pass (Hz)");
-  v.Field("step_min_peak_mps2", &step_min_peak_mps2, "step peak above gravity (m/s^2)");
-  v.Field("step_min_swing_mps2", &step_min_swing_mps2, "step peak minus valley (m/s^2)");
-  v.Field("step_min_interval_s", &step_min_interval_s, "minimum time between steps (s)");
-  v.Field("weinberg_k", &weinberg_k, "Weinberg stride K: K * (a_max - a_min)^(1/4) (m)");
-  v.Field("gyro_weight", &gyro_weight, "complementary filter weight of the gyroscope [0, 1]");
-}
-
-void PdrOptions::Check() const {
-  Require(lowpass_cutoff_hz > 0.0, "lowpass_cutoff_hz", "must be > 0");
-  Require(step_min_peak_mps2 >= 0.0, "step_min_peak_mps2", "must be >= 0");
-  Require(step_min_swing_mps2 >= 0.0, "step_min_swing_mps2", "must be >= 0");
-  Require(step_min_interval_s > 0.0, "step_min_interval_s", "must be > 0");
-  Require(weinberg_k > 0.0, "weinberg_k", "must be > 0");
-  Require(gyro_weight >= 0.0 && gyro_weight <= 1.0, "gyro_weight", "must be in [0, 1]");
-}
-
 void Ilc20Options::Visit(FieldVisitor& v) {
   v.Field("wifi_max_age_s", &wifi_max_age_s, "drop WiFi entries last seen longer before (s)");
-  v.Field("anchor", &anchor, "trace odometry placement: chain | first_waypoint");
-  VisitGroup(v, "pdr", "pedestrian dead reckoning", &pdr);
 }
 
 void Ilc20Options::Check() const {
   Require(wifi_max_age_s >= 0.0, "wifi_max_age_s", "must be >= 0");
-  Require(anchor == "chain" || anchor == "first_waypoint", "anchor",
-          "must be 'chain' or 'first_waypoint'");
-  CheckGroup("pdr", pdr);
 }
 
 long long Ilc20StartTime(const std::string& path) {

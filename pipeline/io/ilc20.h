@@ -21,37 +21,13 @@
 
 namespace rs {
 
-// Parameters of pedestrian dead reckoning (pipeline/pdr), kept here because they are part
-// of the parse stage's config, which the io layer owns.
-struct PdrOptions {
-  // Cut-off of the first-order low-pass on the accelerometer magnitude (Hz).
-  double lowpass_cutoff_hz = 3.0;
-  // A step is a peak of the filtered magnitude at least this far above gravity (m/s^2) ...
-  double step_min_peak_mps2 = 0.6;
-  // ... whose swing (peak minus the lowest value since the previous step) exceeds this (m/s^2).
-  double step_min_swing_mps2 = 1.2;
-  // Steps closer in time than this are one step (s).
-  double step_min_interval_s = 0.3;
-  // Weinberg stride model: stride_m = K * (a_max - a_min)^(1/4), a in m/s^2.
-  double weinberg_k = 0.38;
-  // Complementary filter: weight of the gyroscope-propagated heading against the rotation
-  // vector's yaw at each sample (0: rotation vector only, 1: gyroscope only).
-  double gyro_weight = 0.98;
-
-  void Visit(FieldVisitor& v);
-  void Check() const;
-};
-
+// Options of reading the traces (config group parse.ilc20; its PDR and odometry placement
+// keys, parse.ilc20.anchor and parse.ilc20.pdr.*, belong to the campaign assembly:
+// IlcCampaignOptions in pipeline/pdr/ilc_campaign.h).
 struct Ilc20Options {
   // WiFi entries whose last-seen time is older than the scan by more than this are cached
   // results and are dropped (s).
   double wifi_max_age_s = 3.0;
-  // How each trace's odometry segment is placed (pipeline/pdr/ilc_campaign.h):
-  //   "chain": a trace starts where the previous trace's odometry ended (no ground truth);
-  //   "first_waypoint": a trace starts at its first waypoint (uses one ground-truth
-  //                     position per trace).
-  std::string anchor = "chain";
-  PdrOptions pdr;
 
   void Visit(FieldVisitor& v);
   void Check() const;

@@ -187,13 +187,16 @@ void RosbagOptions::Check() const {
           "must be 'header' or 'bag'");
 }
 
-void ParseOptions::Visit(FieldVisitor& v) {
+void ParseOptions::Visit(FieldVisitor& v, const std::function<void(FieldVisitor&)>& ilc20_more) {
   v.Field("format", &format, "input format: native | carmen | ilc20 | rosbag");
   v.Field("min_rss_dbm", &min_rss_dbm, "drop WiFi readings weaker than this (dBm)");
   v.Field("min_rsrp_dbm", &min_rsrp_dbm, "drop LTE readings (RSRP) weaker than this (dBm)");
   v.Field("lidar_stride", &lidar_stride, "keep every n-th LiDAR scan");
   VisitGroup(v, "carmen", "CARMEN logs (format carmen)", &carmen);
-  VisitGroup(v, "ilc20", "ILC 2.0 smartphone traces (format ilc20)", &ilc20);
+  v.BeginGroup("ilc20", "ILC 2.0 smartphone traces (format ilc20)");
+  ilc20.Visit(v);
+  if (ilc20_more) ilc20_more(v);
+  v.EndGroup();
   VisitGroup(v, "rosbag", "ROS 1 and ROS 2 bags (format rosbag)", &rosbag);
   VisitGroup(v, "radio_csv", "radio CSV logs merged into non-native formats", &radio_csv);
 }

@@ -2,12 +2,14 @@
 // and write the intermediate files (docs/formats.md).
 //   native  a radioslam campaign directory (pipeline/io/campaign.h)
 //   carmen  a CARMEN log, plain or gzip (pipeline/io/carmen.h)
-//   ilc20   a floor of ILC 2.0 smartphone traces (pipeline/io/ilc20.h; needs PDR, so it is
-//           assembled in pipeline/pdr/ilc_campaign.h)
+//   ilc20   a floor of ILC 2.0 smartphone traces (pipeline/io/ilc20.h reads them; they need
+//           PDR, so the campaign is assembled in pipeline/pdr/ilc_campaign.h, which also holds
+//           the parse stage's whole options struct, ParseStageOptions)
 //   rosbag  a ROS1 bag (pipeline/ros/rosbag_campaign.h; optional, RADIOSLAM_WITH_ROS)
 // Formats other than native may add radio scans from CSV logs (radio_csv).
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -55,6 +57,9 @@ struct RosbagOptions {
   void Check() const;
 };
 
+// The options of the readers below the pdr layer (io, ros): every key of the parse section but
+// the ILC campaign assembly's (parse.ilc20.anchor, parse.ilc20.pdr.*), which ParseStageOptions
+// (pipeline/pdr/ilc_campaign.h) adds in the group ilc20.
 struct ParseOptions {
   // Input format: native | carmen | ilc20 | rosbag.
   std::string format = "native";
@@ -69,7 +74,9 @@ struct ParseOptions {
   RosbagOptions rosbag;
   RadioCsvOptions radio_csv;
 
-  void Visit(FieldVisitor& v);
+  void Visit(FieldVisitor& v) { Visit(v, nullptr); }
+  // The same, visiting `ilc20_more` (when set) inside the group ilc20 after its own fields.
+  void Visit(FieldVisitor& v, const std::function<void(FieldVisitor&)>& ilc20_more);
   void Check() const;
 };
 

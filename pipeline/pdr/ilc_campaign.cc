@@ -83,6 +83,26 @@ void AppendGroundTruth(const std::vector<Waypoint>& waypoints, const Trajectory&
 
 }  // namespace
 
+void IlcCampaignOptions::Visit(FieldVisitor& v) {
+  v.Field("anchor", &anchor, "trace odometry placement: chain | first_waypoint");
+  VisitGroup(v, "pdr", "pedestrian dead reckoning", &pdr);
+}
+
+void IlcCampaignOptions::Check() const {
+  Require(anchor == "chain" || anchor == "first_waypoint", "anchor",
+          "must be 'chain' or 'first_waypoint'");
+  CheckGroup("pdr", pdr);
+}
+
+void ParseStageOptions::Visit(FieldVisitor& v) {
+  read.Visit(v, [this](FieldVisitor& group) { ilc20.Visit(group); });
+}
+
+void ParseStageOptions::Check() const {
+  read.Check();
+  CheckGroup("ilc20", ilc20);
+}
+
 PdrError TracePdrError(const Trajectory& odometry, const std::vector<Waypoint>& waypoints) {
   std::vector<Eigen::Vector2d> estimate, truth;
   CollectPairs(odometry, waypoints, &estimate, &truth);
@@ -93,7 +113,7 @@ PdrError TracePdrError(const Trajectory& odometry, const std::vector<Waypoint>& 
 }
 
 IlcCampaign BuildIlcCampaign(const std::vector<Ilc20Trace>& traces, const std::string& name,
-                             const Ilc20Options& options) {
+                             const IlcCampaignOptions& options) {
   IlcCampaign out;
   out.campaign.name = name;
   for (const Ilc20Trace& t : traces) out.pdr.push_back(RunPdr(t, options.pdr));
@@ -166,9 +186,9 @@ PdrError CampaignPdrError(const IlcCampaign& ilc, const std::vector<Ilc20Trace>&
   return e;
 }
 
-Campaign LoadIlcCampaign(const std::string& input, const ParseOptions& options,
+Campaign LoadIlcCampaign(const std::string& input, const ParseStageOptions& options,
                          ParseCounts* counts) {
-  const std::vector<Ilc20Trace> traces = ReadIlc20Floor(input, options.ilc20);
+  const std::vector<Ilc20Trace> traces = ReadIlc20Floor(input, options.read.ilc20);
   if (counts != nullptr) {
     for (const Ilc20Trace& t : traces) {
       for (const auto& [key, n] : t.counts) (*counts)["ilc20." + key] += n;
@@ -185,7 +205,7 @@ Campaign LoadIlcCampaign(const std::string& input, const ParseOptions& options,
     for (const PdrResult& r : ilc.pdr) steps += r.steps.size();
     (*counts)["pdr.steps"] = static_cast<long long>(steps);
   }
-  FinishCampaign(input, options, &ilc.campaign, counts);
+  FinishCampaign(input, options.read, &ilc.campaign, counts);
   return std::move(ilc.campaign);
 }
 

@@ -1,7 +1,7 @@
 // One campaign from the ILC 2.0 traces of a floor: each trace's WiFi scans (device = trace),
 // its PDR as odometry and its waypoints as ground truth, concatenated in time order.
 //
-// Odometry anchoring (Ilc20Options::anchor). Each trace's PDR starts at the origin of the
+// Odometry anchoring (IlcCampaignOptions::anchor). Each trace's PDR starts at the origin of the
 // rotation vector's ENU frame with an absolute (compass) heading, so all traces share one
 // orientation; only positions need placing:
 //   "chain"           trace k starts where trace k-1's odometry ended, as if the walker had
@@ -25,6 +25,31 @@
 
 namespace rs {
 
+// Options of the campaign assembly (config group parse.ilc20, beside the reader's
+// wifi_max_age_s, pipeline/io/ilc20.h).
+struct IlcCampaignOptions {
+  // How each trace's odometry segment is placed (see the file comment):
+  //   "chain": a trace starts where the previous trace's odometry ended (no ground truth);
+  //   "first_waypoint": a trace starts at its first waypoint (uses one ground-truth
+  //                     position per trace).
+  std::string anchor = "chain";
+  PdrOptions pdr;
+
+  void Visit(FieldVisitor& v);
+  void Check() const;
+};
+
+// The parse stage's options (config section "parse"): the readers' (ParseOptions, used by the
+// io and ros layers) and the ILC campaign assembly's, which the io layer cannot hold (it may
+// not include pdr). Visited as one section: parse.ilc20 holds wifi_max_age_s, anchor, pdr.*.
+struct ParseStageOptions {
+  ParseOptions read;
+  IlcCampaignOptions ilc20;
+
+  void Visit(FieldVisitor& v);
+  void Check() const;
+};
+
 // Position error of an estimate against waypoints after the best rigid 2D alignment.
 struct PdrError {
   int num_poses = 0;
@@ -45,7 +70,7 @@ struct IlcCampaign {
 };
 
 IlcCampaign BuildIlcCampaign(const std::vector<Ilc20Trace>& traces, const std::string& name,
-                             const Ilc20Options& options);
+                             const IlcCampaignOptions& options);
 
 // Error of the whole campaign's odometry against every trace's waypoints after one rigid
 // alignment of the campaign.
@@ -53,7 +78,7 @@ PdrError CampaignPdrError(const IlcCampaign& ilc, const std::vector<Ilc20Trace>&
 
 // The parse stage for format ilc20: reads the floor at `input`, builds the campaign and
 // applies FinishCampaign.
-Campaign LoadIlcCampaign(const std::string& input, const ParseOptions& options,
+Campaign LoadIlcCampaign(const std::string& input, const ParseStageOptions& options,
                          ParseCounts* counts = nullptr);
 
 }  // namespace rs

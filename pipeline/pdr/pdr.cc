@@ -5,6 +5,24 @@
 
 namespace rs {
 
+void PdrOptions::Visit(FieldVisitor& v) {
+  v.Field("lowpass_cutoff_hz", &lowpass_cutoff_hz, "accelerometer magnitude low-pass (Hz)");
+  v.Field("step_min_peak_mps2", &step_min_peak_mps2, "step peak above gravity (m/s^2)");
+  v.Field("step_min_swing_mps2", &step_min_swing_mps2, "step peak minus valley (m/s^2)");
+  v.Field("step_min_interval_s", &step_min_interval_s, "minimum time between steps (s)");
+  v.Field("weinberg_k", &weinberg_k, "Weinberg stride K: K * (a_max - a_min)^(1/4) (m)");
+  v.Field("gyro_weight", &gyro_weight, "complementary filter weight of the gyroscope [0, 1]");
+}
+
+void PdrOptions::Check() const {
+  Require(lowpass_cutoff_hz > 0.0, "lowpass_cutoff_hz", "must be > 0");
+  Require(step_min_peak_mps2 >= 0.0, "step_min_peak_mps2", "must be >= 0");
+  Require(step_min_swing_mps2 >= 0.0, "step_min_swing_mps2", "must be >= 0");
+  Require(step_min_interval_s > 0.0, "step_min_interval_s", "must be > 0");
+  Require(weinberg_k > 0.0, "weinberg_k", "must be > 0");
+  Require(gyro_weight >= 0.0 && gyro_weight <= 1.0, "gyro_weight", "must be in [0, 1]");
+}
+
 double DeviceYaw(const Eigen::Quaterniond& world_from_device) {
   const Eigen::Vector3d forward = world_from_device * Eigen::Vector3d::UnitY();
   return std::atan2(forward.y(), forward.x());

@@ -10,10 +10,31 @@
 
 #include <vector>
 
+#include "pipeline/core/options.h"
 #include "pipeline/core/types.h"
 #include "pipeline/io/ilc20.h"
 
 namespace rs {
+
+// Parameters of pedestrian dead reckoning (config group parse.ilc20.pdr).
+struct PdrOptions {
+  // Cut-off of the first-order low-pass on the accelerometer magnitude (Hz).
+  double lowpass_cutoff_hz = 3.0;
+  // A step is a peak of the filtered magnitude at least this far above gravity (m/s^2) ...
+  double step_min_peak_mps2 = 0.6;
+  // ... whose swing (peak minus the lowest value since the previous step) exceeds this (m/s^2).
+  double step_min_swing_mps2 = 1.2;
+  // Steps closer in time than this are one step (s).
+  double step_min_interval_s = 0.3;
+  // Weinberg stride model: stride_m = K * (a_max - a_min)^(1/4), a in m/s^2.
+  double weinberg_k = 0.38;
+  // Complementary filter: weight of the gyroscope-propagated heading against the rotation
+  // vector's yaw at each sample (0: rotation vector only, 1: gyroscope only).
+  double gyro_weight = 0.98;
+
+  void Visit(FieldVisitor& v);
+  void Check() const;
+};
 
 struct PdrStep {
   double t_s = 0.0;

@@ -11,11 +11,11 @@
 
 namespace {
 
-rs::Campaign Load(const std::string& input, const rs::ParseOptions& options,
+rs::Campaign Load(const std::string& input, const rs::ParseStageOptions& options,
                   rs::ParseCounts* counts) {
-  if (options.format == "ilc20") return rs::LoadIlcCampaign(input, options, counts);
-  if (options.format == "rosbag") return rs::LoadRosbagCampaign(input, options, counts);
-  return rs::LoadCampaign(input, options, counts);
+  if (options.read.format == "ilc20") return rs::LoadIlcCampaign(input, options, counts);
+  if (options.read.format == "rosbag") return rs::LoadRosbagCampaign(input, options.read, counts);
+  return rs::LoadCampaign(input, options.read, counts);
 }
 
 // Removes optional outputs of an earlier parse into the same folder that this campaign does
@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
        {"campaign-list", "file listing campaigns to merge, one path per line", false, false, true},
        {"out", "output directory", true, true}}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
-    auto options = rs::LoadStageOptions<rs::ParseOptions>(spec, args);
+    auto options = rs::LoadStageOptions<rs::ParseStageOptions>(spec, args);
     const std::vector<std::string> inputs = Inputs(args);
     rs::ParseCounts counts;
     std::vector<rs::Campaign> campaigns;
@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
     for (const std::string& input : inputs) {
       campaigns.push_back(Load(input, options, &counts));
       names.push_back(NameOf(input, campaigns.back()));
-      for (const std::string& f : rs::CampaignInputFiles(input, options)) files.push_back(f);
+      for (const std::string& f : rs::CampaignInputFiles(input, options.read)) files.push_back(f);
     }
     const rs::Campaign campaign = rs::MergeCampaigns(std::move(campaigns), names, 1.0, &counts);
     rs::WriteIntermediate(args.Get("out"), campaign,

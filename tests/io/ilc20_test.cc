@@ -90,16 +90,15 @@ TEST(Ilc20, MalformedLinesNameFileAndLine) {
 
 TEST(Ilc20, OptionsAreChecked) {
   ParseOptions o;
-  o.ilc20.pdr.gyro_weight = 1.5;
+  o.ilc20.wifi_max_age_s = -1.0;
   try {
     o.Check();
     ADD_FAILURE();
   } catch (const OptionError& e) {
-    EXPECT_EQ(e.key(), "ilc20.pdr.gyro_weight");
+    EXPECT_EQ(e.key(), "ilc20.wifi_max_age_s");
   }
-  o.ilc20.pdr.gyro_weight = 0.5;
-  o.ilc20.anchor = "nowhere";
-  EXPECT_THROW(o.Check(), OptionError);
+  o.ilc20.wifi_max_age_s = 0.0;
+  EXPECT_NO_THROW(o.Check());
 }
 
 // Record counts measured on the shared floor (default options: 3 s WiFi age limit).

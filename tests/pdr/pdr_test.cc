@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
+#include "pipeline/core/error.h"
 #include "pipeline/core/trajectory.h"
+#include "pipeline/io/config.h"
 #include "pipeline/pdr/ilc_campaign.h"
 
 namespace rs {
@@ -87,7 +90,7 @@ TEST(IlcCampaign, ChainAndFirstWaypointAnchoring) {
   b.name = "b";
   b.waypoints = {{200.0, {50.0, 50.0}}, {210.0, {50.0, 60.0}}};
   b.wifi = {{201.0, Technology::kWifi, "b", {{"aa:00:00:00:00:01", -70.0}}}};
-  Ilc20Options o;
+  IlcCampaignOptions o;
   const IlcCampaign chained = BuildIlcCampaign({a, b}, "two", o);
   ASSERT_EQ(chained.odometry_per_trace.size(), 2u);
   const Trajectory& seg_a = chained.odometry_per_trace[0];
@@ -124,8 +127,8 @@ TEST(IlcCampaign, ChainAndFirstWaypointAnchoring) {
 // mean 3.85 m).
 TEST(Pdr, SharedFloorErrorBounds) {
   if (!std::filesystem::exists(kFloorDir)) GTEST_SKIP() << "no shared dataset at " << kFloorDir;
-  Ilc20Options o;
-  const std::vector<Ilc20Trace> traces = ReadIlc20Floor(kFloorDir, o);
+  const std::vector<Ilc20Trace> traces = ReadIlc20Floor(kFloorDir, Ilc20Options());
+  IlcCampaignOptions o;
   const IlcCampaign chained = BuildIlcCampaign(traces, "F1", o);
   double sum_mean_m = 0.0, sum_rmse_m = 0.0, length_m = 0.0, truth_length_m = 0.0;
   int n = 0;
@@ -148,6 +151,72 @@ TEST(Pdr, SharedFloorErrorBounds) {
   EXPECT_LT(CampaignPdrError(anchored, traces).mean_m, 4.6);
   EXPECT_TRUE(IsTimeSorted(anchored.campaign.odometry));
   EXPECT_TRUE(IsTimeSorted(anchored.campaign.ground_truth));
+}
+
+// The parse stage's options: one section whose group ilc20 holds the reader's key (io) and the
+// campaign assembly's (pdr), with the keys, values and error keys of a single struct.
+TEST(ParseStageOptions, OneIlc20GroupAcrossTheLayers) {
+  ParseStageOptions o;
+  LoadConfigSectionFromString(
+      "parse:\n  format: ilc20\n  ilc20:\n    wifi_max_age_s: 1.5\n    anchor: first_waypoint\n"
+      "    pdr:\n      weinberg_k: 0.5\n  rosbag:\n    scan_topic: /laser\n",
+      "test.yaml", "parse", [&](FieldVisitor& v) { o.Visit(v); });
+  EXPECT_EQ(o.read.format, "ilc20");
+  EXPECT_EQ(o.read.ilc20.wifi_max_age_s, 1.5);
+  EXPECT_EQ(o.ilc20.anchor, "first_waypoint");
+  EXPECT_EQ(o.ilc20.pdr.weinberg_k, 0.5);
+  EXPECT_EQ(o.ilc20.pdr.gyro_weight, PdrOptions().gyro_weight);
+  EXPECT_EQ(o.read.rosbag.scan_topic, "/laser");
+  // The keys in visiting order (the order of configs/default.yaml): the group ilc20 once,
+  // between carmen and rosbag, the reader's key first.
+  struct Keys : FieldVisitor {
+    void Field(const char* k, double*, const char*) override { Add(k); }
+    void Field(const char* k, int*, const char*) override { Add(k); }
+    void Field(const char* k, bool*, const char*) override { Add(k); }
+    void Field(const char* k, std::string*, const char*) override { Add(k); }
+    void Field(const char* k, std::vector<double>*, const char*) override { Add(k); }
+    void Field(const char* k, std::vector<std::string>*, const char*) override { Add(k); }
+    void BeginGroup(const char* k, const char*) override {
+      groups.push_back(k);
+      prefix += std::string(k) + ".";
+    }
+    void EndGroup() override { prefix.erase(prefix.rfind('.', prefix.size() - 2) + 1); }
+    void Add(const char* k) {
+      if (prefix.rfind("ilc20.", 0) == 0) ilc20.push_back(prefix + k);
+    }
+    std::string prefix;
+    std::vector<std::string> groups, ilc20;
+  } keys;
+  o.Visit(keys);
+  EXPECT_EQ(std::count(keys.groups.begin(), keys.groups.end(), "ilc20"), 1);
+  EXPECT_EQ(keys.ilc20,
+            (std::vector<std::string>{
+                "ilc20.wifi_max_age_s", "ilc20.anchor", "ilc20.pdr.lowpass_cutoff_hz",
+                "ilc20.pdr.step_min_peak_mps2", "ilc20.pdr.step_min_swing_mps2",
+                "ilc20.pdr.step_min_interval_s", "ilc20.pdr.weinberg_k", "ilc20.pdr.gyro_weight"}));
+  EXPECT_NO_THROW(o.Check());
+  o.ilc20.pdr.gyro_weight = 1.5;
+  try {
+    o.Check();
+    ADD_FAILURE();
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.key(), "ilc20.pdr.gyro_weight");
+  }
+  o.ilc20.pdr.gyro_weight = 0.5;
+  o.ilc20.anchor = "nowhere";
+  try {
+    o.Check();
+    ADD_FAILURE();
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.key(), "ilc20.anchor");
+  }
+  o.ilc20.anchor = "chain";
+  o.read.ilc20.wifi_max_age_s = -1.0;
+  EXPECT_THROW(o.Check(), OptionError);
+  EXPECT_THROW(
+      LoadConfigSectionFromString("parse:\n  ilc20:\n    pdr:\n      nope: 1\n", "test.yaml",
+                                  "parse", [&](FieldVisitor& v) { o.Visit(v); }),
+      InputError);
 }
 
 }  // namespace
