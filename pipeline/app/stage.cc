@@ -89,11 +89,7 @@ FlagSpec TechnologyFlag(const std::string& help) {
 }
 
 Technology GetTechnology(const Args& args) {
-  Technology tech;
-  if (!ParseTechnology(args.Get("technology"), &tech)) {
-    throw InputError("--technology", 0, "'" + args.Get("technology") + "' is not wifi or lte");
-  }
-  return tech;
+  return TechnologyOrThrow(args.Get("technology"), "--technology", 0, "");
 }
 
 namespace {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "pipeline/core/error.h"
+
 namespace rs {
 
 const char* TechnologyName(Technology tech) { return tech == Technology::kWifi ? "wifi" : "lte"; }
@@ -16,6 +18,16 @@ bool ParseTechnology(const std::string& name, Technology* tech) {
     return true;
   }
   return false;
+}
+
+Technology TechnologyOrThrow(const std::string& name, const std::string& file, int line,
+                             const std::string& field) {
+  Technology tech;
+  if (!ParseTechnology(name, &tech)) {
+    throw InputError(file, line,
+                     (field.empty() ? "" : field + ": ") + "'" + name + "' is not wifi or lte");
+  }
+  return tech;
 }
 
 const char* DistanceFormName(DistanceForm form) {

@@ -33,6 +33,10 @@ enum class Technology { kWifi, kLte };
 const char* TechnologyName(Technology tech);
 // Parses "wifi" / "lte"; returns false for anything else.
 bool ParseTechnology(const std::string& name, Technology* tech);
+// The one checked parse of a technology name, for every reader and stage: "wifi" / "lte", else
+// InputError(file, line, "<field>: '<name>' is not wifi or lte") (field "" leaves it out).
+Technology TechnologyOrThrow(const std::string& name, const std::string& file, int line,
+                             const std::string& field);
 
 // One received signal strength reading of one transmitter.
 struct RssReading {

@@ -35,9 +35,7 @@ RadioScan ScanFromJson(const Json& s, const std::string& path, size_t i) {
   RadioScan scan;
   scan.t_s = GetNumber(s, "t_s", path, where);
   const std::string tech = GetString(s, "technology", path, where);
-  if (!ParseTechnology(tech, &scan.technology)) {
-    throw InputError(path, 0, where + ".technology: '" + tech + "' is not wifi or lte");
-  }
+  scan.technology = TechnologyOrThrow(tech, path, 0, where + ".technology");
   scan.device = GetString(s, "device", path, where);
   if (!s.contains("rss_dbm") || !s.at("rss_dbm").is_object()) {
     throw InputError(path, 0, where + ".rss_dbm: expected an object of transmitter: dBm");

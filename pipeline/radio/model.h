@@ -133,6 +133,9 @@ RadioModel TrainRadioModel(const std::vector<RadioScan>& scans, const Trajectory
 void WriteRadioModelJson(const std::string& path, const RadioModel& model,
                          const Provenance& provenance);
 RadioModel ReadRadioModelJson(const std::string& path);
+// The same, for a stage that works on one technology (its --technology): a model of another
+// technology is an InputError naming the file and its field "technology".
+RadioModel ReadRadioModelJson(const std::string& path, Technology technology);
 
 // PNG of the bins' mean +- std and the fitted lookup against similarity (like paper Fig. 3).
 void SaveModelPlot(const std::string& path, const RadioModel& model);

@@ -109,9 +109,7 @@ RadioModel ReadRadioModelJson(const std::string& path) {
   if (v2) model.quantile_levels = ReadLevels(doc, path);
   const size_t num_levels = model.quantile_levels.size();
   const std::string tech = GetString(doc, "technology", path, "");
-  if (!ParseTechnology(tech, &model.technology)) {
-    throw InputError(path, 0, "technology: '" + tech + "' is not wifi or lte");
-  }
+  model.technology = TechnologyOrThrow(tech, path, 0, "technology");
   const Json& f = GetObject(doc, "fingerprint", path);
   FingerprintOptions& fo = model.fingerprint;
   fo.merge_window_s = GetNumber(f, "merge_window_s", path, "fingerprint");
@@ -173,6 +171,17 @@ RadioModel ReadRadioModelJson(const std::string& path) {
     }
     if (v2) knot.d_quantiles_m = ReadQuantiles(lookup[k], num_levels, false, path, where);
     model.lookup.push_back(knot);
+  }
+  return model;
+}
+
+RadioModel ReadRadioModelJson(const std::string& path, Technology technology) {
+  RadioModel model = ReadRadioModelJson(path);
+  if (model.technology != technology) {
+    throw InputError(path, 0,
+                     std::string("technology: the model is for ") +
+                         TechnologyName(model.technology) + ", the stage runs on " +
+                         TechnologyName(technology));
   }
   return model;
 }

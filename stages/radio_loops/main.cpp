@@ -25,13 +25,7 @@ int main(int argc, char** argv) {
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     auto options = rs::LoadStageOptions<rs::radio::RadioLoopOptions>(spec, args);
     const rs::Technology tech = rs::GetTechnology(args);
-    const auto model = rs::radio::ReadRadioModelJson(args.Get("model"));
-    if (model.technology != tech) {
-      throw rs::InputError(args.Get("model"), 0,
-                           std::string("technology: model is for ") +
-                               rs::TechnologyName(model.technology) + ", --technology is " +
-                               rs::TechnologyName(tech));
-    }
+    const auto model = rs::radio::ReadRadioModelJson(args.Get("model"), tech);
     if (options.likelihood == "within" && model.quantile_levels.empty()) {
       throw rs::InputError(args.Get("model"), 0,
                            "quantile_levels: missing (a radioslam.radio_model v1 file); "

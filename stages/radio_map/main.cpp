@@ -55,10 +55,7 @@ int main(int argc, char** argv) {
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     auto options = rs::LoadStageOptions<rs::radio::RadioMapOptions>(spec, args);
     const rs::Technology tech = rs::GetTechnology(args);
-    const auto model = rs::radio::ReadRadioModelJson(args.Get("model"));
-    if (model.technology != tech) {
-      throw rs::InputError(args.Get("model"), 0, "technology: model is not for --technology");
-    }
+    const auto model = rs::radio::ReadRadioModelJson(args.Get("model"), tech);
     const auto set = rs::radio::BuildFingerprints(rs::ReadRadioScansJson(args.Get("fingerprints")),
                                                   tech, model.fingerprint);
     std::optional<rs::MapServerGrid> grid;  // Read before anything is written.

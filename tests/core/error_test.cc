@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "pipeline/core/types.h"
+
 namespace rs {
 namespace {
 
@@ -15,6 +17,28 @@ TEST(ParseDouble, AcceptsOnlyWholeFiniteNumbers) {
   EXPECT_FALSE(ParseDouble("nan", &v));
   EXPECT_FALSE(ParseDouble("inf", &v));
   EXPECT_FALSE(ParseDouble(" 1", &v));
+}
+
+TEST(TechnologyOrThrow, NamesFileLineAndField) {
+  EXPECT_EQ(TechnologyOrThrow("wifi", "f.json", 0, "technology"), Technology::kWifi);
+  EXPECT_EQ(TechnologyOrThrow("lte", "f.json", 0, ""), Technology::kLte);
+  for (const char* bad : {"WiFi", "fused", "", "lte "}) {
+    try {
+      TechnologyOrThrow(bad, "f.json", 3, "scans[2].technology");
+      ADD_FAILURE() << bad;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "f.json");
+      EXPECT_EQ(e.line(), 3);
+      EXPECT_EQ(std::string(e.what()),
+                std::string("f.json:3: scans[2].technology: '") + bad + "' is not wifi or lte");
+    }
+  }
+  try {
+    TechnologyOrThrow("bt", "--technology", 0, "");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "--technology: 'bt' is not wifi or lte");
+  }
 }
 
 TEST(ParseInt, RejectsFractions) {

@@ -303,6 +303,17 @@ TEST(ModelIo, RoundTripAndRejection) {
   EXPECT_TRUE(ReadRadioModelJson(dir + "/v1.json").quantile_levels.empty());
   WriteText(dir + "/bad.json", "{\"schema\": ");
   EXPECT_THROW(ReadRadioModelJson(dir + "/bad.json"), InputError);
+  // A stage on one technology reads only a model of it.
+  EXPECT_EQ(ReadRadioModelJson(dir + "/model.json", Technology::kLte).num_pairs, m.num_pairs);
+  try {
+    ReadRadioModelJson(dir + "/model.json", Technology::kWifi);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), dir + "/model.json");
+    EXPECT_STREQ(e.what(), (dir + "/model.json: technology: the model is for lte, the stage runs "
+                                  "on wifi")
+                               .c_str());
+  }
 }
 
 }  // namespace
