@@ -9,16 +9,31 @@ std::optional<Se2> InterpolateAt(const Trajectory& trajectory, double t_s, doubl
   return PoseInSessions(trajectory, t_s, {}, 0.0, tolerance_s);
 }
 
+namespace {
+
+// Index of the first pose at or after t_s (trajectory.size() when none).
+size_t FirstAtOrAfter(const Trajectory& trajectory, double t_s) {
+  auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t_s,
+                             [](const StampedPose& p, double t) { return p.t_s < t; });
+  return static_cast<size_t>(it - trajectory.begin());
+}
+
+// BetweenSessions for t_s bracketed by poses b - 1 and b (b = FirstAtOrAfter(t_s)).
+bool InGap(const Trajectory& trajectory, const std::vector<double>& segment_starts_s, double t_s,
+           size_t b, double tolerance_s) {
+  if (segment_starts_s.empty() || b == 0 || b >= trajectory.size()) return false;
+  const StampedPose& after = trajectory[b];
+  const StampedPose& before = trajectory[b - 1];
+  if (t_s - before.t_s <= tolerance_s || after.t_s - t_s <= tolerance_s) return false;
+  return SessionOf(segment_starts_s, before.t_s) != SessionOf(segment_starts_s, after.t_s);
+}
+
+}  // namespace
+
 bool BetweenSessions(const Trajectory& trajectory, const std::vector<double>& segment_starts_s,
                      double t_s, double tolerance_s) {
   if (segment_starts_s.empty() || trajectory.empty()) return false;
-  auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t_s,
-                             [](const StampedPose& p, double t) { return p.t_s < t; });
-  if (it == trajectory.begin() || it == trajectory.end()) return false;
-  const StampedPose& b = *it;
-  const StampedPose& a = *(it - 1);
-  if (t_s - a.t_s <= tolerance_s || b.t_s - t_s <= tolerance_s) return false;
-  return SessionOf(segment_starts_s, a.t_s) != SessionOf(segment_starts_s, b.t_s);
+  return InGap(trajectory, segment_starts_s, t_s, FirstAtOrAfter(trajectory, t_s), tolerance_s);
 }
 
 std::optional<TrajectoryPoint> LocateInSessions(const Trajectory& trajectory, double t_s,
@@ -28,9 +43,7 @@ std::optional<TrajectoryPoint> LocateInSessions(const Trajectory& trajectory, do
   if (t_s < trajectory.front().t_s - tolerance_s || t_s > trajectory.back().t_s + tolerance_s) {
     return std::nullopt;
   }
-  auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t_s,
-                             [](const StampedPose& p, double t) { return p.t_s < t; });
-  const size_t b = static_cast<size_t>(it - trajectory.begin());
+  const size_t b = FirstAtOrAfter(trajectory, t_s);  // The one search.
   TrajectoryPoint point;
   point.t_s = t_s;
   if (b == 0 || b == trajectory.size()) {
@@ -38,7 +51,7 @@ std::optional<TrajectoryPoint> LocateInSessions(const Trajectory& trajectory, do
     return point;
   }
   const size_t a = b - 1;
-  if (BetweenSessions(trajectory, segment_starts_s, t_s, tolerance_s)) {
+  if (InGap(trajectory, segment_starts_s, t_s, b, tolerance_s)) {
     const double after_end_s = t_s - trajectory[a].t_s, before_start_s = trajectory[b].t_s - t_s;
     if (std::min(after_end_s, before_start_s) > snap_s) return std::nullopt;
     point.a = point.b = after_end_s <= before_start_s ? a : b;

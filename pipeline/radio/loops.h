@@ -31,7 +31,7 @@ struct RadioLoopOptions {
   // Candidates must have an Eq. 2 similarity above this. The paper uses 0.7 (configs/paper.yaml);
   // on the sample worlds 0.7 admits tens of thousands of closures between places 20+ m apart
   // and WiFi SLAM ends worse than odometry, while 0.9 with thinning and the linear transform
-  // gives 3.0 m against odometry's 12.4 m (docs/results.md).
+  // beats odometry (docs/results.md, `make results`: the defaults beside the paper's settings).
   double min_similarity = 0.9;
   // Thinning 1 (0 = off): for each fingerprint i, its accepted partners j (j > i) are split into
   // clusters of consecutive fingerprints whose travelled distances differ by less than this (m);

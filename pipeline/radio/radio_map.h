@@ -32,7 +32,10 @@ struct RadioMapOptions {
   // A fingerprint in the gap between two sessions of the trajectory, at most this long (s)
   // after the earlier session's last pose or before the later one's first, is placed at that
   // pose; farther into the gap it is left out (never interpolated across the gap), as
-  // radio_loops.session_end_snap_s places the graph's nodes (LocateInSessions).
+  // radio_loops.session_end_snap_s places the graph's nodes (LocateInSessions). Set both alike
+  // (tests/stages/configs_test.cc checks every file in configs/). Why two keys: each stage reads
+  // its own section only, and no file read by both carries it (the model records training,
+  // which snaps nothing: it learns from measured motion only).
   double session_end_snap_s = 2.0;
 
   void Visit(FieldVisitor& v);

@@ -36,6 +36,29 @@ TEST(Trajectory, NeverInterpolatesAcrossASessionStart) {
   EXPECT_NEAR(PoseInSessions(t, 6.0, starts)->x(), 3.0, 1e-12);
 }
 
+// LocateInSessions (one search of the trajectory) agrees with BetweenSessions (its own search)
+// at every time on a 1 ms grid over three sessions, poses included.
+TEST(Trajectory, LocateInSessionsSnapsExactlyWhereBetweenSessions) {
+  Trajectory t = Line();
+  t.erase(t.begin() + 7, t.begin() + 9);  // Sessions [0, 6], [9, 10] ...
+  t.erase(t.begin() + 3);  // ... and a gap inside session 0, which is no session gap.
+  const std::vector<double> starts = {9.0};
+  int snapped = 0, interpolated = 0;
+  for (int k = -100; k <= 10100; ++k) {
+    const double t_s = 1e-3 * k;
+    const auto point = LocateInSessions(t, t_s, starts, 10.0);
+    if (t_s < -1e-6 || t_s > 10.0 + 1e-6) {
+      EXPECT_FALSE(point.has_value()) << t_s;
+      continue;
+    }
+    ASSERT_TRUE(point.has_value()) << t_s;
+    EXPECT_EQ(point->snapped, BetweenSessions(t, starts, t_s)) << t_s;
+    (point->snapped ? snapped : interpolated)++;
+  }
+  EXPECT_EQ(snapped, 2999);  // (6, 9) s open, on the grid, less the 1e-6 s tolerance.
+  EXPECT_EQ(interpolated, 10001 - 2999);
+}
+
 TEST(Trajectory, SnapsATimeInASessionGapToTheNearerSessionEnd) {
   // Session 0 ends at 4 s (x = 2 m); session 1 starts at 8 s (x = 4 m in its own frame).
   Trajectory t = Line();
