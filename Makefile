@@ -182,6 +182,16 @@ $(call NOW,scripts/identity.sh -c $(C) $(I) config=$(CONFIG) world=$(WORLD) \
   radio_world=$(RADIO_WORLD) log=$(if $(LOG),@$(LOG)$(COMMA))$(LOG_CONFIG) \
   campaign=$(CAMPAIGN_IDENTITY) -- $(BIN)/rs-config --in $(CONFIG) --out-dir $(C))
 endif
+# lidar_loops.chain_seed as the stages will read it: the ICP chain's trajectory is built for the
+# LiDAR loop search with radio only when the search uses it (CHAIN_TRAJ below).
+ifneq ($(filter-out $(NON_PIPELINE_GOALS),$(MAKECMDGOALS)),)
+ifneq ($(LIDAR),0)
+CHAIN_SEED := $(shell $(BIN)/rs-config --in $(C)/lidar_loops.yaml --get lidar_loops.chain_seed)
+ifeq ($(filter true false,$(CHAIN_SEED)),)
+  $(error rs-config --get lidar_loops.chain_seed on $(C)/lidar_loops.yaml failed)
+endif
+endif
+endif
 # A section file that went missing (precious: not an intermediate file to delete).
 .PRECIOUS: $(C)/%.yaml
 $(C)/%.yaml:
@@ -233,6 +243,8 @@ else
   SEED_TRAJ := $(R)/traj_wifi.json
   RADIO_LOOPS := $(R)/loops_wifi.json
 endif
+# The second seed of the LiDAR loop search with radio (lidar_loops.chain_seed), else none.
+CHAIN_TRAJ := $(if $(RADIO_LOOPS),$(if $(filter true,$(CHAIN_SEED)),$(L)/traj_icp.json))
 ifeq ($(LIDAR),1)
   LIDAR_TRAJ := $(L)/traj_lidar.json
   pipeline: $(if $(TECHS),radio) lidar $(D)/evaluate.d
@@ -384,8 +396,9 @@ $(1) $(5) &: $(P)/odometry.json $(L)/icp.json $(2) $(RADIO_LOOPS) $(3) \
 	  --config $(C)/optimize_lidar.yaml --out $(firstword $(1)) $(strip $(4)) --depfile $(5)
 endef
 # The ICP chain alone (optimize_lidar options): RADIO=0, the current estimate that seeds the
-# first LiDAR loop search; with radio, the second seed of both searches (--chain-trajectory,
-# lidar_loops.chain_seed: candidates around it are joined with the radio-seeded ones).
+# first LiDAR loop search; with radio and lidar_loops.chain_seed, the second seed of both
+# searches (--chain-trajectory: candidates around it are joined with the radio-seeded ones);
+# with radio and chain_seed off, nothing asks for it and it is not built.
 $(L)/traj_icp.json $(D)/optimize_icp.d &: $(P)/odometry.json $(L)/icp.json \
     $(C)/optimize_lidar.yaml $(BIN)/rs-optimize
 	$(call CLEAN_TMP,$(L)/traj_icp.json)
@@ -397,14 +410,14 @@ $(L)/traj_icp.json $(D)/optimize_icp.d &: $(P)/odometry.json $(L)/icp.json \
 # ICP chain) says the robot came back (with lidar_loops.chain_seed, joined with those around
 # the ICP chain); then the first Radio+LiDAR optimisation.
 $(eval $(call LIDAR_LOOPS,$(L)/loops_radio_seeded.json,$(SEED_TRAJ),\
-  $(D)/lidar_loops_radio_seeded.d,$(if $(RADIO_LOOPS),$(L)/traj_icp.json)))
+  $(D)/lidar_loops_radio_seeded.d,$(CHAIN_TRAJ)))
 $(eval $(call OPTIMIZE_LIDAR,$(L)/traj_lidar_pass1.json,$(L)/loops_radio_seeded.json,\
   $(SEED_TRAJ),,$(D)/optimize_lidar_pass1.d))
 # Pass 2: the same search seeded by the pass-1 trajectory, whose metre-level radio errors
 # are gone, finds the revisits the radio trajectory placed too far apart; then the final
 # optimisation.
 $(eval $(call LIDAR_LOOPS,$(L)/loops_lidar.json,$(L)/traj_lidar_pass1.json,$(D)/lidar_loops.d,\
-  $(if $(RADIO_LOOPS),$(L)/traj_icp.json)))
+  $(CHAIN_TRAJ)))
 $(eval $(call OPTIMIZE_LIDAR,$(L)/traj_lidar.json $(L)/traj_lidar.tum $(L)/graph_lidar.g2o \
   $(L)/graph_lidar_optimized.g2o,$(L)/loops_lidar.json,$(L)/traj_lidar_pass1.json,\
   --out-tum $(L)/traj_lidar.tum --out-g2o $(L)/graph_lidar.g2o \

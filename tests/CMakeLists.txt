@@ -43,6 +43,15 @@ add_test(NAME stage.optimize_g2o
     ${PROJECT_BINARY_DIR}/bin ${PROJECT_BINARY_DIR}/stage_optimize_g2o)
 set_tests_properties(stage.optimize_g2o PROPERTIES PASS_REGULAR_EXPRESSION "^ok")
 
+# lidar/traj_icp.json is planned only where a stage reads it (lidar_loops.chain_seed, RADIO=0).
+if(RADIOSLAM_WITH_LIDAR)
+  add_test(NAME stages.chain_seed_plan
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stages/chain_seed_test.sh ${PROJECT_SOURCE_DIR}
+      ${PROJECT_BINARY_DIR})
+  set_tests_properties(stages.chain_seed_plan PROPERTIES PASS_REGULAR_EXPRESSION "^ok"
+    ENVIRONMENT "MAKEFLAGS=;MAKELEVEL=;MFLAGS=")
+endif()
+
 # Real smartphone traces (ILC 2.0, ../shared): WiFi SLAM with PDR odometry. Skipped (exit 77)
 # when the shared datasets are absent.
 set(RS_ILC20_DIR ${PROJECT_SOURCE_DIR}/../shared/datasets/ilc20-site1-F1)

@@ -2,10 +2,12 @@
 
 #include <charconv>
 
+#include "pipeline/core/error.h"
 #include "pipeline/eval/evaluate.h"
 #include "pipeline/eval/outliers.h"
 #include "pipeline/graph/optimize.h"
 #include "pipeline/io/config_sections.h"
+#include "pipeline/io/json_util.h"
 #include "pipeline/pdr/ilc_campaign.h"
 #include "pipeline/radio/loops.h"
 #include "pipeline/radio/model.h"
@@ -149,6 +151,23 @@ const std::vector<SectionEntry>& RegisteredSections() {
 void ValidateConfigFile(const std::string& path) {
   LoadConfigSection(path, "", [](FieldVisitor&) {});  // Sections and syntax.
   for (const SectionEntry& e : RegisteredSections()) e.load(path);
+}
+
+std::string EffectiveConfigValue(const std::string& path, const std::string& dotted_key) {
+  const size_t dot = dotted_key.find('.');
+  const std::string section = dotted_key.substr(0, dot);
+  for (const SectionEntry& e : RegisteredSections()) {
+    if (e.section != section || dot == std::string::npos) continue;
+    Json value = Json::parse(path.empty() ? e.defaults() : e.load(path));
+    for (const std::string& key : SplitFields(dotted_key.substr(dot + 1), '.')) {
+      if (!value.is_object() || !value.contains(key)) value = Json();
+      if (value.is_null()) break;
+      value = Json(value.at(key));
+    }
+    if (value.is_null() || value.is_object()) break;
+    return value.is_string() ? value.get<std::string>() : value.dump();
+  }
+  throw InputError("--get", 0, "'" + dotted_key + "' is no key of a registered section");
 }
 
 std::string DefaultConfigYaml() {

@@ -27,6 +27,12 @@ const std::vector<SectionEntry>& RegisteredSections();
 // Loads and checks every registered section of a config file; throws InputError.
 void ValidateConfigFile(const std::string& path);
 
+// The effective value of one key ("section.key", groups dotted: "parse.ilc20.anchor") in the
+// config file at `path` ("" = the defaults): the section loaded and checked as its stage loads
+// it, the value as text (true / false, a number as JSON writes it, a string as is, a list as
+// JSON). InputError naming "--get" for an unknown section or key, or a group.
+std::string EffectiveConfigValue(const std::string& path, const std::string& dotted_key);
+
 // Every registered section with its defaults and doc comments: the body of
 // configs/default.yaml (after its header comment).
 std::string DefaultConfigYaml();

@@ -5,6 +5,9 @@
 //   --in F --out-dir D           the same for every registered section in one call:
 //                                D/<section>.yaml, each rewritten only when it changes.
 //   --write-defaults O           configs/default.yaml regenerated from the stages' options.
+//   [--in F] --get SECTION.KEY   prints one key's effective value (F's, else the default), for
+//                                the Makefile (e.g. lidar_loops.chain_seed).
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -41,10 +44,18 @@ int main(int argc, char** argv) {
        rs::ValueFlag("section", "SECTION", "section to extract, e.g. train"),
        {"out", "one-section config file", false, true},
        {"out-dir", "directory for one <section>.yaml per registered section", false, true},
-       {"write-defaults", "write the default configuration here", false, true}}};
+       {"write-defaults", "write the default configuration here", false, true},
+       rs::ValueFlag("get", "SECTION.KEY",
+                     "print the effective value of one key of --in (without --in: its default)")}};
   return rs::RunStage(spec, argc, argv, [&](const rs::Args& args) {
     if (args.Has("write-defaults")) {
       rs::WriteTextAtomically(args.Get("write-defaults"), kHeader + rs::DefaultConfigYaml());
+      return;
+    }
+    if (args.Has("get")) {
+      const std::string in = args.Has("in") ? args.Get("in") : "";
+      if (!in.empty()) rs::ValidateConfigFile(in);
+      std::printf("%s\n", rs::EffectiveConfigValue(in, args.Get("get")).c_str());
       return;
     }
     const bool one = args.Has("section") && args.Has("out") && !args.Has("out-dir");

@@ -27,6 +27,38 @@ TEST(Configs, EveryFileLoadsAndChecks) {
   EXPECT_GE(files, 1);
 }
 
+// One key's effective value (rs-config --get, which the Makefile reads lidar_loops.chain_seed by).
+TEST(Configs, EffectiveValueOfOneKey) {
+  const std::string path = std::string(RS_BINARY_DIR) + "/get_test.yaml";
+  std::ofstream(path) << "parse:\n  ilc20:\n    anchor: first_waypoint\n"
+                         "radio_loops:\n  min_similarity: 0.85\n";
+  EXPECT_EQ(EffectiveConfigValue(path, "parse.ilc20.anchor"), "first_waypoint");
+  EXPECT_EQ(EffectiveConfigValue(path, "parse.ilc20.pdr.weinberg_k"), "0.38");  // Default.
+  EXPECT_EQ(EffectiveConfigValue(path, "radio_loops.min_similarity"), "0.85");
+  EXPECT_EQ(EffectiveConfigValue("", "radio_loops.min_similarity"), "0.9");
+  EXPECT_EQ(EffectiveConfigValue("", "parse.lidar_stride"), "1");
+#ifdef RS_WITH_LIDAR
+  EXPECT_EQ(EffectiveConfigValue("", "lidar_loops.chain_seed"), "false");
+#endif
+  for (const char* bad :
+       {"parse.ilc20", "parse.nope", "nope.key", "parse", "parse.ilc20..anchor"}) {
+    EXPECT_THROW(EffectiveConfigValue(path, bad), InputError) << bad;
+  }
+}
+
+// radio_loops.session_end_snap_s places the fingerprints on the odometry (the graph's nodes),
+// radio_map.session_end_snap_s on the optimised trajectory: two stages, two sections, one
+// meaning. Every config in configs/ gives them the same value (radio_map.h says why two keys).
+TEST(Configs, SessionEndSnapAgreesBetweenRadioLoopsAndRadioMap) {
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(kConfigs)) {
+    if (entry.path().extension() != ".yaml") continue;
+    const std::string p = entry.path().string();
+    EXPECT_EQ(EffectiveConfigValue(p, "radio_loops.session_end_snap_s"),
+              EffectiveConfigValue(p, "radio_map.session_end_snap_s"))
+        << p;
+  }
+}
+
 void CollectKeys(const YAML::Node& node, const std::string& prefix, std::vector<std::string>* out) {
   for (const auto& kv : node) {
     const std::string key = prefix + kv.first.as<std::string>();
