@@ -137,7 +137,6 @@ RadioModel ReadRadioModelJson(const std::string& path);
 // technology is an InputError naming the file and its field "technology".
 RadioModel ReadRadioModelJson(const std::string& path, Technology technology);
 
-// PNG of the bins' mean +- std and the fitted lookup against similarity (like paper Fig. 3).
-void SaveModelPlot(const std::string& path, const RadioModel& model);
+// Its plot: SaveModelPlot in pipeline/radio/radio_plots.h (rs_radio_plots).
 
 }  // namespace rs::radio

@@ -72,12 +72,6 @@ void WriteRadioMapCsv(const std::string& path, const RadioMap& map);
 // Transmitters ranked for heatmaps (most observations first); at most `count`.
 std::vector<int> RankTransmitters(const RadioMap& map, int count);
 
-// Writes heatmap_<k>_<technology>.png (with its grid .pgm + .yaml) for the ranked
-// transmitters and coverage_<technology>.png into `dir` (created if needed); with `map_grid`
-// (the occupancy map's map.yaml, ReadMapServerGrid) also heatmap_<k>_<technology>_on_map.pgm
-// + .yaml, the heatmap resampled onto exactly that grid. Returns the written paths.
-std::vector<std::string> SaveRadioMapPlots(const std::string& dir, const RadioMap& map,
-                                           const RadioMapOptions& options,
-                                           const MapServerGrid* map_grid = nullptr);
+// Its plots (heatmaps, coverage): SaveRadioMapPlots in pipeline/radio/radio_plots.h.
 
 }  // namespace rs::radio

@@ -1,13 +1,11 @@
-// Figures of the radio layer: the distance model (paper Fig. 3 style), RSS heatmaps and the
-// coverage of the radio map.
+#include "pipeline/radio/radio_plots.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
 
-#include "pipeline/radio/model.h"
-#include "pipeline/radio/radio_map.h"
 #include "pipeline/viz/plot.h"
 
 namespace rs::radio {

@@ -9,6 +9,7 @@
 #include "pipeline/io/formats.h"
 #include "pipeline/radio/model.h"
 #include "pipeline/radio/radio_map.h"
+#include "pipeline/radio/radio_plots.h"
 
 namespace {
 

@@ -4,6 +4,7 @@
 #include "pipeline/app/stage.h"
 #include "pipeline/io/formats.h"
 #include "pipeline/radio/model.h"
+#include "pipeline/radio/radio_plots.h"
 
 int main(int argc, char** argv) {
   const rs::StageSpec spec{

@@ -12,6 +12,7 @@
 #include "pipeline/io/map_server.h"
 #include "pipeline/map/occupancy.h"
 #include "pipeline/radio/radio_map.h"
+#include "pipeline/radio/radio_plots.h"
 #include "tests/io/test_util.h"
 
 namespace rs {

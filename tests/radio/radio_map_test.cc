@@ -10,6 +10,7 @@
 #include "pipeline/io/atomic_file.h"
 #include "pipeline/io/json_util.h"
 #include "pipeline/radio/radio_map.h"
+#include "pipeline/radio/radio_plots.h"
 #include "synthetic_world.h"
 #include "tests/io/test_util.h"
 
