@@ -32,7 +32,10 @@ struct RadioMapOptions {
   // A fingerprint in the gap between two sessions of the trajectory, at most this long (s)
   // after the earlier session's last pose or before the later one's first, is placed at that
   // pose; farther into the gap it is left out (never interpolated across the gap), as
-  // radio_loops.session_end_snap_s places the graph's nodes (LocateInSessions).
+  // radio_loops.session_end_snap_s places the graph's nodes (LocateInSessions). Set both alike
+  // (tests/stages/configs_test.cc checks every file in configs/). Why two keys: each stage reads
+  // its own section only, and no file read by both carries it (the model records training,
+  // which snaps nothing: it learns from measured motion only).
   double session_end_snap_s = 2.0;
 
   void Visit(FieldVisitor& v);
@@ -69,12 +72,6 @@ void WriteRadioMapCsv(const std::string& path, const RadioMap& map);
 // Transmitters ranked for heatmaps (most observations first); at most `count`.
 std::vector<int> RankTransmitters(const RadioMap& map, int count);
 
-// Writes heatmap_<k>_<technology>.png (with its grid .pgm + .yaml) for the ranked
-// transmitters and coverage_<technology>.png into `dir` (created if needed); with `map_grid`
-// (the occupancy map's map.yaml, ReadMapServerGrid) also heatmap_<k>_<technology>_on_map.pgm
-// + .yaml, the heatmap resampled onto exactly that grid. Returns the written paths.
-std::vector<std::string> SaveRadioMapPlots(const std::string& dir, const RadioMap& map,
-                                           const RadioMapOptions& options,
-                                           const MapServerGrid* map_grid = nullptr);
+// Its plots (heatmaps, coverage): SaveRadioMapPlots in pipeline/radio/radio_plots.h.
 
 }  // namespace rs::radio
