@@ -270,8 +270,9 @@ OptimizeResult RunOptimize(const OptimizeInputs& inputs, const OptimizeOptions& 
   const SolverOptions solver = options.Solver();
   GncOptions gnc = options.gnc;
   if (gnc.start == "auto") gnc.start = given ? "initial" : "least_squares";
-  result.summary = SolveRobust(graph, solver, gnc, &result.robust, EdgeSimilarity(graph, files),
-                               EdgeSupport(graph, files, inputs.odometry, gnc.consistency));
+  result.summary =
+      SolveRobust(graph, solver, gnc, &result.robust, EdgeSimilarity(graph, files),
+                  EdgeSupport(graph, files, inputs.odometry, gnc.consistency, segment_starts_s));
   result.trajectory = DensifyByOdometry(NodeTrajectory(graph), inputs.odometry, segment_starts_s);
   result.trajectory_session_starts_s = SessionStartsOn(
       result.trajectory, segment_starts_s, inputs.session_names, &result.trajectory_session_names);

@@ -110,13 +110,15 @@ void GncOptions::Check() const {
 }
 
 std::vector<int> EdgeSupport(const PoseGraph& graph, const std::vector<ConstraintFile>& files,
-                             const Trajectory& odometry, const radio::ConsistencyOptions& options) {
+                             const Trajectory& odometry, const radio::ConsistencyOptions& options,
+                             const std::vector<double>& segment_starts_s) {
   std::vector<int> out(graph.edges.size(), -1);
   if (options.method == "none") return out;
   std::vector<Constraint> all;
   for (const ConstraintFile& f : files)
     all.insert(all.end(), f.constraints.begin(), f.constraints.end());
-  const std::vector<int> by_constraint = radio::CountSupport(all, odometry, options, nullptr);
+  const std::vector<int> by_constraint =
+      radio::CountSupport(all, odometry, options, nullptr, segment_starts_s);
   for (size_t k = 0; k < graph.edges.size(); ++k) {
     const int c = graph.edges[k].constraint_index;
     if (c >= 0 && c < static_cast<int>(by_constraint.size())) out[k] = by_constraint[c];

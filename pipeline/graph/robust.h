@@ -114,11 +114,12 @@ double EdgeWhitenedNorm(const PoseGraph& graph, const GraphEdge& e, double epsil
 
 // Per graph edge: the supporters of its constraint by the sequence consistency test
 // (radio::CountSupport over all constraints of `files`, concatenated in the order of
-// GraphEdge::constraint_index, against `odometry`); -1 where the test does not apply (an edge
-// without a constraint, not a distance constraint, an end outside the odometry) and everywhere
-// for method "none".
+// GraphEdge::constraint_index, against `odometry` with its sessions `segment_starts_s`); -1
+// where the test does not apply (an edge without a constraint, not a distance constraint, an
+// end outside the odometry) and everywhere for method "none".
 std::vector<int> EdgeSupport(const PoseGraph& graph, const std::vector<ConstraintFile>& files,
-                             const Trajectory& odometry, const radio::ConsistencyOptions& options);
+                             const Trajectory& odometry, const radio::ConsistencyOptions& options,
+                             const std::vector<double>& segment_starts_s = {});
 
 // Solves the graph in place. Families whose LossSpec type is "gnc" (scale = TLS threshold c
 // in sigmas) are re-weighted by GNC-TLS; the first solve is least squares on them (or

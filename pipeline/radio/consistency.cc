@@ -5,6 +5,7 @@
 #include <map>
 #include <numeric>
 #include <sstream>
+#include <tuple>
 #include <utility>
 
 #include "pipeline/core/error.h"
@@ -34,11 +35,12 @@ void ConsistencyOptions::Check() const {
 
 namespace {
 
-// A closure's ends on the odometry: travelled distance and position of each end.
+// A closure's ends on the odometry: travelled distance, position and session of each end.
 struct Ends {
   bool valid = false;
   double s_i = 0, s_j = 0;
   Eigen::Vector2d p_i, p_j;
+  int session_i = 0, session_j = 0;
 };
 
 double TravelAt(const Trajectory& odo, const std::vector<double>& path_m, double t) {
@@ -52,7 +54,8 @@ double TravelAt(const Trajectory& odo, const std::vector<double>& path_m, double
   return path_m[k - 1] + w * (path_m[k] - path_m[k - 1]);
 }
 
-std::vector<Ends> Locate(const std::vector<Constraint>& closures, const Trajectory& odometry) {
+std::vector<Ends> Locate(const std::vector<Constraint>& closures, const Trajectory& odometry,
+                         const std::vector<double>& segment_starts_s) {
   const std::vector<double> path_m = CumulativeDistance(odometry);
   std::vector<Ends> out(closures.size());
   for (size_t k = 0; k < closures.size(); ++k) {
@@ -67,8 +70,24 @@ std::vector<Ends> Locate(const std::vector<Constraint>& closures, const Trajecto
     e.s_j = TravelAt(odometry, path_m, std::max(c.t_i_s, c.t_j_s));
     e.p_i = a->translation();
     e.p_j = b->translation();
+    e.session_i = SessionOf(segment_starts_s, std::min(c.t_i_s, c.t_j_s));
+    e.session_j = SessionOf(segment_starts_s, std::max(c.t_i_s, c.t_j_s));
   }
   return out;
+}
+
+// Travel (m) at the first and the last odometry pose of each session (`segment_starts_s` as
+// SessionOf; one session when empty): where each session's path starts and ends.
+std::vector<std::pair<double, double>> SessionTravelSpans(
+    const Trajectory& odometry, const std::vector<double>& segment_starts_s) {
+  std::vector<std::pair<double, double>> spans;
+  const std::vector<double> path_m = CumulativeDistance(odometry);
+  for (size_t k = 0; k < odometry.size(); ++k) {
+    const size_t session = static_cast<size_t>(SessionOf(segment_starts_s, odometry[k].t_s));
+    while (spans.size() <= session) spans.emplace_back(path_m[k], path_m[k]);
+    spans[session].second = path_m[k];
+  }
+  return spans;
 }
 
 // The pairwise test of the header for closures c and d with located ends.
@@ -82,19 +101,38 @@ bool PairConsistent(const Constraint& c, const Ends& ec, const Constraint& d, co
   return std::abs(a - b) <= bound;
 }
 
-// An end of the closure lies within window_m of the odometry path's start or end.
-bool NearPathEnd(const Ends& e, double path_end_m, double window_m) {
-  const auto near = [&](double s) { return s < window_m || s > path_end_m - window_m; };
-  return near(e.s_i) || near(e.s_j);
+// An end of the closure lies within window_m of the start or the end of its session's path
+// (spans: SessionTravelSpans), where a run of matches is cut short.
+bool NearPathEnd(const Ends& e, const std::vector<std::pair<double, double>>& spans,
+                 double window_m) {
+  const auto near = [&](double s, int session) {
+    if (session < 0 || session >= static_cast<int>(spans.size())) return true;
+    const auto& [start_m, end_m] = spans[static_cast<size_t>(session)];
+    return s < start_m + window_m || s > end_m - window_m;
+  };
+  return near(e.s_i, e.session_i) || near(e.s_j, e.session_j);
+}
+
+// d can support c: its ends lie within window_m of c's along both passes, in the same sessions
+// (odometry displacements across a session gap are not measured), and it shares no fingerprint
+// with c (not an independent match).
+bool Neighbour(const Constraint& c, const Ends& e, const Constraint& d, const Ends& f,
+               double window_m) {
+  if (std::abs(f.s_j - e.s_j) > window_m) return false;
+  if (f.session_i != e.session_i || f.session_j != e.session_j) return false;
+  const double ti = std::min(c.t_i_s, c.t_j_s), tj = std::max(c.t_i_s, c.t_j_s);
+  const double ui = std::min(d.t_i_s, d.t_j_s), uj = std::max(d.t_i_s, d.t_j_s);
+  return ti != ui && tj != uj;
 }
 
 }  // namespace
 
 std::vector<int> CountSupport(const std::vector<Constraint>& closures, const Trajectory& odometry,
-                              const ConsistencyOptions& options, ConsistencyStats* stats) {
+                              const ConsistencyOptions& options, ConsistencyStats* stats,
+                              const std::vector<double>& segment_starts_s) {
   ConsistencyStats local;
   local.num_input = static_cast<long long>(closures.size());
-  const std::vector<Ends> ends = Locate(closures, odometry);
+  const std::vector<Ends> ends = Locate(closures, odometry, segment_starts_s);
   // Located closures sorted by the first end's travel.
   std::vector<int> order;
   for (size_t k = 0; k < ends.size(); ++k) {
@@ -105,7 +143,7 @@ std::vector<int> CountSupport(const std::vector<Constraint>& closures, const Tra
   std::vector<double> s_sorted;
   for (int k : order) s_sorted.push_back(ends[k].s_i);
   std::vector<int> support(closures.size(), -1);
-  const double path_end_m = odometry.empty() ? 0.0 : CumulativeDistance(odometry).back();
+  const auto spans = SessionTravelSpans(odometry, segment_starts_s);
   for (int k : order) {
     const Ends& e = ends[k];
     const Constraint& c = closures[k];
@@ -115,18 +153,15 @@ std::vector<int> CountSupport(const std::vector<Constraint>& closures, const Tra
     for (auto it = lo; it != hi; ++it) {
       const int m = order[it - s_sorted.begin()];
       const Ends& f = ends[m];
-      if (m == k || std::abs(f.s_j - e.s_j) > options.window_m) continue;
       const Constraint& d = closures[m];
-      const double ti = std::min(c.t_i_s, c.t_j_s), tj = std::max(c.t_i_s, c.t_j_s);
-      const double ui = std::min(d.t_i_s, d.t_j_s), uj = std::max(d.t_i_s, d.t_j_s);
-      if (ti == ui || tj == uj) continue;  // Shares a fingerprint: not an independent match.
+      if (m == k || !Neighbour(c, e, d, f, options.window_m)) continue;
       ++local.pairs_tested;
       if (PairConsistent(c, e, d, f, options)) ++n;
     }
-    // A run that the odometry's start or end cuts short cannot show its supporters: such a
+    // A run that a session's start or end cuts short cannot show its supporters: such a
     // closure is not judged (kNotJudged) unless it has enough anyway.
     support[k] =
-        n < options.min_support && NearPathEnd(e, path_end_m, options.window_m) ? kNotJudged : n;
+        n < options.min_support && NearPathEnd(e, spans, options.window_m) ? kNotJudged : n;
   }
   if (stats != nullptr) *stats = local;
   return support;
@@ -134,15 +169,16 @@ std::vector<int> CountSupport(const std::vector<Constraint>& closures, const Tra
 
 std::vector<Constraint> FilterConsistent(const std::vector<Constraint>& closures,
                                          const Trajectory& odometry,
-                                         const ConsistencyOptions& options,
-                                         ConsistencyStats* stats) {
+                                         const ConsistencyOptions& options, ConsistencyStats* stats,
+                                         const std::vector<double>& segment_starts_s) {
   ConsistencyStats local;
   local.num_input = static_cast<long long>(closures.size());
   if (options.method == "none") {
     if (stats != nullptr) *stats = local;
     return closures;
   }
-  const std::vector<int> support = CountSupport(closures, odometry, options, &local);
+  const std::vector<int> support =
+      CountSupport(closures, odometry, options, &local, segment_starts_s);
   std::vector<Constraint> out;
   for (size_t k = 0; k < closures.size(); ++k) {
     // Constraints the test cannot locate (support -1) are kept.
@@ -208,7 +244,8 @@ Constraint Combine(const std::vector<Constraint>& closures, const std::vector<in
 
 std::vector<Constraint> MergeClosures(const std::vector<Constraint>& closures,
                                       const Trajectory& odometry, const MergeOptions& options,
-                                      MergeStats* stats) {
+                                      MergeStats* stats,
+                                      const std::vector<double>& segment_starts_s) {
   MergeStats local;
   local.num_input = static_cast<long long>(closures.size());
   if (options.cell_m <= 0.0) {
@@ -216,16 +253,17 @@ std::vector<Constraint> MergeClosures(const std::vector<Constraint>& closures,
     if (stats != nullptr) *stats = local;
     return closures;
   }
-  const std::vector<Ends> ends = Locate(closures, odometry);
-  // Per cell (source, cell of s_i, cell of s_j): its members; per input: the cell it starts.
-  std::map<std::pair<std::string, std::pair<long long, long long>>, std::vector<int>> cells;
+  const std::vector<Ends> ends = Locate(closures, odometry, segment_starts_s);
+  // Per cell (source, sessions of both ends, cell of s_i, cell of s_j): its members; per
+  // input: the cell it starts. A cell never spans a session gap.
+  using CellKey = std::tuple<std::string, int, int, long long, long long>;
+  std::map<CellKey, std::vector<int>> cells;
   std::vector<std::vector<int>*> starts(closures.size(), nullptr);
   for (size_t k = 0; k < closures.size(); ++k) {
     if (!ends[k].valid || !(closures[k].sigma_m > 0.0)) continue;
-    const auto key = std::make_pair(
-        closures[k].source,
-        std::make_pair(static_cast<long long>(std::floor(ends[k].s_i / options.cell_m)),
-                       static_cast<long long>(std::floor(ends[k].s_j / options.cell_m))));
+    const CellKey key(closures[k].source, ends[k].session_i, ends[k].session_j,
+                      static_cast<long long>(std::floor(ends[k].s_i / options.cell_m)),
+                      static_cast<long long>(std::floor(ends[k].s_j / options.cell_m)));
     std::vector<int>& members = cells[key];
     if (members.empty()) starts[k] = &members;
     members.push_back(static_cast<int>(k));

@@ -11,9 +11,11 @@
 //     b = p_j' - p_j the odometry displacements along each pass (their relative rotation is
 //     unknown), the triangle inequality gives | |a| - |b| | <= |p_i - p_j| + |p_i' - p_j'|, so
 //     | |a| - |b| | <= d + d' + k sqrt(sigma^2 + sigma'^2) + drift (|s_i' - s_i| + |s_j' - s_j|).
-// A closure is kept with at least min_support supporters, or when it has fewer but an end lies
-// within window_m of the odometry path's start or end, where the run of a true revisit is cut
-// short (not judged; e.g. the closure of a route's last stretch with its first).
+// A supporter's ends lie in the same sessions as c's (segment_starts_s as SessionOf; the
+// odometry displacement across a session gap is not measured). A closure is kept with at least
+// min_support supporters, or when it has fewer but an end lies within window_m of the start or
+// end of its session's path, where the run of a true revisit is cut short (not judged; e.g.
+// the closure of a route's last stretch with its first).
 #pragma once
 
 #include <string>
@@ -43,18 +45,20 @@ struct ConsistencyStats {
 
 // Supporters of each closure; -1 for constraints the test cannot place (not a distance
 // constraint, or an end outside the odometry span), kNotJudged for those it does not judge
-// (fewer than min_support supporters, an end within window_m of the path's start or end); the
-// filter keeps both.
+// (fewer than min_support supporters, an end within window_m of its session's path start or
+// end); the filter keeps both. segment_starts_s: the odometry's sessions (SessionOf; empty:
+// one session).
 inline constexpr int kNotJudged = -2;
 std::vector<int> CountSupport(const std::vector<Constraint>& closures, const Trajectory& odometry,
-                              const ConsistencyOptions& options, ConsistencyStats* stats);
+                              const ConsistencyOptions& options, ConsistencyStats* stats,
+                              const std::vector<double>& segment_starts_s = {});
 
 // Keeps the closures with at least min_support supporters (all of them for method "none"),
 // in their input order.
 std::vector<Constraint> FilterConsistent(const std::vector<Constraint>& closures,
                                          const Trajectory& odometry,
-                                         const ConsistencyOptions& options,
-                                         ConsistencyStats* stats);
+                                         const ConsistencyOptions& options, ConsistencyStats* stats,
+                                         const std::vector<double>& segment_starts_s = {});
 
 // Statistics as a JSON object text.
 std::string ConsistencyStatsJson(const ConsistencyStats& stats);
@@ -85,9 +89,11 @@ struct MergeStats {
 
 // Merged closures, in the input order of each cell's first member. Constraints that are not
 // distance closures or lie outside the odometry span pass unchanged; cell_m 0 returns the input.
+// A cell holds closures of one pair of sessions only (segment_starts_s as SessionOf).
 std::vector<Constraint> MergeClosures(const std::vector<Constraint>& closures,
                                       const Trajectory& odometry, const MergeOptions& options,
-                                      MergeStats* stats);
+                                      MergeStats* stats,
+                                      const std::vector<double>& segment_starts_s = {});
 
 // Statistics as a JSON object text.
 std::string MergeStatsJson(const MergeStats& stats);

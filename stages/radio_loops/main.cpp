@@ -45,10 +45,11 @@ int main(int argc, char** argv) {
     const auto candidates =
         rs::radio::DetectRadioLoops(set, odometry, model, options, &stats, segment_starts_s);
     rs::radio::ConsistencyStats consistency;
-    const auto consistent =
-        rs::radio::FilterConsistent(candidates, odometry, options.consistency, &consistency);
+    const auto consistent = rs::radio::FilterConsistent(candidates, odometry, options.consistency,
+                                                        &consistency, segment_starts_s);
     rs::radio::MergeStats merge;
-    const auto loops = rs::radio::MergeClosures(consistent, odometry, options.merge, &merge);
+    const auto loops =
+        rs::radio::MergeClosures(consistent, odometry, options.merge, &merge, segment_starts_s);
     rs::Json extra = rs::Json::parse(rs::radio::RadioLoopStatsJson(stats));
     extra["consistency"] = rs::Json::parse(rs::radio::ConsistencyStatsJson(consistency));
     extra["merge"] = rs::Json::parse(rs::radio::MergeStatsJson(merge));

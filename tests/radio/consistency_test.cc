@@ -96,6 +96,30 @@ TEST(Consistency, SharedFingerprintIsNoSupportAndNoneKeepsAll) {
   EXPECT_EQ(FilterConsistent(c, odo, Sequence(), nullptr).size(), 1u);
 }
 
+TEST(Consistency, SessionStartsAndEndsExemptAndNoSupportAcrossAGap) {
+  const Trajectory odo = TwoLapOdometry();       // One pose per metre; travel s = t.
+  const std::vector<double> sessions = {125.0};  // Session 0: s 0-124, session 1: s 125-239.
+  // 118 lies 6 m before session 0's end, 130 lies 5 m after session 1's start, 200 in neither.
+  const std::vector<Constraint> alone = {Closure(60, 118), Closure(60, 130), Closure(60, 200)};
+  EXPECT_EQ(CountSupport(alone, odo, Sequence(), nullptr), (std::vector<int>{0, 0, 0}));
+  EXPECT_EQ(CountSupport(alone, odo, Sequence(), nullptr, sessions),
+            (std::vector<int>{kNotJudged, kNotJudged, 0}));
+  EXPECT_EQ(FilterConsistent(alone, odo, Sequence(), nullptr, sessions).size(), 2u);
+  // Neighbours along both passes, but the second ends lie on either side of the gap: the
+  // odometry displacement between them is not measured, so neither supports the other.
+  ConsistencyOptions one = Sequence();
+  one.min_support = 1;
+  const std::vector<Constraint> across = {Closure(20, 121), Closure(23, 127)};
+  EXPECT_EQ(CountSupport(across, odo, one, nullptr), (std::vector<int>{1, 1}));
+  EXPECT_EQ(CountSupport(across, odo, one, nullptr, sessions),
+            (std::vector<int>{kNotJudged, kNotJudged}));
+  // Nor does one merge cell (120-130 m along the second pass) span the gap.
+  MergeOptions merge;
+  merge.cell_m = 10.0;
+  EXPECT_EQ(MergeClosures(across, odo, merge, nullptr).size(), 1u);
+  EXPECT_EQ(MergeClosures(across, odo, merge, nullptr, sessions).size(), 2u);
+}
+
 TEST(ConsistencyOptions, CheckRejectsBadValues) {
   ConsistencyOptions o;
   o.method = "pcm";
