@@ -322,10 +322,11 @@ std::string OptimizeFailure(const OptimizeResult& r) {
 std::vector<Constraint> ClosureDecisions(const OptimizeResult& r,
                                          const std::vector<Constraint>& constraints,
                                          double distance_epsilon_m) {
-  // The solved graph: the initial graph's edges at the optimized poses.
+  // The solved graph: the initial graph's edges at the optimized node poses (not the densified
+  // trajectory's, which has a pose per odometry pose, not per node).
   PoseGraph solved = r.initial_graph;
-  for (size_t k = 0; k < solved.world_from_node.size(); ++k) {
-    solved.world_from_node[k] = r.trajectory[k].world_from_robot;
+  if (r.solved_graph.world_from_node.size() == solved.world_from_node.size()) {
+    solved.world_from_node = r.solved_graph.world_from_node;
   }
   std::vector<Constraint> out;
   for (size_t k = 0; k < solved.edges.size(); ++k) {

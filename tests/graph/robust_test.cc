@@ -439,5 +439,38 @@ TEST(OptimizeFailure, UnusableOrNonFiniteIsAFailure) {
   EXPECT_NE(OptimizeFailure(bad).find("t = 1"), std::string::npos);
 }
 
+// The decisions file's whitened_residual is the closure's residual at the solved node poses: a
+// 20 m line of odometry sampled every 0.1 m (many more odometry poses than graph nodes) and one
+// closure claiming its ends 18 m apart.
+TEST(ClosureDecisions, WhitenedResidualAtTheSolvedNodePoses) {
+  OptimizeInputs in;
+  for (int k = 0; k <= 200; ++k) in.odometry.push_back({0.1 * k, Se2(0.1 * k, 0.0, 0.0)});
+  in.odometry_source = "odometry.json";
+  Constraint c;
+  c.type = Constraint::Type::kDistance;
+  c.source = "wifi";
+  c.t_i_s = 0.0;
+  c.t_j_s = 20.0;
+  c.distance_m = 18.0;
+  c.sigma_m = 1.0;
+  in.constraints = {{"closures.json", {c}}};
+  std::vector<Constraint> used;
+  const OptimizeOptions options;
+  const OptimizeResult r = RunOptimize(in, options, &used);
+  ASSERT_GT(r.trajectory.size(), r.solved_graph.world_from_node.size());
+  const double solved_m = (r.trajectory.back().world_from_robot.translation() -
+                           r.trajectory.front().world_from_robot.translation())
+                              .norm();
+  EXPECT_GT(solved_m, 18.0);
+  EXPECT_LT(solved_m, 20.0);
+  const std::vector<Constraint> decisions = ClosureDecisions(r, used, options.distance_epsilon_m);
+  ASSERT_EQ(decisions.size(), 1u);
+  double residual = -1.0;
+  for (const auto& [name, value] : decisions[0].attributes) {
+    if (name == "whitened_residual") residual = value;
+  }
+  EXPECT_NEAR(residual, solved_m - 18.0, 1e-3);
+}
+
 }  // namespace
 }  // namespace rs
