@@ -282,6 +282,8 @@ optimize:
     max_inner_iterations: 10
     # minimizer iterations of the first (least-squares) solve; 0 = max_iterations
     max_first_iterations: 0
+    # upper bound on GNC's initial control parameter mu_0; 0 = none (Yang et al.)
+    max_initial_mu: 0
     # stop when sum w (1 - w) over the GNC edges is below this
     binary_tolerance: 0.001
     # Cauchy kernel (sigmas) of the GNC edges in the first solve; 0 = least squares
@@ -407,6 +409,8 @@ optimize_fused:
     max_inner_iterations: 10
     # minimizer iterations of the first (least-squares) solve; 0 = max_iterations
     max_first_iterations: 0
+    # upper bound on GNC's initial control parameter mu_0; 0 = none (Yang et al.)
+    max_initial_mu: 0
     # stop when sum w (1 - w) over the GNC edges is below this
     binary_tolerance: 0.001
     # Cauchy kernel (sigmas) of the GNC edges in the first solve; 0 = least squares
@@ -783,6 +787,8 @@ optimize_lidar:
     max_inner_iterations: 10
     # minimizer iterations of the first (least-squares) solve; 0 = max_iterations
     max_first_iterations: 0
+    # upper bound on GNC's initial control parameter mu_0; 0 = none (Yang et al.)
+    max_initial_mu: 0
     # stop when sum w (1 - w) over the GNC edges is below this
     binary_tolerance: 0.001
     # Cauchy kernel (sigmas) of the GNC edges in the first solve; 0 = least squares

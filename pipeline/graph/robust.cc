@@ -58,6 +58,8 @@ void GncOptions::Visit(FieldVisitor& v) {
           "minimizer iterations per re-weighting step; 0 = max_iterations");
   v.Field("max_first_iterations", &max_first_iterations,
           "minimizer iterations of the first (least-squares) solve; 0 = max_iterations");
+  v.Field("max_initial_mu", &max_initial_mu,
+          "upper bound on GNC's initial control parameter mu_0; 0 = none (Yang et al.)");
   v.Field("binary_tolerance", &binary_tolerance,
           "stop when sum w (1 - w) over the GNC edges is below this");
   v.Field("initial_cauchy_scale", &initial_cauchy_scale,
@@ -97,6 +99,7 @@ void GncOptions::Check() const {
           "initial_cauchy_scale", "must be >= 0");
   Require(std::isfinite(final_cauchy_scale) && final_cauchy_scale >= 0.0, "final_cauchy_scale",
           "must be >= 0");
+  Require(std::isfinite(max_initial_mu) && max_initial_mu >= 0.0, "max_initial_mu", "must be >= 0");
   Require(std::isfinite(binary_tolerance) && binary_tolerance > 0.0, "binary_tolerance",
           "must be > 0");
   Require(admission_step == 0.0 || (admission_step >= 0.01 && admission_step <= 1.0),
@@ -203,6 +206,7 @@ void Graduate(PoseGraph& graph, const SolverOptions& options, const GncOptions& 
     const double r = EdgeWhitenedNorm(graph, graph.edges[k], options.distance_epsilon_m);
     mu = std::min(mu, TlsInitialMu(r, threshold[k]));
   }
+  if (gnc.max_initial_mu > 0.0) mu = std::min(mu, gnc.max_initial_mu);
   for (int it = 0; it < gnc.max_outer_iterations; ++it) {
     double non_binary = 0.0;
     for (size_t k = 0; k < graph.edges.size(); ++k) {

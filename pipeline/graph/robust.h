@@ -30,6 +30,13 @@ struct GncOptions {
   // solver's max_iterations). With many false closures the least-squares problem is badly
   // conditioned and LM crawls. Off by default: a cap changes the start, and so the GNC path.
   int max_first_iterations = 0;
+  // Upper bound on the initial control parameter (0 = none): mu_0 = min(Yang et al.'s
+  // c^2 / (2 r_max^2 - c^2), this). Remark 5's mu_0 hangs on the one largest residual, so a
+  // graph without gross outliers starts nearly at the TLS cost and graduates little, while
+  // one with outliers starts far lower. Off by default: with initial_cauchy_scale 1 it evened
+  // out the building world's false-closure study (clean and injected runs alike), but that
+  // Cauchy start moved CARMEN intel's WiFi SLAM (measured by hand, issue 9).
+  double max_initial_mu = 0.0;
   // Stop when sum w (1 - w) over the GNC edges falls below this (weights are binary).
   double binary_tolerance = 1e-3;
   // The final solve keeps the kept GNC edges under a Cauchy kernel of this scale (sigmas;

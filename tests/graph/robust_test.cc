@@ -164,6 +164,35 @@ TEST(SolveRobust, GncRejectsFalseClosuresThatLeastSquaresFollows) {
   }
 }
 
+TEST(SolveRobust, CappedInitialMuStartsTheGraduationLower) {
+  // gnc.max_initial_mu caps Remark 5's mu_0 (which hangs on the one largest residual): the
+  // graduation starts lower and takes more steps. On the clean graph it keeps every true
+  // closure; with half false closures it still rejects every false one.
+  GncOptions yang, capped;
+  yang.final_cauchy_scale = capped.final_cauchy_scale = 0.0;
+  capped.max_initial_mu = 1e-5;
+  Scenario clean = TwoLaps(0.0, 1);
+  PoseGraph a = clean.graph;
+  RobustReport ra;
+  ASSERT_TRUE(SolveRobust(a, Losses("wifi:gnc:3"), capped, &ra).usable);
+  ASSERT_EQ(ra.families.size(), 1u);
+  EXPECT_EQ(ra.families[0].num_rejected, 0);
+  Scenario noisy = TwoLaps(0.5, 2);
+  PoseGraph b = noisy.graph, c = noisy.graph;
+  RobustReport rb, rc;
+  ASSERT_TRUE(SolveRobust(b, Losses("wifi:gnc:3"), yang, &rb).usable);
+  ASSERT_TRUE(SolveRobust(c, Losses("wifi:gnc:3"), capped, &rc).usable);
+  EXPECT_GT(rc.outer_iterations, rb.outer_iterations + 5);  // The cap binds.
+  int false_kept = 0;
+  for (size_t k = 0; k < c.edges.size(); ++k)
+    false_kept += noisy.is_false[k] && rc.weights[k] > 0.5;
+  EXPECT_EQ(false_kept, 0);
+  EXPECT_NEAR(MeanError(c, noisy.truth), MeanError(b, noisy.truth), 0.05);
+  GncOptions bad;
+  bad.max_initial_mu = -1.0;
+  EXPECT_ANY_THROW(bad.Check());
+}
+
 TEST(SolveRobust, CappedReweightingStepsReachTheSameInliers) {
   // gnc.max_inner_iterations bounds each re-weighting solve; the final solves still converge, so
   // the kept closures and the estimate match the uncapped GNC on the false-closure graph.
