@@ -58,6 +58,8 @@ void GncOptions::Visit(FieldVisitor& v) {
           "minimizer iterations per re-weighting step; 0 = max_iterations");
   v.Field("max_first_iterations", &max_first_iterations,
           "minimizer iterations of the first (least-squares) solve; 0 = max_iterations");
+  v.Field("max_initial_mu", &max_initial_mu,
+          "upper bound on GNC's initial control parameter mu_0; 0 = none (Yang et al.)");
   v.Field("binary_tolerance", &binary_tolerance,
           "stop when sum w (1 - w) over the GNC edges is below this");
   v.Field("initial_cauchy_scale", &initial_cauchy_scale,
@@ -97,6 +99,7 @@ void GncOptions::Check() const {
           "initial_cauchy_scale", "must be >= 0");
   Require(std::isfinite(final_cauchy_scale) && final_cauchy_scale >= 0.0, "final_cauchy_scale",
           "must be >= 0");
+  Require(std::isfinite(max_initial_mu) && max_initial_mu >= 0.0, "max_initial_mu", "must be >= 0");
   Require(std::isfinite(binary_tolerance) && binary_tolerance > 0.0, "binary_tolerance",
           "must be > 0");
   Require(admission_step == 0.0 || (admission_step >= 0.01 && admission_step <= 1.0),
@@ -110,13 +113,15 @@ void GncOptions::Check() const {
 }
 
 std::vector<int> EdgeSupport(const PoseGraph& graph, const std::vector<ConstraintFile>& files,
-                             const Trajectory& odometry, const radio::ConsistencyOptions& options) {
+                             const Trajectory& odometry, const radio::ConsistencyOptions& options,
+                             const std::vector<double>& segment_starts_s) {
   std::vector<int> out(graph.edges.size(), -1);
   if (options.method == "none") return out;
   std::vector<Constraint> all;
   for (const ConstraintFile& f : files)
     all.insert(all.end(), f.constraints.begin(), f.constraints.end());
-  const std::vector<int> by_constraint = radio::CountSupport(all, odometry, options, nullptr);
+  const std::vector<int> by_constraint =
+      radio::CountSupport(all, odometry, options, nullptr, segment_starts_s);
   for (size_t k = 0; k < graph.edges.size(); ++k) {
     const int c = graph.edges[k].constraint_index;
     if (c >= 0 && c < static_cast<int>(by_constraint.size())) out[k] = by_constraint[c];
@@ -201,6 +206,7 @@ void Graduate(PoseGraph& graph, const SolverOptions& options, const GncOptions& 
     const double r = EdgeWhitenedNorm(graph, graph.edges[k], options.distance_epsilon_m);
     mu = std::min(mu, TlsInitialMu(r, threshold[k]));
   }
+  if (gnc.max_initial_mu > 0.0) mu = std::min(mu, gnc.max_initial_mu);
   for (int it = 0; it < gnc.max_outer_iterations; ++it) {
     double non_binary = 0.0;
     for (size_t k = 0; k < graph.edges.size(); ++k) {

@@ -164,6 +164,35 @@ TEST(SolveRobust, GncRejectsFalseClosuresThatLeastSquaresFollows) {
   }
 }
 
+TEST(SolveRobust, CappedInitialMuStartsTheGraduationLower) {
+  // gnc.max_initial_mu caps Remark 5's mu_0 (which hangs on the one largest residual): the
+  // graduation starts lower and takes more steps. On the clean graph it keeps every true
+  // closure; with half false closures it still rejects every false one.
+  GncOptions yang, capped;
+  yang.final_cauchy_scale = capped.final_cauchy_scale = 0.0;
+  capped.max_initial_mu = 1e-5;
+  Scenario clean = TwoLaps(0.0, 1);
+  PoseGraph a = clean.graph;
+  RobustReport ra;
+  ASSERT_TRUE(SolveRobust(a, Losses("wifi:gnc:3"), capped, &ra).usable);
+  ASSERT_EQ(ra.families.size(), 1u);
+  EXPECT_EQ(ra.families[0].num_rejected, 0);
+  Scenario noisy = TwoLaps(0.5, 2);
+  PoseGraph b = noisy.graph, c = noisy.graph;
+  RobustReport rb, rc;
+  ASSERT_TRUE(SolveRobust(b, Losses("wifi:gnc:3"), yang, &rb).usable);
+  ASSERT_TRUE(SolveRobust(c, Losses("wifi:gnc:3"), capped, &rc).usable);
+  EXPECT_GT(rc.outer_iterations, rb.outer_iterations + 5);  // The cap binds.
+  int false_kept = 0;
+  for (size_t k = 0; k < c.edges.size(); ++k)
+    false_kept += noisy.is_false[k] && rc.weights[k] > 0.5;
+  EXPECT_EQ(false_kept, 0);
+  EXPECT_NEAR(MeanError(c, noisy.truth), MeanError(b, noisy.truth), 0.05);
+  GncOptions bad;
+  bad.max_initial_mu = -1.0;
+  EXPECT_ANY_THROW(bad.Check());
+}
+
 TEST(SolveRobust, CappedReweightingStepsReachTheSameInliers) {
   // gnc.max_inner_iterations bounds each re-weighting solve; the final solves still converge, so
   // the kept closures and the estimate match the uncapped GNC on the false-closure graph.
@@ -437,6 +466,39 @@ TEST(OptimizeFailure, UnusableOrNonFiniteIsAFailure) {
   bad = r;
   bad.trajectory[1].world_from_robot = Se2(std::nan(""), 0, 0);
   EXPECT_NE(OptimizeFailure(bad).find("t = 1"), std::string::npos);
+}
+
+// The decisions file's whitened_residual is the closure's residual at the solved node poses: a
+// 20 m line of odometry sampled every 0.1 m (many more odometry poses than graph nodes) and one
+// closure claiming its ends 18 m apart.
+TEST(ClosureDecisions, WhitenedResidualAtTheSolvedNodePoses) {
+  OptimizeInputs in;
+  for (int k = 0; k <= 200; ++k) in.odometry.push_back({0.1 * k, Se2(0.1 * k, 0.0, 0.0)});
+  in.odometry_source = "odometry.json";
+  Constraint c;
+  c.type = Constraint::Type::kDistance;
+  c.source = "wifi";
+  c.t_i_s = 0.0;
+  c.t_j_s = 20.0;
+  c.distance_m = 18.0;
+  c.sigma_m = 1.0;
+  in.constraints = {{"closures.json", {c}}};
+  std::vector<Constraint> used;
+  const OptimizeOptions options;
+  const OptimizeResult r = RunOptimize(in, options, &used);
+  ASSERT_GT(r.trajectory.size(), r.solved_graph.world_from_node.size());
+  const double solved_m = (r.trajectory.back().world_from_robot.translation() -
+                           r.trajectory.front().world_from_robot.translation())
+                              .norm();
+  EXPECT_GT(solved_m, 18.0);
+  EXPECT_LT(solved_m, 20.0);
+  const std::vector<Constraint> decisions = ClosureDecisions(r, used, options.distance_epsilon_m);
+  ASSERT_EQ(decisions.size(), 1u);
+  double residual = -1.0;
+  for (const auto& [name, value] : decisions[0].attributes) {
+    if (name == "whitened_residual") residual = value;
+  }
+  EXPECT_NEAR(residual, solved_m - 18.0, 1e-3);
 }
 
 }  // namespace
