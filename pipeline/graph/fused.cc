@@ -10,19 +10,6 @@ namespace rs {
 
 namespace {
 
-// Travelled distance at time t on `odometry` (path_m = CumulativeDistance), linear between
-// poses, clamped at the ends.
-double TravelAt(const Trajectory& odometry, const std::vector<double>& path_m, double t_s) {
-  const auto it = std::lower_bound(odometry.begin(), odometry.end(), t_s,
-                                   [](const StampedPose& p, double t) { return p.t_s < t; });
-  if (it == odometry.begin()) return path_m.front();
-  if (it == odometry.end()) return path_m.back();
-  const size_t k = static_cast<size_t>(it - odometry.begin());
-  const double dt = odometry[k].t_s - odometry[k - 1].t_s;
-  const double w = dt > 0.0 ? (t_s - odometry[k - 1].t_s) / dt : 0.0;
-  return path_m[k - 1] + w * (path_m[k] - path_m[k - 1]);
-}
-
 bool Listed(const std::vector<std::string>& list, const std::string& name) {
   return std::find(list.begin(), list.end(), name) != list.end();
 }

@@ -43,17 +43,6 @@ struct Ends {
   int session_i = 0, session_j = 0;
 };
 
-double TravelAt(const Trajectory& odo, const std::vector<double>& path_m, double t) {
-  auto it = std::upper_bound(odo.begin(), odo.end(), t,
-                             [](double v, const StampedPose& p) { return v < p.t_s; });
-  if (it == odo.begin()) return path_m.front();
-  if (it == odo.end()) return path_m.back();
-  const size_t k = static_cast<size_t>(it - odo.begin());
-  const double t0 = odo[k - 1].t_s, t1 = odo[k].t_s;
-  const double w = t1 > t0 ? (t - t0) / (t1 - t0) : 0.0;
-  return path_m[k - 1] + w * (path_m[k] - path_m[k - 1]);
-}
-
 std::vector<Ends> Locate(const std::vector<Constraint>& closures, const Trajectory& odometry,
                          const std::vector<double>& segment_starts_s) {
   const std::vector<double> path_m = CumulativeDistance(odometry);
