@@ -223,13 +223,15 @@ optimize:
   # pose graph nodes and odometry edges
   graph:
     # travelled path between odometry nodes (m)
-    node_spacing_m: 1
+    node_spacing_m: 3
     # accumulated turn between odometry nodes (rad)
     node_spacing_rad: 0.3
     # time between odometry nodes (s)
     node_spacing_s: 10
     # constraint times closer than this share a node (s)
     node_time_tolerance_s: 1.0e-06
+    # distance constraint ends: nodes (each end a node) | anchored (on the nearest odometry node by the odometry's lever arm)
+    distance_ends: anchored
     # all: between all consecutive nodes; gaps: only where SE2 constraints do not link them
     odometry_edges: all
     # odometry edge covariance: translation and heading random walks along the path
@@ -355,6 +357,8 @@ optimize_fused:
     node_spacing_s: 10
     # constraint times closer than this share a node (s)
     node_time_tolerance_s: 1.0e-06
+    # distance constraint ends: nodes (each end a node) | anchored (on the nearest odometry node by the odometry's lever arm)
+    distance_ends: nodes
     # all: between all consecutive nodes; gaps: only where SE2 constraints do not link them
     odometry_edges: all
     # odometry edge covariance: translation and heading random walks along the path
@@ -731,6 +735,8 @@ optimize_lidar:
     node_spacing_s: 10
     # constraint times closer than this share a node (s)
     node_time_tolerance_s: 1.0e-06
+    # distance constraint ends: nodes (each end a node) | anchored (on the nearest odometry node by the odometry's lever arm)
+    distance_ends: nodes
     # all: between all consecutive nodes; gaps: only where SE2 constraints do not link them
     odometry_edges: gaps
     # odometry edge covariance: translation and heading random walks along the path

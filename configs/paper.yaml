@@ -16,7 +16,7 @@
 #   merging);
 # - the distance model is trained on pairs less than max_path_separation_m apart along the
 #   odometry, and the pose graph has nodes at closure times plus odometry subsampled every
-#   optimize.graph.node_spacing_m.
+#   optimize.graph.node_spacing_m (1 m here, with a node at every closure end).
 # Many false closures remain: trained on pairs < 15 m apart, the model cannot see the far
 # pairs that pass 0.7 (docs/results.md gives the accepted closures' true distances).
 train:
@@ -33,5 +33,8 @@ radio_loops:
   merge:
     cell_m: 10
 optimize:
+  graph:
+    distance_ends: nodes  # a node at every closure end, as in the paper (default: anchored)
+    node_spacing_m: 1
   gnc:
     admission_step: 0.05

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <set>
@@ -57,7 +58,8 @@ RawEdge ParseEdge(const std::vector<std::string>& f, const std::string& path, in
   if (f.size() < 3) throw InputError(path, line, f[0] + ": missing vertex ids");
   RawEdge r{Id(f[1], path, line), Id(f[2], path, line), {}};
   if (r.i == r.j) throw InputError(path, line, f[0] + ": edge from a vertex to itself");
-  const std::vector<double> v = Numbers(f, 3, se2 ? 9 : 2, path, line);
+  // A distance edge has 2 numbers, or 6 with the lever arms of its ends (anchored ends).
+  const std::vector<double> v = Numbers(f, 3, se2 ? 9 : (f.size() == 9 ? 6 : 2), path, line);
   if (se2) {
     r.edge.type = GraphEdge::Type::kSe2;
     r.edge.i_from_j = Se2(v[0], v[1], v[2]);
@@ -73,6 +75,10 @@ RawEdge ParseEdge(const std::vector<std::string>& f, const std::string& path, in
   if (f[0] == "EDGE_SE2_DISTANCE_WITHIN") r.edge.form = DistanceForm::kWithin;
   r.edge.distance_m = v[0];
   r.edge.sigma_m = 1.0 / std::sqrt(v[1]);
+  if (v.size() == 6) {
+    r.edge.end_i_m = Eigen::Vector2d(v[2], v[3]);
+    r.edge.end_j_m = Eigen::Vector2d(v[4], v[5]);
+  }
   r.edge.family = "g2o-distance";
   return r;
 }
@@ -189,6 +195,8 @@ void WriteG2o(const std::string& path, const PoseGraph& graph, G2oIds ids,
   out +=
       "# EDGE_SE2_DISTANCE id_i id_j distance_m information_1_per_m2: a radio distance edge\n"
       "# EDGE_SE2_DISTANCE_WITHIN id_i id_j bound_m information_1_per_m2: a one-sided one\n"
+      "# (either with 4 more fields, end_i_x_m end_i_y_m end_j_x_m end_j_y_m: the measured\n"
+      "# points in the frames of vertices i and j, when they are not the vertices themselves)\n"
       "# (radioslam extensions; stock g2o does not know these tags and drops these edges).\n";
   std::string line;
   for (char c : comment) {
@@ -220,8 +228,13 @@ void WriteG2o(const std::string& path, const PoseGraph& graph, G2oIds ids,
     } else {
       const char* tag =
           e.form == DistanceForm::kWithin ? "EDGE_SE2_DISTANCE_WITHIN" : "EDGE_SE2_DISTANCE";
-      std::snprintf(buf, sizeof(buf), "%s %lld %lld %.10g %.10g\n", tag, id(e.i), id(e.j),
-                    e.distance_m, 1.0 / (e.sigma_m * e.sigma_m));
+      const int n = std::snprintf(buf, sizeof(buf), "%s %lld %lld %.10g %.10g", tag, id(e.i),
+                                  id(e.j), e.distance_m, 1.0 / (e.sigma_m * e.sigma_m));
+      if (!e.end_i_m.isZero(0.0) || !e.end_j_m.isZero(0.0)) {
+        std::snprintf(buf + n, sizeof(buf) - n, " %.10g %.10g %.10g %.10g", e.end_i_m.x(),
+                      e.end_i_m.y(), e.end_j_m.x(), e.end_j_m.y());
+      }
+      std::strcat(buf, "\n");
     }
     out += buf;
   }

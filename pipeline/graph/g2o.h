@@ -2,7 +2,8 @@
 //   VERTEX_SE2 id x_m y_m theta_rad
 //   EDGE_SE2 id_i id_j dx_m dy_m dtheta_rad I11 I12 I13 I22 I23 I33   (upper-triangular info)
 //   EDGE_SE2_DISTANCE id_i id_j distance_m information_1_per_m2       (radioslam extension:
-//       a radio loop closure; stock g2o does not know this tag and drops these edges)
+//       a radio loop closure; stock g2o does not know this tag and drops these edges),
+//       optionally + end_i_x_m end_i_y_m end_j_x_m end_j_y_m (GraphEdge::end_i_m, end_j_m)
 //   FIX id
 // Lines starting with '#' and blank lines are comments.
 #pragma once

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <stdexcept>
 #include <utility>
 
 #include "pipeline/core/error.h"
@@ -45,6 +46,9 @@ void GraphOptions::Visit(FieldVisitor& v) {
   v.Field("node_spacing_s", &node_spacing_s, "time between odometry nodes (s)");
   v.Field("node_time_tolerance_s", &node_time_tolerance_s,
           "constraint times closer than this share a node (s)");
+  v.Field("distance_ends", &distance_ends,
+          "distance constraint ends: nodes (each end a node) | anchored (on the nearest "
+          "odometry node by the odometry's lever arm)");
   v.Field("odometry_edges", &odometry_edges,
           "all: between all consecutive nodes; gaps: only where SE2 constraints do not link them");
   VisitGroup(v, "odometry_random_walk",
@@ -65,6 +69,8 @@ void GraphOptions::Check() const {
   Require(node_spacing_s > 0.0, "node_spacing_s", "must be > 0");
   Require(node_time_tolerance_s >= 0.0 && node_time_tolerance_s < 1.0, "node_time_tolerance_s",
           "must be in [0, 1)");
+  Require(distance_ends == "nodes" || distance_ends == "anchored", "distance_ends",
+          "must be 'nodes' or 'anchored'");
   Require(odometry_edges == "all" || odometry_edges == "gaps", "odometry_edges",
           "must be 'all' or 'gaps'");
   odometry_random_walk.Check();
@@ -174,7 +180,8 @@ namespace {
 // informations must be PSD.
 std::vector<double> ConstraintTimes(const std::vector<ConstraintFile>& files,
                                     const Trajectory& odometry,
-                                    const std::vector<double>& segment_starts_s, double tol) {
+                                    const std::vector<double>& segment_starts_s, double tol,
+                                    bool distance_ends) {
   const double t_first = odometry.front().t_s, t_last = odometry.back().t_s;
   std::vector<double> times;
   for (const ConstraintFile& f : files) {
@@ -197,7 +204,9 @@ std::vector<double> ConstraintTimes(const std::vector<ConstraintFile>& files,
                         t, SessionOf(segment_starts_s, t));
           throw InputError(f.path, 0, where + msg);
         }
-        times.push_back(std::clamp(t, t_first, t_last));
+        if (distance_ends || c.type == Constraint::Type::kSe2) {
+          times.push_back(std::clamp(t, t_first, t_last));
+        }
       }
       if (c.type == Constraint::Type::kSe2 && !IsPsd(c.information)) {
         throw InputError(f.path, 0, where + ".information: not symmetric positive semi-definite");
@@ -255,9 +264,98 @@ std::vector<double> NodeTimes(const Trajectory& odometry, const std::vector<doub
   return times;
 }
 
+// The odometry with its cumulative path and turn, for placing nodes and anchoring ends.
+struct PathOdometry {
+  const Trajectory& odometry;
+  const std::vector<double>& path_m;
+  const std::vector<double>& turn_rad;
+  const std::vector<double>& segment_starts_s;
+};
+
+// A distance constraint end on a node: the node, the end's position in the node's frame (by
+// the odometry between them) and the path between them (m).
+struct Anchor {
+  int node = -1;
+  Eigen::Vector2d lever_m = Eigen::Vector2d::Zero();
+  double path_m = 0.0;
+};
+
+// distance_ends "anchored": the end at t_s on the node of its session nearest in time among
+// the two that bracket it, if it lies within node_spacing_m of path and node_spacing_rad of
+// turn; node -1 when there is none.
+Anchor AnchorEnd(const std::vector<double>& times, const PathOdometry& odo, double t_s,
+                 const GraphOptions& options) {
+  const auto after = std::upper_bound(times.begin(), times.end(), t_s);
+  const int hi = static_cast<int>(after - times.begin());
+  const int session = SessionOf(odo.segment_starts_s, t_s);
+  Anchor best;
+  double best_dt = 0.0;
+  for (int k : {hi - 1, hi}) {
+    if (k < 0 || k >= static_cast<int>(times.size())) continue;
+    if (SessionOf(odo.segment_starts_s, times[k]) != session) continue;
+    const double dt = std::abs(times[k] - t_s);
+    if (best.node >= 0 && dt >= best_dt) continue;
+    const double path = std::abs(InterpolateScalar(odo.odometry, odo.path_m, t_s) -
+                                 InterpolateScalar(odo.odometry, odo.path_m, times[k]));
+    const double turn = std::abs(InterpolateScalar(odo.odometry, odo.turn_rad, t_s) -
+                                 InterpolateScalar(odo.odometry, odo.turn_rad, times[k]));
+    if (path > options.node_spacing_m || turn > options.node_spacing_rad) continue;
+    best.node = k;
+    best.path_m = path;
+    best_dt = dt;
+  }
+  if (best.node >= 0) {
+    best.lever_m =
+        Between(OdometryAt(odo.odometry, times[best.node]), OdometryAt(odo.odometry, t_s))
+            .translation();
+  }
+  return best;
+}
+
+// distance_ends "anchored": the distance constraint ends that no node can anchor (AnchorEnd).
+std::vector<double> UnanchoredEnds(const std::vector<ConstraintFile>& files,
+                                   const std::vector<double>& times, const PathOdometry& odo,
+                                   const GraphOptions& options) {
+  const double t_first = odo.odometry.front().t_s, t_last = odo.odometry.back().t_s;
+  std::vector<double> out;
+  for (const ConstraintFile& f : files) {
+    for (const Constraint& c : f.constraints) {
+      if (c.type != Constraint::Type::kDistance) continue;
+      for (double t : {c.t_i_s, c.t_j_s}) {
+        const double tc = std::clamp(t, t_first, t_last);
+        if (AnchorEnd(times, odo, tc, options).node < 0) out.push_back(tc);
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// A distance edge's ends anchored to nodes (distance_ends "anchored"): the nodes, the lever
+// arms, and the closure's sigma grown by their translation random walk (variance
+// xy_m_per_sqrt_m^2 per m of path on each side). False when an end has no anchor.
+bool AnchorEdge(const Constraint& c, double t_first, double t_last, const PathOdometry& odo,
+                const std::vector<double>& times, const GraphOptions& options, double tol,
+                GraphEdge* e, BuildInfo* bi) {
+  const Anchor a = AnchorEnd(times, odo, std::clamp(c.t_i_s, t_first, t_last), options);
+  const Anchor b = AnchorEnd(times, odo, std::clamp(c.t_j_s, t_first, t_last), options);
+  if (a.node < 0 || b.node < 0) return false;
+  e->i = a.node;
+  e->j = b.node;
+  e->end_i_m = a.lever_m;
+  e->end_j_m = b.lever_m;
+  const double q = options.odometry_random_walk.xy_m_per_sqrt_m;
+  e->sigma_m = std::sqrt(c.sigma_m * c.sigma_m + q * q * (a.path_m + b.path_m));
+  bi->num_anchored_ends +=
+      (std::abs(times[a.node] - c.t_i_s) > tol) + (std::abs(times[b.node] - c.t_j_s) > tol);
+  return true;
+}
+
 // The constraint families' edges (SE2 and distance) on the nodes; `linked` gets the SE2-linked
-// node pairs (lower, higher) and `se2_nodes` their nodes.
+// node pairs (lower, higher) and `se2_nodes` their nodes. `odo` non-null: the distance ends
+// are anchored (distance_ends "anchored").
 void AddConstraintEdges(const std::vector<ConstraintFile>& files, double t_first, double t_last,
+                        const PathOdometry* odo, const GraphOptions& options, double tol,
                         PoseGraph* graph, std::set<std::pair<int, int>>* linked,
                         std::set<int>* se2_nodes, BuildInfo* bi) {
   int constraint_index = 0;
@@ -267,6 +365,11 @@ void AddConstraintEdges(const std::vector<ConstraintFile>& files, double t_first
       e.constraint_index = constraint_index++;
       e.i = NodeOf(graph->times_s, std::clamp(c.t_i_s, t_first, t_last));
       e.j = NodeOf(graph->times_s, std::clamp(c.t_j_s, t_first, t_last));
+      e.sigma_m = c.sigma_m;
+      if (odo != nullptr && c.type == Constraint::Type::kDistance &&
+          !AnchorEdge(c, t_first, t_last, *odo, graph->times_s, options, tol, &e, bi)) {
+        throw std::logic_error("AddConstraintEdges: a distance end without an anchor");
+      }
       if (e.i == e.j) {
         ++bi->num_skipped_same_node;
         continue;
@@ -283,7 +386,6 @@ void AddConstraintEdges(const std::vector<ConstraintFile>& files, double t_first
       } else {
         e.type = GraphEdge::Type::kDistance;
         e.distance_m = c.distance_m;
-        e.sigma_m = c.sigma_m;
         e.form = c.form;
         ++bi->num_distance_edges;
       }
@@ -357,15 +459,27 @@ PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry
   }
   const double t_first = odometry.front().t_s, t_last = odometry.back().t_s;
   const double tol = std::max(options.node_time_tolerance_s, 1e-9);
-  const std::vector<double> constraint_times =
-      ConstraintTimes(files, odometry, segment_starts_s, tol);
+  const bool anchored = options.distance_ends == "anchored";
+  std::vector<double> constraint_times =
+      ConstraintTimes(files, odometry, segment_starts_s, tol, !anchored);
   const std::vector<double> path_m = CumulativeDistance(odometry);
   const std::vector<double> turn_rad = CumulativeTurn(odometry);
+  const PathOdometry odo{odometry, path_m, turn_rad, segment_starts_s};
 
   BuildInfo bi;
   PoseGraph graph;
   graph.times_s = NodeTimes(odometry, path_m, turn_rad, constraint_times, options, tol,
                             &bi.num_constraint_nodes);
+  // Anchored ends without a node near enough become nodes, until every end has one (the set
+  // of such ends only grows, so this ends; in practice after one round, at session ends).
+  for (std::vector<double> unanchored; anchored;) {
+    unanchored = UnanchoredEnds(files, graph.times_s, odo, options);
+    if (unanchored.empty()) break;
+    constraint_times.insert(constraint_times.end(), unanchored.begin(), unanchored.end());
+    std::sort(constraint_times.begin(), constraint_times.end());
+    graph.times_s = NodeTimes(odometry, path_m, turn_rad, constraint_times, options, tol,
+                              &bi.num_constraint_nodes);
+  }
   const int num_sessions = static_cast<int>(segment_starts_s.size()) + 1;
   if (num_sessions > 1) {
     for (double t : graph.times_s) graph.session.push_back(SessionOf(segment_starts_s, t));
@@ -378,7 +492,8 @@ PoseGraph BuildPoseGraph(const Trajectory& odometry, const std::string& odometry
 
   std::set<std::pair<int, int>> linked;  // SE2-linked node pairs (lower, higher).
   std::set<int> se2_nodes;
-  AddConstraintEdges(files, t_first, t_last, &graph, &linked, &se2_nodes, &bi);
+  AddConstraintEdges(files, t_first, t_last, anchored ? &odo : nullptr, options, tol, &graph,
+                     &linked, &se2_nodes, &bi);
   AddOdometryEdges(odometry, path_m, turn_rad, linked, se2_nodes, options, &graph, &bi);
   bi.num_sessions = num_sessions;
   graph.fixed_nodes = GaugeNodes(graph, num_sessions);

@@ -1,7 +1,9 @@
 // Builds the pipeline's pose graph from odometry and constraint files (rs-optimize in
 // docs/architecture.md; the constraints format in docs/formats.md). Nodes are identified by
 // time:
-//   * every constraint endpoint time (t_i_s, t_j_s), merged within node_time_tolerance_s;
+//   * every constraint endpoint time (t_i_s, t_j_s), merged within node_time_tolerance_s
+//     (with distance_ends "anchored" only those of SE2 constraints, and the distance ends
+//     that have no odometry node near enough to be anchored to);
 //   * odometry poses subsampled whenever the robot travelled spacing_m, turned spacing_rad
 //     (accumulated |dtheta|) or spacing_s elapsed since the previous node; the first and last
 //     odometry poses are always nodes.
@@ -44,6 +46,15 @@ struct GraphOptions {
   double node_spacing_rad = 0.3;        // rad of accumulated turning between odometry nodes
   double node_spacing_s = 10.0;         // s between odometry nodes
   double node_time_tolerance_s = 1e-6;  // constraint times closer than this share a node (s)
+  // Where the ends of distance constraints (radio closures) go. "nodes": every end time is a
+  // node. "anchored": an end is attached to the nearest odometry node of its session (within
+  // node_spacing_m of path and node_spacing_rad of turn) by a lever arm, the odometry's
+  // relative position from the node to the end (GraphEdge::end_i_m), and the closure's
+  // variance grows by the lever arms' translation random walk (odometry_random_walk); an end
+  // with no such node gets its own. The graph then grows with the path, not with the
+  // closures' ends (issue 15), and the trajectory between nodes is the odometry moved by the
+  // nodes' corrections (densify.h).
+  std::string distance_ends = "nodes";
   // "all": odometry edges between all consecutive nodes. "gaps": only where the SE2
   // constraints do not already link the nodes (see BuildPoseGraph).
   std::string odometry_edges = "all";
@@ -74,6 +85,7 @@ struct ConstraintFile {
 struct BuildInfo {
   int num_nodes = 0;
   int num_constraint_nodes = 0;   // Distinct constraint endpoint times.
+  int num_anchored_ends = 0;      // Distance constraint ends on a lever arm (distance_ends).
   int num_odometry_edges = 0;     // Including the segment-gap edges ...
   int num_segment_gap_edges = 0;  // ... of family "odometry-gap".
   int num_se2_edges = 0;

@@ -321,11 +321,10 @@ std::string OptimizeFailure(const OptimizeResult& r) {
 std::vector<Constraint> ClosureDecisions(const OptimizeResult& r,
                                          const std::vector<Constraint>& constraints,
                                          double distance_epsilon_m) {
-  // The solved graph: the initial graph's edges at the optimized poses.
+  // The initial graph's edges at the optimized node poses (r.trajectory also holds the
+  // odometry poses between the nodes: densify.h).
   PoseGraph solved = r.initial_graph;
-  for (size_t k = 0; k < solved.world_from_node.size(); ++k) {
-    solved.world_from_node[k] = r.trajectory[k].world_from_robot;
-  }
+  solved.world_from_node = r.solved_graph.world_from_node;
   std::vector<Constraint> out;
   for (size_t k = 0; k < solved.edges.size(); ++k) {
     const GraphEdge& e = solved.edges[k];
@@ -385,6 +384,7 @@ std::string OptimizeSummaryJson(const OptimizeResult& r) {
   Json j;
   j["num_nodes"] = r.build.num_nodes;
   j["num_constraint_nodes"] = r.build.num_constraint_nodes;
+  j["num_anchored_ends"] = r.build.num_anchored_ends;
   j["num_odometry_edges"] = r.build.num_odometry_edges;
   j["num_segment_gap_edges"] = r.build.num_segment_gap_edges;
   j["num_se2_edges"] = r.build.num_se2_edges;

@@ -16,6 +16,15 @@
 namespace rs {
 
 struct OptimizeOptions {
+  // The WiFi SLAM graph (section "optimize"): radio closure ends anchored to odometry nodes
+  // every 3 m (GraphOptions::distance_ends): at the building route driven 4 times (make scale
+  // data) rs-optimize takes 18 s of CPU against 40 s with a node per closure end and 1 m
+  // spacing; on small, building, building-heldout and CARMEN intel / aces WiFi SLAM moves by
+  // -0.5 % to +0.6 % mean ATE (issue 15, by hand).
+  OptimizeOptions() {
+    graph.distance_ends = "anchored";
+    graph.node_spacing_m = 3.0;
+  }
   GraphOptions graph;
   // Placement of the sessions of a multi-session campaign from their radio closures, the
   // initial guess of the joint solve (graph.session_link "none"; session_placement.h).
@@ -68,6 +77,8 @@ struct OptimizeOptions {
 // constraints join when "wifi" / "lte" is added to `sources`.
 struct OptimizeLidarOptions : OptimizeOptions {
   OptimizeLidarOptions() {
+    graph.distance_ends = "nodes";  // GraphOptions' layout: a node per constraint end, 1 m.
+    graph.node_spacing_m = 1.0;
     graph.odometry_edges = "gaps";
     sources = {"icp", "icp-skip", "odometry-fallback", "lidar-loop"};
   }
@@ -86,6 +97,8 @@ struct OptimizeLidarOptions : OptimizeOptions {
 // the split building (docs/results.md).
 struct OptimizeFusedOptions : OptimizeOptions {
   OptimizeFusedOptions() {
+    graph.distance_ends = "nodes";  // The layout it was chosen with: a node per end, 1 m.
+    graph.node_spacing_m = 1.0;
     robust_losses = {"odometry:none", "icp:none", "wifi:cauchy:1", "lte:gnc:1", "*:cauchy:2"};
     within_sources = {"lte"};
     drop_rejected = true;

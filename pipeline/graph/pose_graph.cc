@@ -75,18 +75,39 @@ struct Se2Cost {
 // Distance residual (sqrt(|p_j - p_i|^2 + eps^2) - z) / sigma. The smoothed norm keeps the
 // derivative finite (zero) at p_i == p_j, where the plain norm's gradient d/|d| is 0/0.
 // Within form: the excess over z is clamped at zero (no cost, no gradient inside the bound);
-// the cost 0.5 r^2 is continuously differentiable at the bound.
+// the cost 0.5 r^2 is continuously differentiable at the bound. The end points are the node
+// positions moved by the lever arms end_i, end_j (node frames; GraphEdge::end_i_m).
 struct DistanceCost {
-  DistanceCost(double distance_m, double sigma_m, double epsilon_m, DistanceForm form)
+  DistanceCost(double distance_m, double sigma_m, double epsilon_m, DistanceForm form,
+               const Eigen::Vector2d& end_i = Eigen::Vector2d::Zero(),
+               const Eigen::Vector2d& end_j = Eigen::Vector2d::Zero())
       : z_m(distance_m),
         sigma(sigma_m),
         eps2_m2(epsilon_m * epsilon_m),
-        within(form == DistanceForm::kWithin) {}
+        within(form == DistanceForm::kWithin),
+        lever_i(end_i),
+        lever_j(end_j),
+        levers(!end_i.isZero(0.0) || !end_j.isZero(0.0)) {}
+
+  // The end point of pose x with lever arm l: t + R(theta) l.
+  template <typename T>
+  static void End(const T* x, const Eigen::Vector2d& l, T* p) {
+    using std::cos;
+    using std::sin;
+    const T c = cos(x[2]), s = sin(x[2]);
+    p[0] = x[0] + c * l.x() - s * l.y();
+    p[1] = x[1] + s * l.x() + c * l.y();
+  }
 
   template <typename T>
   bool operator()(const T* a, const T* b, T* r) const {
     using std::sqrt;
-    const T dx = b[0] - a[0], dy = b[1] - a[1];
+    T pa[2] = {a[0], a[1]}, pb[2] = {b[0], b[1]};
+    if (levers) {
+      End(a, lever_i, pa);
+      End(b, lever_j, pb);
+    }
+    const T dx = pb[0] - pa[0], dy = pb[1] - pa[1];
     T excess = sqrt(dx * dx + dy * dy + T(eps2_m2)) - T(z_m);
     if (within && excess < T(0.0)) excess = T(0.0);
     r[0] = excess / T(sigma);
@@ -95,6 +116,8 @@ struct DistanceCost {
 
   double z_m, sigma, eps2_m2;
   bool within;
+  Eigen::Vector2d lever_i, lever_j;
+  bool levers;
 };
 
 // S with S^T S = information, for symmetric positive semi-definite information
@@ -112,7 +135,7 @@ ceres::CostFunction* MakeCost(const GraphEdge& e, double epsilon_m) {
         new Se2Cost(e.i_from_j, SqrtInformation(e.information)));
   }
   return new ceres::AutoDiffCostFunction<DistanceCost, 1, 3, 3>(
-      new DistanceCost(e.distance_m, e.sigma_m, epsilon_m, e.form));
+      new DistanceCost(e.distance_m, e.sigma_m, epsilon_m, e.form, e.end_i_m, e.end_j_m));
 }
 
 // Value and Jacobians of one distance cost at two poses.
@@ -325,7 +348,9 @@ void FinalFamilyStats(const PoseGraph& graph, const std::vector<ceres::CostFunct
     s.max_whitened = std::max(s.max_whitened, std::sqrt(r2));
     sum_sq[e.family] += r2;
     if (e.type == GraphEdge::Type::kDistance) {
-      const double d = std::hypot(blocks[e.j][0] - blocks[e.i][0], blocks[e.j][1] - blocks[e.i][1]);
+      const auto [p_i, p_j] = DistanceEnds(Se2(blocks[e.i][0], blocks[e.i][1], blocks[e.i][2]),
+                                           Se2(blocks[e.j][0], blocks[e.j][1], blocks[e.j][2]), e);
+      const double d = (p_j - p_i).norm();
       double error = d - e.distance_m;
       if (e.form == DistanceForm::kWithin) error = std::max(0.0, error);
       sum_dist_sq[e.family] += error * error;
@@ -424,9 +449,16 @@ double DistanceResidual(const Se2& world_from_i, const Se2& world_from_j, double
 double DistanceEdgeResidual(const Se2& world_from_i, const Se2& world_from_j, const GraphEdge& e,
                             double epsilon_m, Eigen::Vector3d* jacobian_i,
                             Eigen::Vector3d* jacobian_j) {
-  return EvaluateDistance(world_from_i, world_from_j,
-                          new DistanceCost(e.distance_m, e.sigma_m, epsilon_m, e.form), jacobian_i,
-                          jacobian_j);
+  return EvaluateDistance(
+      world_from_i, world_from_j,
+      new DistanceCost(e.distance_m, e.sigma_m, epsilon_m, e.form, e.end_i_m, e.end_j_m),
+      jacobian_i, jacobian_j);
+}
+
+std::pair<Eigen::Vector2d, Eigen::Vector2d> DistanceEnds(const Se2& world_from_i,
+                                                         const Se2& world_from_j,
+                                                         const GraphEdge& e) {
+  return {world_from_i * e.end_i_m, world_from_j * e.end_j_m};
 }
 
 Eigen::Vector3d Se2Residual(const Se2& world_from_i, const Se2& world_from_j, const Se2& i_from_j,

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pipeline/core/se2.h"
@@ -24,6 +25,11 @@ struct GraphEdge {
   double distance_m = 0.0;
   double sigma_m = 1.0;
   DistanceForm form = DistanceForm::kGaussian;
+  // kDistance: the measured points in the frames of nodes i and j (m), p = t + R(theta) end:
+  // a constraint end anchored to a nearby node by the odometry between them
+  // (GraphOptions::distance_ends "anchored"); zero when the end is the node itself.
+  Eigen::Vector2d end_i_m = Eigen::Vector2d::Zero();
+  Eigen::Vector2d end_j_m = Eigen::Vector2d::Zero();
   // Constraint family (the constraint's source: "odometry", "wifi", "icp", ...); selects the
   // robust loss and groups residual statistics.
   std::string family;
@@ -151,10 +157,16 @@ double DistanceResidual(const Se2& world_from_i, const Se2& world_from_j, double
 // The residual of a kDistance edge in its form: DistanceResidual for kGaussian; for kWithin
 // (a one-sided "within z" cost) r = max(0, sqrt(|p_i - p_j|^2 + eps^2) - z) / sigma, zero with a
 // zero Jacobian while the poses are at most z apart, growing linearly (the cost
-// quadratically) beyond.
+// quadratically) beyond. p_i and p_j are the edge's end points (DistanceEnds), not the node
+// positions, when the edge has lever arms (end_i_m, end_j_m).
 double DistanceEdgeResidual(const Se2& world_from_i, const Se2& world_from_j, const GraphEdge& e,
                             double epsilon_m, Eigen::Vector3d* jacobian_i = nullptr,
                             Eigen::Vector3d* jacobian_j = nullptr);
+
+// The measured points of a kDistance edge in the world: t_i + R_i end_i_m and t_j + R_j end_j_m.
+std::pair<Eigen::Vector2d, Eigen::Vector2d> DistanceEnds(const Se2& world_from_i,
+                                                         const Se2& world_from_j,
+                                                         const GraphEdge& e);
 
 // SE2 residual (g2o convention): r = L^T e with e = (R_ij^T (R_i^T (t_j - t_i) - t_ij),
 // wrap(theta_j - theta_i - theta_ij)) and information = L L^T.

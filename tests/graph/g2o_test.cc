@@ -32,12 +32,19 @@ TEST(G2o, RoundTripKeepsVerticesEdgesAndFixes) {
   d.form = DistanceForm::kWithin;
   d.distance_m = 1.0;
   g.edges.push_back(d);
+  d.form = DistanceForm::kGaussian;
+  d.end_i_m = Eigen::Vector2d(0.25, -1.5);  // Anchored ends (lever arms).
+  d.end_j_m = Eigen::Vector2d(-0.75, 0.0);
+  g.edges.push_back(d);
   g.fixed_nodes = {1};
   const std::string path = TestDir() + "/g.g2o";
   WriteG2o(path, g);
   const PoseGraph r = ReadG2o(path);
   ASSERT_EQ(r.world_from_node.size(), 3u);
-  ASSERT_EQ(r.edges.size(), 3u);
+  ASSERT_EQ(r.edges.size(), 4u);
+  EXPECT_EQ(r.edges[1].end_i_m, Eigen::Vector2d::Zero());
+  EXPECT_NEAR((r.edges[3].end_i_m - d.end_i_m).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((r.edges[3].end_j_m - d.end_j_m).norm(), 0.0, 1e-12);
   EXPECT_EQ(r.edges[1].form, DistanceForm::kGaussian);
   EXPECT_EQ(r.edges[2].form, DistanceForm::kWithin);
   EXPECT_NEAR(r.edges[2].distance_m, 1.0, 1e-12);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -79,6 +80,14 @@ std::vector<Constraint> Distances(const Trajectory& gt, unsigned seed) {
   return out;
 }
 
+// A per-pose quantity (cumulative path) linearly interpolated at t_s.
+double InterpolateScalarForTest(const Trajectory& traj, const std::vector<double>& v, double t_s) {
+  size_t b = 1;
+  while (b + 1 < traj.size() && traj[b].t_s < t_s) ++b;
+  const double alpha = (t_s - traj[b - 1].t_s) / (traj[b].t_s - traj[b - 1].t_s);
+  return v[b - 1] + std::clamp(alpha, 0.0, 1.0) * (v[b] - v[b - 1]);
+}
+
 double PositionRmse(const Trajectory& traj, const Trajectory& gt) {
   double sum = 0.0;
   for (const StampedPose& p : traj) {
@@ -121,6 +130,71 @@ TEST(BuildPoseGraph, ExactDistancesPullDriftingOdometryBack) {
   EXPECT_LT(after, 0.6);
   EXPECT_EQ(solved.front().world_from_robot.x(), odo.front().world_from_robot.x());
   EXPECT_EQ(solved.front().world_from_robot.theta(), odo.front().world_from_robot.theta());
+}
+
+// distance_ends "anchored": the closures sit on the odometry nodes by lever arms, the graph has
+// the nodes of the odometry alone, and the solve is as good as with a node per closure end.
+TEST(BuildPoseGraph, AnchoredEndsSitOnOdometryNodesByTheirLeverArms) {
+  const Trajectory gt = Rectangle();
+  const Trajectory odo = Drift(gt, 7);
+  const std::vector<ConstraintFile> files = {{"wifi.json", Distances(gt, 11)}};
+  GraphOptions options;
+  options.distance_ends = "anchored";
+  options.node_spacing_m = 3.0;
+  BuildInfo info, bare;
+  const PoseGraph g = BuildPoseGraph(odo, "odometry.json", files, nullptr, options, &info);
+  BuildPoseGraph(odo, "odometry.json", {}, nullptr, options, &bare);
+  EXPECT_EQ(info.num_nodes, bare.num_nodes);  // No node for any closure end.
+  EXPECT_EQ(info.num_constraint_nodes, 0);
+  EXPECT_EQ(info.num_distance_edges + info.num_skipped_same_node, 150);
+  EXPECT_GT(info.num_anchored_ends, 250);
+  const double q2 = std::pow(options.odometry_random_walk.xy_m_per_sqrt_m, 2);
+  const std::vector<double> path = CumulativeDistance(odo);
+  for (const GraphEdge& e : g.edges) {
+    if (e.type != GraphEdge::Type::kDistance) continue;
+    const Constraint& c = files[0].constraints[e.constraint_index];
+    // At the initial (odometry) estimate the ends are the odometry poses at the closure times.
+    const auto [p_i, p_j] = DistanceEnds(g.world_from_node[e.i], g.world_from_node[e.j], e);
+    EXPECT_NEAR((p_i - InterpolateAt(odo, c.t_i_s)->translation()).norm(), 0.0, 1e-9);
+    EXPECT_NEAR((p_j - InterpolateAt(odo, c.t_j_s)->translation()).norm(), 0.0, 1e-9);
+    EXPECT_LE(e.end_i_m.norm(), options.node_spacing_m + 1e-9);
+    // sigma^2 grows by the lever arms' random walk: q^2 per m of path on each side.
+    const double d_i = std::abs(InterpolateScalarForTest(odo, path, c.t_i_s) -
+                                InterpolateScalarForTest(odo, path, g.times_s[e.i]));
+    const double d_j = std::abs(InterpolateScalarForTest(odo, path, c.t_j_s) -
+                                InterpolateScalarForTest(odo, path, g.times_s[e.j]));
+    EXPECT_NEAR(e.sigma_m * e.sigma_m, 0.01 + q2 * (d_i + d_j), 1e-9);
+  }
+  SolverOptions solver;
+  solver.losses = {{"*", "none", 1.0}};
+  const Trajectory solved = Solve(g, solver);
+  const double before = PositionRmse(solved, gt);
+  EXPECT_LT(before, 0.6);  // As with a node per end (ExactDistancesPullDriftingOdometryBack).
+}
+
+// An anchored end never sits on a node of another session: at a session's last pose, with the
+// next session's first node nearer in time, it is on its own session's node or its own node.
+TEST(BuildPoseGraph, AnchoredEndsStayInTheirSession) {
+  const Trajectory gt = Rectangle();
+  const Trajectory odo = Drift(gt, 7);
+  const size_t cut = odo.size() / 2;
+  const std::vector<double> starts = {odo[cut].t_s};
+  Constraint c;
+  c.type = Constraint::Type::kDistance;
+  c.t_i_s = odo[10].t_s;
+  c.t_j_s = odo[cut - 1].t_s;  // The last pose of session 0.
+  c.distance_m = 1.0;
+  c.source = "wifi";
+  GraphOptions options;
+  options.distance_ends = "anchored";
+  options.node_spacing_m = 3.0;
+  const PoseGraph g =
+      BuildPoseGraph(odo, "o.json", {{"c.json", {c}}}, nullptr, options, nullptr, starts);
+  for (const GraphEdge& e : g.edges) {
+    if (e.type != GraphEdge::Type::kDistance) continue;
+    EXPECT_EQ(g.session[e.i], 0);
+    EXPECT_EQ(g.session[e.j], 0);
+  }
 }
 
 TEST(BuildPoseGraph, SegmentStartMakesAWeakGapEdge) {

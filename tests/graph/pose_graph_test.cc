@@ -70,6 +70,43 @@ TEST(DistanceEdgeResidual, WithinIsZeroInsideTheBoundAndGrowsBeyond) {
   EXPECT_NEAR(DistanceEdgeResidual(Se2(1, 2, 0.3), Se2(4, 2, -1), e, 1e-3), -2.0, 1e-6);
 }
 
+TEST(DistanceEdgeResidual, LeverArmsMoveTheEndsWithTheNodeFrames) {
+  GraphEdge e;
+  e.type = GraphEdge::Type::kDistance;
+  e.distance_m = 2.0;
+  e.sigma_m = 0.5;
+  e.end_i_m = Eigen::Vector2d(1.0, 0.0);   // 1 m ahead of node i
+  e.end_j_m = Eigen::Vector2d(0.0, -2.0);  // 2 m to the right of node j
+  const Se2 a(0.0, 0.0, kPi / 2), b(4.0, 3.0, 0.0);
+  // Ends (0, 1) and (4, 1): 4 m apart.
+  const auto [p_i, p_j] = DistanceEnds(a, b, e);
+  EXPECT_NEAR((p_i - Eigen::Vector2d(0.0, 1.0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((p_j - Eigen::Vector2d(4.0, 1.0)).norm(), 0.0, 1e-12);
+  Eigen::Vector3d ji, jj;
+  const double r = DistanceEdgeResidual(a, b, e, 1e-3, &ji, &jj);
+  EXPECT_NEAR(r, (std::sqrt(16.0 + 1e-6) - 2.0) / 0.5, 1e-12);
+  // Turning node i moves its end across the separation: d r / d theta_i = -(ds/dtheta).u / sigma
+  // with ds/dtheta = (-1, 0) for the end at (0, 1), u = (1, 0): +2.
+  EXPECT_NEAR(ji[2], 2.0, 1e-6);
+  const double h = 1e-6;
+  for (int k = 0; k < 3; ++k) {
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    d[k] = h;
+    const Se2 a2(a.x() + d[0], a.y() + d[1], a.theta() + d[2]);
+    const Se2 b2(b.x() + d[0], b.y() + d[1], b.theta() + d[2]);
+    EXPECT_NEAR((DistanceEdgeResidual(a2, b, e, 1e-3) - r) / h, ji[k], 1e-5);
+    EXPECT_NEAR((DistanceEdgeResidual(a, b2, e, 1e-3) - r) / h, jj[k], 1e-5);
+  }
+  // The solver's cost agrees with the residual.
+  PoseGraph g;
+  g.times_s = {0, 1};
+  g.world_from_node = {a, b};
+  e.i = 0;
+  e.j = 1;
+  g.edges = {e};
+  EXPECT_NEAR(GraphCost(g), 0.5 * r * r, 1e-9);
+}
+
 // Two poses a long way apart along the path: odometry (sigma 2 m over that travel) says they
 // are `odometry_m` apart; a radio closure at high similarity has mean 6 m, sigma 3.5 m and a
 // 0.9 quantile of 10 m (the ILC floor's shape: pairs mostly much closer than the mean).
