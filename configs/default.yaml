@@ -223,7 +223,7 @@ optimize:
   # pose graph nodes and odometry edges
   graph:
     # travelled path between odometry nodes (m)
-    node_spacing_m: 3
+    node_spacing_m: 1
     # accumulated turn between odometry nodes (rad)
     node_spacing_rad: 0.3
     # time between odometry nodes (s)
