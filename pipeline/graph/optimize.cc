@@ -396,6 +396,7 @@ std::string OptimizeSummaryJson(const OptimizeResult& r) {
   Json j;
   j["num_nodes"] = r.build.num_nodes;
   j["num_constraint_nodes"] = r.build.num_constraint_nodes;
+  j["num_anchored_ends"] = r.build.num_anchored_ends;
   j["num_odometry_edges"] = r.build.num_odometry_edges;
   j["num_segment_gap_edges"] = r.build.num_segment_gap_edges;
   j["num_se2_edges"] = r.build.num_se2_edges;

@@ -16,6 +16,14 @@
 namespace rs {
 
 struct OptimizeOptions {
+  // The WiFi SLAM graph (section "optimize"): radio closure ends anchored to the odometry
+  // nodes (GraphOptions::distance_ends), every 1 m. Measured by hand (issue 15): at the
+  // building route driven 4 times (make scale data) rs-optimize takes 31 s of CPU against 40 s
+  // with a node per closure end; small, building, building-heldout, the 4-session split
+  // building and CARMEN intel / aces WiFi SLAM move by -0.4 % to +0.1 % mean ATE. At 3 m
+  // spacing (configs/scale.yaml) it takes 16 s and those five stay within 0.6 %, but the split
+  // building moves from 2.41 to 2.49 m (+3.6 %), so 3 m is not the default.
+  OptimizeOptions() { graph.distance_ends = "anchored"; }
   GraphOptions graph;
   // Placement of the sessions of a multi-session campaign from their radio closures, the
   // initial guess of the joint solve (graph.session_link "none"; session_placement.h).
@@ -73,6 +81,8 @@ struct OptimizeOptions {
 // constraints join when "wifi" / "lte" is added to `sources`.
 struct OptimizeLidarOptions : OptimizeOptions {
   OptimizeLidarOptions() {
+    graph.distance_ends = "nodes";  // GraphOptions' layout: a node per constraint end, 1 m.
+    graph.node_spacing_m = 1.0;
     graph.odometry_edges = "gaps";
     sources = {"icp", "icp-skip", "odometry-fallback", "lidar-loop"};
   }
@@ -98,6 +108,8 @@ struct OptimizeLidarOptions : OptimizeOptions {
 struct OptimizeFusedOptions : OptimizeOptions {
   OptimizeFusedOptions() {
     tied_sources = {"lte"};
+    graph.distance_ends = "nodes";  // The layout it was chosen with: a node per end, 1 m.
+    graph.node_spacing_m = 1.0;
     robust_losses = {"odometry:none", "icp:none", "wifi:cauchy:1", "lte:gnc:1", "*:cauchy:2"};
     within_sources = {"lte"};
     drop_rejected = true;
