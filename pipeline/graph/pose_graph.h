@@ -86,9 +86,9 @@ struct SolverOptions {
   std::string trust_region = "levenberg_marquardt";
   // When the first minimizer stops at max_iterations, the other trust-region strategy
   // continues from its result for up to this many iterations (0 = no fallback). Off by
-  // default: on the ILC 2.0 floor (real PDR + WiFi) LM stops at the cap at cost 151.4 with
-  // WiFi SLAM at 40.1 m ATE; 100 dog-leg iterations more reach cost 144.8 but 48.0 m, i.e. the
-  // lower cost is the worse trajectory there. The cap is reported as a warning either way.
+  // default: on the ILC 2.0 floor (real PDR + WiFi), where LM stops at the cap, dog-leg went
+  // on to a lower cost but a worse trajectory when tried by hand. The cap is reported as a
+  // warning either way.
   int fallback_iterations = 0;
   // Sparse Cholesky back-end of the normal equations: "suite_sparse" (CHOLMOD) or
   // "eigen_sparse" (Eigen's simplicial LDL^T).

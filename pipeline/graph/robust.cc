@@ -40,8 +40,8 @@ SolverOptions WithCauchy(const SolverOptions& options, const PoseGraph& graph,
 
 // gnc.start "initial": the TLS decision at the initial estimate, once (kept when |r| <= c).
 // Re-deciding after each solve lets the kept false closures pull the estimate and admit
-// more: on CARMEN aces (fused WiFi+LTE from WiFi SLAM, 75% of the LTE closures false) mean
-// ATE 8.32 m re-deciding until stable, 4.26 m deciding once (WiFi alone 3.75 m).
+// more, which is what happens where most closures of a family are false (LTE on CARMEN aces:
+// the fused rows of docs/results.md use this start).
 void DecideAtInitial(PoseGraph& graph, const std::vector<double>& threshold, double epsilon_m) {
   for (size_t k = 0; k < graph.edges.size(); ++k) {
     GraphEdge& e = graph.edges[k];

@@ -122,9 +122,9 @@ TEST(IlcCampaign, ChainAndFirstWaypointAnchoring) {
   EXPECT_NEAR(anchored.odometry_per_trace[1].back().world_from_robot.theta(), kPi / 2, 1e-6);
 }
 
-// PDR error against the waypoints of the shared floor (measured with the defaults:
-// per-trace mean 1.39 m, rmse 1.56 m; chained campaign mean 54.4 m; first-waypoint campaign
-// mean 3.85 m).
+// PDR error against the waypoints of the shared floor, with the defaults: the per-trace,
+// chained and first-waypoint bounds sit a margin above what the defaults give (the PDR rows of
+// docs/results.md are the campaign figures).
 TEST(Pdr, SharedFloorErrorBounds) {
   if (!std::filesystem::exists(kFloorDir)) GTEST_SKIP() << "no shared dataset at " << kFloorDir;
   const std::vector<Ilc20Trace> traces = ReadIlc20Floor(kFloorDir, Ilc20Options());
