@@ -441,7 +441,8 @@ LoopClosure MatchGlobalPair(const KeyframeData& d, const std::vector<std::option
 // search over the submap centred on i is not the window search's pair match (eleven scans
 // and a wider window), so a pair the window search tried still gets its global search. On
 // CARMEN aces without radio the window's nearest keyframe by seed is the wrong one after
-// 3.5 m of chain drift, and only the submap around it reaches the right one.
+// metres of chain drift, and only the submap around it reaches the right one (the LiDAR-only
+// line of docs/results.md; LidarLoopsTest.GlobalSearchRunsWhereTheWindowSearchTriedThePair).
 struct TriedPairs {
   std::set<std::pair<int, int>> window, global;
 };
