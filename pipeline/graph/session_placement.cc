@@ -309,16 +309,20 @@ class Placer {
     for (int k : cross_) {
       const PlacementClosure& cl = (*closures_)[k];
       int mine = cl.i, theirs = cl.j;
-      if (out_.component[SessionOfNode(mine)] != moving) std::swap(mine, theirs);
+      Eigen::Vector2d mine_end_m = cl.end_i_m, theirs_end_m = cl.end_j_m;
+      if (out_.component[SessionOfNode(mine)] != moving) {
+        std::swap(mine, theirs);
+        std::swap(mine_end_m, theirs_end_m);
+      }
       if (out_.component[SessionOfNode(mine)] != moving ||
           out_.component[SessionOfNode(theirs)] != fixed) {
         continue;
       }
       const int other = SessionOfNode(theirs);
       m.a.push_back(out_.world_from_session[other] *
-                    nodes_[theirs].session_from_node.translation());
+                    (nodes_[theirs].session_from_node * theirs_end_m));
       m.b.push_back(out_.world_from_session[SessionOfNode(mine)] *
-                    nodes_[mine].session_from_node.translation());
+                    (nodes_[mine].session_from_node * mine_end_m));
       m.scale.push_back(std::max(std::hypot(cl.mean_m, cl.sigma_m), 1e-3));
       m.similarity.push_back(cl.similarity);
       m.closure.push_back(k);
@@ -440,7 +444,7 @@ SessionPlacement PlaceGraphSessions(PoseGraph& graph, int num_sessions,
     const GraphEdge& e = graph.edges[k];
     if (e.type != GraphEdge::Type::kDistance || session(e.i) == session(e.j)) continue;
     const double s = k < edge_similarity.size() ? edge_similarity[k] : 0.0;
-    closures.push_back({e.i, e.j, e.distance_m, e.sigma_m, s});
+    closures.push_back({e.i, e.j, e.distance_m, e.sigma_m, s, e.end_i_m, e.end_j_m});
   }
   std::vector<PlacementTie> ties;  // SE2 edges between sessions (LiDAR loops, ...).
   for (const GraphEdge& e : graph.edges) {

@@ -74,6 +74,10 @@ struct PlacementClosure {
   double mean_m = 0.0;      // the model's mean distance at the closure's similarity (m)
   double sigma_m = 1.0;     // the model's standard deviation there (m)
   double similarity = 0.0;  // orders the translation hypotheses (most similar first)
+  // The measured points in the frames of nodes i and j (the distance edge's lever arms,
+  // pose_graph.h; zero when the closure's ends are the nodes themselves).
+  Eigen::Vector2d end_i_m = Eigen::Vector2d::Zero();
+  Eigen::Vector2d end_j_m = Eigen::Vector2d::Zero();
 };
 
 // An SE2 constraint between nodes of two sessions (e.g. a LiDAR loop closure between sessions

@@ -99,6 +99,36 @@ TEST(PlaceSessions, RecoversUnknownSe2Offsets) {
   EXPECT_LT(max_rad, 0.05);
 }
 
+// Closure ends given as lever arms on other nodes of their session (the anchored layout of
+// pose_graph.h): placement registers the measured points, not the nodes they hang on.
+TEST(PlaceSessions, RegistersTheMeasuredPointsOfAnchoredEnds) {
+  const Scene s = MakeScene(5, 400, true, 11);
+  const auto moved = [&](int k) {  // a node 8 poses away in the same session, and the lever
+    const int a = k % 400 < 392 ? k + 8 : k - 8;  // 400 nodes per session
+    return std::make_pair(a, Eigen::Vector2d(s.nodes[a].session_from_node.Inverse() *
+                                             s.nodes[k].session_from_node.translation()));
+  };
+  std::vector<PlacementClosure> anchored, bare;
+  for (PlacementClosure c : Closures(s, 0, 1)) {
+    const auto [i, end_i] = moved(c.i);
+    const auto [j, end_j] = moved(c.j);
+    c.i = i;
+    c.j = j;
+    bare.push_back(c);
+    c.end_i_m = end_i;
+    c.end_j_m = end_j;
+    anchored.push_back(c);
+  }
+  double anchored_m, bare_m, rad;
+  OffsetErrors(s, PlaceSessions(5, s.nodes, anchored, SessionPlacementOptions()), &anchored_m,
+               &rad);
+  EXPECT_LT(anchored_m, 1.0);
+  EXPECT_LT(rad, 0.05);
+  const SessionPlacement p = PlaceSessions(5, s.nodes, bare, SessionPlacementOptions());
+  OffsetErrors(s, p, &bare_m, &rad);
+  EXPECT_GT(bare_m, 2.0 * anchored_m);  // the levers matter here
+}
+
 // The placed frame is the first session's odometry frame, whichever session the merges
 // started from (a merged campaign's world frame, as a single session's).
 TEST(PlaceSessions, TheFirstSessionDefinesTheWorldFrame) {
