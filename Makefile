@@ -182,16 +182,6 @@ $(call NOW,scripts/identity.sh -c $(C) $(I) config=$(CONFIG) world=$(WORLD) \
   radio_world=$(RADIO_WORLD) log=$(if $(LOG),@$(LOG)$(COMMA))$(LOG_CONFIG) \
   campaign=$(CAMPAIGN_IDENTITY) -- $(BIN)/rs-config --in $(CONFIG) --out-dir $(C))
 endif
-# lidar_loops.chain_seed as the stages will read it: the ICP chain's trajectory is built for the
-# LiDAR loop search with radio only when the search uses it (CHAIN_TRAJ below).
-ifneq ($(filter-out $(NON_PIPELINE_GOALS),$(MAKECMDGOALS)),)
-ifneq ($(LIDAR),0)
-CHAIN_SEED := $(shell $(BIN)/rs-config --in $(C)/lidar_loops.yaml --get lidar_loops.chain_seed)
-ifeq ($(filter true false,$(CHAIN_SEED)),)
-  $(error rs-config --get lidar_loops.chain_seed on $(C)/lidar_loops.yaml failed)
-endif
-endif
-endif
 # A section file that went missing (precious: not an intermediate file to delete).
 .PRECIOUS: $(C)/%.yaml
 $(C)/%.yaml:
@@ -218,6 +208,18 @@ $(foreach f,$(wildcard $(D)/*.d),$(eval $(file <$(f))))
 # first; `make pipeline` reads the parse of an earlier run, if any): a campaign with no WiFi and
 # no LTE scans runs as RADIO=0 (say, a ROS bag with only /scan and /odom), and says so.
 LIDAR ?= 1
+# lidar_loops.chain_seed as the stages will read it (from CONFIG, whose sections $(C) holds
+# verbatim): the ICP chain's trajectory is built for the LiDAR loop search with radio only
+# when the search uses it (CHAIN_TRAJ below).
+ifneq ($(filter-out $(NON_PIPELINE_GOALS),$(MAKECMDGOALS)),)
+ifneq ($(LIDAR),0)
+CHAIN_SEED := $(shell $(BIN)/rs-config --in $(CONFIG) --get lidar_loops.chain_seed)
+ifeq ($(filter true false,$(CHAIN_SEED)),)
+  $(error rs-config --in $(CONFIG) --get lidar_loops.chain_seed failed (a build without the \
+    LiDAR stages needs LIDAR=0; an older build lacks --get: make build))
+endif
+endif
+endif
 RADIO ?=
 RADIO_GIVEN := $(RADIO)
 ifeq ($(RADIO),)

@@ -254,7 +254,8 @@ OptimizeResult RunOptimize(const OptimizeInputs& inputs, const OptimizeOptions& 
   OptimizeResult result;
   const std::vector<ConstraintFile> files =
       DropTiedClosures(KeepSources(inputs.constraints, options), inputs.odometry,
-                       options.tied_sources, options.tie_window_m, &result.num_tied_dropped);
+                       inputs.segment_starts_s, options.tied_sources, options.tie_window_m,
+                       &result.num_tied_dropped);
   if (used != nullptr) {
     for (const ConstraintFile& f : files) {
       used->insert(used->end(), f.constraints.begin(), f.constraints.end());

@@ -91,11 +91,16 @@ TEST(FusedGraph, LeavesOutLteWhereWifiTiesThePlaces) {
       Closure("lte", 2, 16, 4.0, {{"model_quantile_m", 11.5}}),      // 4 m from the tie's end
       Closure("lte", 5, 18, 4.0, {{"model_quantile_m", 11.5}})};     // only the rejected one
   const OptimizeInputs in = LineInputs(input);
-  const std::vector<bool> tied = TiedClosures(in.constraints, in.odometry, {"lte"}, 3.0);
+  const std::vector<bool> tied = TiedClosures(in.constraints, in.odometry, {}, {"lte"}, 3.0);
   EXPECT_EQ(tied, (std::vector<bool>{false, false, true, true, false, false}));
   // With a 4 m window the third LTE closure is tied too; with no tied sources none is.
-  EXPECT_TRUE(TiedClosures(in.constraints, in.odometry, {"lte"}, 4.0)[4]);
-  EXPECT_EQ(TiedClosures(in.constraints, in.odometry, {}, 3.0), std::vector<bool>(6, false));
+  EXPECT_TRUE(TiedClosures(in.constraints, in.odometry, {}, {"lte"}, 4.0)[4]);
+  EXPECT_EQ(TiedClosures(in.constraints, in.odometry, {}, {}, 3.0), std::vector<bool>(6, false));
+  // A session starting at t 4.2 s puts the WiFi closure's first end (t 2) and the first LTE
+  // closure's (t 4.5) in different sessions: not the same place, whatever the travel says. The
+  // swapped one (t 3) stays tied.
+  EXPECT_EQ(TiedClosures(in.constraints, in.odometry, {4.2}, {"lte"}, 3.0),
+            (std::vector<bool>{false, false, false, true, false, false}));
   // The fused section leaves the two tied ones out (and the rejected WiFi closure).
   std::vector<Constraint> used;
   const OptimizeResult r = RunOptimize(in, OptimizeFusedOptions(), &used);
