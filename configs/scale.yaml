@@ -5,9 +5,8 @@ simulate:
   lte: false
   threads: 2   # both cores for the radio scans (identical output on any number of threads)
 # The pose graph with nodes every 3 m of path (radio closure ends anchored to them, the default
-# layout): at the route driven 4 times rs-optimize takes 16 s of CPU against 31 s at the
-# default 1 m (issue 15, by hand); it costs +3.6 % mean ATE on the split building, so it is
-# not the default (pipeline/graph/optimize.h).
+# layout): about half the nodes of the default 1 m, so a faster solve at scale; it moved the
+# split building's result when tried, so it is not the default (pipeline/graph/optimize.h).
 optimize:
   graph:
     node_spacing_m: 3

@@ -59,6 +59,12 @@ RawEdge ParseEdge(const std::vector<std::string>& f, const std::string& path, in
   RawEdge r{Id(f[1], path, line), Id(f[2], path, line), {}};
   if (r.i == r.j) throw InputError(path, line, f[0] + ": edge from a vertex to itself");
   // A distance edge has 2 numbers, or 6 with the lever arms of its ends (anchored ends).
+  if (!se2 && f.size() != 5 && f.size() != 9) {
+    throw InputError(path, line,
+                     f[0] + ": expected 4 fields (id_i id_j distance_m information) or 8 (and " +
+                         "the lever arms end_i_x end_i_y end_j_x end_j_y), got " +
+                         std::to_string(f.size() - 1));
+  }
   const std::vector<double> v = Numbers(f, 3, se2 ? 9 : (f.size() == 9 ? 6 : 2), path, line);
   if (se2) {
     r.edge.type = GraphEdge::Type::kSe2;

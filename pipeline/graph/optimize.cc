@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <stdexcept>
 
 #include "pipeline/core/error.h"
 #include "pipeline/graph/densify.h"
@@ -252,10 +253,9 @@ std::vector<ConstraintFile> KeepSources(const std::vector<ConstraintFile>& files
 OptimizeResult RunOptimize(const OptimizeInputs& inputs, const OptimizeOptions& options,
                            std::vector<Constraint>* used) {
   OptimizeResult result;
-  const std::vector<ConstraintFile> files =
-      DropTiedClosures(KeepSources(inputs.constraints, options), inputs.odometry,
-                       inputs.segment_starts_s, options.tied_sources, options.tie_window_m,
-                       &result.num_tied_dropped);
+  const std::vector<ConstraintFile> files = DropTiedClosures(
+      KeepSources(inputs.constraints, options), inputs.odometry, inputs.segment_starts_s,
+      options.tied_sources, options.tie_window_m, &result.num_tied_dropped);
   if (used != nullptr) {
     for (const ConstraintFile& f : files) {
       used->insert(used->end(), f.constraints.begin(), f.constraints.end());
@@ -335,9 +335,13 @@ std::vector<Constraint> ClosureDecisions(const OptimizeResult& r,
   // The solved graph: the initial graph's edges at the optimized node poses (not the densified
   // trajectory's, which has a pose per odometry pose, not per node).
   PoseGraph solved = r.initial_graph;
-  if (r.solved_graph.world_from_node.size() == solved.world_from_node.size()) {
-    solved.world_from_node = r.solved_graph.world_from_node;
+  if (r.solved_graph.world_from_node.size() != solved.world_from_node.size()) {
+    throw std::logic_error("ClosureDecisions: the solved graph has " +
+                           std::to_string(r.solved_graph.world_from_node.size()) +
+                           " nodes, the initial graph " +
+                           std::to_string(solved.world_from_node.size()));
   }
+  solved.world_from_node = r.solved_graph.world_from_node;
   std::vector<Constraint> out;
   for (size_t k = 0; k < solved.edges.size(); ++k) {
     const GraphEdge& e = solved.edges[k];

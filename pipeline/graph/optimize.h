@@ -17,12 +17,11 @@ namespace rs {
 
 struct OptimizeOptions {
   // The WiFi SLAM graph (section "optimize"): radio closure ends anchored to the odometry
-  // nodes (GraphOptions::distance_ends), every 1 m. Measured by hand (issue 15): at the
-  // building route driven 4 times (make scale data) rs-optimize takes 31 s of CPU against 40 s
-  // with a node per closure end; small, building, building-heldout, the 4-session split
-  // building and CARMEN intel / aces WiFi SLAM move by -0.4 % to +0.1 % mean ATE. At 3 m
-  // spacing (configs/scale.yaml) it takes 16 s and those five stay within 0.6 %, but the split
-  // building moves from 2.41 to 2.49 m (+3.6 %), so 3 m is not the default.
+  // nodes (GraphOptions::distance_ends), every 1 m: fewer nodes than a node per closure end,
+  // so a faster solve at scale (make scale, docs/scale.md), with the sample worlds' and CARMEN
+  // WiFi SLAM results unchanged within noise when chosen (issue 15, by hand). A coarser
+  // spacing (configs/scale.yaml) is faster still but moved the split building's result when
+  // tried, so it is not the default.
   OptimizeOptions() { graph.distance_ends = "anchored"; }
   GraphOptions graph;
   // Placement of the sessions of a multi-session campaign from their radio closures, the

@@ -94,7 +94,7 @@ RS_SIM_VECTOR_CLONES double ShadowingField::UpperBound(const Eigen::Vector2d& p)
       const double turns = (theta * kInvTwoPi + kRound) - kRound;
       const double a = std::abs(theta - turns * kTwoPi);  // In [0, pi] up to rounding.
       // cos a <= T12(a), the Taylor sum up to a^12 / 12! (every real a; the partial sums ending
-      // in a positive term bound cos from above); within 1e-4 of cos a on [0, pi].
+      // in a positive term bound cos from above); within pi^14/14! (1.0047e-4) of cos a on [0, pi].
       // Evaluated as (c0 + c1 a2) + a4 (c2 + c3 a2) + a8 (c4 + c5 a2 + c6 a4) (Estrin: a short
       // dependency chain), with the reciprocal factorials as constants.
       const double a2 = a * a, a4 = a2 * a2, a8 = a4 * a4;

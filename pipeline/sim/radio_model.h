@@ -22,10 +22,10 @@ class ShadowingField {
  public:
   ShadowingField(double sigma_db, double decorrelation_m, uint64_t seed, int features = 256);
   double At(const Eigen::Vector2d& p_in_world) const;
-  // A proven upper bound of At(p), at most 1e-4 per cosine above it (0.01 dB at 256 cosines
-  // of 4 dB; typically 1e-3 dB): each cosine is bounded by the Taylor sum T12 after reduction
-  // to [-pi, pi], plus a slack for the rounding of the reduction and of both sums. No libm
-  // calls and no branches, so the loop vectorizes: several times cheaper than At. What the
+  // A proven upper bound of At(p), at most pi^14/14! (1.0047e-4) per cosine above it (0.01 dB
+  // at 256 cosines of 4 dB; typically 1e-3 dB): each cosine is bounded by the Taylor sum T12 after
+  // reduction to [-pi, pi], plus a slack for the rounding of the reduction and of both sums. No
+  // libm calls and no branches, so the loop vectorizes: several times cheaper than At. What the
   // radio model uses to skip readings that cannot reach the threshold.
   double UpperBound(const Eigen::Vector2d& p_in_world) const;
 

@@ -80,6 +80,17 @@ TEST(G2o, EdgesOnlyGraphComposesOdometryAndBadLinesAreInputErrors) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 2);
   }
+  // A distance edge has 4 fields, or 8 with the lever arms; 6 is neither, and the message
+  // names both forms.
+  WriteText(dir + "/distance6.g2o",
+            "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2_DISTANCE 0 1 1 1 0.1 0.2\n");
+  try {
+    ReadG2o(dir + "/distance6.g2o");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_NE(std::string(e.what()).find("or 8"), std::string::npos) << e.what();
+  }
   WriteText(dir + "/unknown.g2o", "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n");
   EXPECT_THROW(ReadG2o(dir + "/unknown.g2o"), InputError);
   EXPECT_THROW(ReadG2o(dir + "/missing.g2o"), InputError);
