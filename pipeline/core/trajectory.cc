@@ -102,15 +102,16 @@ std::vector<double> CumulativeDistance(const Trajectory& trajectory) {
   return d;
 }
 
-double TravelAt(const Trajectory& trajectory, const std::vector<double>& path_m, double t_s) {
+double InterpolateScalar(const Trajectory& trajectory, const std::vector<double>& values,
+                         double t_s) {
   const auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t_s,
                                    [](const StampedPose& p, double t) { return p.t_s < t; });
-  if (it == trajectory.begin()) return path_m.front();
-  if (it == trajectory.end()) return path_m.back();
+  if (it == trajectory.begin()) return values.front();
+  if (it == trajectory.end()) return values.back();
   const size_t k = static_cast<size_t>(it - trajectory.begin());
   const double dt = trajectory[k].t_s - trajectory[k - 1].t_s;
   const double w = dt > 0.0 ? (t_s - trajectory[k - 1].t_s) / dt : 0.0;
-  return path_m[k - 1] + w * (path_m[k] - path_m[k - 1]);
+  return values[k - 1] + w * (values[k] - values[k - 1]);
 }
 
 double PathLength(const Trajectory& trajectory) {

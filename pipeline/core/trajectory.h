@@ -56,9 +56,11 @@ int NearestIndex(const Trajectory& trajectory, double t_s);
 // Cumulative travelled distance at each pose (first entry 0).
 std::vector<double> CumulativeDistance(const Trajectory& trajectory);
 
-// Distance travelled (m) at time t_s, interpolated in `path_m` = CumulativeDistance(trajectory);
-// clamped to the first and last pose outside the trajectory's time span.
-double TravelAt(const Trajectory& trajectory, const std::vector<double>& path_m, double t_s);
+// A per-pose quantity `values` (one per pose of `trajectory`: the travelled distance of
+// CumulativeDistance, a cumulative turn, ...) at time t_s, linear between poses; clamped to
+// the first and last pose outside the trajectory's time span.
+double InterpolateScalar(const Trajectory& trajectory, const std::vector<double>& values,
+                         double t_s);
 
 // Total path length.
 double PathLength(const Trajectory& trajectory);

@@ -31,7 +31,7 @@ struct TravelEnds {
 TravelEnds Ends(const Constraint& c, const Trajectory& odometry, const std::vector<double>& path_m,
                 const std::vector<double>& segment_starts_s) {
   const double t_a = std::min(c.t_i_s, c.t_j_s), t_b = std::max(c.t_i_s, c.t_j_s);
-  return {TravelAt(odometry, path_m, t_a), TravelAt(odometry, path_m, t_b),
+  return {InterpolateScalar(odometry, path_m, t_a), InterpolateScalar(odometry, path_m, t_b),
           SessionOf(segment_starts_s, t_a), SessionOf(segment_starts_s, t_b)};
 }
 

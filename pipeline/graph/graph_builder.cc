@@ -82,17 +82,6 @@ void GraphOptions::Check() const {
 
 namespace {
 
-// Linear interpolation of a per-pose quantity (cumulative path, cumulative turn) at t_s.
-double InterpolateScalar(const Trajectory& traj, const std::vector<double>& values, double t_s) {
-  auto it = std::lower_bound(traj.begin(), traj.end(), t_s,
-                             [](const StampedPose& p, double t) { return p.t_s < t; });
-  if (it == traj.begin()) return values.front();
-  if (it == traj.end()) return values.back();
-  const size_t b = it - traj.begin();
-  const double alpha = (t_s - traj[b - 1].t_s) / (traj[b].t_s - traj[b - 1].t_s);
-  return values[b - 1] + alpha * (values[b] - values[b - 1]);
-}
-
 // Pose at t_s from the odometry; clamped to the ends (callers check the span).
 Se2 OdometryAt(const Trajectory& odometry, double t_s) {
   if (t_s <= odometry.front().t_s) return odometry.front().world_from_robot;

@@ -55,8 +55,8 @@ std::vector<Ends> Locate(const std::vector<Constraint>& closures, const Trajecto
     if (!a || !b) continue;
     Ends& e = out[k];
     e.valid = true;
-    e.s_i = TravelAt(odometry, path_m, std::min(c.t_i_s, c.t_j_s));
-    e.s_j = TravelAt(odometry, path_m, std::max(c.t_i_s, c.t_j_s));
+    e.s_i = InterpolateScalar(odometry, path_m, std::min(c.t_i_s, c.t_j_s));
+    e.s_j = InterpolateScalar(odometry, path_m, std::max(c.t_i_s, c.t_j_s));
     e.p_i = a->translation();
     e.p_j = b->translation();
     e.session_i = SessionOf(segment_starts_s, std::min(c.t_i_s, c.t_j_s));

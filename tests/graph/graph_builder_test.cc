@@ -80,14 +80,6 @@ std::vector<Constraint> Distances(const Trajectory& gt, unsigned seed) {
   return out;
 }
 
-// A per-pose quantity (cumulative path) linearly interpolated at t_s.
-double InterpolateScalarForTest(const Trajectory& traj, const std::vector<double>& v, double t_s) {
-  size_t b = 1;
-  while (b + 1 < traj.size() && traj[b].t_s < t_s) ++b;
-  const double alpha = (t_s - traj[b - 1].t_s) / (traj[b].t_s - traj[b - 1].t_s);
-  return v[b - 1] + std::clamp(alpha, 0.0, 1.0) * (v[b] - v[b - 1]);
-}
-
 double PositionRmse(const Trajectory& traj, const Trajectory& gt) {
   double sum = 0.0;
   for (const StampedPose& p : traj) {
@@ -159,10 +151,10 @@ TEST(BuildPoseGraph, AnchoredEndsSitOnOdometryNodesByTheirLeverArms) {
     EXPECT_NEAR((p_j - InterpolateAt(odo, c.t_j_s)->translation()).norm(), 0.0, 1e-9);
     EXPECT_LE(e.end_i_m.norm(), options.node_spacing_m + 1e-9);
     // sigma^2 grows by the lever arms' random walk: q^2 per m of path on each side.
-    const double d_i = std::abs(InterpolateScalarForTest(odo, path, c.t_i_s) -
-                                InterpolateScalarForTest(odo, path, g.times_s[e.i]));
-    const double d_j = std::abs(InterpolateScalarForTest(odo, path, c.t_j_s) -
-                                InterpolateScalarForTest(odo, path, g.times_s[e.j]));
+    const double d_i = std::abs(InterpolateScalar(odo, path, c.t_i_s) -
+                                InterpolateScalar(odo, path, g.times_s[e.i]));
+    const double d_j = std::abs(InterpolateScalar(odo, path, c.t_j_s) -
+                                InterpolateScalar(odo, path, g.times_s[e.j]));
     EXPECT_NEAR(e.sigma_m * e.sigma_m, 0.01 + q2 * (d_i + d_j), 1e-9);
   }
   SolverOptions solver;
