@@ -74,8 +74,8 @@ struct GncOptions {
   // rs-optimize to every distance constraint it loads, so that closures added after
   // rs-radio-loops (another family's, injected ones) pass through it too. method none = off
   // (the default): on with min_support 3 it meets the false-closure targets relative to its
-  // clean run on the small and building worlds, but moves the clean building run from 2.58 to
-  // 4.04 m and building-heldout from 6.78 to 7.56 m (docs/results.md, false-closure study).
+  // clean run on the small and building worlds, but that clean building run is worse than the
+  // defaults' (docs/results.md, false-closure study: its last columns).
   radio::ConsistencyOptions consistency;
   // What becomes of a GNC edge with fewer than consistency.min_support supporters:
   // "reject": weight 0, left out of every solve (a front-end rejection);
