@@ -66,4 +66,16 @@ ScanPoints ToPoints(const LaserScan& scan) {
   return out;
 }
 
+const double* FindAttribute(const Constraint& c, const std::string& key) {
+  for (const auto& [k, value] : c.attributes) {
+    if (k == key) return &value;
+  }
+  return nullptr;
+}
+
+bool RejectedBySolve(const Constraint& c) {
+  const double* w = FindAttribute(c, "robust_weight");
+  return w != nullptr && !(*w >= 0.5);
+}
+
 }  // namespace rs

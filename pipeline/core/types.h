@@ -110,6 +110,13 @@ struct Constraint {
   std::vector<std::pair<std::string, double>> attributes;
 };
 
+// The value of attribute `key` of `c`, or null when it has none.
+const double* FindAttribute(const Constraint& c, const std::string& key);
+
+// True when an earlier robust solve rejected `c`: its attribute robust_weight (rs-optimize
+// --out-closures, the final GNC weight) is below 0.5. False without the attribute.
+bool RejectedBySolve(const Constraint& c);
+
 // A wall segment of a floor plan.
 struct Segment {
   Eigen::Vector2d a;

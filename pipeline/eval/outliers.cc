@@ -32,10 +32,8 @@ void InjectOutliersOptions::Check() const {
 namespace {
 
 double Attribute(const Constraint& c, const std::string& name, double fallback) {
-  for (const auto& [key, value] : c.attributes) {
-    if (key == name) return value;
-  }
-  return fallback;
+  const double* value = FindAttribute(c, name);
+  return value != nullptr ? *value : fallback;
 }
 
 }  // namespace
@@ -91,7 +89,7 @@ RejectionScore ScoreRejection(const std::vector<Constraint>& decisions,
   for (const Constraint& c : decisions) {
     if (c.type != Constraint::Type::kDistance) continue;
     ++s.num_closures;
-    const bool rejected = Attribute(c, "robust_weight", 1.0) < 0.5;
+    const bool rejected = RejectedBySolve(c);
     const bool injected = Attribute(c, kInjectedAttribute, 0.0) > 0.5;
     const auto pa = InterpolateAt(ground_truth, c.t_i_s), pb = InterpolateAt(ground_truth, c.t_j_s);
     const bool false_truth =

@@ -14,13 +14,6 @@ bool Listed(const std::vector<std::string>& list, const std::string& name) {
   return std::find(list.begin(), list.end(), name) != list.end();
 }
 
-bool Kept(const Constraint& c) {
-  for (const auto& [key, value] : c.attributes) {
-    if (key == "robust_weight") return value >= 0.5;
-  }
-  return true;
-}
-
 // A closure's ends as travelled distances, the smaller first, with the session of each.
 struct TravelEnds {
   double a = 0.0, b = 0.0;
@@ -57,7 +50,8 @@ std::vector<bool> TiedClosures(const std::vector<ConstraintFile>& files, const T
   // The kept closures of the other sources, sorted by their first end.
   std::vector<TravelEnds> ties;
   for (const Constraint* c : all) {
-    if (c->type == Constraint::Type::kDistance && !Listed(tied_sources, c->source) && Kept(*c)) {
+    if (c->type == Constraint::Type::kDistance && !Listed(tied_sources, c->source) &&
+        !RejectedBySolve(*c)) {
       ties.push_back(Ends(*c, odometry, path_m, segment_starts_s));
     }
   }

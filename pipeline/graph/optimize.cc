@@ -205,18 +205,10 @@ bool Listed(const std::vector<std::string>& list, const std::string& name) {
   return std::find(list.begin(), list.end(), name) != list.end();
 }
 
-// The value of attribute `key` (nullptr when absent).
-const double* Attribute(const Constraint& c, const char* key) {
-  for (const auto& [k, value] : c.attributes) {
-    if (k == key) return &value;
-  }
-  return nullptr;
-}
-
 // A distance closure of a within source as the within bound at its model_quantile_m.
 Constraint AsWithin(Constraint c, const std::string& path, size_t index) {
   if (c.type != Constraint::Type::kDistance || c.form == DistanceForm::kWithin) return c;
-  const double* z = Attribute(c, "model_quantile_m");
+  const double* z = FindAttribute(c, "model_quantile_m");
   if (z == nullptr || !std::isfinite(*z) || *z < 0.0) {
     throw InputError(path, 0,
                      "constraints[" + std::to_string(index) +
@@ -239,8 +231,7 @@ std::vector<ConstraintFile> KeepSources(const std::vector<ConstraintFile>& files
     for (size_t k = 0; k < f.constraints.size(); ++k) {
       const Constraint& c = f.constraints[k];
       if (!options.sources.empty() && !Listed(options.sources, c.source)) continue;
-      const double* w = Attribute(c, "robust_weight");
-      if (options.drop_rejected && w != nullptr && !(*w >= 0.5)) continue;
+      if (options.drop_rejected && RejectedBySolve(c)) continue;
       kept.back().constraints.push_back(
           Listed(options.within_sources, c.source) ? AsWithin(c, f.path, k) : c);
     }
